@@ -1,0 +1,24 @@
+# drivers: the simulated building and robot (Embree, assimp, OpenCV) and scan files.
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(TBB REQUIRED)
+
+add_library(nbv_drivers
+  src/world/world_mesh.cpp
+  src/world/world_loader.cpp
+  src/world/world_obj_writer.cpp
+  src/sim/ray_caster.cpp
+  src/sim/obstacle_map.cpp
+  src/sim/simulated_robot.cpp
+  src/sim/simulated_scanner.cpp
+  src/sim/simulated_camera.cpp
+  src/sim/simulated_base.cpp
+  src/io/scan_files.cpp
+)
+add_library(nbv::drivers ALIAS nbv_drivers)
+target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(nbv_drivers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(nbv_drivers
+  PUBLIC nbv::engine ${OpenCV_LIBS}
+  PRIVATE embree assimp::assimp TBB::tbb)

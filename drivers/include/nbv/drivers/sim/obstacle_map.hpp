@@ -1,0 +1,34 @@
+#pragma once
+// The simulator's own collision model: everything of the world between a low step height and the
+// robot's height, rasterised onto a fine 2D grid, with the distance to the nearest obstacle per
+// cell. Only the simulated base uses it; the engine builds its own map from sensor data.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "nbv/drivers/world/world_mesh.hpp"
+
+namespace nbv::drivers {
+
+struct ObstacleMapParams {
+    double cell_m = 0.02;
+    double step_height_m = 0.03;  ///< lower things (the floor) do not block the base
+};
+
+class ObstacleMap {
+public:
+    /// Obstacles are the parts of `world` between floor + step height and floor + height_m.
+    ObstacleMap(const WorldMesh& world, double height_m, const ObstacleMapParams& params = {});
+
+    /// Distance (m) from p to the nearest obstacle; 0 outside the world's bounds.
+    double clearance_m(const Eigen::Vector2d& p) const;
+    bool inside(const Eigen::Vector2d& p) const;
+    const cv::Mat& occupied() const { return occupied_; }  ///< CV_8U, 255 = obstacle
+
+private:
+    Eigen::Vector2d origin_;
+    double cell_m_;
+    cv::Mat occupied_;
+    cv::Mat clearance_cells_;  ///< CV_32F
+};
+
+}  // namespace nbv::drivers

@@ -1,0 +1,71 @@
+#pragma once
+// Shared state of the simulated robot's parts (private to drivers/src/sim).
+#include "nbv/drivers/sim/simulated_robot.hpp"
+
+namespace nbv::drivers {
+
+class SimulatedScanner;
+class SimulatedCamera;
+class SimulatedBase;
+
+struct SimulatedRobot::State {
+    const WorldMesh& world;
+    RayCaster caster;
+    ObstacleMap obstacles;
+    RobotDescription robot;
+    SimulationConfig config;
+    float floor_z = 0.0f;
+    Pose2 true_pose;
+    Pose2 odometry;  ///< in the start frame
+    double clock_s = 0.0;
+    std::uint64_t images_taken = 0;
+    std::uint64_t frames_taken = 0;
+    std::uint64_t motions = 0;
+    std::vector<std::uint8_t> last_mixed;
+    std::unique_ptr<SimulatedScanner> scanner;
+    std::unique_ptr<SimulatedCamera> camera;
+    std::unique_ptr<SimulatedBase> base;
+
+    State(const WorldMesh& w, const RobotDescription& r, const SimulationConfig& c);
+    Eigen::Isometry3d T_world_robot() const { return true_pose.to_isometry(floor_z); }
+};
+
+/// Stream ids that keep the scanner's, camera's and base's random draws apart.
+enum class RandomStream : std::uint64_t { Scanner = 1, Camera = 2, Base = 3 };
+inline std::uint64_t stream_id(RandomStream s, std::uint64_t count, std::uint64_t part) {
+    return (static_cast<std::uint64_t>(s) << 56) ^ (count << 24) ^ part;
+}
+
+class SimulatedScanner final : public DepthScanner {
+public:
+    explicit SimulatedScanner(SimulatedRobot::State& s) : s_(s) {}
+    const RosiGeometry& geometry() const override { return s_.config.scanner.geometry; }
+    DepthImage acquire() override;
+
+private:
+    SimulatedRobot::State& s_;
+};
+
+class SimulatedCamera final : public Camera {
+public:
+    explicit SimulatedCamera(SimulatedRobot::State& s) : s_(s) {}
+    const PinholeCamera& intrinsics() const override { return s_.robot.camera; }
+    RgbImage capture() override;
+
+private:
+    SimulatedRobot::State& s_;
+};
+
+class SimulatedBase final : public MobileBase {
+public:
+    explicit SimulatedBase(SimulatedRobot::State& s) : s_(s) {}
+    MotionResult rotate(double angle_rad) override;
+    MotionResult translate(double distance_m) override;
+    Pose2 odometry() const override { return s_.odometry; }
+    double time_s() const override { return s_.clock_s; }
+
+private:
+    SimulatedRobot::State& s_;
+};
+
+}  // namespace nbv::drivers

@@ -1,0 +1,56 @@
+#include <cmath>
+#include <sstream>
+
+#include "nbv/engine/math/random.hpp"
+#include "sim_state.hpp"
+
+namespace nbv::drivers {
+
+// Odometry model: the robot moves as commanded; the wheels report the motion with a distance
+// error (sigma proportional to the distance), a heading drift (sigma per metre driven) and a
+// turn error (sigma proportional to the angle). Each motion draws from its own seeded stream.
+
+MotionResult SimulatedBase::rotate(double angle_rad) {
+    const SimBaseConfig& cfg = s_.config.base;
+    Rng rng(s_.config.seed, stream_id(RandomStream::Base, s_.motions++, 0));
+    s_.true_pose.yaw_rad = wrap_angle(s_.true_pose.yaw_rad + angle_rad);
+    const double reported = angle_rad + rng.normal() * cfg.turn_noise * std::abs(angle_rad);
+    s_.odometry.yaw_rad = wrap_angle(s_.odometry.yaw_rad + reported);
+    MotionResult result{true, "", std::abs(angle_rad) / cfg.max_turn_rate_rad_s};
+    s_.clock_s += result.duration_s;
+    return result;
+}
+
+MotionResult SimulatedBase::translate(double distance_m) {
+    const SimBaseConfig& cfg = s_.config.base;
+    const double radius = s_.robot.footprint_radius_m;
+    const Eigen::Vector2d start = s_.true_pose.translation();
+    const Eigen::Vector2d heading(std::cos(s_.true_pose.yaw_rad), std::sin(s_.true_pose.yaw_rad));
+    const int steps = static_cast<int>(std::ceil(std::abs(distance_m) / cfg.collision_step_m));
+    for (int k = 1; k <= steps; ++k) {
+        const double d = distance_m * k / steps;
+        const Eigen::Vector2d p = start + d * heading;
+        if (s_.obstacles.clearance_m(p) < radius) {
+            std::ostringstream reason;
+            reason << "refused: the robot would hit an obstacle after " << std::abs(d) << " m of "
+                   << std::abs(distance_m) << " m at (" << p.x() << ", " << p.y() << ")";
+            return {false, reason.str(), 0.0};
+        }
+    }
+    Rng rng(s_.config.seed, stream_id(RandomStream::Base, s_.motions++, 0));
+    s_.true_pose.x_m += distance_m * heading.x();
+    s_.true_pose.y_m += distance_m * heading.y();
+    const double length = std::abs(distance_m);
+    const double reported = distance_m * (1.0 + rng.normal() * cfg.distance_noise_per_m);
+    const double drift = rng.normal() * cfg.heading_drift_rad_per_m * length;
+    // The drift acts along the way: half of it bends this motion, all of it stays in the heading.
+    const double yaw_mid = s_.odometry.yaw_rad + 0.5 * drift;
+    s_.odometry.x_m += reported * std::cos(yaw_mid);
+    s_.odometry.y_m += reported * std::sin(yaw_mid);
+    s_.odometry.yaw_rad = wrap_angle(s_.odometry.yaw_rad + drift);
+    MotionResult result{true, "", length / cfg.max_speed_mps};
+    s_.clock_s += result.duration_s;
+    return result;
+}
+
+}  // namespace nbv::drivers

@@ -1,0 +1,77 @@
+#include "nbv/drivers/sim/simulated_robot.hpp"
+
+#include <sstream>
+
+#include "sim_state.hpp"
+
+namespace nbv::drivers {
+namespace {
+
+void validate(const SimulationConfig& c) {
+    const auto& g = c.scanner.geometry;
+    if (!(g.alpha_step_rad > 0 && g.beta_step_rad > 0 && g.cone_rad > 0 &&
+          g.cone_rad <= deg_to_rad(180.0) + 1e-9 && g.beta_span_rad > 0)) {
+        throw std::invalid_argument("scanner: steps and cone must be positive, cone at most 180 deg");
+    }
+    if (!(g.max_range_m > g.min_range_m && g.min_range_m >= 0)) {
+        throw std::invalid_argument("scanner: need 0 <= min_range_m < max_range_m");
+    }
+    if (c.scanner.range_noise_sigma_m < 0 || c.scanner.remission_noise_sigma < 0) {
+        throw std::invalid_argument("scanner: noise must not be negative");
+    }
+    if (!(c.base.max_speed_mps > 0 && c.base.max_speed_mps <= 1.5)) {
+        throw std::invalid_argument("base: max_speed_mps must be in (0, 1.5] (the platform's limit)");
+    }
+    if (!(c.base.max_turn_rate_rad_s > 0)) {
+        throw std::invalid_argument("base: max_turn_rate_rad_s must be positive");
+    }
+}
+
+}  // namespace
+
+SimulatedRobot::State::State(const WorldMesh& w, const RobotDescription& r,
+                             const SimulationConfig& c)
+    : world(w), caster(w), obstacles(w, r.height_m), robot(r), config(c),
+      floor_z(w.floor_z()) {}
+
+std::string SimulatedRobot::placement_problem(const ObstacleMap& map, const Pose2& pose,
+                                              double footprint_radius_m) {
+    std::ostringstream message;
+    if (!map.inside(pose.translation())) {
+        message << "pose (" << pose.x_m << ", " << pose.y_m << ") is outside the world";
+        return message.str();
+    }
+    const double clearance = map.clearance_m(pose.translation());
+    if (clearance < footprint_radius_m) {
+        message << "pose (" << pose.x_m << ", " << pose.y_m << ") is in or too near an obstacle: "
+                << "clearance " << clearance << " m < robot radius " << footprint_radius_m << " m";
+    }
+    return message.str();
+}
+
+SimulatedRobot::SimulatedRobot(const WorldMesh& world, const Pose2& start,
+                               const RobotDescription& robot, const SimulationConfig& config) {
+    validate(config);
+    state_ = std::make_unique<State>(world, robot, config);
+    const std::string problem =
+        placement_problem(state_->obstacles, start, robot.footprint_radius_m);
+    if (!problem.empty()) throw std::invalid_argument(problem);
+    state_->true_pose = start;
+    state_->odometry = start;
+    state_->scanner = std::make_unique<SimulatedScanner>(*state_);
+    state_->camera = std::make_unique<SimulatedCamera>(*state_);
+    state_->base = std::make_unique<SimulatedBase>(*state_);
+}
+
+SimulatedRobot::~SimulatedRobot() = default;
+
+DepthScanner& SimulatedRobot::scanner() { return *state_->scanner; }
+Camera& SimulatedRobot::camera() { return *state_->camera; }
+MobileBase& SimulatedRobot::base() { return *state_->base; }
+Pose2 SimulatedRobot::true_pose() const { return state_->true_pose; }
+const std::vector<std::uint8_t>& SimulatedRobot::last_mixed_truth() const {
+    return state_->last_mixed;
+}
+const ObstacleMap& SimulatedRobot::obstacles() const { return state_->obstacles; }
+
+}  // namespace nbv::drivers

@@ -1,0 +1,19 @@
+# engine: the pure core. Eigen only: no files, sockets, GL, logging or printing.
+add_library(nbv_engine
+  src/math/random.cpp
+  src/math/nelder_mead.cpp
+  src/acquisition/rosi_geometry.cpp
+  src/acquisition/depth_image.cpp
+  src/acquisition/invalid_points.cpp
+  src/acquisition/point_grid.cpp
+  src/acquisition/mean_filter.cpp
+  src/acquisition/triangulation.cpp
+  src/acquisition/colorize.cpp
+  src/acquisition/camera_calibration.cpp
+  src/acquisition/pipeline.cpp
+  src/robot_description.cpp
+  src/acquisition/camera_model.cpp
+)
+add_library(nbv::engine ALIAS nbv_engine)
+target_include_directories(nbv_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nbv_engine PUBLIC Eigen3::Eigen)

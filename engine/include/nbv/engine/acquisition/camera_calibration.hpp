@@ -1,0 +1,52 @@
+#pragma once
+// Camera-to-scanner calibration as in the paper (section II.B): from a rough guess, the extrinsic
+// T_scanner_camera is refined until the scanner's remission, projected into the camera, correlates
+// best with the image intensity. The measure is the normalised cross-correlation (NCC) over all
+// visible points of all views; it is maximised by Nelder-Mead over the six pose parameters, on
+// successively less blurred images so that a guess several pixels off still finds the peak.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "nbv/engine/acquisition/camera_model.hpp"
+#include "nbv/engine/acquisition/scan_mesh.hpp"
+
+namespace nbv {
+
+/// One calibration view: a triangulated depth image (scanner frame, with remission) and the
+/// camera image taken from the same place.
+struct CalibrationView {
+    ScanMesh mesh;
+    GrayImage image;
+};
+
+struct CameraCalibrationParams {
+    std::vector<double> blur_sigmas_px = {4.0, 2.0, 1.0, 0.0};  ///< coarse to fine, 0 = none
+    double initial_step_m = 0.02;                ///< first simplex size, translation
+    double initial_step_rad = 0.0175;            ///< first simplex size, rotation (1 deg)
+    int max_evaluations_per_level = 1500;
+    double ncc_tolerance = 1e-7;
+};
+
+struct CameraCalibrationResult {
+    Eigen::Isometry3d T_scanner_camera = Eigen::Isometry3d::Identity();
+    double ncc_initial = 0.0;
+    double ncc_final = 0.0;
+    int evaluations = 0;
+    int points_used = 0;
+    bool converged = false;
+};
+
+/// NCC between remission and image intensity of the points visible under T_scanner_camera.
+double remission_intensity_ncc(const std::vector<CalibrationView>& views,
+                               const PinholeCamera& camera,
+                               const Eigen::Isometry3d& T_scanner_camera, int* points_used = nullptr);
+
+CameraCalibrationResult calibrate_camera(const std::vector<CalibrationView>& views,
+                                         const PinholeCamera& camera,
+                                         const Eigen::Isometry3d& T_scanner_camera_guess,
+                                         const CameraCalibrationParams& params = {});
+
+/// Separable Gaussian blur; sigma 0 returns the image unchanged.
+GrayImage gaussian_blur(const GrayImage& image, double sigma_px);
+
+}  // namespace nbv

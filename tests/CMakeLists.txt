@@ -1,0 +1,50 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests that need a display-free environment only; each executable mirrors a source folder.
+function(nbv_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main nbv_test_support)
+  target_compile_definitions(${name} PRIVATE
+    NBV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    NBV_ASSETS_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/assets")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_library(nbv_test_support STATIC support/test_worlds.cpp)
+target_include_directories(nbv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(nbv_test_support PUBLIC nbv::drivers GTest::gtest)
+target_compile_definitions(nbv_test_support PRIVATE
+  NBV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  NBV_ASSETS_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/assets")
+
+nbv_test(engine_tests
+  engine/test_math.cpp
+  engine/test_rosi_geometry.cpp
+  engine/test_invalid_points.cpp
+  engine/test_mean_filter.cpp
+  engine/test_triangulation.cpp
+  engine/test_colorize.cpp)
+
+nbv_test(drivers_tests
+  drivers/test_world_loader.cpp
+  drivers/test_simulated_scanner.cpp
+  drivers/test_simulated_camera.cpp
+  drivers/test_simulated_base.cpp
+  drivers/test_builtin_building.cpp
+  drivers/test_camera_calibration.cpp)
+target_link_libraries(drivers_tests PRIVATE nbv_building_plan)
+
+# PCL reads our PCD files back: an independent oracle for the writer.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+nbv_test(scan_files_tests drivers/test_scan_files.cpp)
+target_include_directories(scan_files_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(scan_files_tests PRIVATE ${PCL_LIBRARIES})
+
+nbv_test(station_tests station/test_station_cli.cpp)
+target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>")
+add_dependencies(station_tests station)
+
+if(NBV_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(acquisition_benchmarks acquisition_benchmarks.cpp)
+target_link_libraries(acquisition_benchmarks PRIVATE benchmark::benchmark nbv_test_support)

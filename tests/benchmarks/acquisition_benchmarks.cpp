@@ -1,0 +1,88 @@
+// Benchmarks of the acquisition hot paths (figures in docs/PERFORMANCE.md):
+//   simulating one 64800-point image with Embree, and filtering plus triangulation of one image.
+// Run: build/tests/benchmarks/acquisition_benchmarks
+#include <benchmark/benchmark.h>
+
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/drivers/world/world_loader.hpp"
+#include "nbv/engine/acquisition/pipeline.hpp"
+#include "test_worlds.hpp"
+
+namespace {
+
+using namespace nbv;
+
+const drivers::WorldMesh& building() {
+    static const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+    return world;
+}
+
+const Pose2 kPose{3.0, 1.0, 0.3};
+
+void BM_SimulateDepthImage(benchmark::State& state) {
+    drivers::SimulatedRobot sim(building(), kPose, RobotDescription{});
+    for (auto _ : state) benchmark::DoNotOptimize(sim.scanner().acquire());
+    state.SetItemsProcessed(state.iterations() * 64800);
+}
+BENCHMARK(BM_SimulateDepthImage)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_SimulateCameraImage(benchmark::State& state) {
+    drivers::SimulatedRobot sim(building(), kPose, RobotDescription{});
+    for (auto _ : state) benchmark::DoNotOptimize(sim.camera().capture());
+}
+BENCHMARK(BM_SimulateCameraImage)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+struct Inputs {
+    DepthImage image;
+    RgbImage camera;
+};
+const Inputs& inputs() {
+    static const Inputs in = [] {
+        drivers::SimulatedRobot sim(building(), kPose, RobotDescription{});
+        return Inputs{sim.scanner().acquire(), sim.camera().capture()};
+    }();
+    return in;
+}
+
+void BM_InvalidPoints(benchmark::State& state) {
+    const RobotDescription robot;
+    for (auto _ : state) {
+        DepthImage image = inputs().image;
+        benchmark::DoNotOptimize(mark_invalid_points(image, robot));
+    }
+}
+BENCHMARK(BM_InvalidPoints)->Unit(benchmark::kMillisecond);
+
+// The figure: mean filter plus triangulation (with grid normals) of one image.
+void BM_FilterAndTriangulate(benchmark::State& state) {
+    DepthImage image = inputs().image;
+    mark_invalid_points(image, RobotDescription{});
+    const PointGrid grid = PointGrid::from_image(image);
+    for (auto _ : state) {
+        const PointGrid filtered = mean_filter(grid);
+        benchmark::DoNotOptimize(triangulate(filtered));
+    }
+}
+BENCHMARK(BM_FilterAndTriangulate)->Unit(benchmark::kMillisecond);
+
+void BM_Colorize(benchmark::State& state) {
+    const RobotDescription robot;
+    ProcessedScan scan = process_depth_image(inputs().image, RgbImage{}, robot);
+    for (auto _ : state) {
+        colorize(scan.mesh, inputs().camera, robot.camera, robot.T_scanner_camera);
+        benchmark::ClobberMemory();
+    }
+}
+BENCHMARK(BM_Colorize)->Unit(benchmark::kMillisecond);
+
+void BM_WholePipeline(benchmark::State& state) {
+    const RobotDescription robot;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(process_depth_image(inputs().image, inputs().camera, robot));
+    }
+}
+BENCHMARK(BM_WholePipeline)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
