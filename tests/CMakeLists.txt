@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(assimp REQUIRED)
 include(GoogleTest)
 
 # Tests that need a display-free environment only; each executable mirrors a source folder.
@@ -28,12 +29,13 @@ nbv_test(engine_tests
 
 nbv_test(drivers_tests
   drivers/test_world_loader.cpp
+  drivers/test_world_formats.cpp
   drivers/test_simulated_scanner.cpp
   drivers/test_simulated_camera.cpp
   drivers/test_simulated_base.cpp
   drivers/test_builtin_building.cpp
   drivers/test_camera_calibration.cpp)
-target_link_libraries(drivers_tests PRIVATE nbv_building_plan)
+target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

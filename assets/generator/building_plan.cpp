@@ -25,15 +25,8 @@ struct Builder {
     void quad(const V3& a, const V3& b, const V3& c, const V3& d, const std::string& m) {
         mesh.add_quad(a, b, c, d, material_index.at(m), uv_per_m.at(m));
     }
-    // An axis-aligned box with outward faces.
     void box(double x0, double y0, double z0, double x1, double y1, double z1, const std::string& m) {
-        const float a = x0, b = y0, c = z0, d = x1, e = y1, f = z1;
-        quad({a, b, c}, {d, b, c}, {d, b, f}, {a, b, f}, m);  // -y
-        quad({d, e, c}, {a, e, c}, {a, e, f}, {d, e, f}, m);  // +y
-        quad({a, e, c}, {a, b, c}, {a, b, f}, {a, e, f}, m);  // -x
-        quad({d, b, c}, {d, e, c}, {d, e, f}, {d, b, f}, m);  // +x
-        quad({a, b, f}, {d, b, f}, {d, e, f}, {a, e, f}, m);  // top
-        quad({a, e, c}, {d, e, c}, {d, b, c}, {a, b, c}, m);  // bottom
+        mesh.add_box(V3(x0, y0, z0), V3(x1, y1, z1), material_index.at(m), uv_per_m.at(m));
     }
     void floor(const Eigen::AlignedBox2d& r, const std::string& m) {
         const float x0 = r.min().x(), y0 = r.min().y(), x1 = r.max().x(), y1 = r.max().y();

@@ -85,8 +85,8 @@ TEST(SimulatedScanner, MixedReturnsAtDepthEdgesAreDetectedFromTheImage) {
     WorldMesh room = testing::box_room();
     room.materials.push_back({"pillar", {0.5f, 0.5f, 0.5f}, {}, {}});
     // Pillars in front of the walls make many depth edges.
-    for (float x : {3.8f, 4.6f}) testing::add_box(room, {x, 1.5f, 0}, {x + 0.2f, 1.7f, 2.6f}, 6);
-    testing::add_box(room, {4.0f, 3.4f, 0}, {4.3f, 3.7f, 2.6f}, 6);
+    for (float x : {3.8f, 4.6f}) room.add_box({x, 1.5f, 0}, {x + 0.2f, 1.7f, 2.6f}, 6, 1.0f);
+    room.add_box({4.0f, 3.4f, 0}, {4.3f, 3.7f, 2.6f}, 6, 1.0f);
     const RobotDescription robot;
     SimulatedRobot sim(room, {2.0, 2.5, 0}, robot);
     DepthImage image = sim.scanner().acquire();

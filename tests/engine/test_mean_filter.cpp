@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "nbv/engine/acquisition/mean_filter.hpp"
 #include "synthetic_scans.hpp"
@@ -30,6 +31,7 @@ TEST(MeanFilter, LowersPlaneNoiseAtLeastTwofold) {
     const PointGrid smooth = mean_filter(raw, {});
     auto z = [](const Eigen::Vector3f&) { return 3.0; };
     const double before = plane_rms(raw, z), after = plane_rms(smooth, z);
+    std::printf("plane noise: %.2f mm before, %.2f mm after the filter\n", before * 1e3, after * 1e3);
     EXPECT_NEAR(before, 0.01, 0.002);
     EXPECT_LT(after, before / 2.0) << "before " << before << " after " << after;
 }

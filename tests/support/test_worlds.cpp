@@ -22,16 +22,6 @@ drivers::WorldMesh box_room(float x, float y, float h) {
     return m;
 }
 
-void add_box(drivers::WorldMesh& m, const V3& lo, const V3& hi, std::uint32_t mat) {
-    const float a = lo.x(), b = lo.y(), c = lo.z(), d = hi.x(), e = hi.y(), f = hi.z();
-    m.add_quad({a, b, c}, {d, b, c}, {d, b, f}, {a, b, f}, mat, 1.0f);
-    m.add_quad({d, e, c}, {a, e, c}, {a, e, f}, {d, e, f}, mat, 1.0f);
-    m.add_quad({a, e, c}, {a, b, c}, {a, b, f}, {a, e, f}, mat, 1.0f);
-    m.add_quad({d, b, c}, {d, e, c}, {d, e, f}, {d, b, f}, mat, 1.0f);
-    m.add_quad({a, b, f}, {d, b, f}, {d, e, f}, {a, e, f}, mat, 1.0f);
-    m.add_quad({a, e, c}, {d, e, c}, {d, b, c}, {a, b, c}, mat, 1.0f);
-}
-
 std::filesystem::path temp_dir(const std::string& name) {
     const auto dir = std::filesystem::temp_directory_path() /
                      ("nbv_test_" + name + "_" + std::to_string(::getpid()));

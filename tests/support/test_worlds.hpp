@@ -11,10 +11,6 @@ namespace nbv::testing {
 /// (colors differ so camera tests can tell them apart).
 drivers::WorldMesh box_room(float size_x = 6.0f, float size_y = 5.0f, float height = 2.6f);
 
-/// Adds an axis-aligned box (outward faces) with material `material` to `mesh`.
-void add_box(drivers::WorldMesh& mesh, const Eigen::Vector3f& min, const Eigen::Vector3f& max,
-             std::uint32_t material);
-
 /// A fresh, empty folder under the system's temp folder.
 std::filesystem::path temp_dir(const std::string& name);
 

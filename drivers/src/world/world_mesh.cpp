@@ -69,4 +69,18 @@ void WorldMesh::add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b,
     material_of_triangle.insert(material_of_triangle.end(), {material, material});
 }
 
+void WorldMesh::add_box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+                        std::uint32_t material, float uv_per_m) {
+    const float a = lo.x(), b = lo.y(), c = lo.z(), d = hi.x(), e = hi.y(), f = hi.z();
+    auto quad = [&](Eigen::Vector3f p, Eigen::Vector3f q, Eigen::Vector3f r, Eigen::Vector3f s) {
+        add_quad(p, q, r, s, material, uv_per_m);
+    };
+    quad({a, b, c}, {d, b, c}, {d, b, f}, {a, b, f});  // -y
+    quad({d, e, c}, {a, e, c}, {a, e, f}, {d, e, f});  // +y
+    quad({a, e, c}, {a, b, c}, {a, b, f}, {a, e, f});  // -x
+    quad({d, b, c}, {d, e, c}, {d, e, f}, {d, b, f});  // +x
+    quad({a, b, f}, {d, b, f}, {d, e, f}, {a, e, f});  // top
+    quad({a, e, c}, {d, e, c}, {d, b, c}, {a, b, c});  // bottom
+}
+
 }  // namespace nbv::drivers

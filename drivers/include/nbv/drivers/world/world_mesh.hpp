@@ -45,6 +45,9 @@ struct WorldMesh {
     /// Appends a quad a-b-c-d (counter-clockwise seen from the front) with uv per metre.
     void add_quad(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
                   const Eigen::Vector3f& d, std::uint32_t material, float uv_per_m);
+    /// Appends an axis-aligned box with outward faces.
+    void add_box(const Eigen::Vector3f& min, const Eigen::Vector3f& max, std::uint32_t material,
+                 float uv_per_m);
 };
 
 }  // namespace nbv::drivers
