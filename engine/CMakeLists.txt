@@ -11,6 +11,9 @@ add_library(nbv_engine
   src/acquisition/colorize.cpp
   src/acquisition/camera_calibration.cpp
   src/acquisition/pipeline.cpp
+  src/registration/surfel_cloud.cpp
+  src/registration/voxel_hash.cpp
+  src/registration/icp.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

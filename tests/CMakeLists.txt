@@ -37,6 +37,10 @@ nbv_test(drivers_tests
   drivers/test_camera_calibration.cpp)
 target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
+nbv_test(registration_tests
+  registration/test_voxel_hash.cpp
+  registration/test_icp_simulated.cpp)
+
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 nbv_test(scan_files_tests drivers/test_scan_files.cpp)

@@ -1,0 +1,79 @@
+#pragma once
+// ICP with the paper's coarse-to-fine matching (section II.C). Both clouds are averaged into a
+// pyramid of voxel grids, an octree's levels: the coarsest level holds the scene's contours and
+// large structures, each finer level adds detail. ICP runs to convergence on one level, then goes
+// on from there on the next finer one, down to the finest. Selection and matching are one stage:
+// the surfels of the level are the selection, and pairs are found through a voxel hash of the
+// target (grid-based pairing), never by brute force.
+//
+// The pairing distance carries remission and color besides geometry:
+//     d^2 = |T p - q|^2 + lambda_r (r_p - r_q)^2 + lambda_c |c_p - c_q|^2,
+// among the target surfels within the level's search radius whose normals agree. The error that
+// is minimised, by Gauss-Newton with Cauchy kernels, is point-to-plane plus a remission term in
+// the manner of colored ICP (Park, Zhou and Koltun, ICCV 2017):
+//     E = sum (n_q . (T p - q))^2 + w_r sum (r_p - r_q - d_q . (T p - q))^2,
+// where d_q is the target's remission gradient in its tangent plane. Where geometry alone slides
+// (a corridor) the printed patterns in the remission hold the pose.
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "nbv/engine/registration/surfel_cloud.hpp"
+#include "nbv/engine/registration/voxel_hash.hpp"
+
+namespace nbv {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct IcpParams {
+    /// Voxel sizes (m) of the pyramid, coarse to fine.
+    std::vector<double> voxel_sizes_m = {0.4, 0.2, 0.1, 0.05};
+    double search_radius_factor = 2.5;   ///< pairs within this many voxels of the level
+    double max_normal_angle_rad = 0.8;   ///< about 45 deg between paired normals
+    double lambda_remission_m2 = 0.01;   ///< (m per unit remission)^2 in the pairing distance
+    double lambda_color_m2 = 0.0;        ///< (m per unit color)^2; 0: color not used
+    /// Weight of the remission residual against point-to-plane (m^2 per unit remission^2): a
+    /// remission error of 0.05 counts like 1 cm. 0 turns the term off (geometry only).
+    double remission_residual_weight = 0.04;
+    int max_iterations_per_level = 40;
+    double converged_translation_m = 1e-4;
+    double converged_rotation_rad = 1e-5;
+    // Acceptance of the result at the finest level:
+    double min_overlap = 0.25;       ///< share of source surfels with a close partner
+    double max_rms_m = 0.03;         ///< point-to-plane RMS of those pairs
+    double min_information = 1e-3;  ///< smallest eigenvalue of the normalised information
+};
+
+struct IcpResult {
+    Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
+    bool converged = false;        ///< converged and accepted (see failure otherwise)
+    std::string failure;           ///< why the result is not accepted; empty when it is
+    int iterations = 0;            ///< over all levels
+    int inliers = 0;               ///< pairs at the finest level
+    double overlap = 0.0;          ///< inliers / source surfels at the finest level
+    double rms_m = 0.0;
+    /// Information of (rotation [rad], translation [m]) at the solution: J^T J / rms^2 over the
+    /// pairs, applied on the left (T = exp(delta) * T_target_source). Its inverse is a covariance.
+    Matrix6d information = Matrix6d::Zero();
+};
+
+/// A cloud prepared for registration: its voxel pyramid and hashes, built once and reused.
+struct RegistrationTarget {
+    std::vector<SurfelCloud> levels;
+    std::vector<VoxelHash> hashes;  ///< cell = the level's search radius
+    std::vector<std::vector<Eigen::Vector3f>> remission_gradients;  ///< per level, per surfel [1/m]
+};
+
+RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& params = {});
+std::vector<SurfelCloud> prepare_source(const SurfelCloud& cloud, const IcpParams& params = {});
+
+IcpResult register_icp(const RegistrationTarget& target, const std::vector<SurfelCloud>& source,
+                       const Eigen::Isometry3d& T_target_source_guess,
+                       const IcpParams& params = {});
+
+/// Convenience: prepares both clouds and registers them.
+IcpResult register_icp(const SurfelCloud& target, const SurfelCloud& source,
+                       const Eigen::Isometry3d& T_target_source_guess,
+                       const IcpParams& params = {});
+
+}  // namespace nbv

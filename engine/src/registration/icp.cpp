@@ -1,0 +1,212 @@
+#include "nbv/engine/registration/icp.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace nbv {
+namespace {
+
+struct LinearSystem {
+    Matrix6d H = Matrix6d::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    Matrix6d unweighted_H = Matrix6d::Zero();
+    double sum_sq = 0.0;
+    int pairs = 0;
+};
+
+// One pass of pairing and linearisation at a level.
+LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
+                       const std::vector<Eigen::Vector3f>& gradients, const SurfelCloud& source,
+                       const Eigen::Isometry3d& T, double radius, double kernel_scale,
+                       const IcpParams& params) {
+    LinearSystem sys;
+    const Eigen::Isometry3f Tf = T.cast<float>();
+    const float radius_sq = static_cast<float>(radius * radius);
+    const float min_cos = static_cast<float>(std::cos(params.max_normal_angle_rad));
+    const float lr = static_cast<float>(params.lambda_remission_m2);
+    const float lc = static_cast<float>(params.lambda_color_m2);
+    for (std::size_t i = 0; i < source.size(); ++i) {
+        const Eigen::Vector3f p = Tf * source.points[i];
+        const Eigen::Vector3f np = Tf.linear() * source.normals[i];
+        int best = -1;
+        float best_cost = std::numeric_limits<float>::max();
+        hash.for_each_near(p, [&](std::uint32_t j) {
+            const float d_sq = (target.points[j] - p).squaredNorm();
+            if (d_sq > radius_sq || target.normals[j].dot(np) < min_cos) return;
+            const float dr = source.remission[i] - target.remission[j];
+            float cost = d_sq + lr * dr * dr;
+            if (lc > 0) cost += lc * (source.color[i] - target.color[j]).squaredNorm();
+            if (cost < best_cost) best_cost = cost, best = static_cast<int>(j);
+        });
+        if (best < 0) continue;
+        const Eigen::Vector3d q = target.points[best].cast<double>();
+        const Eigen::Vector3d n = target.normals[best].cast<double>();
+        const Eigen::Vector3d pd = p.cast<double>();
+        const double r = n.dot(pd - q);
+        Eigen::Matrix<double, 6, 1> J;
+        J << pd.cross(n), n;  // d r / d (rotation, translation), left perturbation
+        const double u = r / kernel_scale;
+        const double w = source.weight[i] / (1.0 + u * u);  // Cauchy
+        sys.H += w * J * J.transpose();
+        sys.g += w * r * J;
+        sys.unweighted_H += J * J.transpose();
+        sys.sum_sq += r * r;
+        ++sys.pairs;
+        if (params.remission_residual_weight > 0) {
+            // Remission predicted at p from the target's tangent-plane gradient.
+            const Eigen::Vector3d d = gradients[best].cast<double>();
+            const double e = source.remission[i] - target.remission[best] - d.dot(pd - q);
+            Eigen::Matrix<double, 6, 1> Jc;
+            Jc << d.cross(pd), -d;
+            const double uc = e / 0.1;
+            const double wc = params.remission_residual_weight * source.weight[i] / (1.0 + uc * uc);
+            sys.H += wc * Jc * Jc.transpose();
+            sys.g += wc * e * Jc;
+        }
+    }
+    return sys;
+}
+
+Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
+    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d w = delta.head<3>();
+    const double angle = w.norm();
+    if (angle > 1e-12) D.linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+    D.translation() = delta.tail<3>();
+    return D;
+}
+
+// Least-squares remission gradient of each surfel in its tangent plane, from its neighbours.
+std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const VoxelHash& hash,
+                                                 double radius) {
+    std::vector<Eigen::Vector3f> gradients(cloud.size(), Eigen::Vector3f::Zero());
+    const float radius_sq = static_cast<float>(radius * radius);
+    for (std::size_t j = 0; j < cloud.size(); ++j) {
+        const Eigen::Vector3f& q = cloud.points[j];
+        const Eigen::Vector3f& n = cloud.normals[j];
+        const Eigen::Matrix3f P = Eigen::Matrix3f::Identity() - n * n.transpose();
+        Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
+        Eigen::Vector3f b = Eigen::Vector3f::Zero();
+        int count = 0;
+        hash.for_each_near(q, [&](std::uint32_t k) {
+            if (k == j || (cloud.points[k] - q).squaredNorm() > radius_sq) return;
+            const Eigen::Vector3f o = P * (cloud.points[k] - q);
+            A += o * o.transpose();
+            b += o * (cloud.remission[k] - cloud.remission[j]);
+            ++count;
+        });
+        if (count < 3) continue;
+        A += n * n.transpose() * A.trace() + Eigen::Matrix3f::Identity() * 1e-6f;
+        gradients[j] = P * A.ldlt().solve(b);
+    }
+    return gradients;
+}
+
+void validate(const IcpParams& p) {
+    if (p.voxel_sizes_m.empty()) throw std::invalid_argument("icp: voxel_sizes_m is empty");
+    for (double v : p.voxel_sizes_m) {
+        if (!(v > 0)) throw std::invalid_argument("icp: voxel sizes must be positive");
+    }
+    if (!(p.search_radius_factor > 0) || p.max_iterations_per_level < 1) {
+        throw std::invalid_argument("icp: search_radius_factor and iterations must be positive");
+    }
+}
+
+}  // namespace
+
+RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& params) {
+    validate(params);
+    RegistrationTarget target;
+    for (double voxel : params.voxel_sizes_m) {
+        target.levels.push_back(voxel_downsample(cloud, voxel));
+        target.hashes.emplace_back(target.levels.back().points, voxel * params.search_radius_factor);
+        target.remission_gradients.push_back(
+            params.remission_residual_weight > 0
+                ? remission_gradients(target.levels.back(), target.hashes.back(), 2.0 * voxel)
+                : std::vector<Eigen::Vector3f>(target.levels.back().size(), Eigen::Vector3f::Zero()));
+    }
+    return target;
+}
+
+std::vector<SurfelCloud> prepare_source(const SurfelCloud& cloud, const IcpParams& params) {
+    validate(params);
+    std::vector<SurfelCloud> levels;
+    for (double voxel : params.voxel_sizes_m) levels.push_back(voxel_downsample(cloud, voxel));
+    return levels;
+}
+
+IcpResult register_icp(const RegistrationTarget& target, const std::vector<SurfelCloud>& source,
+                       const Eigen::Isometry3d& guess, const IcpParams& params) {
+    validate(params);
+    if (target.levels.size() != params.voxel_sizes_m.size() ||
+        source.size() != params.voxel_sizes_m.size()) {
+        throw std::invalid_argument("icp: target and source were prepared with other parameters");
+    }
+    IcpResult result;
+    result.T_target_source = guess;
+    if (target.levels.back().empty() || source.back().empty()) {
+        result.failure = "empty cloud";
+        return result;
+    }
+    bool finest_converged = false;
+    LinearSystem last;
+    for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) {
+        const double voxel = params.voxel_sizes_m[level];
+        const double radius = voxel * params.search_radius_factor;
+        bool converged = false;
+        for (int it = 0; it < params.max_iterations_per_level; ++it) {
+            last = linearise(target.levels[level], target.hashes[level],
+                             target.remission_gradients[level], source[level],
+                             result.T_target_source, radius, 0.5 * voxel, params);
+            ++result.iterations;
+            if (last.pairs < 6) break;
+            const Eigen::Matrix<double, 6, 1> delta = last.H.ldlt().solve(-last.g);
+            if (!delta.allFinite()) break;
+            result.T_target_source = exp_left(delta) * result.T_target_source;
+            if (delta.tail<3>().norm() < params.converged_translation_m &&
+                delta.head<3>().norm() < params.converged_rotation_rad) {
+                converged = true;
+                break;
+            }
+        }
+        finest_converged = converged;
+    }
+    // Evaluate the result at the finest level with pairs closer than two voxels.
+    const double fine = params.voxel_sizes_m.back();
+    last = linearise(target.levels.back(), target.hashes.back(), target.remission_gradients.back(),
+                     source.back(),
+                     result.T_target_source, 2.0 * fine, 0.5 * fine, params);
+    result.inliers = last.pairs;
+    result.overlap = static_cast<double>(last.pairs) / source.back().size();
+    result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
+    const double sigma_sq = std::max(result.rms_m * result.rms_m, 1e-8);
+    result.information = last.unweighted_H / sigma_sq;
+
+    std::ostringstream why;
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(last.unweighted_H / std::max(1, last.pairs));
+    if (!finest_converged) {
+        why << "did not converge in " << params.max_iterations_per_level
+            << " iterations at the finest level";
+    } else if (result.overlap < params.min_overlap) {
+        why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
+    } else if (result.rms_m > params.max_rms_m) {
+        why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_m << " m";
+    } else if (eig.eigenvalues().minCoeff() < params.min_information) {
+        why << "degenerate geometry: smallest normalised information "
+            << eig.eigenvalues().minCoeff();
+    }
+    result.failure = why.str();
+    result.converged = result.failure.empty();
+    return result;
+}
+
+IcpResult register_icp(const SurfelCloud& target, const SurfelCloud& source,
+                       const Eigen::Isometry3d& guess, const IcpParams& params) {
+    return register_icp(prepare_target(target, params), prepare_source(source, params), guess,
+                        params);
+}
+
+}  // namespace nbv

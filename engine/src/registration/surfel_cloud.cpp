@@ -1,0 +1,69 @@
+#include "nbv/engine/registration/surfel_cloud.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "nbv/engine/registration/voxel_hash.hpp"
+
+namespace nbv {
+
+void SurfelCloud::reserve(std::size_t n) {
+    points.reserve(n), normals.reserve(n), remission.reserve(n), color.reserve(n), weight.reserve(n);
+}
+
+void SurfelCloud::push_back(const Eigen::Vector3f& p, const Eigen::Vector3f& n, float r,
+                            const Eigen::Vector3f& c, float w) {
+    points.push_back(p), normals.push_back(n), remission.push_back(r), color.push_back(c);
+    weight.push_back(w);
+}
+
+void SurfelCloud::append(const SurfelCloud& other, const Eigen::Isometry3d& T_this_other) {
+    const Eigen::Isometry3f T = T_this_other.cast<float>();
+    reserve(size() + other.size());
+    for (std::size_t i = 0; i < other.size(); ++i) {
+        push_back(T * other.points[i], T.linear() * other.normals[i], other.remission[i],
+                  other.color[i], other.weight[i]);
+    }
+}
+
+SurfelCloud surfels_from_mesh(const ScanMesh& mesh) {
+    SurfelCloud cloud;
+    cloud.reserve(mesh.size());
+    for (std::size_t v = 0; v < mesh.size(); ++v) {
+        const Eigen::Vector3f c(mesh.colors[v][0], mesh.colors[v][1], mesh.colors[v][2]);
+        cloud.push_back(mesh.vertices[v], mesh.normals[v], mesh.remission[v], c / 255.0f, 1.0f);
+    }
+    return cloud;
+}
+
+SurfelCloud voxel_downsample(const SurfelCloud& cloud, double voxel_m) {
+    const VoxelHash grid({}, voxel_m);  // only for its cell arithmetic
+    std::vector<std::uint64_t> keys(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) keys[i] = VoxelHash::key(grid.cell_of(cloud.points[i]));
+    std::vector<std::uint32_t> order(cloud.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
+    });
+    SurfelCloud out;
+    for (std::size_t k = 0; k < order.size();) {
+        std::size_t end = k;
+        Eigen::Vector3f p = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
+        Eigen::Vector3f c = Eigen::Vector3f::Zero();
+        float r = 0, w = 0;
+        const Eigen::Vector3f n0 = cloud.normals[order[k]];
+        while (end < order.size() && keys[order[end]] == keys[order[k]]) {
+            const std::uint32_t i = order[end++];
+            const float wi = cloud.weight[i];
+            p += wi * cloud.points[i], c += wi * cloud.color[i], r += wi * cloud.remission[i];
+            // Normals face the scanner; flip any that disagree with the first before averaging.
+            n += wi * (cloud.normals[i].dot(n0) < 0 ? -cloud.normals[i] : cloud.normals[i]);
+            w += wi;
+        }
+        if (n.norm() > 1e-6f) out.push_back(p / w, n.normalized(), r / w, c / w, w);
+        k = end;
+    }
+    return out;
+}
+
+}  // namespace nbv

@@ -1,0 +1,110 @@
+// ICP on simulated depth images of the built-in building, against the simulator's truth.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/drivers/world/world_loader.hpp"
+#include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/math/random.hpp"
+#include "nbv/engine/registration/icp.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+struct Scan {
+    SurfelCloud surfels;
+    Eigen::Isometry3d T_world_scanner;
+};
+
+class IcpSimulated : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        world_ = new drivers::WorldMesh(drivers::load_world(testing::builtin_world()));
+    }
+    static void TearDownTestSuite() { delete world_; }
+
+    static Scan scan_at(const Pose2& pose, std::uint64_t seed) {
+        const RobotDescription robot;
+        drivers::SimulationConfig config;
+        config.seed = seed;
+        drivers::SimulatedRobot sim(*world_, pose, robot, config);
+        const ProcessedScan scan =
+            process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+        return {surfels_from_mesh(scan.mesh), pose.to_isometry() * robot.T_robot_scanner};
+    }
+    static drivers::WorldMesh* world_;
+};
+drivers::WorldMesh* IcpSimulated::world_ = nullptr;
+
+double rotation_deg(const Eigen::Isometry3d& T) {
+    return rad_to_deg(Eigen::AngleAxisd(T.linear()).angle());
+}
+
+// A random rigid error: translation up to max_m in a random direction, rotation up to max_rad
+// about a random axis.
+Eigen::Isometry3d random_error(Rng& rng, double max_m, double max_rad) {
+    Eigen::Vector3d dir(rng.normal(), rng.normal(), rng.normal());
+    Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+    Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
+    E.translation() = dir.normalized() * rng.uniform(0.0, max_m);
+    E.linear() = Eigen::AngleAxisd(rng.uniform(0.0, max_rad), axis.normalized()).toRotationMatrix();
+    return E;
+}
+
+TEST_F(IcpSimulated, RecoversTheTruePoseFromLargeInitialErrors) {
+    // Pairs of images in the rooms and the corridor, the second 0.2-0.4 m and 20-40 deg from the
+    // first (as between the images of a FastRoomScan ring or successive views).
+    const std::vector<Pose2> places = {{2.0, 3.3, 0.5}, {4.0, 5.5, -2.5}, {8.0, 4.0, 0.3},
+                                       {10.5, 5.5, 2.6}, {6.0, -2.0, -0.4}, {8.5, -3.0, 2.0},
+                                       {3.0, 1.0, 0.1}, {11.0, 1.0, 3.0}, {1.5, 5.5, -1.0},
+                                       {5.0, -3.5, 1.2}};
+    Rng rng(2024);
+    int good = 0, accepted = 0, total = 0;
+    double worst_t = 0, worst_r = 0;
+    for (std::size_t k = 0; k < places.size(); ++k) {
+        const Pose2 a = places[k];
+        const Scan target = scan_at(a, 10 + k);
+        const RegistrationTarget prepared = prepare_target(target.surfels);
+        for (int trial = 0, draws = 0; trial < 10 && draws < 50; ++draws) {
+            const double yaw = (rng.uniform() < 0.5 ? -1 : 1) * deg_to_rad(rng.uniform(20, 40));
+            const double step = rng.uniform(0.2, 0.4), heading = rng.uniform(-3.14, 3.14);
+            const Pose2 b{a.x_m + step * std::cos(heading), a.y_m + step * std::sin(heading),
+                          a.yaw_rad + yaw};
+            Scan source;
+            try {
+                source = scan_at(b, 1000 + 50 * k + draws);
+            } catch (const std::invalid_argument&) {
+                continue;  // that place is in the furniture: draw another
+            }
+            ++trial;
+            const Eigen::Isometry3d truth = target.T_world_scanner.inverse() * source.T_world_scanner;
+            const Eigen::Isometry3d guess = random_error(rng, 0.5, deg_to_rad(15)) * truth;
+            const IcpResult r =
+                register_icp(prepared, prepare_source(source.surfels), guess, IcpParams{});
+            const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+            const double t_err = error.translation().norm(), r_err = rotation_deg(error);
+            ++total;
+            accepted += r.converged;
+            if (t_err < 0.02 && r_err < 0.5) {
+                ++good;
+                worst_t = std::max(worst_t, t_err), worst_r = std::max(worst_r, r_err);
+            } else {
+                std::printf("miss at place %zu trial %d: %.3f m %.2f deg (%s)\n", k, trial, t_err,
+                            r_err, r.failure.c_str());
+            }
+            // A result that is accepted is right.
+            if (r.converged) {
+                EXPECT_TRUE(t_err < 0.05 && r_err < 1.0) << t_err << " m " << r_err;
+            }
+        }
+    }
+    std::printf("%d of %d within 2 cm and 0.5 deg (worst of those %.4f m, %.3f deg), %d accepted\n",
+                good, total, worst_t, worst_r, accepted);
+    ASSERT_EQ(total, 100);
+    EXPECT_GE(good, 0.95 * total);
+}
+
+}  // namespace
+}  // namespace nbv
