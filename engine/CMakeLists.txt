@@ -14,6 +14,7 @@ add_library(nbv_engine
   src/registration/surfel_cloud.cpp
   src/registration/voxel_hash.cpp
   src/registration/icp.cpp
+  src/registration/loop_closing.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

@@ -6,6 +6,9 @@
 #include <pcl/filters/fast_bilateral.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/registration/gicp.h>
+#include <pcl/registration/icp.h>
 #include <pcl/surface/organized_fast_mesh.h>
 
 #include <limits>
@@ -13,6 +16,7 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/registration/icp.hpp"
 #include "test_worlds.hpp"
 
 namespace {
@@ -86,6 +90,108 @@ void BM_Pcl_FastBilateralFilter(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_Pcl_FastBilateralFilter)->Unit(benchmark::kMillisecond);
+
+// --- Registration: a simulated pair 0.3 m / 10 deg apart in room A, 1 cm noise. ---
+
+struct Pair {
+    ScanMesh target, source;
+    Eigen::Isometry3d truth;  ///< T_target_source
+};
+const Pair& pair() {
+    static const Pair p = [] {
+        const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+        const RobotDescription robot;
+        auto take = [&](const Pose2& pose) {
+            drivers::SimulatedRobot sim(world, pose, robot);
+            return process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh;
+        };
+        const Pose2 a{2.0, 3.3, 0.5}, b{2.3, 3.3, 0.5 + deg_to_rad(10)};
+        const Eigen::Isometry3d T_a = a.to_isometry() * robot.T_robot_scanner;
+        const Eigen::Isometry3d T_b = b.to_isometry() * robot.T_robot_scanner;
+        return Pair{take(a), take(b), T_a.inverse() * T_b};
+    }();
+    return p;
+}
+
+void report_error(benchmark::State& state, const Eigen::Isometry3d& estimate) {
+    const Eigen::Isometry3d e = pair().truth.inverse() * estimate;
+    state.counters["err_cm"] = 100 * e.translation().norm();
+    state.counters["err_deg"] = rad_to_deg(Eigen::AngleAxisd(e.linear()).angle());
+}
+
+// End to end from the triangulated images (normals come from the grid with the mesh).
+void BM_Ours_Icp(benchmark::State& state) {
+    Eigen::Isometry3d estimate;
+    for (auto _ : state) {
+        const IcpResult r = register_icp(surfels_from_mesh(pair().target),
+                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity());
+        estimate = r.T_target_source;
+    }
+    report_error(state, estimate);
+}
+BENCHMARK(BM_Ours_Icp)->Unit(benchmark::kMillisecond);
+
+pcl::PointCloud<pcl::PointNormal>::Ptr pcl_cloud(const ScanMesh& mesh, double voxel_m) {
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
+    for (std::size_t v = 0; v < mesh.size(); ++v) {
+        pcl::PointNormal p;
+        p.x = mesh.vertices[v].x(), p.y = mesh.vertices[v].y(), p.z = mesh.vertices[v].z();
+        p.normal_x = mesh.normals[v].x(), p.normal_y = mesh.normals[v].y(), p.normal_z = mesh.normals[v].z();
+        cloud->push_back(p);
+    }
+    if (voxel_m <= 0) return cloud;
+    pcl::VoxelGrid<pcl::PointNormal> grid;
+    grid.setInputCloud(cloud);
+    grid.setLeafSize(voxel_m, voxel_m, voxel_m);
+    auto out = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
+    grid.filter(*out);
+    return out;
+}
+
+// PCL point-to-plane ICP, given our grid normals (so its time excludes normal estimation), on
+// 5 cm voxels (arg 5) or at full resolution (arg 0).
+void BM_Pcl_IcpPointToPlane(benchmark::State& state) {
+    const double voxel = state.range(0) / 100.0;
+    Eigen::Isometry3d estimate;
+    for (auto _ : state) {
+        auto target = pcl_cloud(pair().target, voxel), source = pcl_cloud(pair().source, voxel);
+        pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal> icp;
+        icp.setInputTarget(target);
+        icp.setInputSource(source);
+        icp.setMaxCorrespondenceDistance(0.3);
+        icp.setMaximumIterations(50);
+        icp.setTransformationEpsilon(1e-8);
+        pcl::PointCloud<pcl::PointNormal> aligned;
+        icp.align(aligned);
+        estimate = Eigen::Isometry3d(icp.getFinalTransformation().cast<double>());
+    }
+    report_error(state, estimate);
+}
+BENCHMARK(BM_Pcl_IcpPointToPlane)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_Pcl_Gicp(benchmark::State& state) {
+    const double voxel = state.range(0) / 100.0;
+    Eigen::Isometry3d estimate;
+    for (auto _ : state) {
+        auto to_xyz = [](const pcl::PointCloud<pcl::PointNormal>& in) {
+            auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+            for (const auto& p : in) out->push_back({p.x, p.y, p.z});
+            return out;
+        };
+        auto target = to_xyz(*pcl_cloud(pair().target, voxel));
+        auto source = to_xyz(*pcl_cloud(pair().source, voxel));
+        pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+        gicp.setInputTarget(target);
+        gicp.setInputSource(source);
+        gicp.setMaxCorrespondenceDistance(0.3);
+        gicp.setMaximumIterations(50);
+        pcl::PointCloud<pcl::PointXYZ> aligned;
+        gicp.align(aligned);
+        estimate = Eigen::Isometry3d(gicp.getFinalTransformation().cast<double>());
+    }
+    report_error(state, estimate);
+}
+BENCHMARK(BM_Pcl_Gicp)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

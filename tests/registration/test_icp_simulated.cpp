@@ -8,6 +8,7 @@
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/math/random.hpp"
 #include "nbv/engine/registration/icp.hpp"
+#include "nbv/engine/registration/loop_closing.hpp"
 #include "test_worlds.hpp"
 
 namespace nbv {
@@ -104,6 +105,55 @@ TEST_F(IcpSimulated, RecoversTheTruePoseFromLargeInitialErrors) {
                 good, total, worst_t, worst_r, accepted);
     ASSERT_EQ(total, 100);
     EXPECT_GE(good, 0.95 * total);
+}
+
+TEST_F(IcpSimulated, FastRoomScanRingClosesWithOdometryDrift) {
+    // Six images at one place in room B, 60 deg apart, turned by the drifting base; each is
+    // registered against the one before, the last also against the first, then the loop error
+    // is spread over the ring.
+    const RobotDescription robot;
+    drivers::SimulationConfig config;
+    config.seed = 77;
+    config.base.turn_noise = 0.03;  // three times the default drift, so there is a loop to close
+    drivers::SimulatedRobot sim(*world_, {9.0, 4.0, 0.2}, robot, config);
+    std::vector<SurfelCloud> clouds;
+    std::vector<Eigen::Isometry3d> odometry, truth;
+    for (int k = 0; k < 6; ++k) {
+        if (k > 0) {
+            ASSERT_TRUE(sim.base().rotate(deg_to_rad(60)).completed);
+        }
+        const ProcessedScan scan =
+            process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+        clouds.push_back(surfels_from_mesh(scan.mesh));
+        odometry.push_back(sim.base().odometry().to_isometry() * robot.T_robot_scanner);
+        truth.push_back(sim.true_pose().to_isometry() * robot.T_robot_scanner);
+    }
+    std::vector<Eigen::Isometry3d> chained = {odometry.front()};
+    for (int k = 1; k < 6; ++k) {
+        const Eigen::Isometry3d guess = odometry[k - 1].inverse() * odometry[k];
+        const IcpResult r = register_icp(clouds[k - 1], clouds[k], guess);
+        ASSERT_TRUE(r.converged) << "image " << k << ": " << r.failure;
+        chained.push_back(chained.back() * r.T_target_source);
+    }
+    const IcpResult closing =
+        register_icp(clouds.front(), clouds.back(), chained.front().inverse() * chained.back());
+    ASSERT_TRUE(closing.converged) << closing.failure;
+    const Eigen::Isometry3d before = loop_error(chained, closing.T_target_source);
+    const auto closed = distribute_loop_error(chained, closing.T_target_source);
+    const Eigen::Isometry3d after = loop_error(closed, closing.T_target_source);
+    EXPECT_LT(after.translation().norm(), 1e-6);
+    double worst_t = 0, worst_r = 0;
+    for (int k = 1; k < 6; ++k) {
+        const Eigen::Isometry3d error = (truth[0].inverse() * truth[k]).inverse() *
+                                        (closed[0].inverse() * closed[k]);
+        worst_t = std::max(worst_t, error.translation().norm());
+        worst_r = std::max(worst_r, rotation_deg(error));
+    }
+    std::printf("ring: loop error before closing %.4f m %.3f deg; after, worst pose error "
+                "against the truth %.4f m %.3f deg\n",
+                before.translation().norm(), rotation_deg(before), worst_t, worst_r);
+    EXPECT_LT(worst_t, 0.01);
+    EXPECT_LT(worst_r, 0.2);
 }
 
 }  // namespace

@@ -1,0 +1,84 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/math/random.hpp"
+#include "nbv/engine/registration/loop_closing.hpp"
+
+namespace nbv {
+namespace {
+
+Eigen::Isometry3d random_pose(Rng& rng, double t_max, double r_max) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+    T.linear() = Eigen::AngleAxisd(rng.uniform(-r_max, r_max), axis.normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(rng.uniform(-t_max, t_max), rng.uniform(-t_max, t_max),
+                                      rng.uniform(-t_max, t_max));
+    return T;
+}
+
+double angle_deg(const Eigen::Matrix3d& R) { return rad_to_deg(Eigen::AngleAxisd(R).angle()); }
+
+TEST(Slerp, EndsMidpointAndSmallAngles) {
+    Rng rng(1);
+    for (double angle : {1e-9, 1e-4, 0.5, 3.0}) {
+        const Eigen::Vector3d axis = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+        const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, axis));
+        EXPECT_TRUE(slerp_from_identity(q, 0.0).isApprox(Eigen::Quaterniond::Identity()));
+        EXPECT_LT(q.angularDistance(slerp_from_identity(q, 1.0)), 1e-9);
+        const Eigen::AngleAxisd half(slerp_from_identity(q, 0.5));
+        EXPECT_NEAR(half.angle(), angle / 2, 1e-9);
+        // Constant angular speed: s = 0.25 twice is s = 0.5.
+        const Eigen::Quaterniond quarter = slerp_from_identity(q, 0.25);
+        EXPECT_LT((quarter * quarter).angularDistance(slerp_from_identity(q, 0.5)), 1e-9);
+    }
+}
+
+TEST(LoopClosing, AClosedLoopIsLeftAlone) {
+    Rng rng(2);
+    std::vector<Eigen::Isometry3d> poses;
+    for (int k = 0; k < 6; ++k) poses.push_back(random_pose(rng, 5, 3));
+    const Eigen::Isometry3d measured = poses.front().inverse() * poses.back();
+    const auto corrected = distribute_loop_error(poses, measured);
+    for (int k = 0; k < 6; ++k) EXPECT_TRUE(corrected[k].isApprox(poses[k], 1e-9));
+}
+
+TEST(LoopClosing, ProductOfTheLoopBecomesTheIdentityAndTheErrorIsSpread) {
+    Rng rng(3);
+    for (int trial = 0; trial < 50; ++trial) {
+        const int n = 3 + trial % 8;
+        // A ring at one place (as in FastRoomScan) with a drifting chain.
+        std::vector<Eigen::Isometry3d> truth, chained;
+        Eigen::Isometry3d drift = Eigen::Isometry3d::Identity();
+        for (int k = 0; k < n; ++k) {
+            Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+            T.linear() = Eigen::AngleAxisd(2 * M_PI * k / n, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            T.translation() = Eigen::Vector3d(2, 3, 0.85);
+            truth.push_back(T);
+            if (k > 0) drift = drift * random_pose(rng, 0.01, deg_to_rad(0.3));
+            chained.push_back(T * drift);
+        }
+        const Eigen::Isometry3d measured = truth.front().inverse() * truth.back();
+        EXPECT_GT(loop_error(chained, measured).translation().norm() + 1e-12, 0.0);
+        const auto corrected = distribute_loop_error(chained, measured);
+        const Eigen::Isometry3d residual = loop_error(corrected, measured);
+        EXPECT_LT(residual.translation().norm(), 1e-9);
+        EXPECT_LT(angle_deg(residual.linear()), 1e-7);
+        EXPECT_TRUE(corrected.front().isApprox(chained.front(), 1e-12));
+        // Each image's correction is its share k/n of the last one's.
+        const Eigen::Vector3d last_shift = corrected.back().translation() - chained.back().translation();
+        for (int k = 0; k < n; ++k) {
+            const Eigen::Vector3d shift = corrected[k].translation() - chained[k].translation();
+            EXPECT_LT((shift - last_shift * k / (n - 1)).norm(), 1e-9);
+        }
+    }
+}
+
+TEST(LoopClosing, NeedsTwoPoses) {
+    EXPECT_THROW(distribute_loop_error({Eigen::Isometry3d::Identity()}, Eigen::Isometry3d::Identity()),
+                 std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
