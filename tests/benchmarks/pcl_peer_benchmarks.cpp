@@ -121,6 +121,7 @@ void report_error(benchmark::State& state, const Eigen::Isometry3d& estimate) {
 
 // End to end from the triangulated images (normals come from the grid with the mesh).
 void BM_Ours_Icp(benchmark::State& state) {
+    pair();  // simulate the pair before the clock runs
     Eigen::Isometry3d estimate;
     for (auto _ : state) {
         const IcpResult r = register_icp(surfels_from_mesh(pair().target),
@@ -151,6 +152,7 @@ pcl::PointCloud<pcl::PointNormal>::Ptr pcl_cloud(const ScanMesh& mesh, double vo
 // PCL point-to-plane ICP, given our grid normals (so its time excludes normal estimation), on
 // 5 cm voxels (arg 5) or at full resolution (arg 0).
 void BM_Pcl_IcpPointToPlane(benchmark::State& state) {
+    pair();
     const double voxel = state.range(0) / 100.0;
     Eigen::Isometry3d estimate;
     for (auto _ : state) {
@@ -170,6 +172,7 @@ void BM_Pcl_IcpPointToPlane(benchmark::State& state) {
 BENCHMARK(BM_Pcl_IcpPointToPlane)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_Pcl_Gicp(benchmark::State& state) {
+    pair();
     const double voxel = state.range(0) / 100.0;
     Eigen::Isometry3d estimate;
     for (auto _ : state) {
