@@ -6,3 +6,5 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common filters surface registration)
 add_executable(pcl_peer_benchmarks pcl_peer_benchmarks.cpp)
 target_include_directories(pcl_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
+# GCC 12 warns inside PCL's own registration templates (Eigen/SSE loads in PCL code, not ours).
+target_compile_options(pcl_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free)

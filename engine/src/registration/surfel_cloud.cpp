@@ -1,8 +1,5 @@
 #include "nbv/engine/registration/surfel_cloud.hpp"
 
-#include <algorithm>
-#include <numeric>
-
 #include "nbv/engine/registration/voxel_hash.hpp"
 
 namespace nbv {
@@ -37,14 +34,8 @@ SurfelCloud surfels_from_mesh(const ScanMesh& mesh) {
 }
 
 SurfelCloud voxel_downsample(const SurfelCloud& cloud, double voxel_m) {
-    const VoxelHash grid({}, voxel_m);  // only for its cell arithmetic
-    std::vector<std::uint64_t> keys(cloud.size());
-    for (std::size_t i = 0; i < cloud.size(); ++i) keys[i] = VoxelHash::key(grid.cell_of(cloud.points[i]));
-    std::vector<std::uint32_t> order(cloud.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-    });
+    std::vector<std::uint64_t> keys;
+    const std::vector<std::uint32_t> order = order_by_voxel(cloud.points, voxel_m, keys);
     SurfelCloud out;
     for (std::size_t k = 0; k < order.size();) {
         std::size_t end = k;
