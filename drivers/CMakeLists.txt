@@ -3,6 +3,7 @@ find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(nbv_drivers
   src/world/world_mesh.cpp
@@ -15,10 +16,15 @@ add_library(nbv_drivers
   src/sim/simulated_camera.cpp
   src/sim/simulated_base.cpp
   src/io/scan_files.cpp
+  src/io/recorded_scans.cpp
+  src/io/read_3dtk.cpp
+  src/io/read_pcd.cpp
+  src/io/read_ply.cpp
+  src/io/session_files.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(nbv_drivers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(nbv_drivers
   PUBLIC nbv::engine ${OpenCV_LIBS}
-  PRIVATE embree assimp::assimp TBB::tbb)
+  PRIVATE embree assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,4 +1,6 @@
-# engine: the pure core. Eigen only: no files, sockets, GL, logging or printing.
+# engine: the pure core. Eigen (and Ceres for the pose graph, privately): no files, sockets, GL,
+# logging or printing.
+find_package(Ceres REQUIRED)
 add_library(nbv_engine
   src/math/random.cpp
   src/math/nelder_mead.cpp
@@ -15,9 +17,13 @@ add_library(nbv_engine
   src/registration/voxel_hash.cpp
   src/registration/icp.cpp
   src/registration/loop_closing.cpp
+  src/registration/point_normals.cpp
+  src/registration/scan_map.cpp
+  src/registration/pose_graph.cpp
+  src/registration/map_loop_closing.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )
 add_library(nbv::engine ALIAS nbv_engine)
 target_include_directories(nbv_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nbv_engine PUBLIC Eigen3::Eigen)
+target_link_libraries(nbv_engine PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)

@@ -12,6 +12,7 @@ case "$mode" in run|test) ;; *) echo "usage: $0 run|test" >&2; exit 2 ;; esac
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libpcl-dev libopencv-dev libassimp-dev libembree-dev libtbb-dev
+  libceres-dev
   libegl-dev libgles-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm-dev
   libcpp-httplib-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev

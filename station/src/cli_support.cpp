@@ -27,7 +27,7 @@ std::vector<double> parse_number_list(const std::string& text, std::size_t expec
     if (!text.empty() && text.back() == ',') {
         throw InputError(what + ": '" + text + "' ends with a comma");
     }
-    if (values.size() != expected) {
+    if (expected != 0 && values.size() != expected) {
         throw InputError(what + ": expected " + std::to_string(expected) +
                          " comma-separated numbers, got '" + text + "'");
     }

@@ -20,7 +20,8 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-/// Splits "1.5,-2,30" into numbers; `what` names the option in the error message.
+/// Splits "1.5,-2,30" into numbers (exactly `expected` of them unless it is 0); `what` names
+/// the option in the error message.
 std::vector<double> parse_number_list(const std::string& text, std::size_t expected,
                                       const std::string& what);
 /// "X,Y,YAW" with X, Y in metres and YAW in degrees.

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "cli_support.hpp"
+#include "commands/register_command.hpp"
 #include "commands/scan_command.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
     std::function<int()> run;
     register_scan_command(app, run);
+    register_register_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

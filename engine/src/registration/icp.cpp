@@ -33,9 +33,10 @@ LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
         const Eigen::Vector3f np = Tf.linear() * source.normals[i];
         int best = -1;
         float best_cost = std::numeric_limits<float>::max();
+        const bool plane = params.metric == IcpMetric::PointToPlane;
         hash.for_each_near(p, [&](std::uint32_t j) {
             const float d_sq = (target.points[j] - p).squaredNorm();
-            if (d_sq > radius_sq || target.normals[j].dot(np) < min_cos) return;
+            if (d_sq > radius_sq || (plane && target.normals[j].dot(np) < min_cos)) return;
             const float dr = source.remission[i] - target.remission[j];
             float cost = d_sq + lr * dr * dr;
             if (lc > 0) cost += lc * (source.color[i] - target.color[j]).squaredNorm();
@@ -43,18 +44,33 @@ LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
         });
         if (best < 0) continue;
         const Eigen::Vector3d q = target.points[best].cast<double>();
-        const Eigen::Vector3d n = target.normals[best].cast<double>();
         const Eigen::Vector3d pd = p.cast<double>();
+        ++sys.pairs;
+        if (!plane) {
+            // Three residuals T p - q; d (T p) / d (rotation, translation) = [-[p]x, I].
+            const Eigen::Vector3d r = pd - q;
+            Eigen::Matrix<double, 3, 6> J;
+            J << 0, pd.z(), -pd.y(), 1, 0, 0,  //
+                -pd.z(), 0, pd.x(), 0, 1, 0,   //
+                pd.y(), -pd.x(), 0, 0, 0, 1;
+            const double u = kernel_scale > 0 ? r.norm() / kernel_scale : 0.0;
+            const double w = source.weight[i] / (1.0 + u * u);
+            sys.H += w * J.transpose() * J;
+            sys.g += w * J.transpose() * r;
+            sys.unweighted_H += J.transpose() * J;
+            sys.sum_sq += r.squaredNorm();
+            continue;
+        }
+        const Eigen::Vector3d n = target.normals[best].cast<double>();
         const double r = n.dot(pd - q);
         Eigen::Matrix<double, 6, 1> J;
         J << pd.cross(n), n;  // d r / d (rotation, translation), left perturbation
-        const double u = r / kernel_scale;
+        const double u = kernel_scale > 0 ? r / kernel_scale : 0.0;
         const double w = source.weight[i] / (1.0 + u * u);  // Cauchy
         sys.H += w * J * J.transpose();
         sys.g += w * r * J;
         sys.unweighted_H += J * J.transpose();
         sys.sum_sq += r * r;
-        ++sys.pairs;
         if (params.remission_residual_weight > 0) {
             // Remission predicted at p from the target's tangent-plane gradient.
             const Eigen::Vector3d d = gradients[best].cast<double>();
@@ -103,6 +119,27 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
         gradients[j] = P * A.ldlt().solve(b);
     }
     return gradients;
+}
+
+// The information moved to the source's centroid c (in the target frame) and with rotations
+// scaled to displacements at the RMS radius L around it: eigenvalues comparable between a bunny
+// and a building.
+Matrix6d scale_free_information(const Matrix6d& H, const SurfelCloud& source,
+                                const Eigen::Isometry3d& T) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : source.points) c += T * p.cast<double>();
+    c /= std::max<std::size_t>(1, source.size());
+    double sq = 0;
+    for (const auto& p : source.points) sq += (T * p.cast<double>() - c).squaredNorm();
+    const double L = std::max(std::sqrt(sq / std::max<std::size_t>(1, source.size())), 1e-9);
+    // A perturbation (w, v) about c is (w, v + c x w) about the origin.
+    Matrix6d A = Matrix6d::Identity();
+    Eigen::Matrix3d c_hat;
+    c_hat << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
+    A.bottomLeftCorner<3, 3>() = c_hat;
+    Matrix6d S = Matrix6d::Identity();
+    S.diagonal().head<3>().setConstant(1.0 / L);
+    return S * A.transpose() * H * A * S;
 }
 
 void validate(const IcpParams& p) {
@@ -160,7 +197,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         for (int it = 0; it < params.max_iterations_per_level; ++it) {
             last = linearise(target.levels[level], target.hashes[level],
                              target.remission_gradients[level], source[level],
-                             result.T_target_source, radius, 0.5 * voxel, params);
+                             result.T_target_source, radius, params.kernel_scale_voxels * voxel,
+                             params);
             ++result.iterations;
             if (last.pairs < 6) break;
             const Eigen::Matrix<double, 6, 1> delta = last.H.ldlt().solve(-last.g);
@@ -176,9 +214,10 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     }
     // Evaluate the result at the finest level with pairs closer than two voxels.
     const double fine = params.voxel_sizes_m.back();
+    const double inlier_m = params.inlier_distance_m > 0 ? params.inlier_distance_m : 2.0 * fine;
     last = linearise(target.levels.back(), target.hashes.back(), target.remission_gradients.back(),
                      source.back(),
-                     result.T_target_source, 2.0 * fine, 0.5 * fine, params);
+                     result.T_target_source, inlier_m, params.kernel_scale_voxels * fine, params);
     result.inliers = last.pairs;
     result.overlap = static_cast<double>(last.pairs) / source.back().size();
     result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
@@ -186,7 +225,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     result.information = last.unweighted_H / sigma_sq;
 
     std::ostringstream why;
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(last.unweighted_H / std::max(1, last.pairs));
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(
+        scale_free_information(last.unweighted_H / std::max(1, last.pairs), source.back(),
+                               result.T_target_source));
     if (!finest_converged) {
         why << "did not converge in " << params.max_iterations_per_level
             << " iterations at the finest level";

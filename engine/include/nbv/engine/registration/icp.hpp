@@ -25,11 +25,19 @@ namespace nbv {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+enum class IcpMetric {
+    PointToPlane,  ///< n_q . (T p - q), plus the remission term: the default
+    PointToPoint,  ///< |T p - q|^2 to the nearest point (Besl and McKay; PCL's default ICP)
+};
+
 struct IcpParams {
+    IcpMetric metric = IcpMetric::PointToPlane;
     /// Voxel sizes (m) of the pyramid, coarse to fine.
     std::vector<double> voxel_sizes_m = {0.4, 0.2, 0.1, 0.05};
     double search_radius_factor = 2.5;   ///< pairs within this many voxels of the level
-    double max_normal_angle_rad = 0.8;   ///< about 45 deg between paired normals
+    double max_normal_angle_rad = 0.8;   ///< about 45 deg between paired normals (point-to-plane)
+    /// Cauchy kernel width in voxels of the level; 0 turns the robust kernel off.
+    double kernel_scale_voxels = 0.5;
     double lambda_remission_m2 = 0.01;   ///< (m per unit remission)^2 in the pairing distance
     double lambda_color_m2 = 0.0;        ///< (m per unit color)^2; 0: color not used
     /// Weight of the remission residual against point-to-plane (m^2 per unit remission^2): a
@@ -39,9 +47,13 @@ struct IcpParams {
     double converged_translation_m = 1e-4;
     double converged_rotation_rad = 1e-5;
     // Acceptance of the result at the finest level:
+    /// Pairs closer than this count as inliers; 0: two voxels of the finest level.
+    double inlier_distance_m = 0.0;
     double min_overlap = 0.25;       ///< share of source surfels with a close partner
     double max_rms_m = 0.03;         ///< point-to-plane RMS of those pairs
-    double min_information = 1e-3;  ///< smallest eigenvalue of the normalised information
+    /// Smallest eigenvalue of the information per pair, about the source's centroid, with
+    /// rotations measured as displacements at the cloud's RMS radius (scale-free).
+    double min_information = 1e-3;
 };
 
 struct IcpResult {

@@ -1,0 +1,37 @@
+#pragma once
+// A session on disk: `poses.json` (each image's name and T_map_scan, a row-major 4 x 4 list in
+// metres, plus whether it was registered) and `model.ply` (the merged model in the map frame).
+//
+//   {"format": "nbv-session-poses", "version": 1,
+//    "scans": [{"name": "scan000", "T_map_scan": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+//               "registered": true}, ...]}
+//
+// Exploration sessions write the same file. Files are replaced atomically.
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "nbv/drivers/io/scan_files.hpp"
+#include "nbv/engine/registration/surfel_cloud.hpp"
+
+namespace nbv::drivers {
+
+struct SessionPose {
+    std::string name;
+    Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
+    bool registered = true;
+    std::string failure;  ///< why not, where not registered
+};
+
+std::string poses_json(const std::vector<SessionPose>& poses);
+void write_poses_json(const std::filesystem::path& path, const std::vector<SessionPose>& poses);
+/// Throws FileError naming the file (and the line of a syntax error) for anything malformed:
+/// not JSON, missing fields, not 16 finite numbers, a last row other than 0 0 0 1, or a
+/// rotation that is not orthonormal.
+std::vector<SessionPose> read_poses_json(const std::filesystem::path& path);
+
+/// Writes surfels as a PLY point cloud (positions, normals, colors, remission as intensity).
+void write_surfels(const std::filesystem::path& path, const SurfelCloud& cloud);
+
+}  // namespace nbv::drivers

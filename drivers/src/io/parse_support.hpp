@@ -1,0 +1,76 @@
+#pragma once
+// Shared helpers of the file readers: errors that name the file and line, strict numbers.
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nbv/drivers/io/scan_files.hpp"
+
+namespace nbv::drivers::parse {
+
+inline FileError error_at(const std::filesystem::path& path, std::size_t line, const std::string& what) {
+    std::ostringstream os;
+    os << path.string();
+    if (line > 0) os << ":" << line;
+    os << ": " << what;
+    return FileError(os.str());
+}
+
+/// The whole file; throws FileError if it cannot be read or is empty.
+inline std::string read_all(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw error_at(path, 0, "cannot open the file");
+    std::ostringstream os;
+    os << in.rdbuf();
+    std::string content = os.str();
+    if (content.empty()) throw error_at(path, 0, "the file is empty");
+    return content;
+}
+
+inline std::vector<std::string> split_words(const std::string& line) {
+    std::istringstream is(line);
+    std::vector<std::string> words;
+    for (std::string w; is >> w;) words.push_back(w);
+    return words;
+}
+
+/// A number, the whole token; NaN and infinities parse (callers decide what they mean).
+inline double number(const std::string& token, const std::filesystem::path& path, std::size_t line) {
+    const char* begin = token.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    if (end == begin || *end != '\0') throw error_at(path, line, "not a number: '" + token + "'");
+    return v;
+}
+
+inline long integer(const std::string& token, const std::filesystem::path& path, std::size_t line) {
+    const char* begin = token.c_str();
+    char* end = nullptr;
+    const long v = std::strtol(begin, &end, 10);
+    if (end == begin || *end != '\0') throw error_at(path, line, "not an integer: '" + token + "'");
+    return v;
+}
+
+/// Splits text into lines (without '\r'), numbered from 1 by position in the vector.
+inline std::vector<std::string> lines_of(const std::string& text, std::size_t begin = 0,
+                                         std::size_t end = std::string::npos) {
+    std::vector<std::string> lines;
+    end = std::min(end, text.size());
+    std::size_t start = begin;
+    while (start < end) {
+        std::size_t stop = text.find('\n', start);
+        if (stop == std::string::npos || stop > end) stop = end;
+        std::string line = text.substr(start, stop - start);
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        lines.push_back(std::move(line));
+        start = stop + 1;
+    }
+    return lines;
+}
+
+}  // namespace nbv::drivers::parse

@@ -1,0 +1,194 @@
+// PCD v0.7 (PCL's point cloud files): ascii, binary and binary_compressed (LZF) data.
+#include <cmath>
+#include <cstring>
+
+#include "nbv/drivers/io/recorded_scans.hpp"
+#include "parse_support.hpp"
+#include "recorded_scan_fields.hpp"
+
+namespace nbv::drivers {
+namespace {
+
+struct PcdHeader {
+    std::vector<Field> fields;
+    long width = -1, height = 1, points = -1;
+    std::string data;
+    std::size_t data_line = 0;     ///< line of DATA
+    std::size_t data_offset = 0;   ///< first byte after the DATA line
+    Eigen::Isometry3d viewpoint = Eigen::Isometry3d::Identity();
+};
+
+PcdHeader parse_header(const std::string& text, const std::filesystem::path& path) {
+    PcdHeader h;
+    std::vector<std::string> names, sizes, types, counts;
+    std::size_t start = 0, line = 0;
+    while (start < text.size()) {
+        std::size_t stop = text.find('\n', start);
+        if (stop == std::string::npos) stop = text.size();
+        ++line;
+        std::string l = text.substr(start, stop - start);
+        start = stop + 1;
+        if (!l.empty() && l.back() == '\r') l.pop_back();
+        if (l.empty() || l[0] == '#') continue;
+        auto words = parse::split_words(l);
+        if (words.empty()) continue;
+        const std::string key = words[0];
+        words.erase(words.begin());
+        if (line == 1 && key != "VERSION" && key != "FIELDS") {
+            throw parse::error_at(path, line, "not a PCD file (expected a PCD header)");
+        }
+        if (key == "VERSION") {
+        } else if (key == "FIELDS") {
+            names = words;
+        } else if (key == "SIZE") {
+            sizes = words;
+        } else if (key == "TYPE") {
+            types = words;
+        } else if (key == "COUNT") {
+            counts = words;
+        } else if (key == "WIDTH") {
+            h.width = words.size() == 1 ? parse::integer(words[0], path, line) : -1;
+        } else if (key == "HEIGHT") {
+            h.height = words.size() == 1 ? parse::integer(words[0], path, line) : -1;
+        } else if (key == "POINTS") {
+            h.points = words.size() == 1 ? parse::integer(words[0], path, line) : -1;
+        } else if (key == "VIEWPOINT") {
+            if (words.size() != 7) throw parse::error_at(path, line, "VIEWPOINT needs 7 numbers");
+            double v[7];
+            for (int k = 0; k < 7; ++k) v[k] = parse::number(words[k], path, line);
+            h.viewpoint.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+            const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+            if (!(q.norm() > 0.5)) throw parse::error_at(path, line, "VIEWPOINT quaternion is zero");
+            h.viewpoint.linear() = q.normalized().toRotationMatrix();
+        } else if (key == "DATA") {
+            if (words.size() != 1) throw parse::error_at(path, line, "DATA needs one word");
+            h.data = words[0];
+            h.data_line = line;
+            h.data_offset = std::min(start, text.size());
+            break;
+        } else {
+            throw parse::error_at(path, line, "unknown PCD header key '" + key + "'");
+        }
+    }
+    if (h.data.empty()) throw parse::error_at(path, line, "truncated header: no DATA line");
+    if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed") {
+        throw parse::error_at(path, h.data_line, "unknown DATA kind '" + h.data + "'");
+    }
+    if (names.empty() || sizes.size() != names.size() || types.size() != names.size() ||
+        (!counts.empty() && counts.size() != names.size())) {
+        throw parse::error_at(path, h.data_line, "FIELDS, SIZE, TYPE and COUNT disagree");
+    }
+    if (h.width < 0 || h.height < 1) throw parse::error_at(path, h.data_line, "bad WIDTH or HEIGHT");
+    if (h.points < 0) h.points = h.width * h.height;
+    if (h.points != h.width * h.height) {
+        throw parse::error_at(path, h.data_line, "POINTS is not WIDTH x HEIGHT");
+    }
+    std::size_t offset = 0;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        Field f;
+        f.name = names[i];
+        f.size = static_cast<int>(parse::integer(sizes[i], path, h.data_line));
+        f.count = counts.empty() ? 1 : static_cast<int>(parse::integer(counts[i], path, h.data_line));
+        f.type = types[i].empty() ? '?' : types[i][0];
+        f.offset = offset;
+        if (!field_type_known(f) || f.count < 1) {
+            throw parse::error_at(path, h.data_line, "field '" + f.name + "' has an unknown type");
+        }
+        offset += static_cast<std::size_t>(f.size) * f.count;
+        h.fields.push_back(f);
+    }
+    return h;
+}
+
+// LZF decompression (liblzf's format, as PCL writes it).
+std::string lzf_decompress(const unsigned char* in, std::size_t in_size, std::size_t out_size,
+                           const std::filesystem::path& path, std::size_t line) {
+    std::string out(out_size, '\0');
+    std::size_t ip = 0, op = 0;
+    const auto corrupt = [&] { return parse::error_at(path, line, "corrupt compressed data"); };
+    while (ip < in_size) {
+        unsigned ctrl = in[ip++];
+        if (ctrl < 32) {  // literal run of ctrl + 1 bytes
+            const std::size_t n = ctrl + 1;
+            if (ip + n > in_size || op + n > out_size) throw corrupt();
+            std::memcpy(&out[op], in + ip, n);
+            ip += n, op += n;
+        } else {  // back reference
+            std::size_t len = ctrl >> 5;
+            if (len == 7) {
+                if (ip >= in_size) throw corrupt();
+                len += in[ip++];
+            }
+            if (ip >= in_size) throw corrupt();
+            const std::size_t back = ((ctrl & 0x1f) << 8) + in[ip++] + 1;
+            len += 2;
+            if (back > op || op + len > out_size) throw corrupt();
+            for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];
+        }
+    }
+    if (op != out_size) throw corrupt();
+    return out;
+}
+
+}  // namespace
+
+RecordedScan read_pcd(const std::filesystem::path& path) {
+    const std::string text = parse::read_all(path);
+    const PcdHeader h = parse_header(text, path);
+    const std::size_t n = static_cast<std::size_t>(h.points);
+    FieldTable table(h.fields, n, path, h.data_line);
+    const std::size_t point_size = table.point_size();
+    const bool organised = h.height > 1;
+    if (h.data == "ascii") {
+        std::size_t start = h.data_offset, line = h.data_line, row = 0;
+        std::vector<double> values(table.values_per_point());
+        while (start < text.size() && row < n) {
+            std::size_t stop = text.find('\n', start);
+            if (stop == std::string::npos) stop = text.size();
+            ++line;
+            const auto words = parse::split_words(text.substr(start, stop - start));
+            start = stop + 1;
+            if (words.empty()) continue;
+            if (words.size() != values.size()) {
+                throw parse::error_at(path, line, "expected " + std::to_string(values.size()) +
+                                                      " values, found " + std::to_string(words.size()));
+            }
+            for (std::size_t k = 0; k < words.size(); ++k) values[k] = parse::number(words[k], path, line);
+            table.set_point_values(row++, values, line);
+        }
+        if (row < n) {
+            throw parse::error_at(path, line, "truncated: " + std::to_string(row) + " of " +
+                                                  std::to_string(n) + " points");
+        }
+    } else if (h.data == "binary") {
+        if (text.size() - h.data_offset < n * point_size) {
+            throw parse::error_at(path, h.data_line, "truncated binary data: " +
+                                                         std::to_string(text.size() - h.data_offset) +
+                                                         " bytes, " + std::to_string(n * point_size) +
+                                                         " expected");
+        }
+        table.set_from_interleaved(text.data() + h.data_offset);
+    } else {
+        if (text.size() - h.data_offset < 8) {
+            throw parse::error_at(path, h.data_line, "truncated compressed data");
+        }
+        std::uint32_t compressed = 0, uncompressed = 0;
+        std::memcpy(&compressed, text.data() + h.data_offset, 4);
+        std::memcpy(&uncompressed, text.data() + h.data_offset + 4, 4);
+        if (uncompressed != n * point_size) {
+            throw parse::error_at(path, h.data_line, "compressed data of the wrong size for POINTS");
+        }
+        if (text.size() - h.data_offset - 8 < compressed) {
+            throw parse::error_at(path, h.data_line, "truncated compressed data");
+        }
+        const std::string raw = lzf_decompress(
+            reinterpret_cast<const unsigned char*>(text.data() + h.data_offset + 8), compressed,
+            uncompressed, path, h.data_line);
+        table.set_from_field_major(raw.data());
+    }
+    RecordedScan scan = table.to_scan(path.stem().string(), organised);
+    if (!h.viewpoint.isApprox(Eigen::Isometry3d::Identity())) scan.T_map_scan = h.viewpoint;
+    return scan;
+}
+
+}  // namespace nbv::drivers

@@ -1,0 +1,90 @@
+#pragma once
+// The registered depth images of a session and the model made of them. A new image is registered
+// against the model: the already registered images that overlap its guessed pose, merged in the
+// map frame (paper, section II.C: "each new scan is registered into the common coordinate
+// system"). A registration that fails keeps the guess (odometry) and flags the image.
+//
+// Everything derived from the poses (the merged model here, the planner's grid later) is keyed
+// by revision(): it changes whenever a pose does, and the model is rebuilt on the next request.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nbv/engine/registration/icp.hpp"
+#include "nbv/engine/registration/surfel_cloud.hpp"
+
+namespace nbv {
+
+/// A relative pose measured between two images: T_a_b with the information of (rotation [rad],
+/// translation [m]) as a left perturbation of T_a_b (see IcpResult::information).
+struct PoseConstraint {
+    int a = 0;
+    int b = 0;
+    Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();
+    Matrix6d information = Matrix6d::Identity();
+    enum class Source { Registration, Odometry, LoopClosure } source = Source::Registration;
+};
+
+struct ScanMapParams {
+    IcpParams icp;
+    /// Images whose origins lie within this distance of the new image's guess form its model.
+    double overlap_distance_m = 8.0;
+    int max_model_images = 6;       ///< the nearest ones, when more overlap
+    double model_voxel_m = 0.05;    ///< the merged model's resolution
+    /// Information of an odometry constraint, used where registration failed: 1 sigma of
+    /// odometry_sigma_m and odometry_sigma_rad.
+    double odometry_sigma_m = 0.05;
+    double odometry_sigma_rad = 0.02;
+};
+
+struct MappedScan {
+    std::string name;
+    SurfelCloud cloud;                 ///< the image's frame
+    Eigen::Isometry3d T_map_scan;      ///< current (registered, maybe loop-corrected) pose
+    Eigen::Isometry3d T_map_scan_guess;///< the pose it was added with
+    bool registered = false;           ///< false: the guess is kept (see failure)
+    std::string failure;
+    IcpResult registration;            ///< against its model (empty for the first image)
+    std::vector<int> model_images;     ///< the images it was registered against
+};
+
+class ScanMap {
+public:
+    explicit ScanMap(ScanMapParams params = {});
+
+    /// Registers `cloud` against the model, starting from T_map_scan_guess, and adds it. The
+    /// first image defines the map frame at its guess. Returns the new image's index.
+    int add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& T_map_scan_guess);
+
+    std::size_t size() const { return scans_.size(); }
+    const MappedScan& scan(int index) const { return scans_.at(index); }
+    std::vector<Eigen::Isometry3d> poses() const;
+    /// Replaces all poses (after loop closing); bumps revision().
+    void set_poses(const std::vector<Eigen::Isometry3d>& T_map_scan);
+    void add_constraint(const PoseConstraint& constraint);
+    const std::vector<PoseConstraint>& constraints() const { return constraints_; }
+    std::uint64_t revision() const { return revision_; }
+    const ScanMapParams& params() const { return params_; }
+
+    /// The images within overlap_distance_m of `T_map_scan` (nearest first, at most
+    /// max_model_images), leaving out `exclude`.
+    std::vector<int> overlapping(const Eigen::Isometry3d& T_map_scan, int exclude = -1) const;
+    /// The given images merged in the map frame at model_voxel_m.
+    SurfelCloud merged(const std::vector<int>& images) const;
+    /// All images merged at the current poses; rebuilt when revision() changed since last time.
+    const SurfelCloud& model() const;
+
+private:
+    ScanMapParams params_;
+    std::vector<MappedScan> scans_;
+    std::vector<PoseConstraint> constraints_;
+    std::uint64_t revision_ = 0;
+    mutable std::uint64_t model_revision_ = ~std::uint64_t{0};
+    mutable SurfelCloud model_;
+};
+
+/// Information of an isotropic (sigma_m, sigma_rad) measurement, in (rotation, translation) order.
+Matrix6d isotropic_information(double sigma_m, double sigma_rad);
+
+}  // namespace nbv

@@ -1,0 +1,123 @@
+#include "nbv/engine/registration/pose_graph.hpp"
+
+#include <ceres/ceres.h>
+
+#include <stdexcept>
+
+namespace nbv {
+namespace {
+
+// Left residual of T_a^-1 T_b against the measurement, small-angle log, scaled by sqrt(info).
+struct RelativePoseCost {
+    Eigen::Quaterniond q_measured;
+    Eigen::Vector3d t_measured;
+    Matrix6d sqrt_information;
+
+    template <typename T>
+    bool operator()(const T* qa_raw, const T* ta_raw, const T* qb_raw, const T* tb_raw,
+                    T* residual_raw) const {
+        const Eigen::Map<const Eigen::Quaternion<T>> qa(qa_raw), qb(qb_raw);
+        const Eigen::Map<const Eigen::Matrix<T, 3, 1>> ta(ta_raw), tb(tb_raw);
+        const Eigen::Quaternion<T> qa_inv = qa.conjugate();
+        const Eigen::Quaternion<T> q_ab = qa_inv * qb;
+        const Eigen::Matrix<T, 3, 1> t_ab = qa_inv * (tb - ta);
+        // E = T_ab * M^-1: rotation q_ab * qm^-1, translation t_ab - R_E t_m.
+        const Eigen::Quaternion<T> q_e = q_ab * q_measured.conjugate().cast<T>();
+        const Eigen::Matrix<T, 3, 1> t_e = t_ab - q_e * t_measured.cast<T>();
+        Eigen::Matrix<T, 6, 1> e;
+        const T sign = q_e.w() < T(0) ? T(-1) : T(1);
+        e.template head<3>() = T(2) * sign * q_e.vec();
+        e.template tail<3>() = t_e;
+        Eigen::Map<Eigen::Matrix<T, 6, 1>> residual(residual_raw);
+        residual = sqrt_information.cast<T>() * e;
+        return true;
+    }
+};
+
+Matrix6d sqrt_information(const Matrix6d& information, double floor) {
+    Matrix6d info = 0.5 * (information + information.transpose());
+    info.diagonal().array() += floor;
+    const Eigen::LLT<Matrix6d> llt(info);
+    if (llt.info() != Eigen::Success) {
+        throw std::invalid_argument("pose graph: a constraint's information is not positive definite");
+    }
+    return llt.matrixU();  // U^T U = info
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 1> constraint_error(const PoseConstraint& c, const Eigen::Isometry3d& T_a,
+                                             const Eigen::Isometry3d& T_b) {
+    const RelativePoseCost cost{Eigen::Quaterniond(c.T_a_b.linear()), c.T_a_b.translation(),
+                                Matrix6d::Identity()};
+    const Eigen::Quaterniond qa(T_a.linear()), qb(T_b.linear());
+    const Eigen::Vector3d ta = T_a.translation(), tb = T_b.translation();
+    Eigen::Matrix<double, 6, 1> e;
+    cost(qa.coeffs().data(), ta.data(), qb.coeffs().data(), tb.data(), e.data());
+    return e;
+}
+
+PoseGraphResult optimise_pose_graph(const std::vector<Eigen::Isometry3d>& initial,
+                                    const std::vector<PoseConstraint>& constraints,
+                                    const PoseGraphParams& params) {
+    const int n = static_cast<int>(initial.size());
+    if (params.fixed_image < 0 || params.fixed_image >= n) {
+        throw std::invalid_argument("pose graph: fixed_image is not one of the images");
+    }
+    std::vector<Eigen::Quaterniond> q(n);
+    std::vector<Eigen::Vector3d> t(n);
+    for (int i = 0; i < n; ++i) {
+        q[i] = Eigen::Quaterniond(initial[i].linear()).normalized();
+        t[i] = initial[i].translation();
+    }
+    ceres::Problem problem;
+    ceres::Manifold* quaternion_manifold = new ceres::EigenQuaternionManifold;
+    for (const PoseConstraint& c : constraints) {
+        if (c.a < 0 || c.b < 0 || c.a >= n || c.b >= n || c.a == c.b) {
+            throw std::invalid_argument("pose graph: constraint between unknown images");
+        }
+        auto* cost = new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 4, 3, 4, 3>(
+            new RelativePoseCost{Eigen::Quaterniond(c.T_a_b.linear()).normalized(),
+                                 c.T_a_b.translation(),
+                                 sqrt_information(c.information, params.information_floor)});
+        problem.AddResidualBlock(cost, nullptr, q[c.a].coeffs().data(), t[c.a].data(),
+                                 q[c.b].coeffs().data(), t[c.b].data());
+    }
+    for (int i = 0; i < n; ++i) {
+        if (!problem.HasParameterBlock(q[i].coeffs().data())) continue;
+        problem.SetManifold(q[i].coeffs().data(), quaternion_manifold);
+    }
+    // The manifold is owned by the problem only once it is set on a block.
+    bool manifold_used = false;
+    for (int i = 0; i < n; ++i) manifold_used |= problem.HasParameterBlock(q[i].coeffs().data());
+    if (!manifold_used) delete quaternion_manifold;
+    const int f = params.fixed_image;
+    if (problem.HasParameterBlock(q[f].coeffs().data())) {
+        problem.SetParameterBlockConstant(q[f].coeffs().data());
+        problem.SetParameterBlockConstant(t[f].data());
+    }
+
+    PoseGraphResult result;
+    ceres::Solver::Options options;
+    options.max_num_iterations = params.max_iterations;
+    options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    options.logging_type = ceres::SILENT;
+    options.minimizer_progress_to_stdout = false;
+    ceres::Solver::Summary summary;
+    if (problem.NumResidualBlocks() > 0) ceres::Solve(options, &problem, &summary);
+    result.converged = problem.NumResidualBlocks() == 0 ||
+                       summary.termination_type == ceres::CONVERGENCE;
+    result.iterations = static_cast<int>(summary.iterations.size());
+    result.initial_cost = summary.initial_cost;
+    result.final_cost = summary.final_cost;
+    result.message = summary.message;
+    for (int i = 0; i < n; ++i) {
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear() = q[i].normalized().toRotationMatrix();
+        T.translation() = t[i];
+        result.T_map_scan.push_back(T);
+    }
+    return result;
+}
+
+}  // namespace nbv

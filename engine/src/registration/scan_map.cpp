@@ -1,0 +1,124 @@
+#include "nbv/engine/registration/scan_map.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace nbv {
+
+Matrix6d isotropic_information(double sigma_m, double sigma_rad) {
+    Matrix6d info = Matrix6d::Zero();
+    info.diagonal().head<3>().setConstant(1.0 / (sigma_rad * sigma_rad));
+    info.diagonal().tail<3>().setConstant(1.0 / (sigma_m * sigma_m));
+    return info;
+}
+
+ScanMap::ScanMap(ScanMapParams params) : params_(std::move(params)) {
+    if (!(params_.overlap_distance_m > 0) || params_.max_model_images < 1 ||
+        !(params_.model_voxel_m > 0) || !(params_.odometry_sigma_m > 0) ||
+        !(params_.odometry_sigma_rad > 0)) {
+        throw std::invalid_argument("scan map: distances, sigmas and max_model_images must be positive");
+    }
+}
+
+std::vector<int> ScanMap::overlapping(const Eigen::Isometry3d& T_map_scan, int exclude) const {
+    std::vector<std::pair<double, int>> near;
+    for (int i = 0; i < static_cast<int>(scans_.size()); ++i) {
+        if (i == exclude) continue;
+        const double d = (scans_[i].T_map_scan.translation() - T_map_scan.translation()).norm();
+        if (d <= params_.overlap_distance_m) near.emplace_back(d, i);
+    }
+    std::sort(near.begin(), near.end());
+    if (near.size() > static_cast<std::size_t>(params_.max_model_images)) {
+        near.resize(params_.max_model_images);
+    }
+    std::vector<int> out;
+    for (const auto& [d, i] : near) out.push_back(i);
+    return out;
+}
+
+SurfelCloud ScanMap::merged(const std::vector<int>& images) const {
+    SurfelCloud all;
+    for (int i : images) all.append(scans_.at(i).cloud, scans_.at(i).T_map_scan);
+    return voxel_downsample(all, params_.model_voxel_m);
+}
+
+int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& guess) {
+    MappedScan scan;
+    scan.name = std::move(name);
+    scan.T_map_scan = scan.T_map_scan_guess = guess;
+    const int index = static_cast<int>(scans_.size());
+    if (scans_.empty()) {
+        scan.registered = true;
+    } else {
+        scan.model_images = overlapping(guess);
+        // Without an overlapping image, the nearest one is the model (the guess may be far off).
+        if (scan.model_images.empty()) scan.model_images = {index - 1};
+        const SurfelCloud target = merged(scan.model_images);
+        scan.registration = register_icp(target, cloud, guess, params_.icp);
+        scan.registered = scan.registration.converged;
+        scan.failure = scan.registration.failure;
+        if (scan.registered) scan.T_map_scan = scan.registration.T_target_source;
+
+        // One constraint to the nearest model image: measured by the registration, or by the
+        // odometry increment where registration failed.
+        const int anchor = scan.model_images.front();
+        PoseConstraint c;
+        c.a = anchor, c.b = index;
+        c.T_a_b = scans_[anchor].T_map_scan.inverse() * scan.T_map_scan;
+        if (scan.registered) {
+            // The information is of T_map_scan (left perturbation in the map); move it to the
+            // anchor's frame: delta_map = Ad(T_map_anchor) delta_anchor.
+            const Eigen::Isometry3d& T = scans_[anchor].T_map_scan;
+            Matrix6d Ad = Matrix6d::Zero();
+            const Eigen::Vector3d t = T.translation();
+            Eigen::Matrix3d t_hat;
+            t_hat << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+            Ad.topLeftCorner<3, 3>() = T.linear();
+            Ad.bottomRightCorner<3, 3>() = T.linear();
+            Ad.bottomLeftCorner<3, 3>() = t_hat * T.linear();
+            c.information = Ad.transpose() * scan.registration.information * Ad;
+        } else {
+            c.information = isotropic_information(params_.odometry_sigma_m, params_.odometry_sigma_rad);
+            c.source = PoseConstraint::Source::Odometry;
+        }
+        constraints_.push_back(c);
+    }
+    scan.cloud = std::move(cloud);
+    scans_.push_back(std::move(scan));
+    ++revision_;
+    return index;
+}
+
+std::vector<Eigen::Isometry3d> ScanMap::poses() const {
+    std::vector<Eigen::Isometry3d> out;
+    for (const MappedScan& s : scans_) out.push_back(s.T_map_scan);
+    return out;
+}
+
+void ScanMap::set_poses(const std::vector<Eigen::Isometry3d>& T_map_scan) {
+    if (T_map_scan.size() != scans_.size()) {
+        throw std::invalid_argument("scan map: set_poses needs one pose per image");
+    }
+    for (std::size_t i = 0; i < scans_.size(); ++i) scans_[i].T_map_scan = T_map_scan[i];
+    ++revision_;
+}
+
+void ScanMap::add_constraint(const PoseConstraint& c) {
+    const int n = static_cast<int>(scans_.size());
+    if (c.a < 0 || c.b < 0 || c.a >= n || c.b >= n || c.a == c.b) {
+        throw std::invalid_argument("scan map: constraint between unknown images");
+    }
+    constraints_.push_back(c);
+}
+
+const SurfelCloud& ScanMap::model() const {
+    if (model_revision_ != revision_) {
+        std::vector<int> all(scans_.size());
+        for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+        model_ = merged(all);
+        model_revision_ = revision_;
+    }
+    return model_;
+}
+
+}  // namespace nbv
