@@ -8,6 +8,7 @@ add_library(nbv_station_cli STATIC
   src/world_options.cpp
   src/commands/scan_command.cpp
   src/commands/register_command.cpp
+  src/commands/replay_command.cpp
   src/registration_options.cpp
 )
 target_include_directories(nbv_station_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -40,7 +40,8 @@ target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 nbv_test(registration_tests
   registration/test_voxel_hash.cpp
   registration/test_icp_simulated.cpp
-  registration/test_loop_closing.cpp)
+  registration/test_loop_closing.cpp
+  registration/test_real_data.cpp)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

@@ -8,6 +8,7 @@
 
 #include "cli_support.hpp"
 #include "commands/register_command.hpp"
+#include "commands/replay_command.hpp"
 #include "commands/scan_command.hpp"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
     std::function<int()> run;
     register_scan_command(app, run);
     register_register_command(app, run);
+    register_replay_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -8,3 +8,8 @@ target_include_directories(pcl_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS
 target_link_libraries(pcl_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
 # GCC 12 warns inside PCL's own registration templates (Eigen/SSE loads in PCL code, not ours).
 target_compile_options(pcl_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free)
+
+add_executable(real_data_peer_benchmarks real_data_peer_benchmarks.cpp)
+target_include_directories(real_data_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(real_data_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
+target_compile_options(real_data_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free)
