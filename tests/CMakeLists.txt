@@ -41,11 +41,13 @@ nbv_test(registration_tests
   registration/test_voxel_hash.cpp
   registration/test_icp_simulated.cpp
   registration/test_loop_closing.cpp
-  registration/test_real_data.cpp)
+  registration/test_real_data.cpp
+  registration/test_scan_map.cpp)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
-nbv_test(scan_files_tests drivers/test_scan_files.cpp)
+nbv_test(scan_files_tests drivers/test_scan_files.cpp drivers/test_recorded_scans.cpp
+  drivers/test_session_files.cpp)
 target_include_directories(scan_files_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(scan_files_tests PRIVATE ${PCL_LIBRARIES})
 

@@ -5,6 +5,7 @@
 #include "nbv/engine/math/angles.hpp"
 #include "nbv/engine/math/random.hpp"
 #include "nbv/engine/registration/loop_closing.hpp"
+#include "nbv/engine/registration/pose_graph.hpp"
 
 namespace nbv {
 namespace {
@@ -78,6 +79,64 @@ TEST(LoopClosing, ProductOfTheLoopBecomesTheIdentityAndTheErrorIsSpread) {
 TEST(LoopClosing, NeedsTwoPoses) {
     EXPECT_THROW(distribute_loop_error({Eigen::Isometry3d::Identity()}, Eigen::Isometry3d::Identity()),
                  std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
+
+namespace nbv {
+namespace {
+
+TEST(PoseGraph, ExactConstraintsGiveBackThePoses) {
+    Rng rng(4);
+    std::vector<Eigen::Isometry3d> truth;
+    for (int k = 0; k < 8; ++k) truth.push_back(random_pose(rng, 3, 1));
+    std::vector<PoseConstraint> constraints;
+    for (int k = 1; k < 8; ++k) {
+        PoseConstraint c;
+        c.a = k - 1, c.b = k, c.T_a_b = truth[k - 1].inverse() * truth[k];
+        c.information = isotropic_information(0.01, 0.01);
+        constraints.push_back(c);
+    }
+    std::vector<Eigen::Isometry3d> start = truth;
+    for (int k = 1; k < 8; ++k) start[k] = random_pose(rng, 0.05, 0.05) * truth[k];
+    const PoseGraphResult r = optimise_pose_graph(start, constraints);
+    ASSERT_TRUE(r.converged) << r.message;
+    EXPECT_TRUE(r.T_map_scan[0].isApprox(truth[0], 1e-12));  // held fixed
+    for (int k = 1; k < 8; ++k) EXPECT_TRUE(r.T_map_scan[k].isApprox(truth[k], 1e-6)) << k;
+    for (const auto& c : constraints) {
+        EXPECT_LT(constraint_error(c, r.T_map_scan[c.a], r.T_map_scan[c.b]).norm(), 1e-6);
+    }
+}
+
+TEST(PoseGraph, ALoopIsSharedByInformation) {
+    // A chain of 4 with a loop constraint that disagrees by 10 cm: a constraint 100 times more
+    // certain takes a hundredth of the share of the others.
+    std::vector<Eigen::Isometry3d> poses(4, Eigen::Isometry3d::Identity());
+    for (int k = 0; k < 4; ++k) poses[k].translation().x() = k;
+    std::vector<PoseConstraint> c;
+    for (int k = 1; k < 4; ++k) {
+        PoseConstraint e;
+        e.a = k - 1, e.b = k, e.T_a_b = poses[k - 1].inverse() * poses[k];
+        e.information = isotropic_information(k == 2 ? 0.001 : 0.01, 0.01);
+        c.push_back(e);
+    }
+    PoseConstraint loop;
+    loop.a = 0, loop.b = 3, loop.T_a_b.translation() = Eigen::Vector3d(3.1, 0, 0);
+    loop.information = isotropic_information(0.01, 0.01);
+    c.push_back(loop);
+    PoseGraphParams params;
+    params.information_floor = 0;
+    const PoseGraphResult r = optimise_pose_graph(poses, c, params);
+    ASSERT_TRUE(r.converged);
+    const double step1 = r.T_map_scan[1].translation().x() - 0.0;
+    const double step2 = r.T_map_scan[2].translation().x() - r.T_map_scan[1].translation().x();
+    const double step3 = r.T_map_scan[3].translation().x() - r.T_map_scan[2].translation().x();
+    EXPECT_NEAR(step1 - 1.0, step3 - 1.0, 1e-5);   // equal weights, equal shares
+    // The shares go with the variances: 1e-6 against 1e-4.
+    EXPECT_NEAR((step2 - 1.0) / (step1 - 1.0), 0.01, 1e-3);
+    EXPECT_NEAR(r.T_map_scan[3].translation().x(), 3.0 + 0.1 * 2 / 3, 1e-3);
+    EXPECT_THROW(optimise_pose_graph(poses, {PoseConstraint{0, 7}}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,191 @@
+// Readers of recorded scans (3DTK, PCD, PLY) on the real data in ../shared/data, with PCL's own
+// readers as the oracle, and their errors on bad files.
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <fstream>
+
+#include "nbv/drivers/io/recorded_scans.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv::drivers {
+namespace {
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+// The message of the FileError `read` throws ("" when it does not throw).
+template <typename Read>
+std::string error_of(Read&& read) {
+    try {
+        read();
+    } catch (const FileError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(RecordedScans, ThreeDtkPointsAndPosesAreConvertedToOurFrame) {
+    // A 3DTK point 1 m forward, 2 m right, 0.5 m up is (1, -2, 0.5) in ours.
+    EXPECT_TRUE(point_from_3dtk({200, 50, 100}).isApprox(Eigen::Vector3f(1, -2, 0.5)));
+    // A 3DTK rotation about its y (up) axis by +90 deg turns forward (z) into x (right):
+    // ours turns +x (forward) into -y (right), a rotation about +z by -90 deg.
+    const Eigen::Isometry3d T = pose_from_3dtk({100, 0, 0}, {0, 90, 0});
+    EXPECT_TRUE((T.linear() * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
+    EXPECT_TRUE(T.translation().isApprox(Eigen::Vector3d(0, -1, 0)));
+    EXPECT_NEAR(T.linear().determinant(), 1.0, 1e-12);
+    // Consistency: transforming a converted point by the converted pose is converting the point
+    // transformed in 3DTK's frame.
+    const Eigen::Vector3d t(12, -30, 150), euler(1.4, -0.9, 20);
+    const Eigen::Vector3d p(30, 40, 500);
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(euler.x() * M_PI / 180, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(euler.y() * M_PI / 180, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(euler.z() * M_PI / 180, Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+    const Eigen::Vector3f expected = point_from_3dtk(R * p + t);
+    const Eigen::Vector3f got = (pose_from_3dtk(t, euler) * point_from_3dtk(p).cast<double>()).cast<float>();
+    EXPECT_TRUE(got.isApprox(expected, 1e-5f));
+}
+
+TEST(RecordedScans, ThreeDtkCorridorReadsWithItsPoseAndDropsInvalidRanges) {
+    const auto dir = testing::shared_data_dir() / "3dtk_corridor";
+    const RecordedScan scan = read_recorded_scan(dir / "scan001.3d", RecordedFormat::ThreeDtk);
+    EXPECT_EQ(scan.name, "scan001");
+    EXPECT_EQ(scan.points.size() + scan.dropped, 81360u);
+    EXPECT_GT(scan.dropped, 2000u);  // ~10 cm no-returns and the 32.76 m clip values
+    for (const auto& p : scan.points) {
+        ASSERT_GE(p.norm(), 0.2f);
+        ASSERT_LE(p.norm(), 30.0f);
+    }
+    ASSERT_TRUE(scan.T_map_scan.has_value());
+    // About 1.57 m down the corridor (its x in ours), a little below a degree or so turned.
+    EXPECT_NEAR(scan.T_map_scan->translation().x(), 1.569, 1e-3);
+    EXPECT_NEAR(scan.T_map_scan->translation().y(), 0.031, 1e-3);
+    EXPECT_NEAR(scan.T_map_scan->translation().z(), -0.075, 1e-3);
+    const auto files = list_recorded_scans(dir, RecordedFormat::ThreeDtk);
+    ASSERT_EQ(files.size(), 3u);
+    EXPECT_EQ(files[2].filename(), "scan002.3d");
+}
+
+TEST(RecordedScans, PcdAsciiAndCompressedMatchPcl) {
+    const auto data = testing::shared_data_dir();
+    for (const auto& path : {data / "pcl_bunny" / "bun0.pcd", data / "pcl_room" / "room_scan1.pcd"}) {
+        SCOPED_TRACE(path.string());
+        const RecordedScan ours = read_pcd(path);
+        pcl::PointCloud<pcl::PointXYZ> theirs;
+        ASSERT_EQ(pcl::io::loadPCDFile(path.string(), theirs), 0);
+        ASSERT_EQ(ours.points.size(), theirs.size());
+        for (std::size_t i = 0; i < theirs.size(); i += 97) {
+            ASSERT_EQ(ours.points[i].x(), theirs[i].x);
+            ASSERT_EQ(ours.points[i].y(), theirs[i].y);
+            ASSERT_EQ(ours.points[i].z(), theirs[i].z);
+        }
+    }
+    EXPECT_EQ(read_pcd(data / "pcl_bunny" / "bun0.pcd").normals.size(), 397u);
+    EXPECT_TRUE(read_pcd(data / "pcl_bunny" / "bun4.pcd").normals.empty());
+}
+
+TEST(RecordedScans, OurPlyAndPcdReadBackWithRemissionAndColor) {
+    ScanMesh m;
+    m.vertices = {{1, 2, 3}, {4, 5, 6}};
+    m.normals = {{0, 0, 1}, {1, 0, 0}};
+    m.remission = {0.25f, 0.75f};
+    m.colors = {{255, 0, 10}, {1, 2, 3}};
+    const auto dir = testing::temp_dir("recorded_roundtrip");
+    for (const char* name : {"a.ply", "a.pcd"}) {
+        SCOPED_TRACE(name);
+        write_scan(dir / name, m, Eigen::Isometry3d::Identity());
+        const RecordedScan s = std::string(name) == "a.ply" ? read_ply(dir / name) : read_pcd(dir / name);
+        ASSERT_EQ(s.points.size(), 2u);
+        EXPECT_TRUE(s.points[1].isApprox(Eigen::Vector3f(4, 5, 6)));
+        ASSERT_EQ(s.normals.size(), 2u);
+        EXPECT_TRUE(s.normals[1].isApprox(Eigen::Vector3f(1, 0, 0)));
+        ASSERT_EQ(s.remission.size(), 2u);
+        EXPECT_FLOAT_EQ(s.remission[0], 0.25f);
+        ASSERT_EQ(s.colors.size(), 2u);
+        EXPECT_EQ(s.colors[0], (Rgb8{255, 0, 10}));
+    }
+    write_text(dir / "ascii.ply",
+               "ply\nformat ascii 1.0\ncomment two points\nelement vertex 2\nproperty float x\n"
+               "property float y\nproperty float z\nproperty uchar intensity\nend_header\n"
+               "1 2 3 255\n4 5 6 51\n");
+    const RecordedScan a = read_ply(dir / "ascii.ply");
+    ASSERT_EQ(a.points.size(), 2u);
+    EXPECT_FLOAT_EQ(a.remission[1], 0.2f);  // scaled by the largest value
+}
+
+TEST(RecordedScans, BadFilesNameTheFileAndLine) {
+    const auto dir = testing::temp_dir("recorded_bad");
+    const std::string pcd_header =
+        "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n"
+        "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+    struct Case {
+        const char* file;
+        std::string content;
+        const char* expected;  // a part of the message
+    };
+    const std::vector<Case> cases = {
+        {"empty.pcd", "", "empty.pcd: the file is empty"},
+        {"truncated.pcd", pcd_header + "1 2 3\n4 5 6\n", "truncated.pcd:13: truncated: 2 of 3 points"},
+        {"nan.pcd", pcd_header + "1 2 3\nnan 5 6\n7 8 9\n", "nan.pcd:13: point 1 has a NaN"},
+        {"word.pcd", pcd_header + "1 2 3\n4 x 6\n7 8 9\n", "word.pcd:13: not a number: 'x'"},
+        {"columns.pcd", pcd_header + "1 2 3\n4 5\n7 8 9\n", "columns.pcd:13: expected 3 values, found 2"},
+        {"header.pcd", "hello\n", "header.pcd:1: not a PCD file"},
+        {"nodata.pcd", "VERSION 0.7\nFIELDS x y z\n", "nodata.pcd:2: truncated header: no DATA line"},
+        {"short.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 5\nPOINTS 5\nDATA binary\nabc",
+         "short.pcd:7: truncated binary data"},
+        {"noxyz.pcd", "VERSION 0.7\nFIELDS a\nSIZE 4\nTYPE F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1\n",
+         "noxyz.pcd:7: no x y z fields"},
+        {"ply.ply", "PLY\n", "ply.ply:1: not a PLY file"},
+        {"big.ply", "ply\nformat binary_big_endian 1.0\nend_header\n", "big.ply:2: unsupported PLY format"},
+        {"short.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                      "property float z\nend_header\n1 2 3\n",
+         "short.ply:8: truncated: 1 of 2 vertices"},
+        {"nan.3d", "100 0 0\n0 nan 50\n", "nan.3d:2: NaN or infinite coordinate"},
+        {"word.3d", "100 0 0\n1 2 three\n", "word.3d:2: expected 3 numbers"},
+        {"empty.3d", "\n\n", "empty.3d:2: no valid points"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        write_text(dir / c.file, c.content);
+        const std::filesystem::path path = dir / c.file;
+        const std::string ext = path.extension().string();
+        const RecordedFormat format = ext == ".3d"   ? RecordedFormat::ThreeDtk
+                                      : ext == ".pcd" ? RecordedFormat::Pcd
+                                                      : RecordedFormat::Ply;
+        const std::string message = error_of([&] { read_recorded_scan(path, format); });
+        EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    }
+    // A pose file with one line only.
+    write_text(dir / "scan000.3d", "100 0 0\n");
+    write_text(dir / "scan000.pose", "0 0 0\n");
+    EXPECT_NE(error_of([&] { read_3dtk_scan(dir / "scan000.3d"); }).find("scan000.pose:1: truncated"),
+              std::string::npos);
+    // The extension must match the format.
+    EXPECT_NE(error_of([&] { read_recorded_scan(dir / "ply.ply", RecordedFormat::Pcd); })
+                  .find("wrong format for the extension"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { list_recorded_scans(dir / "nowhere", RecordedFormat::Pcd); }).find("not a directory"),
+              std::string::npos);
+    EXPECT_THROW(recorded_format_from_name("las"), FileError);
+}
+
+TEST(RecordedScans, CorruptCompressedDataIsAnError) {
+    const auto room = testing::shared_data_dir() / "pcl_room" / "room_scan2.pcd";
+    std::string bytes = testing::read_file(room);
+    const std::size_t data = bytes.find("DATA binary_compressed\n") + 23;
+    const auto dir = testing::temp_dir("recorded_lzf");
+    write_text(dir / "cut.pcd", bytes.substr(0, data + 1000));
+    EXPECT_NE(error_of([&] { read_pcd(dir / "cut.pcd"); }).find("cut.pcd:11: truncated compressed data"),
+              std::string::npos);
+    for (std::size_t i = data + 8; i < data + 4000; i += 7) bytes[i] = static_cast<char>(0xE0);
+    write_text(dir / "corrupt.pcd", bytes);
+    EXPECT_NE(error_of([&] { read_pcd(dir / "corrupt.pcd"); }).find("corrupt compressed data"),
+              std::string::npos);
+}
+
+}  // namespace
+}  // namespace nbv::drivers

@@ -1,0 +1,58 @@
+// poses.json: written, read back, and refused with a clear message when malformed.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "nbv/drivers/io/session_files.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv::drivers {
+namespace {
+
+TEST(SessionFiles, PosesRoundTripRowMajor) {
+    const auto dir = testing::temp_dir("session_poses");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(1.5, -2, 0.85);
+    write_poses_json(dir / "poses.json", {{"scan000", Eigen::Isometry3d::Identity(), true, ""},
+                                          {"scan001", T, false, "too little overlap"}});
+    const auto poses = read_poses_json(dir / "poses.json");
+    ASSERT_EQ(poses.size(), 2u);
+    EXPECT_EQ(poses[1].name, "scan001");
+    EXPECT_TRUE(poses[1].T_map_scan.isApprox(T, 1e-12));
+    EXPECT_FALSE(poses[1].registered);
+    EXPECT_EQ(poses[1].failure, "too little overlap");
+    // Row-major: the translation is entries 3, 7 and 11.
+    const std::string text = testing::read_file(dir / "poses.json");
+    EXPECT_NE(text.find("\"T_map_scan\""), std::string::npos);
+    EXPECT_NE(text.find("1.5,\n"), std::string::npos);
+}
+
+TEST(SessionFiles, MalformedPosesAreRefusedWithTheReason) {
+    const auto dir = testing::temp_dir("session_bad");
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"{\n  \"scans\": [\n  {\"name\": \"a\",,}\n]}", "poses.json:3: not valid JSON"},
+        {"[]", "a \"scans\" array"},
+        {"{\"scans\": [{\"T_map_scan\": []}]}", "scans[0]: no \"name\""},
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1, 2]}]}", "16 numbers"},
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,1,1]}]}",
+         "last row"},
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]}",
+         "not a rotation"},
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1,0,0,\"x\", 0,1,0,0, 0,0,1,0, 0,0,0,1]}]}",
+         "entry 3 is not a finite number"},
+    };
+    for (const auto& [content, expected] : cases) {
+        SCOPED_TRACE(content);
+        std::ofstream(dir / "poses.json") << content;
+        try {
+            read_poses_json(dir / "poses.json");
+            ADD_FAILURE() << "accepted";
+        } catch (const FileError& e) {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        }
+    }
+}
+
+}  // namespace
+}  // namespace nbv::drivers

@@ -1,0 +1,144 @@
+// The ScanMap on simulated images: registration against the model, loop closing by SLERP and by
+// the pose graph on the same loop, and the model following pose changes.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/drivers/world/world_loader.hpp"
+#include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/registration/map_loop_closing.hpp"
+#include "nbv/engine/registration/scan_map.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+double rotation_deg(const Eigen::Isometry3d& T) {
+    return rad_to_deg(Eigen::AngleAxisd(T.linear()).angle());
+}
+
+struct Ring {
+    std::vector<SurfelCloud> clouds;
+    std::vector<Eigen::Isometry3d> odometry, truth;
+};
+
+// Six images at one place in room B, 60 deg apart, turned by a base with three times the
+// default drift (a FastRoomScan ring).
+const Ring& ring() {
+    static const Ring r = [] {
+        Ring ring;
+        const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+        const RobotDescription robot;
+        drivers::SimulationConfig config;
+        config.seed = 77;
+        config.base.turn_noise = 0.03;
+        drivers::SimulatedRobot sim(world, {9.0, 4.0, 0.2}, robot, config);
+        for (int k = 0; k < 6; ++k) {
+            if (k > 0 && !sim.base().rotate(deg_to_rad(60)).completed) throw std::runtime_error("blocked");
+            const ProcessedScan scan =
+                process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+            ring.clouds.push_back(surfels_from_mesh(scan.mesh));
+            ring.odometry.push_back(sim.base().odometry().to_isometry() * robot.T_robot_scanner);
+            ring.truth.push_back(sim.true_pose().to_isometry() * robot.T_robot_scanner);
+        }
+        return ring;
+    }();
+    return r;
+}
+
+ScanMap map_of_ring(const ScanMapParams& params) {
+    const Ring& r = ring();
+    ScanMap map(params);
+    for (int k = 0; k < 6; ++k) {
+        const Eigen::Isometry3d guess =
+            k == 0 ? r.odometry[0]
+                   : map.scan(k - 1).T_map_scan * r.odometry[k - 1].inverse() * r.odometry[k];
+        map.add_scan("ring" + std::to_string(k), r.clouds[k], guess);
+    }
+    return map;
+}
+
+// Worst error of the poses relative to the first image, against the truth.
+std::pair<double, double> worst_error(const std::vector<Eigen::Isometry3d>& poses) {
+    const Ring& r = ring();
+    double t = 0, rot = 0;
+    for (std::size_t k = 1; k < poses.size(); ++k) {
+        const Eigen::Isometry3d e = (r.truth[0].inverse() * r.truth[k]).inverse() *
+                                    (poses[0].inverse() * poses[k]);
+        t = std::max(t, e.translation().norm()), rot = std::max(rot, rotation_deg(e));
+    }
+    return {t, rot};
+}
+
+TEST(ScanMap, ImagesRegisterAgainstTheOverlappingModel) {
+    const ScanMap map = map_of_ring({});
+    for (int k = 1; k < 6; ++k) {
+        ASSERT_TRUE(map.scan(k).registered) << map.scan(k).failure;
+        EXPECT_EQ(map.scan(k).model_images.size(), static_cast<std::size_t>(k));  // all before it
+    }
+    EXPECT_EQ(map.constraints().size(), 5u);
+    const auto [t, r] = worst_error(map.poses());
+    const auto [t_odo, r_odo] = worst_error(ring().odometry);
+    std::printf("ring against the model: worst error %.4f m %.3f deg (odometry %.4f m %.3f deg)\n",
+                t, r, t_odo, r_odo);
+    EXPECT_LT(t, 0.01);
+    EXPECT_LT(r, 0.2);
+    EXPECT_GT(r_odo, 1.0);  // there was drift to correct
+}
+
+TEST(ScanMap, SlerpAndPoseGraphCloseTheSameLoop) {
+    // Each image registered against the one before only, so that the ring leaves a loop error.
+    ScanMapParams chain;
+    chain.max_model_images = 1;
+    const ScanMap chained = map_of_ring(chain);
+    const auto [t0, r0] = worst_error(chained.poses());
+    for (const auto method : {LoopClosingMethod::Slerp, LoopClosingMethod::PoseGraph}) {
+        ScanMap map = chained;
+        const std::uint64_t revision = map.revision();
+        const LoopClosure loop = close_loop(map, 0, 5, method);
+        ASSERT_TRUE(loop.closed) << loop.failure;
+        EXPECT_GT(map.revision(), revision);
+        const auto [t, r] = worst_error(map.poses());
+        std::printf("%s: loop error %.4f m %.3f deg -> %.5f m %.4f deg; worst pose error %.4f m "
+                    "%.3f deg (chained %.4f m %.3f deg)\n",
+                    method == LoopClosingMethod::Slerp ? "slerp" : "pose graph",
+                    loop.error_before.translation().norm(), rotation_deg(loop.error_before),
+                    loop.error_after.translation().norm(), rotation_deg(loop.error_after), t, r,
+                    t0, r0);
+        EXPECT_LT(loop.error_after.translation().norm(), 0.01);
+        EXPECT_LT(rotation_deg(loop.error_after), 0.2);
+        EXPECT_LT(t, 0.01);
+        EXPECT_LT(r, 0.2);
+        EXPECT_TRUE(map.scan(0).T_map_scan.isApprox(chained.scan(0).T_map_scan, 1e-9));
+    }
+}
+
+TEST(ScanMap, TheModelFollowsPoseChanges) {
+    ScanMap map = map_of_ring({});
+    const SurfelCloud before = map.model();
+    EXPECT_GT(before.size(), 1000u);
+    std::vector<Eigen::Isometry3d> poses = map.poses();
+    Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
+    shift.translation() = Eigen::Vector3d(1.0, -2.0, 0.0);
+    for (auto& T : poses) T = shift * T;
+    const std::uint64_t revision = map.revision();
+    map.set_poses(poses);
+    EXPECT_EQ(map.revision(), revision + 1);
+    const SurfelCloud& after = map.model();
+    ASSERT_EQ(after.size(), before.size());
+    Eigen::Vector3d mean_before = Eigen::Vector3d::Zero(), mean_after = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < before.size(); ++i) {
+        mean_before += before.points[i].cast<double>() * before.weight[i];
+        mean_after += after.points[i].cast<double>() * after.weight[i];
+    }
+    EXPECT_TRUE(((mean_after - mean_before) / mean_before.norm()).allFinite());
+    double w = 0;
+    for (float x : before.weight) w += x;
+    EXPECT_TRUE(((mean_after - mean_before) / w).isApprox(shift.translation(), 1e-3));
+    EXPECT_THROW(map.set_poses({}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
