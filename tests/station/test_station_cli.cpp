@@ -6,25 +6,13 @@
 #include <cstdio>
 #include <fstream>
 
+#include "station_runner.hpp"
 #include "test_worlds.hpp"
 
 namespace {
 
-struct CliRun {
-    int exit_code = -1;
-    std::string output;  ///< stdout and stderr
-};
-
-CliRun station(const std::string& args) {
-    const std::string command = std::string(NBV_STATION_EXE) + " " + args + " 2>&1";
-    CliRun run;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    std::array<char, 4096> buffer{};
-    while (std::fgets(buffer.data(), buffer.size(), pipe)) run.output += buffer.data();
-    const int status = ::pclose(pipe);
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return run;
-}
+using nbv::testing::CliRun;
+using nbv::testing::station;
 
 class StationCli : public ::testing::Test {
 protected:
