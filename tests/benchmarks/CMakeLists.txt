@@ -13,3 +13,12 @@ add_executable(real_data_peer_benchmarks real_data_peer_benchmarks.cpp)
 target_include_directories(real_data_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(real_data_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
 target_compile_options(real_data_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free)
+
+# Open3D is an optional peer: benchmark-only, built where libopen3d-dev is installed.
+find_package(Open3D QUIET)
+if(Open3D_FOUND)
+  add_executable(open3d_peer_benchmarks open3d_peer_benchmarks.cpp)
+  target_link_libraries(open3d_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support Open3D::Open3D)
+else()
+  message(STATUS "Open3D not found: open3d_peer_benchmarks is not built (apt install libopen3d-dev)")
+endif()

@@ -17,6 +17,7 @@
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/registration/icp.hpp"
+#include "registration_pair.hpp"
 #include "test_worlds.hpp"
 
 namespace {
@@ -93,31 +94,8 @@ BENCHMARK(BM_Pcl_FastBilateralFilter)->Unit(benchmark::kMillisecond);
 
 // --- Registration: a simulated pair 0.3 m / 10 deg apart in room A, 1 cm noise. ---
 
-struct Pair {
-    ScanMesh target, source;
-    Eigen::Isometry3d truth;  ///< T_target_source
-};
-const Pair& pair() {
-    static const Pair p = [] {
-        const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
-        const RobotDescription robot;
-        auto take = [&](const Pose2& pose) {
-            drivers::SimulatedRobot sim(world, pose, robot);
-            return process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh;
-        };
-        const Pose2 a{2.0, 3.3, 0.5}, b{2.3, 3.3, 0.5 + deg_to_rad(10)};
-        const Eigen::Isometry3d T_a = a.to_isometry() * robot.T_robot_scanner;
-        const Eigen::Isometry3d T_b = b.to_isometry() * robot.T_robot_scanner;
-        return Pair{take(a), take(b), T_a.inverse() * T_b};
-    }();
-    return p;
-}
-
-void report_error(benchmark::State& state, const Eigen::Isometry3d& estimate) {
-    const Eigen::Isometry3d e = pair().truth.inverse() * estimate;
-    state.counters["err_cm"] = 100 * e.translation().norm();
-    state.counters["err_deg"] = rad_to_deg(Eigen::AngleAxisd(e.linear()).angle());
-}
+using benchmarks::pair;
+using benchmarks::report_error;
 
 // End to end from the triangulated images (normals come from the grid with the mesh).
 void BM_Ours_Icp(benchmark::State& state) {

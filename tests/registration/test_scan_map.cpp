@@ -127,16 +127,18 @@ TEST(ScanMap, TheModelFollowsPoseChanges) {
     map.set_poses(poses);
     EXPECT_EQ(map.revision(), revision + 1);
     const SurfelCloud& after = map.model();
-    ASSERT_EQ(after.size(), before.size());
-    Eigen::Vector3d mean_before = Eigen::Vector3d::Zero(), mean_after = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < before.size(); ++i) {
-        mean_before += before.points[i].cast<double>() * before.weight[i];
-        mean_after += after.points[i].cast<double>() * after.weight[i];
-    }
-    EXPECT_TRUE(((mean_after - mean_before) / mean_before.norm()).allFinite());
-    double w = 0;
-    for (float x : before.weight) w += x;
-    EXPECT_TRUE(((mean_after - mean_before) / w).isApprox(shift.translation(), 1e-3));
+    // The same surfels moved (a few may fall into other voxels by rounding at cell borders).
+    EXPECT_NEAR(static_cast<double>(after.size()), static_cast<double>(before.size()), 1e-3 * before.size());
+    const auto weighted_mean = [](const SurfelCloud& c) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        double w = 0;
+        for (std::size_t i = 0; i < c.size(); ++i) sum += c.points[i].cast<double>() * c.weight[i], w += c.weight[i];
+        return std::pair<Eigen::Vector3d, double>(sum / w, w);
+    };
+    const auto [mean_before, w_before] = weighted_mean(before);
+    const auto [mean_after, w_after] = weighted_mean(after);
+    EXPECT_NEAR(w_after, w_before, 1e-6 * w_before);
+    EXPECT_TRUE((mean_after - mean_before).isApprox(shift.translation(), 1e-4));
     EXPECT_THROW(map.set_poses({}), std::invalid_argument);
 }
 

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nbv/engine/math/parallel.hpp"
+
 namespace nbv {
 namespace {
 
@@ -15,32 +17,42 @@ struct LinearSystem {
     Matrix6d unweighted_H = Matrix6d::Zero();
     double sum_sq = 0.0;
     int pairs = 0;
+
+    void add(const LinearSystem& o) {
+        H += o.H, g += o.g, unweighted_H += o.unweighted_H, sum_sq += o.sum_sq, pairs += o.pairs;
+    }
 };
 
-// One pass of pairing and linearisation at a level.
-LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
-                       const std::vector<Eigen::Vector3f>& gradients, const SurfelCloud& source,
-                       const Eigen::Isometry3d& T, double radius, double kernel_scale,
-                       const IcpParams& params) {
+constexpr int kChunks = 8;  // fixed, so that sums do not depend on the thread count
+
+// Pairing and linearisation of the source surfels [begin, end) at a level. The target is sorted
+// by the hash's cells, so a cell's surfels are contiguous.
+LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
+                             const std::vector<Eigen::Vector3f>& gradients,
+                             const SurfelCloud& source, const Eigen::Isometry3d& T, double radius,
+                             double kernel_scale, const IcpParams& params, std::size_t begin,
+                             std::size_t end) {
     LinearSystem sys;
     const Eigen::Isometry3f Tf = T.cast<float>();
     const float radius_sq = static_cast<float>(radius * radius);
     const float min_cos = static_cast<float>(std::cos(params.max_normal_angle_rad));
     const float lr = static_cast<float>(params.lambda_remission_m2);
     const float lc = static_cast<float>(params.lambda_color_m2);
-    for (std::size_t i = 0; i < source.size(); ++i) {
+    const bool plane = params.metric == IcpMetric::PointToPlane;
+    for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3f p = Tf * source.points[i];
         const Eigen::Vector3f np = Tf.linear() * source.normals[i];
         int best = -1;
         float best_cost = std::numeric_limits<float>::max();
-        const bool plane = params.metric == IcpMetric::PointToPlane;
-        hash.for_each_near(p, [&](std::uint32_t j) {
-            const float d_sq = (target.points[j] - p).squaredNorm();
-            if (d_sq > radius_sq || (plane && target.normals[j].dot(np) < min_cos)) return;
-            const float dr = source.remission[i] - target.remission[j];
-            float cost = d_sq + lr * dr * dr;
-            if (lc > 0) cost += lc * (source.color[i] - target.color[j]).squaredNorm();
-            if (cost < best_cost) best_cost = cost, best = static_cast<int>(j);
+        hash.for_each_range_near(p, [&](std::uint32_t first, std::uint32_t last) {
+            for (std::uint32_t j = first; j < last; ++j) {
+                const float d_sq = (target.points[j] - p).squaredNorm();
+                if (d_sq > radius_sq || (plane && target.normals[j].dot(np) < min_cos)) continue;
+                const float dr = source.remission[i] - target.remission[j];
+                float cost = d_sq + lr * dr * dr;
+                if (lc > 0) cost += lc * (source.color[i] - target.color[j]).squaredNorm();
+                if (cost < best_cost) best_cost = cost, best = static_cast<int>(j);
+            }
         });
         if (best < 0) continue;
         const Eigen::Vector3d q = target.points[best].cast<double>();
@@ -86,6 +98,20 @@ LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
     return sys;
 }
 
+// One pass of pairing and linearisation at a level, over all source surfels.
+LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
+                       const std::vector<Eigen::Vector3f>& gradients, const SurfelCloud& source,
+                       const Eigen::Isometry3d& T, double radius, double kernel_scale,
+                       const IcpParams& params) {
+    LinearSystem parts[kChunks];
+    parallel_chunks(source.size(), kChunks, params.threads, [&](int c, std::size_t b, std::size_t e) {
+        parts[c] = linearise_range(target, hash, gradients, source, T, radius, kernel_scale, params, b, e);
+    });
+    LinearSystem sys;
+    for (const LinearSystem& part : parts) sys.add(part);
+    return sys;
+}
+
 Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
     Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
     const Eigen::Vector3d w = delta.head<3>();
@@ -97,10 +123,11 @@ Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
 
 // Least-squares remission gradient of each surfel in its tangent plane, from its neighbours.
 std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const VoxelHash& hash,
-                                                 double radius) {
+                                                 double radius, int threads) {
     std::vector<Eigen::Vector3f> gradients(cloud.size(), Eigen::Vector3f::Zero());
     const float radius_sq = static_cast<float>(radius * radius);
-    for (std::size_t j = 0; j < cloud.size(); ++j) {
+    parallel_chunks(cloud.size(), kChunks, threads, [&](int, std::size_t begin, std::size_t end) {
+    for (std::size_t j = begin; j < end; ++j) {
         const Eigen::Vector3f& q = cloud.points[j];
         const Eigen::Vector3f& n = cloud.normals[j];
         const Eigen::Matrix3f P = Eigen::Matrix3f::Identity() - n * n.transpose();
@@ -118,6 +145,7 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
         A += n * n.transpose() * A.trace() + Eigen::Matrix3f::Identity() * 1e-6f;
         gradients[j] = P * A.ldlt().solve(b);
     }
+    });
     return gradients;
 }
 
@@ -142,12 +170,17 @@ Matrix6d scale_free_information(const Matrix6d& H, const SurfelCloud& source,
     return S * A.transpose() * H * A * S;
 }
 
+double search_factor(const IcpParams& p, std::size_t level) {
+    return level == 0 ? p.search_radius_factor : p.refine_search_radius_factor;
+}
+
 void validate(const IcpParams& p) {
     if (p.voxel_sizes_m.empty()) throw std::invalid_argument("icp: voxel_sizes_m is empty");
     for (double v : p.voxel_sizes_m) {
         if (!(v > 0)) throw std::invalid_argument("icp: voxel sizes must be positive");
     }
-    if (!(p.search_radius_factor > 0) || p.max_iterations_per_level < 1) {
+    if (!(p.search_radius_factor > 0) || !(p.refine_search_radius_factor > 0) ||
+        p.max_iterations_per_level < 1) {
         throw std::invalid_argument("icp: search_radius_factor and iterations must be positive");
     }
 }
@@ -157,12 +190,25 @@ void validate(const IcpParams& p) {
 RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& params) {
     validate(params);
     RegistrationTarget target;
-    for (double voxel : params.voxel_sizes_m) {
-        target.levels.push_back(voxel_downsample(cloud, voxel));
-        target.hashes.emplace_back(target.levels.back().points, voxel * params.search_radius_factor);
+    const std::vector<SurfelCloud> pyramid = prepare_source(cloud, params);
+    for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) {
+        const double voxel = params.voxel_sizes_m[level];
+        const SurfelCloud& averaged = pyramid[level];
+        const VoxelHash unordered(averaged.points, voxel * search_factor(params, level));
+        // Sorted by the hash's cells, so that a cell's surfels lie together in memory.
+        SurfelCloud sorted;
+        sorted.reserve(averaged.size());
+        for (std::uint32_t i : unordered.order()) {
+            sorted.push_back(averaged.points[i], averaged.normals[i], averaged.remission[i],
+                             averaged.color[i], averaged.weight[i]);
+        }
+        target.levels.push_back(std::move(sorted));
+        target.hashes.emplace_back(target.levels.back().points, unordered.cell_m());
+        if (!target.hashes.back().is_identity_order()) throw std::logic_error("icp: target not in cell order");
         target.remission_gradients.push_back(
             params.remission_residual_weight > 0
-                ? remission_gradients(target.levels.back(), target.hashes.back(), 2.0 * voxel)
+                ? remission_gradients(target.levels.back(), target.hashes.back(), 2.0 * voxel,
+                                      params.threads)
                 : std::vector<Eigen::Vector3f>(target.levels.back().size(), Eigen::Vector3f::Zero()));
     }
     return target;
@@ -170,8 +216,18 @@ RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& par
 
 std::vector<SurfelCloud> prepare_source(const SurfelCloud& cloud, const IcpParams& params) {
     validate(params);
-    std::vector<SurfelCloud> levels;
-    for (double voxel : params.voxel_sizes_m) levels.push_back(voxel_downsample(cloud, voxel));
+    // Each level from the next finer one where the grids nest (a coarser voxel an integer
+    // multiple of the finer one): the weighted means of the means are the means of the points.
+    const std::size_t n = params.voxel_sizes_m.size();
+    std::vector<SurfelCloud> levels(n);
+    for (std::size_t k = n; k-- > 0;) {
+        const double voxel = params.voxel_sizes_m[k];
+        const bool nests = k + 1 < n && [&] {
+            const double ratio = voxel / params.voxel_sizes_m[k + 1];
+            return ratio > 1.5 && std::abs(ratio - std::round(ratio)) < 1e-9;
+        }();
+        levels[k] = voxel_downsample(nests ? levels[k + 1] : cloud, voxel);
+    }
     return levels;
 }
 
@@ -192,7 +248,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     LinearSystem last;
     for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) {
         const double voxel = params.voxel_sizes_m[level];
-        const double radius = voxel * params.search_radius_factor;
+        const double radius = voxel * search_factor(params, level);
         bool converged = false;
         for (int it = 0; it < params.max_iterations_per_level; ++it) {
             last = linearise(target.levels[level], target.hashes[level],

@@ -1,46 +1,57 @@
 #include "nbv/engine/registration/voxel_hash.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 
 namespace nbv {
 
-Eigen::Vector3i voxel_cell(const Eigen::Vector3f& p, double cell_m) {
-    return (p.cast<double>() / cell_m).array().floor().cast<int>();
-}
-
-// 21 bits per axis, offset so that negative cells map to distinct keys.
-std::uint64_t voxel_key(const Eigen::Vector3i& c) {
-    constexpr std::int64_t offset = 1 << 20;
-    const auto part = [](int v) {
-        return static_cast<std::uint64_t>((static_cast<std::int64_t>(v) + offset) & 0x1FFFFF);
-    };
-    return (part(c.x()) << 42) | (part(c.y()) << 21) | part(c.z());
-}
-
 std::vector<std::uint32_t> order_by_voxel(const std::vector<Eigen::Vector3f>& points, double cell_m,
                                           std::vector<std::uint64_t>& keys) {
     keys.resize(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) keys[i] = voxel_key(voxel_cell(points[i], cell_m));
+    // Sorting (key, index) pairs in place is cache-friendly, unlike indices compared by key.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs(points.size());
+    const double inv = 1.0 / cell_m;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Eigen::Vector3i c = (points[i].cast<double>() * inv).array().floor().cast<int>();
+        keys[i] = voxel_key(c);
+        pairs[i] = {keys[i], static_cast<std::uint32_t>(i)};
+    }
+    std::sort(pairs.begin(), pairs.end());
     std::vector<std::uint32_t> order(points.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-    });
+    for (std::size_t i = 0; i < pairs.size(); ++i) order[i] = pairs[i].second;
     return order;
 }
 
 VoxelHash::VoxelHash(const std::vector<Eigen::Vector3f>& points, double cell_m) : cell_m_(cell_m) {
     std::vector<std::uint64_t> keys;
     order_ = order_by_voxel(points, cell_m, keys);
-    cells_.reserve(points.size());
+    std::size_t cells = 0;
+    for (std::size_t k = 0; k < order_.size(); ++k) {
+        cells += k == 0 || keys[order_[k]] != keys[order_[k - 1]];
+    }
+    if (cells == 0) return;
+    const std::size_t size = std::bit_ceil(std::max<std::size_t>(2 * cells, 16));
+    slots_.assign(size, Slot{});
+    mask_ = size - 1;
+    shift_ = 64 - std::countr_zero(size);
     for (std::uint32_t k = 0; k < order_.size();) {
         std::uint32_t end = k;
-        while (end < order_.size() && keys[order_[end]] == keys[order_[k]]) ++end;
-        cells_.emplace(keys[order_[k]], std::make_pair(k, end));
+        const std::uint64_t key = keys[order_[k]];
+        while (end < order_.size() && keys[order_[end]] == key) ++end;
+        std::size_t i = slot_of(key);
+        while (slots_[i].key != kEmpty) i = (i + 1) & mask_;
+        slots_[i] = Slot{key, k, end};
         k = end;
     }
+}
+
+bool VoxelHash::is_identity_order() const {
+    for (std::size_t k = 0; k < order_.size(); ++k) {
+        if (order_[k] != k) return false;
+    }
+    return true;
 }
 
 }  // namespace nbv

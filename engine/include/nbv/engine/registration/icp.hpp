@@ -34,7 +34,9 @@ struct IcpParams {
     IcpMetric metric = IcpMetric::PointToPlane;
     /// Voxel sizes (m) of the pyramid, coarse to fine.
     std::vector<double> voxel_sizes_m = {0.4, 0.2, 0.1, 0.05};
-    double search_radius_factor = 2.5;   ///< pairs within this many voxels of the level
+    double search_radius_factor = 2.5;   ///< pairs within this many voxels at the coarsest level
+    /// ... and within this many at the finer levels, which start from the coarser solution.
+    double refine_search_radius_factor = 2.0;
     double max_normal_angle_rad = 0.8;   ///< about 45 deg between paired normals (point-to-plane)
     /// Cauchy kernel width in voxels of the level; 0 turns the robust kernel off.
     double kernel_scale_voxels = 0.5;
@@ -44,8 +46,9 @@ struct IcpParams {
     /// remission error of 0.05 counts like 1 cm. 0 turns the term off (geometry only).
     double remission_residual_weight = 0.04;
     int max_iterations_per_level = 40;
+    int threads = 0;  ///< 0: all cores; results do not depend on it
     double converged_translation_m = 1e-4;
-    double converged_rotation_rad = 1e-5;
+    double converged_rotation_rad = 1e-4;
     // Acceptance of the result at the finest level:
     /// Pairs closer than this count as inliers; 0: two voxels of the finest level.
     double inlier_distance_m = 0.0;
@@ -71,8 +74,8 @@ struct IcpResult {
 
 /// A cloud prepared for registration: its voxel pyramid and hashes, built once and reused.
 struct RegistrationTarget {
-    std::vector<SurfelCloud> levels;
-    std::vector<VoxelHash> hashes;  ///< cell = the level's search radius
+    std::vector<SurfelCloud> levels;  ///< each sorted by its hash's cells (contiguous cells)
+    std::vector<VoxelHash> hashes;    ///< cell = the level's search radius
     std::vector<std::vector<Eigen::Vector3f>> remission_gradients;  ///< per level, per surfel [1/m]
 };
 
