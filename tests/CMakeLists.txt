@@ -42,7 +42,8 @@ nbv_test(registration_tests
   registration/test_icp_simulated.cpp
   registration/test_loop_closing.cpp
   registration/test_real_data.cpp
-  registration/test_scan_map.cpp)
+  registration/test_scan_map.cpp
+  registration/test_ablation.cpp)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

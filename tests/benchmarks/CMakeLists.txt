@@ -12,7 +12,7 @@ target_compile_options(pcl_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-af
 add_executable(real_data_peer_benchmarks real_data_peer_benchmarks.cpp)
 target_include_directories(real_data_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(real_data_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
-target_compile_options(real_data_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free)
+target_compile_options(real_data_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free -Wno-maybe-uninitialized)
 
 # Open3D is an optional peer: benchmark-only, built where libopen3d-dev is installed.
 find_package(Open3D QUIET)

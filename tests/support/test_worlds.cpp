@@ -4,6 +4,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "nbv/engine/math/random.hpp"
+
 namespace nbv::testing {
 
 using V3 = Eigen::Vector3f;
@@ -19,6 +21,41 @@ drivers::WorldMesh box_room(float x, float y, float h) {
     m.add_quad({x, y, 0}, {x, y, h}, {0, y, h}, {0, y, 0}, 3, 1.0f);
     m.add_quad({0, y, 0}, {0, y, h}, {0, 0, h}, {0, 0, 0}, 4, 1.0f);
     m.add_quad({x, 0, 0}, {x, 0, h}, {x, y, h}, {x, y, 0}, 5, 1.0f);
+    return m;
+}
+
+drivers::WorldMesh repeated_corridor(float length, float period, std::uint64_t seed) {
+    drivers::WorldMesh m;
+    m.materials = {{"floor_remission0.4", {0.4f, 0.4f, 0.4f}, {}, 0.4f},
+                   {"ceiling_remission0.8", {0.8f, 0.8f, 0.8f}, {}, 0.8f},
+                   {"pillar_remission0.6", {0.6f, 0.6f, 0.6f}, {}, 0.6f},
+                   {"dark_remission0.15", {0.15f, 0.15f, 0.15f}, {}, 0.15f},
+                   {"bright_remission0.9", {0.9f, 0.9f, 0.9f}, {}, 0.9f},
+                   {"red_remission0.5", {0.9f, 0.1f, 0.1f}, {}, 0.5f},
+                   {"green_remission0.5", {0.1f, 0.8f, 0.1f}, {}, 0.5f},
+                   {"blue_remission0.5", {0.1f, 0.2f, 0.9f}, {}, 0.5f}};
+    const float w = 2.2f, h = 2.6f;
+    m.add_quad({0, 0, 0}, {length, 0, 0}, {length, w, 0}, {0, w, 0}, 0, 1.0f);
+    m.add_quad({0, 0, h}, {0, w, h}, {length, w, h}, {length, 0, h}, 1, 1.0f);
+    Rng rng(seed);
+    // North wall (y = w), facing -y: a barcode of remission stripes.
+    for (float x = 0; x < length;) {
+        const float x1 = std::min(length, x + static_cast<float>(rng.uniform(0.1, 0.6)));
+        const std::uint32_t mat = rng.uniform() < 0.5 ? 3 : 4;
+        m.add_quad({x1, w, 0}, {x1, w, h}, {x, w, h}, {x, w, 0}, mat, 1.0f);
+        x = x1;
+    }
+    // South wall (y = 0), facing +y: stripes of colors with the same remission.
+    for (float x = 0; x < length;) {
+        const float x1 = std::min(length, x + static_cast<float>(rng.uniform(0.1, 0.6)));
+        const std::uint32_t mat = 5 + static_cast<std::uint32_t>(rng.uniform() * 2.999);
+        m.add_quad({x, 0, 0}, {x, 0, h}, {x1, 0, h}, {x1, 0, 0}, mat, 1.0f);
+        x = x1;
+    }
+    for (float x = period / 2; x < length; x += period) {
+        m.add_box({x - 0.15f, 0, 0}, {x + 0.15f, 0.3f, h}, 2, 1.0f);
+        m.add_box({x - 0.15f, w - 0.3f, 0}, {x + 0.15f, w, h}, 2, 1.0f);
+    }
     return m;
 }
 

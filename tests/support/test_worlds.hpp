@@ -11,6 +11,14 @@ namespace nbv::testing {
 /// (colors differ so camera tests can tell them apart).
 drivers::WorldMesh box_room(float size_x = 6.0f, float size_y = 5.0f, float height = 2.6f);
 
+/// A corridor along x, [0, length] x [0, 2.2] x [0, 2.6], whose geometry repeats: identical
+/// pillars (0.3 x 0.3 m) on both walls every `pillar_period_m`. The north wall carries a
+/// "barcode" of stripes of random widths with named remission 0.15 or 0.9 (unique along x, seen
+/// by the laser); the south wall stripes of random widths and colors of equal remission 0.5
+/// (seen only by the camera). Ends open (beyond the scanner's range for a long corridor).
+drivers::WorldMesh repeated_corridor(float length_m = 30.0f, float pillar_period_m = 1.0f,
+                                     std::uint64_t seed = 7);
+
 /// A fresh, empty folder under the system's temp folder.
 std::filesystem::path temp_dir(const std::string& name);
 

@@ -14,12 +14,14 @@ namespace {
 struct LinearSystem {
     Matrix6d H = Matrix6d::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-    Matrix6d unweighted_H = Matrix6d::Zero();
+    Matrix6d unweighted_H = Matrix6d::Zero();  ///< geometry, without kernel weights
+    Matrix6d remission_H = Matrix6d::Zero();    ///< the remission term's, weighted, no kernel
     double sum_sq = 0.0;
     int pairs = 0;
 
     void add(const LinearSystem& o) {
-        H += o.H, g += o.g, unweighted_H += o.unweighted_H, sum_sq += o.sum_sq, pairs += o.pairs;
+        H += o.H, g += o.g, unweighted_H += o.unweighted_H, remission_H += o.remission_H;
+        sum_sq += o.sum_sq, pairs += o.pairs;
     }
 };
 
@@ -92,6 +94,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
             const double uc = e / 0.1;
             const double wc = params.remission_residual_weight * source.weight[i] / (1.0 + uc * uc);
             sys.H += wc * Jc * Jc.transpose();
+            sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
             sys.g += wc * e * Jc;
         }
     }
@@ -282,7 +285,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
 
     std::ostringstream why;
     const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(
-        scale_free_information(last.unweighted_H / std::max(1, last.pairs), source.back(),
+        scale_free_information((last.unweighted_H + last.remission_H) / std::max(1, last.pairs),
+                               source.back(),
                                result.T_target_source));
     if (!finest_converged) {
         why << "did not converge in " << params.max_iterations_per_level

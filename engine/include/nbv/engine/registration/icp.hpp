@@ -48,15 +48,17 @@ struct IcpParams {
     int max_iterations_per_level = 40;
     int threads = 0;  ///< 0: all cores; results do not depend on it
     double converged_translation_m = 1e-4;
-    double converged_rotation_rad = 1e-4;
+    double converged_rotation_rad = 1e-5;
     // Acceptance of the result at the finest level:
     /// Pairs closer than this count as inliers; 0: two voxels of the finest level.
     double inlier_distance_m = 0.0;
     double min_overlap = 0.25;       ///< share of source surfels with a close partner
     double max_rms_m = 0.03;         ///< point-to-plane RMS of those pairs
-    /// Smallest eigenvalue of the information per pair, about the source's centroid, with
-    /// rotations measured as displacements at the cloud's RMS radius (scale-free).
-    double min_information = 1e-3;
+    /// Smallest eigenvalue of the information per pair (geometry plus the remission term),
+    /// about the source's centroid, with rotations measured as displacements at the cloud's RMS
+    /// radius (scale-free). Measured: a plain simulated corridor without remission 0.009-0.017,
+    /// with remission ~0.1; rooms 0.06-0.17; the real 3DTK corridor 0.043.
+    double min_information = 0.03;
 };
 
 struct IcpResult {
