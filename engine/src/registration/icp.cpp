@@ -32,8 +32,8 @@ constexpr int kChunks = 8;  // fixed, so that sums do not depend on the thread c
 LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
                              const std::vector<Eigen::Vector3f>& gradients,
                              const SurfelCloud& source, const Eigen::Isometry3d& T, double radius,
-                             double kernel_scale, const IcpParams& params, std::size_t begin,
-                             std::size_t end) {
+                             double kernel_scale, const IcpParams& params, bool evaluate,
+                             std::size_t begin, std::size_t end) {
     LinearSystem sys;
     const Eigen::Isometry3f Tf = T.cast<float>();
     const float radius_sq = static_cast<float>(radius * radius);
@@ -41,13 +41,22 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
     const float lr = static_cast<float>(params.lambda_remission_m2);
     const float lc = static_cast<float>(params.lambda_color_m2);
     const bool plane = params.metric == IcpMetric::PointToPlane;
+    VoxelHash::Range cached[27];
+    int cached_count = -1;
+    Eigen::Vector3i cached_cell = Eigen::Vector3i::Zero();
     for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3f p = Tf * source.points[i];
         const Eigen::Vector3f np = Tf.linear() * source.normals[i];
         int best = -1;
         float best_cost = std::numeric_limits<float>::max();
-        hash.for_each_range_near(p, [&](std::uint32_t first, std::uint32_t last) {
-            for (std::uint32_t j = first; j < last; ++j) {
+        // Neighbouring source surfels mostly fall into the same cell: keep its 27 ranges.
+        const Eigen::Vector3i cell = voxel_cell(p, hash.cell_m());
+        if (cell != cached_cell || cached_count < 0) {
+            cached_cell = cell;
+            cached_count = hash.ranges_near(cell, cached);
+        }
+        for (int k = 0; k < cached_count; ++k) {
+            for (std::uint32_t j = cached[k].begin; j < cached[k].end; ++j) {
                 const float d_sq = (target.points[j] - p).squaredNorm();
                 if (d_sq > radius_sq || (plane && target.normals[j].dot(np) < min_cos)) continue;
                 const float dr = source.remission[i] - target.remission[j];
@@ -55,7 +64,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
                 if (lc > 0) cost += lc * (source.color[i] - target.color[j]).squaredNorm();
                 if (cost < best_cost) best_cost = cost, best = static_cast<int>(j);
             }
-        });
+        }
         if (best < 0) continue;
         const Eigen::Vector3d q = target.points[best].cast<double>();
         const Eigen::Vector3d pd = p.cast<double>();
@@ -71,8 +80,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
             const double w = source.weight[i] / (1.0 + u * u);
             sys.H += w * J.transpose() * J;
             sys.g += w * J.transpose() * r;
-            sys.unweighted_H += J.transpose() * J;
-            sys.sum_sq += r.squaredNorm();
+            if (evaluate) sys.unweighted_H += J.transpose() * J, sys.sum_sq += r.squaredNorm();
             continue;
         }
         const Eigen::Vector3d n = target.normals[best].cast<double>();
@@ -83,8 +91,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
         const double w = source.weight[i] / (1.0 + u * u);  // Cauchy
         sys.H += w * J * J.transpose();
         sys.g += w * r * J;
-        sys.unweighted_H += J * J.transpose();
-        sys.sum_sq += r * r;
+        if (evaluate) sys.unweighted_H += J * J.transpose(), sys.sum_sq += r * r;
         if (params.remission_residual_weight > 0) {
             // Remission predicted at p from the target's tangent-plane gradient.
             const Eigen::Vector3d d = gradients[best].cast<double>();
@@ -94,7 +101,9 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
             const double uc = e / 0.1;
             const double wc = params.remission_residual_weight * source.weight[i] / (1.0 + uc * uc);
             sys.H += wc * Jc * Jc.transpose();
-            sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
+            if (evaluate) {
+                sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
+            }
             sys.g += wc * e * Jc;
         }
     }
@@ -105,10 +114,11 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
 LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
                        const std::vector<Eigen::Vector3f>& gradients, const SurfelCloud& source,
                        const Eigen::Isometry3d& T, double radius, double kernel_scale,
-                       const IcpParams& params) {
+                       const IcpParams& params, bool evaluate = false) {
     LinearSystem parts[kChunks];
     parallel_chunks(source.size(), kChunks, params.threads, [&](int c, std::size_t b, std::size_t e) {
-        parts[c] = linearise_range(target, hash, gradients, source, T, radius, kernel_scale, params, b, e);
+        parts[c] = linearise_range(target, hash, gradients, source, T, radius, kernel_scale, params,
+                                   evaluate, b, e);
     });
     LinearSystem sys;
     for (const LinearSystem& part : parts) sys.add(part);
@@ -130,6 +140,9 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
     std::vector<Eigen::Vector3f> gradients(cloud.size(), Eigen::Vector3f::Zero());
     const float radius_sq = static_cast<float>(radius * radius);
     parallel_chunks(cloud.size(), kChunks, threads, [&](int, std::size_t begin, std::size_t end) {
+    VoxelHash::Range cached[27];
+    int cached_count = -1;
+    Eigen::Vector3i cached_cell = Eigen::Vector3i::Zero();
     for (std::size_t j = begin; j < end; ++j) {
         const Eigen::Vector3f& q = cloud.points[j];
         const Eigen::Vector3f& n = cloud.normals[j];
@@ -137,13 +150,21 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
         Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
         Eigen::Vector3f b = Eigen::Vector3f::Zero();
         int count = 0;
-        hash.for_each_near(q, [&](std::uint32_t k) {
-            if (k == j || (cloud.points[k] - q).squaredNorm() > radius_sq) return;
-            const Eigen::Vector3f o = P * (cloud.points[k] - q);
-            A += o * o.transpose();
-            b += o * (cloud.remission[k] - cloud.remission[j]);
-            ++count;
-        });
+        // The cloud is sorted by the hash's cells: consecutive surfels share their 27 ranges.
+        const Eigen::Vector3i cell = voxel_cell(q, hash.cell_m());
+        if (cell != cached_cell || cached_count < 0) {
+            cached_cell = cell;
+            cached_count = hash.ranges_near(cell, cached);
+        }
+        for (int r = 0; r < cached_count; ++r) {
+            for (std::uint32_t k = cached[r].begin; k < cached[r].end; ++k) {
+                if (k == j || (cloud.points[k] - q).squaredNorm() > radius_sq) continue;
+                const Eigen::Vector3f o = P * (cloud.points[k] - q);
+                A += o * o.transpose();
+                b += o * (cloud.remission[k] - cloud.remission[j]);
+                ++count;
+            }
+        }
         if (count < 3) continue;
         A += n * n.transpose() * A.trace() + Eigen::Matrix3f::Identity() * 1e-6f;
         gradients[j] = P * A.ldlt().solve(b);
@@ -276,7 +297,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     const double inlier_m = params.inlier_distance_m > 0 ? params.inlier_distance_m : 2.0 * fine;
     last = linearise(target.levels.back(), target.hashes.back(), target.remission_gradients.back(),
                      source.back(),
-                     result.T_target_source, inlier_m, params.kernel_scale_voxels * fine, params);
+                     result.T_target_source, inlier_m, params.kernel_scale_voxels * fine, params,
+                     /*evaluate=*/true);
     result.inliers = last.pairs;
     result.overlap = static_cast<double>(last.pairs) / source.back().size();
     result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;

@@ -59,6 +59,26 @@ public:
         }
     }
 
+    /// Ranges (begin, end) of positions in order() of the non-empty cells among the 27 around
+    /// `cell`; returns how many were written to `out`. Callers that query many points of one
+    /// cell can keep the answer.
+    struct Range {
+        std::uint32_t begin, end;
+    };
+    int ranges_near(const Eigen::Vector3i& cell, Range (&out)[27]) const {
+        int n = 0;
+        if (slots_.empty()) return 0;
+        for (int dx = -1; dx <= 1; ++dx) {
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dz = -1; dz <= 1; ++dz) {
+                    const Slot* s = find(voxel_key(cell + Eigen::Vector3i(dx, dy, dz)));
+                    if (s) out[n++] = {s->begin, s->end};
+                }
+            }
+        }
+        return n;
+    }
+
 private:
     struct Slot {
         std::uint64_t key = kEmpty;
