@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(acquisition_benchmarks acquisition_benchmarks.cpp)
 target_link_libraries(acquisition_benchmarks PRIVATE benchmark::benchmark nbv_test_support)
 
-find_package(PCL 1.13 REQUIRED COMPONENTS common filters surface registration)
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters surface registration features io search)
 add_executable(pcl_peer_benchmarks pcl_peer_benchmarks.cpp)
 target_include_directories(pcl_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})

@@ -3,7 +3,9 @@
 // surveyed truth: each benchmark reports the share of overlapping source points within 5 cm of
 // the target surface and its distance to our result (agreement between independent methods).
 #include <benchmark/benchmark.h>
+#include <pcl/features/normal_3d.h>
 #include <pcl/filters/approximate_voxel_grid.h>
+#include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -121,6 +123,45 @@ void BM_Room_PclIcp(benchmark::State& state) {
     report(state, T);
 }
 BENCHMARK(BM_Room_PclIcp)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// Reading a 112k-point binary_compressed PCD file: ours against PCL's reader.
+void BM_ReadPcdCompressed_Ours(benchmark::State& state) {
+    const auto path = testing::shared_data_dir() / "pcl_room" / "room_scan1.pcd";
+    for (auto _ : state) benchmark::DoNotOptimize(drivers::read_pcd(path));
+}
+BENCHMARK(BM_ReadPcdCompressed_Ours)->Unit(benchmark::kMillisecond);
+
+void BM_ReadPcdCompressed_Pcl(benchmark::State& state) {
+    const auto path = testing::shared_data_dir() / "pcl_room" / "room_scan1.pcd";
+    for (auto _ : state) {
+        pcl::PointCloud<pcl::PointXYZ> cloud;
+        pcl::io::loadPCDFile(path.string(), cloud);
+        benchmark::DoNotOptimize(cloud);
+    }
+}
+BENCHMARK(BM_ReadPcdCompressed_Pcl)->Unit(benchmark::kMillisecond);
+
+// Normals of a 112k-point cloud without a grid: ours (cell moments, 0.15 m) against PCL's
+// NormalEstimation with a KD-tree radius search of 0.15 m.
+void BM_Normals_Ours(benchmark::State& state) {
+    const RoomPair& p = room();
+    for (auto _ : state) benchmark::DoNotOptimize(estimate_normals(p.target.points, Eigen::Vector3f::Zero()));
+}
+BENCHMARK(BM_Normals_Ours)->Unit(benchmark::kMillisecond);
+
+void BM_Normals_Pcl(benchmark::State& state) {
+    const auto cloud = to_pcl(room().target.points);
+    for (auto _ : state) {
+        pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+        ne.setInputCloud(cloud);
+        ne.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+        ne.setRadiusSearch(0.15);
+        pcl::PointCloud<pcl::Normal> normals;
+        ne.compute(normals);
+        benchmark::DoNotOptimize(normals);
+    }
+}
+BENCHMARK(BM_Normals_Pcl)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
