@@ -23,9 +23,13 @@ std::shared_ptr<open3d::geometry::PointCloud> cloud_of(const ScanMesh& mesh) {
     return cloud;
 }
 
+enum class Method { PointToPlane, Colored };
+
 // Arg: voxel size in cm (0: full resolution). Normals within 2 voxels (10 cm at full
 // resolution), at most 30 neighbours; pairs within 0.3 m, at most 50 iterations.
-void BM_Open3d_PointToPlane(benchmark::State& state) {
+template <Method method>
+void BM_Open3d(benchmark::State& state) {
+    namespace reg = open3d::pipelines::registration;
     pair();
     const double voxel = state.range(0) / 100.0;
     const auto target0 = cloud_of(pair().target), source0 = cloud_of(pair().source);
@@ -36,48 +40,24 @@ void BM_Open3d_PointToPlane(benchmark::State& state) {
         const double radius = voxel > 0 ? 2 * voxel : 0.1;
         target->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(radius, 30));
         source->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(radius, 30));
-        const auto result = open3d::pipelines::registration::RegistrationICP(
-            *source, *target, 0.3, Eigen::Matrix4d::Identity(),
-            open3d::pipelines::registration::TransformationEstimationPointToPlane(),
-            open3d::pipelines::registration::ICPConvergenceCriteria(1e-6, 1e-6, 50));
+        const reg::ICPConvergenceCriteria criteria(1e-6, 1e-6, 50);
+        const auto result =
+            method == Method::PointToPlane
+                ? reg::RegistrationICP(*source, *target, 0.3, Eigen::Matrix4d::Identity(),
+                                       reg::TransformationEstimationPointToPlane(), criteria)
+                : reg::RegistrationColoredICP(*source, *target, 0.3, Eigen::Matrix4d::Identity(),
+                                              reg::TransformationEstimationForColoredICP(), criteria);
         estimate.matrix() = result.transformation_;
     }
     report_error(state, estimate);
 }
+void BM_Open3d_PointToPlane(benchmark::State& state) { BM_Open3d<Method::PointToPlane>(state); }
+void BM_Open3d_ColoredIcp(benchmark::State& state) { BM_Open3d<Method::Colored>(state); }
 BENCHMARK(BM_Open3d_PointToPlane)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond);
-
-void BM_Open3d_ColoredIcp(benchmark::State& state) {
-    pair();
-    const double voxel = state.range(0) / 100.0;
-    const auto target0 = cloud_of(pair().target), source0 = cloud_of(pair().source);
-    Eigen::Isometry3d estimate;
-    for (auto _ : state) {
-        auto target = voxel > 0 ? target0->VoxelDownSample(voxel) : target0;
-        auto source = voxel > 0 ? source0->VoxelDownSample(voxel) : source0;
-        const double radius = voxel > 0 ? 2 * voxel : 0.1;
-        target->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(radius, 30));
-        source->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(radius, 30));
-        const auto result = open3d::pipelines::registration::RegistrationColoredICP(
-            *source, *target, 0.3, Eigen::Matrix4d::Identity(),
-            open3d::pipelines::registration::TransformationEstimationForColoredICP(),
-            open3d::pipelines::registration::ICPConvergenceCriteria(1e-6, 1e-6, 50));
-        estimate.matrix() = result.transformation_;
-    }
-    report_error(state, estimate);
-}
 BENCHMARK(BM_Open3d_ColoredIcp)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // Ours on the same pair, in the same run, for the ratio.
-void BM_Ours_Icp(benchmark::State& state) {
-    pair();
-    Eigen::Isometry3d estimate;
-    for (auto _ : state) {
-        const IcpResult r = register_icp(surfels_from_mesh(pair().target),
-                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity());
-        estimate = r.T_target_source;
-    }
-    report_error(state, estimate);
-}
+void BM_Ours_Icp(benchmark::State& state) { benchmarks::run_ours_icp(state); }
 BENCHMARK(BM_Ours_Icp)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -98,16 +98,7 @@ using benchmarks::pair;
 using benchmarks::report_error;
 
 // End to end from the triangulated images (normals come from the grid with the mesh).
-void BM_Ours_Icp(benchmark::State& state) {
-    pair();  // simulate the pair before the clock runs
-    Eigen::Isometry3d estimate;
-    for (auto _ : state) {
-        const IcpResult r = register_icp(surfels_from_mesh(pair().target),
-                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity());
-        estimate = r.T_target_source;
-    }
-    report_error(state, estimate);
-}
+void BM_Ours_Icp(benchmark::State& state) { benchmarks::run_ours_icp(state); }
 BENCHMARK(BM_Ours_Icp)->Unit(benchmark::kMillisecond);
 
 pcl::PointCloud<pcl::PointNormal>::Ptr pcl_cloud(const ScanMesh& mesh, double voxel_m) {

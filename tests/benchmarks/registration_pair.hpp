@@ -8,6 +8,7 @@
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/registration/icp.hpp"
 #include "test_worlds.hpp"
 
 namespace nbv::benchmarks {
@@ -37,6 +38,18 @@ inline void report_error(benchmark::State& state, const Eigen::Isometry3d& estim
     const Eigen::Isometry3d e = pair().truth.inverse() * estimate;
     state.counters["err_cm"] = 100 * e.translation().norm();
     state.counters["err_deg"] = rad_to_deg(Eigen::AngleAxisd(e.linear()).angle());
+}
+
+/// Ours end to end from the triangulated images (normals come from the grid with the mesh).
+inline void run_ours_icp(benchmark::State& state) {
+    pair();  // simulate the pair before the clock runs
+    Eigen::Isometry3d estimate;
+    for (auto _ : state) {
+        const IcpResult r = register_icp(surfels_from_mesh(pair().target),
+                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity());
+        estimate = r.T_target_source;
+    }
+    report_error(state, estimate);
 }
 
 }  // namespace nbv::benchmarks

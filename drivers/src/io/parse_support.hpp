@@ -56,6 +56,25 @@ inline long integer(const std::string& token, const std::filesystem::path& path,
     return v;
 }
 
+/// Reads `text` line by line from byte `pos`; `line` is the number of the line last read.
+struct LineReader {
+    const std::string& text;
+    std::size_t pos = 0;
+    std::size_t line = 0;
+
+    /// The next line without its end ('\n' or "\r\n"); false at the end of the text.
+    bool next(std::string& out) {
+        if (pos >= text.size()) return false;
+        std::size_t stop = text.find('\n', pos);
+        if (stop == std::string::npos) stop = text.size();
+        out.assign(text, pos, stop - pos);
+        if (!out.empty() && out.back() == '\r') out.pop_back();
+        pos = stop + 1;
+        ++line;
+        return true;
+    }
+};
+
 /// Splits text into lines (without '\r'), numbered from 1 by position in the vector.
 inline std::vector<std::string> lines_of(const std::string& text, std::size_t begin = 0,
                                          std::size_t end = std::string::npos) {

@@ -21,14 +21,9 @@ struct PcdHeader {
 PcdHeader parse_header(const std::string& text, const std::filesystem::path& path) {
     PcdHeader h;
     std::vector<std::string> names, sizes, types, counts;
-    std::size_t start = 0, line = 0;
-    while (start < text.size()) {
-        std::size_t stop = text.find('\n', start);
-        if (stop == std::string::npos) stop = text.size();
-        ++line;
-        std::string l = text.substr(start, stop - start);
-        start = stop + 1;
-        if (!l.empty() && l.back() == '\r') l.pop_back();
+    parse::LineReader reader{text};
+    std::size_t& line = reader.line;
+    for (std::string l; reader.next(l);) {
         if (l.empty() || l[0] == '#') continue;
         auto words = parse::split_words(l);
         if (words.empty()) continue;
@@ -64,7 +59,7 @@ PcdHeader parse_header(const std::string& text, const std::filesystem::path& pat
             if (words.size() != 1) throw parse::error_at(path, line, "DATA needs one word");
             h.data = words[0];
             h.data_line = line;
-            h.data_offset = std::min(start, text.size());
+            h.data_offset = std::min(reader.pos, text.size());
             break;
         } else {
             throw parse::error_at(path, line, "unknown PCD header key '" + key + "'");
@@ -140,14 +135,12 @@ RecordedScan read_pcd(const std::filesystem::path& path) {
     const std::size_t point_size = table.point_size();
     const bool organised = h.height > 1;
     if (h.data == "ascii") {
-        std::size_t start = h.data_offset, line = h.data_line, row = 0;
+        parse::LineReader reader{text, h.data_offset, h.data_line};
+        const std::size_t& line = reader.line;
+        std::size_t row = 0;
         std::vector<double> values(table.values_per_point());
-        while (start < text.size() && row < n) {
-            std::size_t stop = text.find('\n', start);
-            if (stop == std::string::npos) stop = text.size();
-            ++line;
-            const auto words = parse::split_words(text.substr(start, stop - start));
-            start = stop + 1;
+        for (std::string l; row < n && reader.next(l);) {
+            const auto words = parse::split_words(l);
             if (words.empty()) continue;
             if (words.size() != values.size()) {
                 throw parse::error_at(path, line, "expected " + std::to_string(values.size()) +

@@ -35,14 +35,10 @@ RecordedScan read_ply(const std::filesystem::path& path) {
     const std::string text = parse::read_all(path);
     std::vector<PlyElement> elements;
     std::string format;
-    std::size_t start = 0, line = 0, data_offset = std::string::npos;
-    while (start < text.size()) {
-        std::size_t stop = text.find('\n', start);
-        if (stop == std::string::npos) stop = text.size();
-        ++line;
-        std::string l = text.substr(start, stop - start);
-        start = stop + 1;
-        if (!l.empty() && l.back() == '\r') l.pop_back();
+    std::size_t data_offset = std::string::npos;
+    parse::LineReader reader{text};
+    std::size_t& line = reader.line;
+    for (std::string l; reader.next(l);) {
         const auto w = parse::split_words(l);
         if (line == 1) {
             if (w.size() != 1 || w[0] != "ply") throw parse::error_at(path, 1, "not a PLY file (no 'ply' line)");
@@ -77,7 +73,7 @@ RecordedScan read_ply(const std::filesystem::path& path) {
                            : e.properties.back().offset + e.properties.back().size;
             e.properties.push_back(f);
         } else if (w[0] == "end_header") {
-            data_offset = std::min(start, text.size());
+            data_offset = std::min(reader.pos, text.size());
             break;
         } else {
             throw parse::error_at(path, line, "unknown PLY header line '" + w[0] + "'");
@@ -107,15 +103,12 @@ RecordedScan read_ply(const std::filesystem::path& path) {
     FieldTable table(vertex->properties, vertex->count, path, vertex->line);
     if (format == "ascii") {
         std::size_t row = 0, skipped = 0;
-        std::size_t at = data_offset;
+        parse::LineReader data{text, data_offset, header_lines};
         line = header_lines;
         std::vector<double> values(table.values_per_point());
-        while (at < text.size() && row < vertex->count) {
-            std::size_t stop = text.find('\n', at);
-            if (stop == std::string::npos) stop = text.size();
-            ++line;
-            const auto w = parse::split_words(text.substr(at, stop - at));
-            at = stop + 1;
+        for (std::string l; row < vertex->count && data.next(l);) {
+            line = data.line;
+            const auto w = parse::split_words(l);
             if (w.empty()) continue;
             if (skipped < skip_lines) {
                 ++skipped;
