@@ -16,12 +16,13 @@ struct LinearSystem {
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     Matrix6d unweighted_H = Matrix6d::Zero();  ///< geometry, without kernel weights
     Matrix6d remission_H = Matrix6d::Zero();    ///< the remission term's, weighted, no kernel
+    double remission_sum_sq = 0.0;              ///< of the remission residuals
     double sum_sq = 0.0;
     int pairs = 0;
 
     void add(const LinearSystem& o) {
         H += o.H, g += o.g, unweighted_H += o.unweighted_H, remission_H += o.remission_H;
-        sum_sq += o.sum_sq, pairs += o.pairs;
+        sum_sq += o.sum_sq, pairs += o.pairs, remission_sum_sq += o.remission_sum_sq;
     }
 };
 
@@ -32,8 +33,9 @@ constexpr int kChunks = 8;  // fixed, so that sums do not depend on the thread c
 LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
                              const std::vector<Eigen::Vector3f>& gradients,
                              const SurfelCloud& source, const Eigen::Isometry3d& T, double radius,
-                             double kernel_scale, const IcpParams& params, bool evaluate,
-                             std::size_t begin, std::size_t end) {
+                             double kernel_scale, const IcpParams& params,
+                             double remission_weight, bool evaluate, std::size_t begin,
+                             std::size_t end) {
     LinearSystem sys;
     const Eigen::Isometry3f Tf = T.cast<float>();
     const float radius_sq = static_cast<float>(radius * radius);
@@ -92,16 +94,18 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
         sys.H += w * J * J.transpose();
         sys.g += w * r * J;
         if (evaluate) sys.unweighted_H += J * J.transpose(), sys.sum_sq += r * r;
-        if (params.remission_residual_weight > 0) {
+        if (remission_weight > 0) {
             // Remission predicted at p from the target's tangent-plane gradient.
             const Eigen::Vector3d d = gradients[best].cast<double>();
             const double e = source.remission[i] - target.remission[best] - d.dot(pd - q);
             Eigen::Matrix<double, 6, 1> Jc;
             Jc << d.cross(pd), -d;
             const double uc = e / 0.1;
-            const double wc = params.remission_residual_weight * source.weight[i] / (1.0 + uc * uc);
+            const double wc = remission_weight * source.weight[i] / (1.0 + uc * uc);
             sys.H += wc * Jc * Jc.transpose();
             if (evaluate) {
+                sys.remission_sum_sq += e * e;
+                // At the nominal weight: the information the remission holds, for the check.
                 sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
             }
             sys.g += wc * e * Jc;
@@ -114,11 +118,11 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
 LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
                        const std::vector<Eigen::Vector3f>& gradients, const SurfelCloud& source,
                        const Eigen::Isometry3d& T, double radius, double kernel_scale,
-                       const IcpParams& params, bool evaluate = false) {
+                       const IcpParams& params, double remission_weight, bool evaluate = false) {
     LinearSystem parts[kChunks];
     parallel_chunks(source.size(), kChunks, params.threads, [&](int c, std::size_t b, std::size_t e) {
         parts[c] = linearise_range(target, hash, gradients, source, T, radius, kernel_scale, params,
-                                   evaluate, b, e);
+                                   remission_weight, evaluate, b, e);
     });
     LinearSystem sys;
     for (const LinearSystem& part : parts) sys.add(part);
@@ -278,7 +282,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
             last = linearise(target.levels[level], target.hashes[level],
                              target.remission_gradients[level], source[level],
                              result.T_target_source, radius, params.kernel_scale_voxels * voxel,
-                             params);
+                             params, level + 1 < params.voxel_sizes_m.size()
+                                         ? params.remission_residual_weight
+                                         : params.finest_remission_residual_weight);
             ++result.iterations;
             if (last.pairs < 6) break;
             const Eigen::Matrix<double, 6, 1> delta = last.H.ldlt().solve(-last.g);
@@ -298,10 +304,11 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     last = linearise(target.levels.back(), target.hashes.back(), target.remission_gradients.back(),
                      source.back(),
                      result.T_target_source, inlier_m, params.kernel_scale_voxels * fine, params,
-                     /*evaluate=*/true);
+                     params.finest_remission_residual_weight, /*evaluate=*/true);
     result.inliers = last.pairs;
     result.overlap = static_cast<double>(last.pairs) / source.back().size();
     result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
+    result.remission_rms = last.pairs ? std::sqrt(last.remission_sum_sq / last.pairs) : 0.0;
     const double sigma_sq = std::max(result.rms_m * result.rms_m, 1e-8);
     result.information = last.unweighted_H / sigma_sq;
 

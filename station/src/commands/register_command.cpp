@@ -55,6 +55,7 @@ int run_register(const RegisterArguments& args) {
                                 {"inliers", r.inliers},
                                 {"overlap", r.overlap},
                                 {"rms_m", r.rms_m},
+                                {"remission_rms", r.remission_rms},
                                 {"time_s", seconds}};
     std::printf("%s\n", out.dump(2).c_str());
     if (!r.converged) spdlog::warn("registration failed: {}", r.failure);

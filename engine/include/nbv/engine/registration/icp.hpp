@@ -45,6 +45,10 @@ struct IcpParams {
     /// Weight of the remission residual against point-to-plane (m^2 per unit remission^2): a
     /// remission error of 0.05 counts like 1 cm. 0 turns the term off (geometry only).
     double remission_residual_weight = 0.04;
+    /// The same at the finest level. Measured trade-off: 0.01 there halves the bias the
+    /// remission's noise adds on a room pair (0.25 -> 0.09 mm, as PCL GICP), but lets one
+    /// corridor slide of the 100 simulated pairs converge and be accepted; 0.04 keeps it failing.
+    double finest_remission_residual_weight = 0.04;
     int max_iterations_per_level = 40;
     int threads = 0;  ///< 0: all cores; results do not depend on it
     double converged_translation_m = 1e-4;
@@ -69,6 +73,9 @@ struct IcpResult {
     int inliers = 0;               ///< pairs at the finest level
     double overlap = 0.0;          ///< inliers / source surfels at the finest level
     double rms_m = 0.0;
+    /// RMS of the remission residuals r_p - r_q - d_q . (T p - q) of those pairs (0 when the
+    /// remission term is off).
+    double remission_rms = 0.0;
     /// Information of (rotation [rad], translation [m]) at the solution: J^T J / rms^2 over the
     /// pairs, applied on the left (T = exp(delta) * T_target_source). Its inverse is a covariance.
     Matrix6d information = Matrix6d::Zero();
