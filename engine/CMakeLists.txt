@@ -21,6 +21,8 @@ add_library(nbv_engine
   src/registration/scan_map.cpp
   src/registration/pose_graph.cpp
   src/registration/map_loop_closing.cpp
+  src/planning/attributed_grid.cpp
+  src/planning/map_grid.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

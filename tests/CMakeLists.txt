@@ -45,6 +45,9 @@ nbv_test(registration_tests
   registration/test_scan_map.cpp
   registration/test_ablation.cpp)
 
+nbv_test(planning_tests
+  planning/test_attributed_grid.cpp)
+
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 nbv_test(scan_files_tests drivers/test_scan_files.cpp drivers/test_recorded_scans.cpp

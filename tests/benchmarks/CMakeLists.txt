@@ -22,3 +22,6 @@ if(Open3D_FOUND)
 else()
   message(STATUS "Open3D not found: open3d_peer_benchmarks is not built (apt install libopen3d-dev)")
 endif()
+
+add_executable(planning_benchmarks planning_benchmarks.cpp)
+target_link_libraries(planning_benchmarks PRIVATE benchmark::benchmark nbv_test_support)

@@ -1,0 +1,82 @@
+#pragma once
+// The paper's attributed 2D grid (section III.A): the registered points projected into square
+// cells on the floor plane. Direct attributes come from the points of each cell: isExplored (any
+// point fell into it), the minimum and maximum height, hasLowObstacle (points the platform would
+// hit) and hasHighObstacle (points above the platform, such as a table top or a door's lintel).
+// Indirect attributes follow from those: isWall (both obstacles), isGround (explored, no low
+// obstacle) and isNearObstacle (ground within the robot's radius plus a margin of a low
+// obstacle: where the robot's centre cannot go).
+//
+// Heights are measured from the floor (GridConfig::floor_z_m in the map frame, Z up).
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace nbv {
+
+struct GridConfig {
+    double cell_m = 0.05;
+    double floor_z_m = 0.0;               ///< the floor's height in the map frame
+    /// Points between these heights above the floor would hit the platform (low obstacles);
+    /// below the lower one they are floor.
+    double low_obstacle_min_m = 0.06;
+    double platform_height_m = 1.05;      ///< the robot's height, scanner included
+    /// Points above the platform and below this height are high obstacles; higher ones are the
+    /// ceiling, which is above every cell and tells nothing.
+    double high_obstacle_max_m = 2.4;
+    int min_points = 2;                   ///< points a cell needs for an obstacle (noise)
+    double robot_radius_m = 0.40;         ///< the footprint's radius
+    double near_obstacle_margin_m = 0.10; ///< kept free beyond the radius
+};
+
+struct GridCell {
+    std::uint16_t points = 0;         ///< isExplored when > 0
+    std::uint16_t low_points = 0;
+    std::uint16_t high_points = 0;
+    float min_height_m = 0.0f;        ///< above the floor, of all points (valid when explored)
+    float max_height_m = 0.0f;
+    // Indirect attributes (update_indirect()):
+    bool is_wall = false;
+    bool is_ground = false;
+    bool is_near_obstacle = false;
+};
+
+class AttributedGrid {
+public:
+    explicit AttributedGrid(GridConfig config = {});
+
+    const GridConfig& config() const { return config_; }
+    int cols() const { return cols_; }
+    int rows() const { return rows_; }
+    /// The map position of cell (0, 0)'s lower corner.
+    const Eigen::Vector2d& origin() const { return origin_; }
+
+    /// Projects points (map frame) into the grid, growing it where needed. Indirect attributes
+    /// are stale until update_indirect().
+    void add_points(const std::vector<Eigen::Vector3f>& points_map);
+    void add_points(const std::vector<Eigen::Vector3f>& points_scan, const Eigen::Isometry3d& T_map_scan);
+    void clear();
+    /// Recomputes isWall, isGround and isNearObstacle from the direct attributes.
+    void update_indirect();
+
+    bool contains(int col, int row) const { return col >= 0 && row >= 0 && col < cols_ && row < rows_; }
+    const GridCell& at(int col, int row) const { return cells_[static_cast<std::size_t>(row) * cols_ + col]; }
+    bool explored(int col, int row) const { return contains(col, row) && at(col, row).points > 0; }
+    bool has_low_obstacle(int col, int row) const;
+    bool has_high_obstacle(int col, int row) const;
+
+    /// The cell holding map position (x, y), if the grid covers it.
+    std::optional<Eigen::Vector2i> cell_of(const Eigen::Vector2d& xy) const;
+    Eigen::Vector2d cell_center(int col, int row) const;
+
+private:
+    void grow_to_cover(const Eigen::Vector2d& min_xy, const Eigen::Vector2d& max_xy);
+
+    GridConfig config_;
+    Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+    int cols_ = 0, rows_ = 0;
+    std::vector<GridCell> cells_;
+};
+
+}  // namespace nbv

@@ -1,0 +1,156 @@
+#include "nbv/engine/planning/attributed_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace nbv {
+namespace {
+
+constexpr double kGrowMargin_m = 4.0;  // grow by more than needed: fewer copies
+
+}  // namespace
+
+AttributedGrid::AttributedGrid(GridConfig config) : config_(config) {
+    if (!(config_.cell_m > 0) || !(config_.platform_height_m > config_.low_obstacle_min_m) ||
+        !(config_.high_obstacle_max_m > config_.platform_height_m) || config_.min_points < 1 ||
+        !(config_.robot_radius_m > 0) || config_.near_obstacle_margin_m < 0) {
+        throw std::invalid_argument(
+            "grid: need cell_m > 0, low_obstacle_min_m < platform_height_m < high_obstacle_max_m, "
+            "min_points >= 1, robot_radius_m > 0 and a margin >= 0");
+    }
+}
+
+void AttributedGrid::clear() {
+    cols_ = rows_ = 0;
+    cells_.clear();
+    origin_.setZero();
+}
+
+std::optional<Eigen::Vector2i> AttributedGrid::cell_of(const Eigen::Vector2d& xy) const {
+    const Eigen::Vector2d f = (xy - origin_) / config_.cell_m;
+    const Eigen::Vector2i c(static_cast<int>(std::floor(f.x())), static_cast<int>(std::floor(f.y())));
+    if (!contains(c.x(), c.y())) return std::nullopt;
+    return c;
+}
+
+Eigen::Vector2d AttributedGrid::cell_center(int col, int row) const {
+    return origin_ + (Eigen::Vector2d(col, row) + Eigen::Vector2d::Constant(0.5)) * config_.cell_m;
+}
+
+bool AttributedGrid::has_low_obstacle(int col, int row) const {
+    return contains(col, row) && at(col, row).low_points >= config_.min_points;
+}
+
+bool AttributedGrid::has_high_obstacle(int col, int row) const {
+    return contains(col, row) && at(col, row).high_points >= config_.min_points;
+}
+
+void AttributedGrid::grow_to_cover(const Eigen::Vector2d& min_xy, const Eigen::Vector2d& max_xy) {
+    const double c = config_.cell_m;
+    const Eigen::Vector2d have_min = origin_;
+    const Eigen::Vector2d have_max = origin_ + Eigen::Vector2d(cols_, rows_) * c;
+    if (cols_ > 0 && (min_xy.array() >= have_min.array()).all() &&
+        (max_xy.array() < have_max.array()).all()) {
+        return;
+    }
+    // The new extent on whole cells of the old lattice, so that cells keep their places.
+    Eigen::Vector2d new_min = cols_ > 0 ? have_min : min_xy;
+    Eigen::Vector2d new_max = cols_ > 0 ? have_max : max_xy;
+    for (int k = 0; k < 2; ++k) {
+        if (min_xy[k] < new_min[k]) {
+            new_min[k] -= std::ceil((new_min[k] - min_xy[k] + kGrowMargin_m) / c) * c;
+        }
+        if (max_xy[k] >= new_max[k]) new_max[k] = max_xy[k] + kGrowMargin_m;
+    }
+    if (cols_ == 0) {
+        new_min = (new_min / c).array().floor() * c;
+        new_min.array() -= kGrowMargin_m;
+    }
+    const int new_cols = static_cast<int>(std::ceil((new_max.x() - new_min.x()) / c)) + 1;
+    const int new_rows = static_cast<int>(std::ceil((new_max.y() - new_min.y()) / c)) + 1;
+    const int shift_c = static_cast<int>(std::lround((origin_.x() - new_min.x()) / c));
+    const int shift_r = static_cast<int>(std::lround((origin_.y() - new_min.y()) / c));
+    std::vector<GridCell> cells(static_cast<std::size_t>(new_cols) * new_rows);
+    for (int r = 0; r < rows_; ++r) {
+        std::copy_n(&cells_[static_cast<std::size_t>(r) * cols_], cols_,
+                    &cells[static_cast<std::size_t>(r + shift_r) * new_cols + shift_c]);
+    }
+    cells_ = std::move(cells);
+    origin_ = cols_ > 0 ? origin_ - Eigen::Vector2d(shift_c, shift_r) * c : new_min;
+    cols_ = new_cols, rows_ = new_rows;
+}
+
+void AttributedGrid::add_points(const std::vector<Eigen::Vector3f>& points) {
+    if (points.empty()) return;
+    Eigen::Vector2d lo = points[0].head<2>().cast<double>(), hi = lo;
+    for (const auto& p : points) {
+        lo = lo.cwiseMin(p.head<2>().cast<double>());
+        hi = hi.cwiseMax(p.head<2>().cast<double>());
+    }
+    grow_to_cover(lo, hi);
+    const double inv = 1.0 / config_.cell_m;
+    for (const auto& p : points) {
+        const int col = static_cast<int>(std::floor((p.x() - origin_.x()) * inv));
+        const int row = static_cast<int>(std::floor((p.y() - origin_.y()) * inv));
+        GridCell& cell = cells_[static_cast<std::size_t>(row) * cols_ + col];
+        const float h = static_cast<float>(p.z() - config_.floor_z_m);
+        if (cell.points == 0) {
+            cell.min_height_m = cell.max_height_m = h;
+        } else {
+            cell.min_height_m = std::min(cell.min_height_m, h);
+            cell.max_height_m = std::max(cell.max_height_m, h);
+        }
+        if (cell.points < UINT16_MAX) ++cell.points;
+        if (h >= config_.low_obstacle_min_m && h <= config_.platform_height_m) {
+            if (cell.low_points < UINT16_MAX) ++cell.low_points;
+        } else if (h > config_.platform_height_m && h <= config_.high_obstacle_max_m) {
+            if (cell.high_points < UINT16_MAX) ++cell.high_points;
+        }
+    }
+}
+
+void AttributedGrid::add_points(const std::vector<Eigen::Vector3f>& points_scan,
+                                const Eigen::Isometry3d& T_map_scan) {
+    const Eigen::Isometry3f T = T_map_scan.cast<float>();
+    std::vector<Eigen::Vector3f> moved;
+    moved.reserve(points_scan.size());
+    for (const auto& p : points_scan) moved.push_back(T * p);
+    add_points(moved);
+}
+
+void AttributedGrid::update_indirect() {
+    for (int r = 0; r < rows_; ++r) {
+        for (int c = 0; c < cols_; ++c) {
+            GridCell& cell = cells_[static_cast<std::size_t>(r) * cols_ + c];
+            const bool low = cell.low_points >= config_.min_points;
+            const bool high = cell.high_points >= config_.min_points;
+            cell.is_wall = low && high;
+            cell.is_ground = cell.points > 0 && !low;
+            cell.is_near_obstacle = false;
+        }
+    }
+    // Stamp a disc of the radius plus margin around every low obstacle.
+    const double reach = config_.robot_radius_m + config_.near_obstacle_margin_m;
+    const int k = static_cast<int>(std::ceil(reach / config_.cell_m));
+    const double reach_cells_sq = (reach / config_.cell_m) * (reach / config_.cell_m);
+    std::vector<std::pair<int, int>> disc;
+    for (int dr = -k; dr <= k; ++dr) {
+        for (int dc = -k; dc <= k; ++dc) {
+            if (dr * dr + dc * dc <= reach_cells_sq) disc.emplace_back(dc, dr);
+        }
+    }
+    for (int r = 0; r < rows_; ++r) {
+        for (int c = 0; c < cols_; ++c) {
+            if (at(c, r).low_points < config_.min_points) continue;
+            for (const auto& [dc, dr] : disc) {
+                const int cc = c + dc, rr = r + dr;
+                if (!contains(cc, rr)) continue;
+                GridCell& near = cells_[static_cast<std::size_t>(rr) * cols_ + cc];
+                if (near.is_ground) near.is_near_obstacle = true;
+            }
+        }
+    }
+}
+
+}  // namespace nbv

@@ -1,0 +1,137 @@
+// The attributed 2D grid: direct and indirect attributes on exact points, growth, and keeping
+// step with a scan map (incremental updates and the rebuild after a pose change).
+#include <gtest/gtest.h>
+
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/planning/map_grid.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+// Points on a regular lattice of `step` over the rectangle at height z.
+void fill(std::vector<Eigen::Vector3f>& out, float x0, float x1, float y0, float y1, float z,
+          float step = 0.02f) {
+    for (float x = x0; x <= x1; x += step) {
+        for (float y = y0; y <= y1; y += step) out.emplace_back(x, y, z);
+    }
+}
+
+TEST(AttributedGrid, DirectAndIndirectAttributes) {
+    std::vector<Eigen::Vector3f> points;
+    fill(points, 0.0f, 4.0f, 0.0f, 3.0f, 0.0f);                     // floor
+    fill(points, 0.0f, 4.0f, 0.0f, 3.0f, 2.6f, 0.025f);              // ceiling (ignored)
+    for (float z = 0; z <= 2.6f; z += 0.05f) fill(points, 3.9f, 3.95f, 0.0f, 3.0f, z);  // a wall
+    fill(points, 1.0f, 1.04f, 1.0f, 1.04f, 2.1f);                    // a lintel alone: high only
+    fill(points, 2.0f, 2.04f, 2.0f, 2.04f, 0.7f);                    // a low box top
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    const auto cell = [&](double x, double y) {
+        const auto c = grid.cell_of({x, y});
+        EXPECT_TRUE(c.has_value()) << x << "," << y;
+        return *c;
+    };
+    const Eigen::Vector2i floor = cell(0.5, 2.5), wall = cell(3.92, 1.5), lintel = cell(1.02, 1.02),
+                          box = cell(2.02, 2.02), near_wall = cell(3.5, 1.5), far = cell(3.2, 1.5);
+    EXPECT_TRUE(grid.explored(floor.x(), floor.y()));
+    EXPECT_TRUE(grid.at(floor.x(), floor.y()).is_ground);
+    EXPECT_FALSE(grid.has_high_obstacle(floor.x(), floor.y()));  // the ceiling is not an obstacle
+    EXPECT_NEAR(grid.at(floor.x(), floor.y()).max_height_m, 2.6f, 1e-4f);
+    EXPECT_TRUE(grid.at(wall.x(), wall.y()).is_wall);
+    EXPECT_FALSE(grid.at(wall.x(), wall.y()).is_ground);
+    EXPECT_TRUE(grid.has_high_obstacle(lintel.x(), lintel.y()));
+    EXPECT_TRUE(grid.at(lintel.x(), lintel.y()).is_ground);  // passable under it
+    EXPECT_FALSE(grid.at(lintel.x(), lintel.y()).is_wall);
+    EXPECT_TRUE(grid.has_low_obstacle(box.x(), box.y()));
+    EXPECT_FALSE(grid.at(box.x(), box.y()).is_wall);
+    // Ground within 0.4 + 0.1 m of the wall (x = 3.9) is near an obstacle; 0.7 m away it is not.
+    EXPECT_TRUE(grid.at(near_wall.x(), near_wall.y()).is_near_obstacle);
+    EXPECT_FALSE(grid.at(far.x(), far.y()).is_near_obstacle);
+    // Nothing was seen beyond the wall's points or outside the floor.
+    const auto outside = grid.cell_of({-1.0, -1.0});
+    ASSERT_TRUE(outside.has_value());  // the grid keeps a margin
+    EXPECT_FALSE(grid.explored(outside->x(), outside->y()));
+    EXPECT_FALSE(grid.cell_of({100.0, 0.0}).has_value());
+}
+
+TEST(AttributedGrid, GrowingKeepsCellsInPlace) {
+    AttributedGrid grid;
+    std::vector<Eigen::Vector3f> a;
+    fill(a, 0.0f, 1.0f, 0.0f, 1.0f, 0.5f);
+    grid.add_points(a);
+    const Eigen::Vector2d probe(0.51, 0.52);
+    const GridCell before = grid.at(grid.cell_of(probe)->x(), grid.cell_of(probe)->y());
+    const Eigen::Vector2d center_before = grid.cell_center(grid.cell_of(probe)->x(), grid.cell_of(probe)->y());
+    grid.add_points({Eigen::Vector3f(-20, 15, 0), Eigen::Vector3f(30, -12, 0)});
+    const auto c = grid.cell_of(probe);
+    ASSERT_TRUE(c.has_value());
+    EXPECT_TRUE(grid.cell_center(c->x(), c->y()).isApprox(center_before, 1e-9));
+    EXPECT_EQ(grid.at(c->x(), c->y()).points, before.points);
+    EXPECT_EQ(grid.at(c->x(), c->y()).low_points, before.low_points);
+    EXPECT_TRUE(grid.cell_of({-20.0, 15.0}).has_value());
+    EXPECT_TRUE(grid.cell_of({30.0, -12.0}).has_value());
+    EXPECT_THROW(AttributedGrid(GridConfig{.cell_m = 0.0}), std::invalid_argument);
+}
+
+bool same_cells(const AttributedGrid& a, const AttributedGrid& b) {
+    // Compare over a's explored cells by map position (the extents may differ).
+    int compared = 0;
+    for (int r = 0; r < a.rows(); ++r) {
+        for (int c = 0; c < a.cols(); ++c) {
+            const GridCell& x = a.at(c, r);
+            const auto other = b.cell_of(a.cell_center(c, r));
+            if (!other) {
+                if (x.points) return false;
+                continue;
+            }
+            const GridCell& y = b.at(other->x(), other->y());
+            if (x.points != y.points || x.low_points != y.low_points || x.high_points != y.high_points ||
+                x.is_wall != y.is_wall || x.is_ground != y.is_ground ||
+                x.is_near_obstacle != y.is_near_obstacle) {
+                return false;
+            }
+            compared += x.points > 0;
+        }
+    }
+    return compared > 1000;
+}
+
+TEST(MapGrid, FollowsTheMapIncrementallyAndRebuildsWhenPosesMove) {
+    const drivers::WorldMesh world = testing::box_room(6.0f, 5.0f, 2.6f);
+    const RobotDescription robot;
+    ScanMap map;
+    MapGrid tracked;
+    for (const Pose2 pose : {Pose2{2.0, 2.0, 0.3}, Pose2{4.0, 3.0, 1.9}}) {
+        drivers::SimulatedRobot sim(world, pose, robot);
+        const ProcessedScan scan = process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+        map.add_scan("s", surfels_from_mesh(scan.mesh), pose.to_isometry() * robot.T_robot_scanner);
+        EXPECT_EQ(tracked.update(map), MapGrid::Update::Incremental);
+    }
+    EXPECT_EQ(tracked.update(map), MapGrid::Update::UpToDate);
+    MapGrid fresh;
+    fresh.update(map);
+    EXPECT_TRUE(same_cells(tracked.grid(), fresh.grid()));
+
+    // The room's walls are walls, its middle is ground away from obstacles.
+    const AttributedGrid& g = tracked.grid();
+    const auto wall = g.cell_of({0.02, 2.5}), middle = g.cell_of({3.0, 1.2});
+    ASSERT_TRUE(wall && middle);
+    EXPECT_TRUE(g.at(wall->x(), wall->y()).is_wall);
+    EXPECT_TRUE(g.at(middle->x(), middle->y()).is_ground);
+    EXPECT_FALSE(g.at(middle->x(), middle->y()).is_near_obstacle);
+
+    // Loop closing moves a pose: the grid is rebuilt to the new poses.
+    std::vector<Eigen::Isometry3d> poses = map.poses();
+    poses[1].translation().x() += 0.5;
+    map.set_poses(poses);
+    EXPECT_EQ(tracked.update(map), MapGrid::Update::Rebuilt);
+    MapGrid moved;
+    moved.update(map);
+    EXPECT_TRUE(same_cells(tracked.grid(), moved.grid()));
+    EXPECT_FALSE(same_cells(tracked.grid(), fresh.grid()));
+}
+
+}  // namespace
+}  // namespace nbv
