@@ -22,12 +22,13 @@ inline FileError error_at(const std::filesystem::path& path, std::size_t line, c
 
 /// The whole file; throws FileError if it cannot be read or is empty.
 inline std::string read_all(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw error_at(path, 0, "cannot open the file");
-    std::ostringstream os;
-    os << in.rdbuf();
-    std::string content = os.str();
-    if (content.empty()) throw error_at(path, 0, "the file is empty");
+    const std::streamoff size = in.tellg();
+    if (size <= 0) throw error_at(path, 0, "the file is empty");
+    std::string content(static_cast<std::size_t>(size), '\0');  // one read, no stream copies
+    in.seekg(0);
+    if (!in.read(content.data(), size)) throw error_at(path, 0, "cannot read the file");
     return content;
 }
 

@@ -48,12 +48,10 @@ public:
     }
     /// Points one after another, each with all its fields (PCD binary, PLY binary).
     void set_from_interleaved(const char* data) {
-        for (std::size_t i = 0; i < n_; ++i) {
-            std::size_t column = 0;
-            for (const Field& f : fields_) {
-                for (int c = 0; c < f.count; ++c) {
-                    columns_[column++][i] = decode(f, data + i * point_size_ + f.offset + c * f.size);
-                }
+        std::size_t column = 0;
+        for (const Field& f : fields_) {
+            for (int c = 0; c < f.count; ++c, ++column) {
+                decode_column(f, data + f.offset + c * f.size, point_size_, columns_[column]);
             }
         }
     }
@@ -61,10 +59,9 @@ public:
     void set_from_field_major(const char* data) {
         std::size_t column = 0, offset = 0;
         for (const Field& f : fields_) {
-            for (std::size_t i = 0; i < n_; ++i) {
-                for (int c = 0; c < f.count; ++c) {
-                    columns_[column + c][i] = decode(f, data + offset + (i * f.count + c) * f.size);
-                }
+            for (int c = 0; c < f.count; ++c) {
+                decode_column(f, data + offset + c * f.size, static_cast<std::size_t>(f.count) * f.size,
+                              columns_[column + c]);
             }
             column += f.count;
             offset += n_ * f.count * f.size;
@@ -89,6 +86,10 @@ public:
         const double remission_scale = max_remission > 1.0 ? 1.0 / max_remission : 1.0;
         RecordedScan scan;
         scan.name = name;
+        scan.points.reserve(n_);
+        if (has_normals) scan.normals.reserve(n_);
+        if (rem >= 0) scan.remission.reserve(n_);
+        if (has_colors) scan.colors.reserve(n_);
         for (std::size_t i = 0; i < n_; ++i) {
             const Eigen::Vector3d p(columns_[x][i], columns_[y][i], columns_[z][i]);
             if (!p.allFinite()) {
@@ -116,28 +117,30 @@ public:
     }
 
 private:
-    static double decode(const Field& f, const char* bytes) {
+    // Values of one field at `first`, `stride` bytes apart; the type is looked at once.
+    void decode_column(const Field& f, const char* first, std::size_t stride, std::vector<double>& out) const {
+        const auto run = [&](auto tag) {
+            using T = decltype(tag);
+            for (std::size_t i = 0; i < n_; ++i) {
+                T v;
+                std::memcpy(&v, first + i * stride, sizeof(T));
+                out[i] = static_cast<double>(v);
+            }
+        };
         switch (f.type) {
-            case 'F':
-                if (f.size == 4) return load<float>(bytes);
-                return load<double>(bytes);
+            case 'F': f.size == 4 ? run(float{}) : run(double{}); break;
             case 'I':
-                if (f.size == 1) return load<std::int8_t>(bytes);
-                if (f.size == 2) return load<std::int16_t>(bytes);
-                if (f.size == 4) return load<std::int32_t>(bytes);
-                return static_cast<double>(load<std::int64_t>(bytes));
+                if (f.size == 1) run(std::int8_t{});
+                else if (f.size == 2) run(std::int16_t{});
+                else if (f.size == 4) run(std::int32_t{});
+                else run(std::int64_t{});
+                break;
             default:
-                if (f.size == 1) return load<std::uint8_t>(bytes);
-                if (f.size == 2) return load<std::uint16_t>(bytes);
-                if (f.size == 4) return load<std::uint32_t>(bytes);
-                return static_cast<double>(load<std::uint64_t>(bytes));
+                if (f.size == 1) run(std::uint8_t{});
+                else if (f.size == 2) run(std::uint16_t{});
+                else if (f.size == 4) run(std::uint32_t{});
+                else run(std::uint64_t{});
         }
-    }
-    template <typename T>
-    static double load(const char* bytes) {
-        T v;
-        std::memcpy(&v, bytes, sizeof(T));
-        return static_cast<double>(v);
     }
     int column_of(std::initializer_list<const char*> names) const {
         int column = 0;
