@@ -23,6 +23,7 @@ add_library(nbv_engine
   src/registration/map_loop_closing.cpp
   src/planning/attributed_grid.cpp
   src/planning/map_grid.cpp
+  src/planning/view_rating.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

@@ -46,7 +46,8 @@ nbv_test(registration_tests
   registration/test_ablation.cpp)
 
 nbv_test(planning_tests
-  planning/test_attributed_grid.cpp)
+  planning/test_attributed_grid.cpp
+  planning/test_view_rating.cpp)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

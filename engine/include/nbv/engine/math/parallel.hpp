@@ -25,7 +25,7 @@ void parallel_chunks(std::size_t n, int chunks, int threads, Fn&& fn) {
         return std::pair<std::size_t, std::size_t>(n * c / chunks, n * (c + 1) / chunks);
     };
     const int workers = std::min(thread_count(threads), chunks);
-    if (workers <= 1 || n < 1024) {
+    if (workers <= 1 || n < static_cast<std::size_t>(chunks)) {
         for (int c = 0; c < chunks; ++c) fn(c, range(c).first, range(c).second);
         return;
     }

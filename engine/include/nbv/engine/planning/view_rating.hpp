@@ -1,0 +1,58 @@
+#pragma once
+// Rating of next views on the attributed grid (paper, section III.B). From every ground cell
+// that is not near an obstacle, beams are followed in all directions until they reach a wall
+// (a hit t_h) or an unexplored cell (a hit t_u); a hit at distance d counts g(d), weighted by
+// w_h or w_u:
+//     G = sum w_h g(d) t_h + sum w_u g(d) t_u,
+//     g(d) = d / d_min (d <= d_min), 1 (d <= d_max), (d_r - d) / (d_r - d_max) (d <= d_r), 0 beyond.
+// The beams are cast once for all orientations; a view's rating sums the beams inside the
+// scanner's horizontal window around its orientation.
+//
+// The beams of all cells are traced together, one direction at a time: along a direction every
+// cell's distance to its terminating cell is the next cell's plus one step, along digital lines
+// of one family (within a cell of the true line), so the work is cells x directions.
+#include <cstdint>
+#include <vector>
+
+#include "nbv/engine/planning/attributed_grid.hpp"
+
+namespace nbv {
+
+struct RatingParams {
+    int beams = 720;                 ///< directions over 360 deg (0.5 deg)
+    double range_m = 8.0;            ///< d_r, the scanner's range
+    double d_min_m = 0.5;            ///< g rises to 1 up to here
+    double d_max_m = 5.0;            ///< g stays 1 up to here, then falls to 0 at d_r
+    double weight_wall = 1.0;        ///< w_h
+    double weight_unknown = 1.0;     ///< w_u
+    double window_rad = 6.283185307179586;  ///< the scan's horizontal window (RoSi: a full turn)
+    int orientation_bins = 72;       ///< orientations tried (5 deg)
+    int threads = 0;                 ///< 0: all cores; results do not depend on it
+};
+
+/// g(d) above.
+double hit_weight(double distance_m, const RatingParams& params);
+
+struct ViewRatings {
+    int cols = 0, rows = 0;
+    std::vector<float> rating;        ///< best G per cell; negative where not a candidate
+    std::vector<float> yaw_rad;       ///< the best orientation's centre
+    std::vector<std::uint16_t> wall_hits, unknown_hits;  ///< over all beams (360 deg)
+    std::size_t candidates = 0;
+    float at(int col, int row) const { return rating[static_cast<std::size_t>(row) * cols + col]; }
+};
+
+/// Rates every candidate cell (isGround and not isNearObstacle); throws std::invalid_argument
+/// for bad parameters. The grid's indirect attributes must be up to date.
+ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params = {});
+
+struct BeamHit {
+    double distance_m = 0.0;
+    enum class Kind { None, Wall, Unknown } kind = Kind::None;
+};
+
+/// One beam from the centre of (col, row) in direction angle_rad, marched in small steps (the
+/// reference the traced beams are tested against, and the explanation of a chosen view).
+BeamHit cast_beam(const AttributedGrid& grid, int col, int row, double angle_rad, double range_m);
+
+}  // namespace nbv

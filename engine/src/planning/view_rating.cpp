@@ -1,0 +1,185 @@
+#include "nbv/engine/planning/view_rating.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "nbv/engine/math/parallel.hpp"
+
+namespace nbv {
+namespace {
+
+enum Kind : std::uint8_t { kNone = 0, kWall = 1, kUnknown = 2 };
+
+constexpr int kChunks = 2;  // direction chunks, each with its own sums (fixed: deterministic)
+
+struct Sums {
+    std::vector<float> bins;  ///< cell-major, orientation_bins per cell
+    std::vector<std::uint16_t> walls, unknowns;
+};
+
+void validate(const RatingParams& p) {
+    if (p.beams < 8 || !(p.range_m > 0) || !(p.d_min_m > 0) || !(p.d_max_m > p.d_min_m) ||
+        !(p.range_m > p.d_max_m) || p.orientation_bins < 1 || !(p.window_rad > 0) ||
+        p.weight_wall < 0 || p.weight_unknown < 0) {
+        throw std::invalid_argument(
+            "rating: need beams >= 8, 0 < d_min < d_max < range, orientation_bins >= 1, a positive "
+            "window and weights >= 0");
+    }
+}
+
+}  // namespace
+
+double hit_weight(double d, const RatingParams& p) {
+    if (d < 0 || d > p.range_m) return 0.0;
+    if (d <= p.d_min_m) return d / p.d_min_m;
+    if (d <= p.d_max_m) return 1.0;
+    return (p.range_m - d) / (p.range_m - p.d_max_m);
+}
+
+ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
+    validate(params);
+    const int cols = grid.cols(), rows = grid.rows();
+    const std::size_t n = static_cast<std::size_t>(cols) * rows;
+    const int bins = params.orientation_bins;
+    ViewRatings out;
+    out.cols = cols, out.rows = rows;
+    out.rating.assign(n, -1.0f);
+    out.yaw_rad.assign(n, 0.0f);
+    out.wall_hits.assign(n, 0);
+    out.unknown_hits.assign(n, 0);
+    if (n == 0) return out;
+
+    // The traced region: the explored cells' bounding box and one unexplored cell around it
+    // (beyond, every beam would already have ended on unknown space).
+    int c0 = cols, c1 = -1, r0 = rows, r1 = -1;
+    for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < cols; ++c) {
+            if (grid.at(c, r).points == 0) continue;
+            c0 = std::min(c0, c), c1 = std::max(c1, c), r0 = std::min(r0, r), r1 = std::max(r1, r);
+        }
+    }
+    if (c1 < 0) return out;
+    c0 = std::max(0, c0 - 1), r0 = std::max(0, r0 - 1);
+    c1 = std::min(cols - 1, c1 + 1), r1 = std::min(rows - 1, r1 + 1);
+    const int sub_cols = c1 - c0 + 1, sub_rows = r1 - r0 + 1;
+    const std::size_t m = static_cast<std::size_t>(sub_cols) * sub_rows;
+    std::vector<std::uint8_t> own(m);
+    std::vector<std::uint32_t> candidates;  // indices in the traced region
+    for (int r = r0; r <= r1; ++r) {
+        for (int c = c0; c <= c1; ++c) {
+            const GridCell& cell = grid.at(c, r);
+            const std::size_t i = static_cast<std::size_t>(r - r0) * sub_cols + (c - c0);
+            own[i] = cell.is_wall ? kWall : cell.points == 0 ? kUnknown : kNone;
+            if (cell.is_ground && !cell.is_near_obstacle) candidates.push_back(static_cast<std::uint32_t>(i));
+        }
+    }
+    out.candidates = candidates.size();
+    const double cell_m = grid.config().cell_m;
+    Sums sums[kChunks];
+    parallel_chunks(static_cast<std::size_t>(params.beams), kChunks, params.threads,
+                    [&](int chunk, std::size_t first, std::size_t last) {
+        Sums& s = sums[chunk];
+        s.bins.assign(candidates.size() * bins, 0.0f);
+        s.walls.assign(candidates.size(), 0);
+        s.unknowns.assign(candidates.size(), 0);
+        std::vector<std::uint16_t> steps(m);
+        std::vector<std::uint8_t> kind(m);
+        for (std::size_t k = first; k < last; ++k) {
+            const double angle = 2.0 * M_PI * (static_cast<double>(k) + 0.5) / params.beams;
+            const double dx = std::cos(angle), dy = std::sin(angle);
+            const bool x_major = std::abs(dx) >= std::abs(dy);
+            const int major_n = x_major ? sub_cols : sub_rows, minor_n = x_major ? sub_rows : sub_cols;
+            const int dir = (x_major ? dx : dy) > 0 ? 1 : -1;
+            const double slope = x_major ? dy / std::abs(dx) : dx / std::abs(dy);  // minor per step
+            const double step_m = cell_m * std::sqrt(1.0 + slope * slope);
+            const int max_steps = static_cast<int>(params.range_m / step_m) + 1;
+            const int bin = static_cast<int>(std::floor(angle / (2.0 * M_PI) * bins)) % bins;
+            // Along the ray u = 0, 1, ... (u = major index counted in the ray's direction), the
+            // family's minor offset is round(u * slope): a cell's next one is u + 1 and its minor
+            // index plus the difference of that at u + 1 and u.
+            const auto index = [&](int major, int minor) {
+                return x_major ? static_cast<std::size_t>(minor) * sub_cols + major
+                               : static_cast<std::size_t>(major) * sub_cols + minor;
+            };
+            for (int step = 0; step < major_n; ++step) {
+                const int major = dir > 0 ? major_n - 1 - step : step;  // far end first
+                const int u = dir > 0 ? major : major_n - 1 - major;
+                const int delta = static_cast<int>(std::lround((u + 1) * slope)) -
+                                  static_cast<int>(std::lround(u * slope));
+                for (int minor = 0; minor < minor_n; ++minor) {
+                    const std::size_t i = index(major, minor);
+                    if (own[i] != kNone) {
+                        steps[i] = 0, kind[i] = own[i];
+                        continue;
+                    }
+                    const int next_major = major + dir, next_minor = minor + delta;
+                    if (next_major < 0 || next_major >= major_n || next_minor < 0 || next_minor >= minor_n) {
+                        steps[i] = 1, kind[i] = kUnknown;  // off the grid: never seen
+                        continue;
+                    }
+                    const std::size_t j = index(next_major, next_minor);
+                    const int d = steps[j] + 1;
+                    if (kind[j] == kNone || d > max_steps) {
+                        steps[i] = static_cast<std::uint16_t>(std::min(d, 65535)), kind[i] = kNone;
+                    } else {
+                        steps[i] = static_cast<std::uint16_t>(d), kind[i] = kind[j];
+                    }
+                }
+            }
+            for (std::size_t q = 0; q < candidates.size(); ++q) {
+                const std::uint32_t i = candidates[q];
+                if (kind[i] == kNone) continue;
+                const double w = hit_weight(steps[i] * step_m, params) *
+                                 (kind[i] == kWall ? params.weight_wall : params.weight_unknown);
+                s.bins[q * bins + bin] += static_cast<float>(w);
+                if (kind[i] == kWall) ++s.walls[q];
+                else ++s.unknowns[q];
+            }
+        }
+    });
+    // The best orientation: the window's bins summed around each centre.
+    const int window = std::clamp(static_cast<int>(std::lround(params.window_rad / (2.0 * M_PI) * bins)), 1, bins);
+    std::vector<float> cell_bins(bins);
+    for (std::size_t q = 0; q < candidates.size(); ++q) {
+        const std::uint32_t local = candidates[q];
+        const std::size_t i = static_cast<std::size_t>(local / sub_cols + r0) * cols + (local % sub_cols + c0);
+        for (int b = 0; b < bins; ++b) {
+            cell_bins[b] = 0.0f;
+            for (const Sums& s : sums) {
+                if (!s.bins.empty()) cell_bins[b] += s.bins[q * bins + b];
+            }
+        }
+        for (const Sums& s : sums) {
+            if (s.walls.empty()) continue;
+            out.wall_hits[i] += s.walls[q], out.unknown_hits[i] += s.unknowns[q];
+        }
+        float window_sum = 0.0f;
+        for (int b = 0; b < window; ++b) window_sum += cell_bins[b];
+        float best = window_sum;
+        int best_start = 0;
+        for (int start = 1; start < bins && window < bins; ++start) {
+            window_sum += cell_bins[(start + window - 1) % bins] - cell_bins[start - 1];
+            if (window_sum > best) best = window_sum, best_start = start;
+        }
+        out.rating[i] = best;
+        out.yaw_rad[i] = static_cast<float>(2.0 * M_PI * (best_start + 0.5 * window) / bins);
+    }
+    return out;
+}
+
+BeamHit cast_beam(const AttributedGrid& grid, int col, int row, double angle, double range_m) {
+    const Eigen::Vector2d start = grid.cell_center(col, row);
+    const Eigen::Vector2d dir(std::cos(angle), std::sin(angle));
+    const double step = grid.config().cell_m / 8.0;
+    for (double d = step; d <= range_m; d += step) {
+        const auto c = grid.cell_of(start + d * dir);
+        if (!c) return {d, BeamHit::Kind::Unknown};
+        const GridCell& cell = grid.at(c->x(), c->y());
+        if (cell.is_wall) return {d, BeamHit::Kind::Wall};
+        if (cell.points == 0) return {d, BeamHit::Kind::Unknown};
+    }
+    return {};
+}
+
+}  // namespace nbv
