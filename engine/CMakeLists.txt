@@ -24,6 +24,7 @@ add_library(nbv_engine
   src/planning/attributed_grid.cpp
   src/planning/map_grid.cpp
   src/planning/view_rating.cpp
+  src/planning/grid_path.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

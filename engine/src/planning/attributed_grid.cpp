@@ -128,26 +128,35 @@ void AttributedGrid::update_indirect() {
             cell.is_wall = low && high;
             cell.is_ground = cell.points > 0 && !low;
             cell.is_near_obstacle = false;
+            cell.is_blocked = false;
         }
     }
     // Stamp a disc of the radius plus margin around every low obstacle.
     const double reach = config_.robot_radius_m + config_.near_obstacle_margin_m;
     const int k = static_cast<int>(std::ceil(reach / config_.cell_m));
     const double reach_cells_sq = (reach / config_.cell_m) * (reach / config_.cell_m);
-    std::vector<std::pair<int, int>> disc;
+    const double radius_cells = config_.robot_radius_m / config_.cell_m;
+    struct Offset {
+        int dc, dr;
+        bool blocks;  ///< within the radius itself
+    };
+    std::vector<Offset> disc;
     for (int dr = -k; dr <= k; ++dr) {
         for (int dc = -k; dc <= k; ++dc) {
-            if (dr * dr + dc * dc <= reach_cells_sq) disc.emplace_back(dc, dr);
+            const double d_sq = dr * dr + dc * dc;
+            if (d_sq <= reach_cells_sq) disc.push_back({dc, dr, d_sq < radius_cells * radius_cells});
         }
     }
     for (int r = 0; r < rows_; ++r) {
         for (int c = 0; c < cols_; ++c) {
             if (at(c, r).low_points < config_.min_points) continue;
-            for (const auto& [dc, dr] : disc) {
-                const int cc = c + dc, rr = r + dr;
+            for (const Offset& o : disc) {
+                const int cc = c + o.dc, rr = r + o.dr;
                 if (!contains(cc, rr)) continue;
                 GridCell& near = cells_[static_cast<std::size_t>(rr) * cols_ + cc];
-                if (near.is_ground) near.is_near_obstacle = true;
+                if (!near.is_ground) continue;
+                near.is_near_obstacle = true;
+                near.is_blocked |= o.blocks;
             }
         }
     }

@@ -5,7 +5,8 @@
 // hit) and hasHighObstacle (points above the platform, such as a table top or a door's lintel).
 // Indirect attributes follow from those: isWall (both obstacles), isGround (explored, no low
 // obstacle) and isNearObstacle (ground within the robot's radius plus a margin of a low
-// obstacle: where the robot's centre cannot go).
+// obstacle: no place for a view). Paths need only the radius itself free (is_blocked), so that
+// the robot passes doors narrower than its diameter plus two margins.
 //
 // Heights are measured from the floor (GridConfig::floor_z_m in the map frame, Z up).
 #include <Eigen/Geometry>
@@ -40,6 +41,9 @@ struct GridCell {
     bool is_wall = false;
     bool is_ground = false;
     bool is_near_obstacle = false;
+    /// Within the robot's radius of a low obstacle (no margin): the centre cannot pass here.
+    /// Paths avoid these; views avoid the wider isNearObstacle.
+    bool is_blocked = false;
 };
 
 class AttributedGrid {
