@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "nbv/engine/planning/grid_path.hpp"
+#include "synthetic_grids.hpp"
 
 namespace nbv {
 namespace {
@@ -13,16 +14,8 @@ namespace {
 // y 1.55-2.45 when `open` (the built-in building's doors: 5 cm to spare each side of the robot).
 AttributedGrid two_rooms(bool open) {
     std::vector<Eigen::Vector3f> points;
-    for (float x = 0.01f; x < 8.0f; x += 0.02f) {
-        for (float y = 0.01f; y < 4.0f; y += 0.02f) points.emplace_back(x, y, 0.0f);
-    }
-    const auto wall = [&](float x0, float x1, float y0, float y1) {
-        for (float x = x0; x <= x1; x += 0.02f) {
-            for (float y = y0; y <= y1; y += 0.02f) {
-                for (float z = 0.1f; z < 2.3f; z += 0.1f) points.emplace_back(x, y, z);
-            }
-        }
-    };
+    testing::add_floor(points, 0.0f, 8.0f, 0.0f, 4.0f);
+    const auto wall = [&](float x0, float x1, float y0, float y1) { testing::add_wall(points, x0, x1, y0, y1); };
     wall(0.0f, 8.0f, 0.0f, 0.04f);
     wall(0.0f, 8.0f, 3.96f, 4.0f);
     wall(0.0f, 0.04f, 0.0f, 4.0f);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "nbv/engine/planning/view_rating.hpp"
+#include "synthetic_grids.hpp"
 
 namespace nbv {
 namespace {
@@ -13,16 +14,8 @@ namespace {
 // wall at y 2-3 m; beyond it nothing is known.
 AttributedGrid room_with_opening() {
     std::vector<Eigen::Vector3f> points;
-    for (float x = 0.01f; x < 6.0f; x += 0.02f) {
-        for (float y = 0.01f; y < 5.0f; y += 0.02f) points.emplace_back(x, y, 0.0f);
-    }
-    const auto wall = [&](float x0, float x1, float y0, float y1) {
-        for (float x = x0; x <= x1; x += 0.02f) {
-            for (float y = y0; y <= y1; y += 0.02f) {
-                for (float z = 0.1f; z < 2.3f; z += 0.1f) points.emplace_back(x, y, z);
-            }
-        }
-    };
+    testing::add_floor(points, 0.0f, 6.0f, 0.0f, 5.0f);
+    const auto wall = [&](float x0, float x1, float y0, float y1) { testing::add_wall(points, x0, x1, y0, y1); };
     wall(0.0f, 6.0f, 0.0f, 0.04f);
     wall(0.0f, 6.0f, 4.96f, 5.0f);
     wall(0.0f, 0.04f, 0.0f, 5.0f);
