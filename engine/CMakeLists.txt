@@ -25,6 +25,7 @@ add_library(nbv_engine
   src/planning/map_grid.cpp
   src/planning/view_rating.cpp
   src/planning/grid_path.cpp
+  src/planning/doors.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

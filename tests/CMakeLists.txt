@@ -48,7 +48,8 @@ nbv_test(registration_tests
 nbv_test(planning_tests
   planning/test_attributed_grid.cpp
   planning/test_view_rating.cpp
-  planning/test_grid_path.cpp)
+  planning/test_grid_path.cpp
+  planning/test_doors.cpp)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)

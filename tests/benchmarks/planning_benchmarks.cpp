@@ -2,6 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "nbv/engine/planning/attributed_grid.hpp"
+#include "nbv/engine/planning/doors.hpp"
 #include "nbv/engine/planning/view_rating.hpp"
 #include "nbv/engine/registration/surfel_cloud.hpp"
 #include "registration_pair.hpp"
@@ -56,6 +57,15 @@ void BM_RateAllViews(benchmark::State& state) {
     state.counters["cells"] = grid.cols() * grid.rows();
 }
 BENCHMARK(BM_RateAllViews)->Unit(benchmark::kMillisecond);
+
+// Door extraction on the same grid; the counter says how many were found (the building has 3).
+void BM_FindDoors(benchmark::State& state) {
+    const AttributedGrid& grid = building_grid();
+    std::vector<Door> doors;
+    for (auto _ : state) doors = find_doors(grid);
+    state.counters["doors"] = static_cast<double>(doors.size());
+}
+BENCHMARK(BM_FindDoors)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,0 +1,43 @@
+#pragma once
+// Doors found on the attributed grid (paper, section III.C, FindNewRoom): cells with no low
+// obstacle and a high obstacle above (the lintel) between walls on both sides, the walls'
+// distance within a width bound. Neighbouring such cells form one door; a DoorSet keeps the
+// doors found so far with a flag for those already used, one door width apart at least.
+#include <Eigen/Core>
+#include <vector>
+
+#include "nbv/engine/planning/attributed_grid.hpp"
+
+namespace nbv {
+
+struct DoorParams {
+    double min_width_m = 0.6;
+    double max_width_m = 1.3;
+    int min_cells = 3;  ///< a door is at least this many lintel cells
+};
+
+struct Door {
+    Eigen::Vector2d center = Eigen::Vector2d::Zero();  ///< map frame
+    double crossing_yaw_rad = 0.0;  ///< direction through the door (either way)
+    double width_m = 0.0;
+    bool used = false;
+};
+
+/// The doors the grid shows now (indirect attributes must be up to date).
+std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& params = {});
+
+class DoorSet {
+public:
+    /// Adds the doors not already known (a known door lies within one door width); returns how
+    /// many were new. Known doors keep their used flag.
+    int merge(const std::vector<Door>& found);
+    void mark_used(std::size_t index) { doors_.at(index).used = true; }
+    const std::vector<Door>& doors() const { return doors_; }
+    /// The index of the nearest unused door to `from`, or -1.
+    int nearest_unused(const Eigen::Vector2d& from) const;
+
+private:
+    std::vector<Door> doors_;
+};
+
+}  // namespace nbv

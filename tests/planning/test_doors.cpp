@@ -1,0 +1,108 @@
+// Doors on the grid: a lintel between walls within the width bound is a door; an opening
+// without a lintel or a wide one is not; the door set keeps doors once, with their used flag.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "nbv/engine/planning/doors.hpp"
+#include "synthetic_grids.hpp"
+
+namespace nbv {
+namespace {
+
+// Two rooms (x 0-4, 4-8, y 0-4) with an opening at y 1.55 to 1.55 + width in the wall x = 4,
+// a lintel from 2.0 m over it when `lintel`.
+AttributedGrid rooms_with_opening(float width, bool lintel) {
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 8.0f, 0.0f, 4.0f);
+    testing::add_wall(points, 0.0f, 8.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 8.0f, 3.96f, 4.0f);
+    testing::add_wall(points, 3.98f, 4.02f, 0.0f, 1.55f);
+    testing::add_wall(points, 3.98f, 4.02f, 1.55f + width, 4.0f);
+    if (lintel) {
+        for (float y = 1.55f; y <= 1.55f + width; y += 0.02f) {
+            for (float x = 3.98f; x <= 4.02f; x += 0.02f) {
+                for (float z = 2.0f; z < 2.3f; z += 0.05f) points.emplace_back(x, y, z);
+            }
+        }
+    }
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    return grid;
+}
+
+TEST(Doors, ALintelBetweenWallsIsADoor) {
+    const std::vector<Door> doors = find_doors(rooms_with_opening(0.9f, true));
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 4.0, 0.06);
+    EXPECT_NEAR(doors[0].center.y(), 2.0, 0.06);
+    EXPECT_NEAR(doors[0].width_m, 0.9, 0.1);
+    EXPECT_NEAR(std::cos(doors[0].crossing_yaw_rad), 1.0, 1e-9);  // crossed along x
+    EXPECT_FALSE(doors[0].used);
+}
+
+TEST(Doors, NoLintelOrTooWideIsNoDoor) {
+    EXPECT_TRUE(find_doors(rooms_with_opening(0.9f, false)).empty());
+    EXPECT_TRUE(find_doors(rooms_with_opening(2.0f, true)).empty());
+    EXPECT_THROW(find_doors(rooms_with_opening(0.9f, true), DoorParams{1.0, 0.5, 3}), std::invalid_argument);
+}
+
+TEST(Doors, TheSetKeepsEachDoorOnceWithItsFlag) {
+    const std::vector<Door> found = find_doors(rooms_with_opening(0.9f, true));
+    DoorSet set;
+    EXPECT_EQ(set.merge(found), 1);
+    set.mark_used(0);
+    Door again = found[0];
+    again.center.y() += 0.3;  // seen again, a little elsewhere: the same door
+    EXPECT_EQ(set.merge({again}), 0);
+    EXPECT_TRUE(set.doors()[0].used);
+    EXPECT_EQ(set.nearest_unused({0.0, 0.0}), -1);
+    Door other = found[0];
+    other.center = {10.0, 2.0};
+    EXPECT_EQ(set.merge({other}), 1);
+    EXPECT_EQ(set.nearest_unused({0.0, 0.0}), 1);
+}
+
+}  // namespace
+}  // namespace nbv
+
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/drivers/world/world_loader.hpp"
+#include "nbv/engine/acquisition/pipeline.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+TEST(Doors, TheBuiltInBuildingsThreeDoorsFromSimulatedImages) {
+    // Images in the corridor and the three rooms at their true poses; the doors' centres are the
+    // generator's (assets/generator/building_plan.cpp).
+    const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+    const RobotDescription robot;
+    AttributedGrid grid;
+    for (const Pose2 pose : {Pose2{2.0, 1.0, 0.0}, Pose2{7.0, 1.0, 0.0}, Pose2{12.0, 1.0, 0.0},
+                             Pose2{2.0, 3.3, 0.5}, Pose2{9.0, 4.0, 0.2}, Pose2{6.0, -2.0, -0.4}}) {
+        drivers::SimulatedRobot sim(world, pose, robot);
+        const ProcessedScan scan = process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+        grid.add_points(scan.mesh.vertices, pose.to_isometry(world.floor_z()) * robot.T_robot_scanner);
+    }
+    grid.update_indirect();
+    const std::vector<Door> doors = find_doors(grid);
+    ASSERT_EQ(doors.size(), 3u);
+    for (const Eigen::Vector2d& truth : {Eigen::Vector2d(2.95, 2.05), Eigen::Vector2d(9.45, 2.05),
+                                        Eigen::Vector2d(6.95, -0.05)}) {
+        const auto nearest = std::min_element(doors.begin(), doors.end(), [&](const Door& a, const Door& b) {
+            return (a.center - truth).norm() < (b.center - truth).norm();
+        });
+        // Within 0.2 m: the centre is the mean of the lintel cells seen, and room C's door is
+        // seen 15 cm off along its wall from these six places (part of its lintel is unseen).
+        EXPECT_LT((nearest->center - truth).norm(), 0.2) << truth.transpose() << " found " << nearest->center.transpose();
+        EXPECT_NEAR(nearest->width_m, 0.9, 0.15);
+        EXPECT_LT(std::abs(std::sin(nearest->crossing_yaw_rad - M_PI / 2)), 1e-9);  // along y
+    }
+}
+
+}  // namespace
+}  // namespace nbv
