@@ -5,6 +5,7 @@
 #include "nbv/engine/planning/doors.hpp"
 #include "nbv/engine/planning/view_rating.hpp"
 #include "nbv/engine/registration/surfel_cloud.hpp"
+#include "building_grid.hpp"
 #include "registration_pair.hpp"
 
 namespace {
@@ -32,20 +33,7 @@ BENCHMARK(BM_GridAddImage)->Unit(benchmark::kMillisecond);
 // The built-in building scanned from six places (its three rooms and the corridor, true poses):
 // every candidate cell rated with 720 beams and 72 orientations.
 const AttributedGrid& building_grid() {
-    static const AttributedGrid grid = [] {
-        const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
-        const RobotDescription robot;
-        AttributedGrid g;
-        for (const Pose2 pose : {Pose2{2.0, 1.0, 0.0}, Pose2{7.0, 1.0, 0.0}, Pose2{12.0, 1.0, 0.0},
-                                 Pose2{2.0, 3.3, 0.5}, Pose2{9.0, 4.0, 0.2}, Pose2{6.0, -2.0, -0.4}}) {
-            drivers::SimulatedRobot sim(world, pose, robot);
-            const ProcessedScan scan =
-                process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
-            g.add_points(scan.mesh.vertices, pose.to_isometry(world.floor_z()) * robot.T_robot_scanner);
-        }
-        g.update_indirect();
-        return g;
-    }();
+    static const AttributedGrid grid = testing::builtin_building_grid();
     return grid;
 }
 

@@ -68,10 +68,7 @@ TEST(Doors, TheSetKeepsEachDoorOnceWithItsFlag) {
 }  // namespace
 }  // namespace nbv
 
-#include "nbv/drivers/sim/simulated_robot.hpp"
-#include "nbv/drivers/world/world_loader.hpp"
-#include "nbv/engine/acquisition/pipeline.hpp"
-#include "test_worlds.hpp"
+#include "building_grid.hpp"
 
 namespace nbv {
 namespace {
@@ -79,16 +76,7 @@ namespace {
 TEST(Doors, TheBuiltInBuildingsThreeDoorsFromSimulatedImages) {
     // Images in the corridor and the three rooms at their true poses; the doors' centres are the
     // generator's (assets/generator/building_plan.cpp).
-    const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
-    const RobotDescription robot;
-    AttributedGrid grid;
-    for (const Pose2 pose : {Pose2{2.0, 1.0, 0.0}, Pose2{7.0, 1.0, 0.0}, Pose2{12.0, 1.0, 0.0},
-                             Pose2{2.0, 3.3, 0.5}, Pose2{9.0, 4.0, 0.2}, Pose2{6.0, -2.0, -0.4}}) {
-        drivers::SimulatedRobot sim(world, pose, robot);
-        const ProcessedScan scan = process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
-        grid.add_points(scan.mesh.vertices, pose.to_isometry(world.floor_z()) * robot.T_robot_scanner);
-    }
-    grid.update_indirect();
+    const AttributedGrid grid = testing::builtin_building_grid();
     const std::vector<Door> doors = find_doors(grid);
     ASSERT_EQ(doors.size(), 3u);
     for (const Eigen::Vector2d& truth : {Eigen::Vector2d(2.95, 2.05), Eigen::Vector2d(9.45, 2.05),

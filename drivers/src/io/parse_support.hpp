@@ -76,21 +76,4 @@ struct LineReader {
     }
 };
 
-/// Splits text into lines (without '\r'), numbered from 1 by position in the vector.
-inline std::vector<std::string> lines_of(const std::string& text, std::size_t begin = 0,
-                                         std::size_t end = std::string::npos) {
-    std::vector<std::string> lines;
-    end = std::min(end, text.size());
-    std::size_t start = begin;
-    while (start < end) {
-        std::size_t stop = text.find('\n', start);
-        if (stop == std::string::npos || stop > end) stop = end;
-        std::string line = text.substr(start, stop - start);
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        lines.push_back(std::move(line));
-        start = stop + 1;
-    }
-    return lines;
-}
-
 }  // namespace nbv::drivers::parse

@@ -17,24 +17,25 @@ Eigen::Matrix3d handedness_change() {
 }
 
 Eigen::Isometry3d read_pose_file(const std::filesystem::path& path) {
-    const std::vector<std::string> lines = parse::lines_of(parse::read_all(path));
+    const std::string text = parse::read_all(path);
+    parse::LineReader reader{text};
     Eigen::Vector3d v[2];
     std::size_t found = 0;
-    for (std::size_t i = 0; i < lines.size() && found < 2; ++i) {
-        const auto words = parse::split_words(lines[i]);
+    for (std::string line; found < 2 && reader.next(line);) {
+        const auto words = parse::split_words(line);
         if (words.empty()) continue;
         if (words.size() != 3) {
-            throw parse::error_at(path, i + 1, "expected 3 numbers, found " +
-                                                   std::to_string(words.size()));
+            throw parse::error_at(path, reader.line, "expected 3 numbers, found " +
+                                                         std::to_string(words.size()));
         }
         for (int k = 0; k < 3; ++k) {
-            v[found][k] = parse::number(words[k], path, i + 1);
-            if (!std::isfinite(v[found][k])) throw parse::error_at(path, i + 1, "not a finite number");
+            v[found][k] = parse::number(words[k], path, reader.line);
+            if (!std::isfinite(v[found][k])) throw parse::error_at(path, reader.line, "not a finite number");
         }
         ++found;
     }
     if (found < 2) {
-        throw parse::error_at(path, lines.size(),
+        throw parse::error_at(path, reader.line,
                               "truncated: a pose needs a translation line and an angle line");
     }
     return pose_from_3dtk(v[0], v[1]);

@@ -144,16 +144,12 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
     for (std::size_t q = 0; q < candidates.size(); ++q) {
         const std::uint32_t local = candidates[q];
         const std::size_t i = static_cast<std::size_t>(local / sub_cols + r0) * cols + (local % sub_cols + c0);
+        // Every chunk ran (parallel_chunks calls each one), so each has its sums.
         for (int b = 0; b < bins; ++b) {
             cell_bins[b] = 0.0f;
-            for (const Sums& s : sums) {
-                if (!s.bins.empty()) cell_bins[b] += s.bins[q * bins + b];
-            }
+            for (const Sums& s : sums) cell_bins[b] += s.bins[q * bins + b];
         }
-        for (const Sums& s : sums) {
-            if (s.walls.empty()) continue;
-            out.wall_hits[i] += s.walls[q], out.unknown_hits[i] += s.unknowns[q];
-        }
+        for (const Sums& s : sums) out.wall_hits[i] += s.walls[q], out.unknown_hits[i] += s.unknowns[q];
         float window_sum = 0.0f;
         for (int b = 0; b < window; ++b) window_sum += cell_bins[b];
         float best = window_sum;

@@ -43,22 +43,15 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
     const float lr = static_cast<float>(params.lambda_remission_m2);
     const float lc = static_cast<float>(params.lambda_color_m2);
     const bool plane = params.metric == IcpMetric::PointToPlane;
-    VoxelHash::Range cached[27];
-    int cached_count = -1;
-    Eigen::Vector3i cached_cell = Eigen::Vector3i::Zero();
+    NearCellCache near(hash);  // neighbouring source surfels mostly share a cell
     for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3f p = Tf * source.points[i];
         const Eigen::Vector3f np = Tf.linear() * source.normals[i];
         int best = -1;
         float best_cost = std::numeric_limits<float>::max();
-        // Neighbouring source surfels mostly fall into the same cell: keep its 27 ranges.
-        const Eigen::Vector3i cell = voxel_cell(p, hash.cell_m());
-        if (cell != cached_cell || cached_count < 0) {
-            cached_cell = cell;
-            cached_count = hash.ranges_near(cell, cached);
-        }
-        for (int k = 0; k < cached_count; ++k) {
-            for (std::uint32_t j = cached[k].begin; j < cached[k].end; ++j) {
+        const auto [ranges, cells] = near.ranges(p);
+        for (int k = 0; k < cells; ++k) {
+            for (std::uint32_t j = ranges[k].begin; j < ranges[k].end; ++j) {
                 const float d_sq = (target.points[j] - p).squaredNorm();
                 if (d_sq > radius_sq || (plane && target.normals[j].dot(np) < min_cos)) continue;
                 const float dr = source.remission[i] - target.remission[j];
@@ -144,9 +137,7 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
     std::vector<Eigen::Vector3f> gradients(cloud.size(), Eigen::Vector3f::Zero());
     const float radius_sq = static_cast<float>(radius * radius);
     parallel_chunks(cloud.size(), kChunks, threads, [&](int, std::size_t begin, std::size_t end) {
-    VoxelHash::Range cached[27];
-    int cached_count = -1;
-    Eigen::Vector3i cached_cell = Eigen::Vector3i::Zero();
+    NearCellCache near(hash);  // the cloud is sorted by the hash's cells
     for (std::size_t j = begin; j < end; ++j) {
         const Eigen::Vector3f& q = cloud.points[j];
         const Eigen::Vector3f& n = cloud.normals[j];
@@ -154,14 +145,9 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
         Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
         Eigen::Vector3f b = Eigen::Vector3f::Zero();
         int count = 0;
-        // The cloud is sorted by the hash's cells: consecutive surfels share their 27 ranges.
-        const Eigen::Vector3i cell = voxel_cell(q, hash.cell_m());
-        if (cell != cached_cell || cached_count < 0) {
-            cached_cell = cell;
-            cached_count = hash.ranges_near(cell, cached);
-        }
-        for (int r = 0; r < cached_count; ++r) {
-            for (std::uint32_t k = cached[r].begin; k < cached[r].end; ++k) {
+        const auto [ranges, cells] = near.ranges(q);
+        for (int r = 0; r < cells; ++r) {
+            for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k) {
                 if (k == j || (cloud.points[k] - q).squaredNorm() > radius_sq) continue;
                 const Eigen::Vector3f o = P * (cloud.points[k] - q);
                 A += o * o.transpose();

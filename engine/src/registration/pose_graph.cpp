@@ -70,12 +70,13 @@ PoseGraphResult optimise_pose_graph(const std::vector<Eigen::Isometry3d>& initia
         q[i] = Eigen::Quaterniond(initial[i].linear()).normalized();
         t[i] = initial[i].translation();
     }
-    ceres::Problem problem;
-    ceres::Manifold* quaternion_manifold = new ceres::EigenQuaternionManifold;
     for (const PoseConstraint& c : constraints) {
         if (c.a < 0 || c.b < 0 || c.a >= n || c.b >= n || c.a == c.b) {
             throw std::invalid_argument("pose graph: constraint between unknown images");
         }
+    }
+    ceres::Problem problem;
+    for (const PoseConstraint& c : constraints) {
         auto* cost = new ceres::AutoDiffCostFunction<RelativePoseCost, 6, 4, 3, 4, 3>(
             new RelativePoseCost{Eigen::Quaterniond(c.T_a_b.linear()).normalized(),
                                  c.T_a_b.translation(),
@@ -83,14 +84,15 @@ PoseGraphResult optimise_pose_graph(const std::vector<Eigen::Isometry3d>& initia
         problem.AddResidualBlock(cost, nullptr, q[c.a].coeffs().data(), t[c.a].data(),
                                  q[c.b].coeffs().data(), t[c.b].data());
     }
-    for (int i = 0; i < n; ++i) {
-        if (!problem.HasParameterBlock(q[i].coeffs().data())) continue;
-        problem.SetManifold(q[i].coeffs().data(), quaternion_manifold);
+    if (!constraints.empty()) {
+        // One manifold shared by every rotation block, owned by the problem.
+        ceres::Manifold* quaternion_manifold = new ceres::EigenQuaternionManifold;
+        for (int i = 0; i < n; ++i) {
+            if (problem.HasParameterBlock(q[i].coeffs().data())) {
+                problem.SetManifold(q[i].coeffs().data(), quaternion_manifold);
+            }
+        }
     }
-    // The manifold is owned by the problem only once it is set on a block.
-    bool manifold_used = false;
-    for (int i = 0; i < n; ++i) manifold_used |= problem.HasParameterBlock(q[i].coeffs().data());
-    if (!manifold_used) delete quaternion_manifold;
     const int f = params.fixed_image;
     if (problem.HasParameterBlock(q[f].coeffs().data())) {
         problem.SetParameterBlockConstant(q[f].coeffs().data());

@@ -4,6 +4,7 @@
 // (open addressing, linear probing): a lookup is a multiply, a shift and usually one probe.
 #include <Eigen/Core>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace nbv {
@@ -37,34 +38,12 @@ public:
     const std::vector<std::uint32_t>& order() const { return order_; }
     bool is_identity_order() const;
 
-    /// Calls visit(index) for every point in the 3 x 3 x 3 cells around p.
-    template <typename Visit>
-    void for_each_near(const Eigen::Vector3f& p, Visit&& visit) const {
-        for_each_range_near(p, [&](std::uint32_t begin, std::uint32_t end) {
-            for (std::uint32_t k = begin; k < end; ++k) visit(order_[k]);
-        });
-    }
-    /// Calls visit(begin, end) with each non-empty cell's range of positions in order().
-    template <typename Visit>
-    void for_each_range_near(const Eigen::Vector3f& p, Visit&& visit) const {
-        if (slots_.empty()) return;
-        const Eigen::Vector3i c = voxel_cell(p, cell_m_);
-        for (int dx = -1; dx <= 1; ++dx) {
-            for (int dy = -1; dy <= 1; ++dy) {
-                for (int dz = -1; dz <= 1; ++dz) {
-                    const Slot* s = find(voxel_key(c + Eigen::Vector3i(dx, dy, dz)));
-                    if (s) visit(s->begin, s->end);
-                }
-            }
-        }
-    }
-
-    /// Ranges (begin, end) of positions in order() of the non-empty cells among the 27 around
-    /// `cell`; returns how many were written to `out`. Callers that query many points of one
-    /// cell can keep the answer.
+    /// Range [begin, end) of positions in order() of one cell's points.
     struct Range {
         std::uint32_t begin, end;
     };
+    /// The ranges of the non-empty cells among the 27 around `cell`; returns how many were
+    /// written to `out`.
     int ranges_near(const Eigen::Vector3i& cell, Range (&out)[27]) const {
         int n = 0;
         if (slots_.empty()) return 0;
@@ -77,6 +56,16 @@ public:
             }
         }
         return n;
+    }
+
+    /// Calls visit(index) for every point in the 3 x 3 x 3 cells around p.
+    template <typename Visit>
+    void for_each_near(const Eigen::Vector3f& p, Visit&& visit) const {
+        Range ranges[27];
+        const int n = ranges_near(voxel_cell(p, cell_m_), ranges);
+        for (int r = 0; r < n; ++r) {
+            for (std::uint32_t k = ranges[r].begin; k < ranges[r].end; ++k) visit(order_[k]);
+        }
     }
 
 private:
@@ -102,6 +91,25 @@ private:
     std::vector<Slot> slots_;           ///< power-of-two size, at most half full
     std::size_t mask_ = 0;
     int shift_ = 64;
+};
+
+/// The 27 cell ranges around the last queried point's cell, looked up again only when the cell
+/// changes: queries in cell order (consecutive surfels of a sorted cloud) mostly reuse them.
+class NearCellCache {
+public:
+    explicit NearCellCache(const VoxelHash& hash) : hash_(hash) {}
+    /// The ranges around p's cell; valid until the next call.
+    std::pair<const VoxelHash::Range*, int> ranges(const Eigen::Vector3f& p) {
+        const Eigen::Vector3i cell = voxel_cell(p, hash_.cell_m());
+        if (count_ < 0 || cell != cell_) cell_ = cell, count_ = hash_.ranges_near(cell, ranges_);
+        return {ranges_, count_};
+    }
+
+private:
+    const VoxelHash& hash_;
+    VoxelHash::Range ranges_[27];
+    int count_ = -1;
+    Eigen::Vector3i cell_ = Eigen::Vector3i::Zero();
 };
 
 }  // namespace nbv
