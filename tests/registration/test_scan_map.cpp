@@ -144,3 +144,22 @@ TEST(ScanMap, TheModelFollowsPoseChanges) {
 
 }  // namespace
 }  // namespace nbv
+
+namespace nbv {
+namespace {
+
+TEST(ScanMap, BadParametersAndConstraintsAreRefused) {
+    ScanMapParams bad;
+    bad.overlap_distance_m = 0;
+    EXPECT_THROW(ScanMap{bad}, std::invalid_argument);
+    bad = {};
+    bad.max_model_images = 0;
+    EXPECT_THROW(ScanMap{bad}, std::invalid_argument);
+    ScanMap map;
+    map.add_scan("only", SurfelCloud{}, Eigen::Isometry3d::Identity());
+    EXPECT_THROW(map.add_constraint(PoseConstraint{0, 1}), std::invalid_argument);
+    EXPECT_THROW(map.add_constraint(PoseConstraint{0, 0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace nbv
