@@ -26,6 +26,10 @@ add_library(nbv_engine
   src/planning/view_rating.cpp
   src/planning/grid_path.cpp
   src/planning/doors.cpp
+  src/exploration/proposal.cpp
+  src/exploration/nbv_planner.cpp
+  src/exploration/frontier_planner.cpp
+  src/exploration/mission.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp
 )

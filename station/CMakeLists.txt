@@ -9,6 +9,9 @@ add_library(nbv_station_cli STATIC
   src/commands/scan_command.cpp
   src/commands/register_command.cpp
   src/commands/replay_command.cpp
+  src/commands/explore_command.cpp
+  src/exploration_summary.cpp
+  src/session_dir.cpp
   src/registration_options.cpp
 )
 target_include_directories(nbv_station_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "cli_support.hpp"
+#include "commands/explore_command.hpp"
 #include "commands/register_command.hpp"
 #include "commands/replay_command.hpp"
 #include "commands/scan_command.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     register_scan_command(app, run);
     register_register_command(app, run);
     register_replay_command(app, run);
+    register_explore_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

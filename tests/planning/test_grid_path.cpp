@@ -53,7 +53,8 @@ TEST(GridPath, GoesThroughTheDoorOnFreeCells) {
     EXPECT_LT(path.length_m, 2 * (2.0 + std::sqrt(2.0)) + 0.1);
     // The lengths to all cells agree with the path.
     const std::vector<float> lengths = path_lengths_from(grid, start);
-    EXPECT_NEAR(lengths[static_cast<std::size_t>(goal.y()) * grid.cols() + goal.x()], path.length_m, 1e-3);
+    EXPECT_NEAR(lengths[static_cast<std::size_t>(goal.y()) * grid.cols() + goal.x()], path.cost, 1e-3);
+    EXPECT_GE(path.cost, path.length_m - 1e-6);
 }
 
 TEST(GridPath, SaysWhyThereIsNone) {

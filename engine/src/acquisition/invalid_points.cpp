@@ -103,8 +103,35 @@ InvalidPointCounts mark_invalid_points(DepthImage& image, const RobotDescription
             if (in_range[i] && is_mixed(image, points, in_range, r, c, params)) mixed.push_back(i);
         }
     }
+    // At the body's silhouette the spot straddles the robot and what lies behind it: the mixed
+    // point's body neighbour was removed above, so the test above cannot see the jump. A point
+    // next to a body point and farther than it by a gap may be such a mix: it is dropped with the
+    // body (background the other images see anyway).
+    std::vector<int> body_edge;
+    for (int r = 0; r < image.rows; ++r) {
+        for (int c = 0; c < image.cols; ++c) {
+            const int i = image.index(r, c);
+            if (!in_range[i]) continue;
+            bool next_to_body = false;
+            for (int dr = -1; dr <= 1 && !next_to_body; ++dr) {
+                for (int dc = -1; dc <= 1 && !next_to_body; ++dc) {
+                    const int rr = r + dr, cc = c + dc;
+                    if (rr < 0 || rr >= image.rows || cc < 0 || cc >= image.cols) continue;
+                    const int j = image.index(rr, cc);
+                    next_to_body = image.status[j] == PointStatus::RobotBody &&
+                                   image.range_m[i] > image.range_m[j] + params.mixed_min_gap_m;
+                }
+            }
+            if (next_to_body) body_edge.push_back(i);
+        }
+    }
     for (int i : mixed) image.status[i] = PointStatus::MixedReturn;
     counts.mixed_return = static_cast<int>(mixed.size());
+    for (int i : body_edge) {
+        if (image.status[i] == PointStatus::MixedReturn) continue;
+        image.status[i] = PointStatus::RobotBody;
+        ++counts.robot_body;
+    }
     return counts;
 }
 

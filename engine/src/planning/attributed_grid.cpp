@@ -39,7 +39,8 @@ Eigen::Vector2d AttributedGrid::cell_center(int col, int row) const {
 }
 
 bool AttributedGrid::has_low_obstacle(int col, int row) const {
-    return contains(col, row) && at(col, row).low_points >= config_.min_points;
+    // Where the robot stood, nothing low was: points there are its own body or noise.
+    return contains(col, row) && !at(col, row).driven && at(col, row).low_points >= config_.min_points;
 }
 
 bool AttributedGrid::has_high_obstacle(int col, int row) const {
@@ -119,14 +120,64 @@ void AttributedGrid::add_points(const std::vector<Eigen::Vector3f>& points_scan,
     add_points(moved);
 }
 
+void AttributedGrid::add_image(const std::vector<Eigen::Vector3f>& points_scan, const Eigen::Isometry3d& T_map_scan) {
+    const Eigen::Isometry3f T = T_map_scan.cast<float>();
+    std::vector<Eigen::Vector3f> moved;
+    moved.reserve(points_scan.size());
+    for (const auto& p : points_scan) moved.push_back(T * p);
+    add_points(moved);
+    const Eigen::Vector3f origin = T.translation();
+    const float floor = static_cast<float>(config_.floor_z_m);
+    const float low = static_cast<float>(config_.low_obstacle_min_m);
+    const float h0 = origin.z() - floor;
+    if (h0 <= low) return;
+    const float step = static_cast<float>(0.5 * config_.cell_m);
+    const double inv = 1.0 / config_.cell_m;
+    for (const auto& p : moved) {
+        const float h = p.z() - floor;
+        if (h >= low || h < -low) continue;  // not a floor point
+        // The beam origin -> p runs below `low` from t0 on.
+        const float t0 = (h0 - low) / (h0 - h);
+        const Eigen::Vector2f a = origin.head<2>() + t0 * (p.head<2>() - origin.head<2>());
+        const Eigen::Vector2f b = p.head<2>();
+        const float length = (b - a).norm();
+        const int n = static_cast<int>(length / step);
+        for (int k = 0; k <= n; ++k) {
+            const Eigen::Vector2f q = a + (b - a) * (n > 0 ? static_cast<float>(k) / n : 1.0f);
+            const int col = static_cast<int>(std::floor((q.x() - origin_.x()) * inv));
+            const int row = static_cast<int>(std::floor((q.y() - origin_.y()) * inv));
+            if (contains(col, row)) cells_[static_cast<std::size_t>(row) * cols_ + col].seen_free = true;
+        }
+    }
+}
+
+void AttributedGrid::mark_driven(const Eigen::Vector2d& xy, double radius_m) {
+    const Eigen::Vector2d r(radius_m, radius_m);
+    grow_to_cover(xy - r, xy + r);
+    const auto lo = cell_of(xy - r), hi = cell_of(xy + r);
+    if (!lo || !hi) return;
+    for (int row = lo->y(); row <= hi->y(); ++row) {
+        for (int col = lo->x(); col <= hi->x(); ++col) {
+            if ((cell_center(col, row) - xy).norm() <= radius_m) {
+                cells_[static_cast<std::size_t>(row) * cols_ + col].driven = true;
+            }
+        }
+    }
+}
+
+void AttributedGrid::mark_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m) {
+    const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * config_.cell_m)));
+    for (int k = 0; k <= n; ++k) mark_driven(a + (b - a) * (n > 0 ? static_cast<double>(k) / n : 0.0), radius_m);
+}
+
 void AttributedGrid::update_indirect() {
     for (int r = 0; r < rows_; ++r) {
         for (int c = 0; c < cols_; ++c) {
             GridCell& cell = cells_[static_cast<std::size_t>(r) * cols_ + c];
-            const bool low = cell.low_points >= config_.min_points;
+            const bool low = !cell.driven && cell.low_points >= config_.min_points;
             const bool high = cell.high_points >= config_.min_points;
             cell.is_wall = low && high;
-            cell.is_ground = cell.points > 0 && !low;
+            cell.is_ground = cell.is_explored() && !low;
             cell.is_near_obstacle = false;
             cell.is_blocked = false;
         }
@@ -149,7 +200,7 @@ void AttributedGrid::update_indirect() {
     }
     for (int r = 0; r < rows_; ++r) {
         for (int c = 0; c < cols_; ++c) {
-            if (at(c, r).low_points < config_.min_points) continue;
+            if (!has_low_obstacle(c, r)) continue;
             for (const Offset& o : disc) {
                 const int cc = c + o.dc, rr = r + o.dr;
                 if (!contains(cc, rr)) continue;

@@ -14,7 +14,7 @@ int cells_to_wall(const AttributedGrid& grid, int c, int r, int dc, int dr, int 
         const int cc = c + k * dc, rr = r + k * dr;
         if (!grid.contains(cc, rr)) return -1;
         if (grid.at(cc, rr).is_wall) return k;
-        if (grid.has_low_obstacle(cc, rr) || grid.at(cc, rr).points == 0) return -1;
+        if (grid.has_low_obstacle(cc, rr) || !grid.at(cc, rr).is_explored()) return -1;
     }
     return -1;
 }
@@ -77,7 +77,17 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
         d.width_m = widths[widths.size() / 2];
         // Walls along x: the passage runs along y, and the other way round.
         d.crossing_yaw_rad = axis[start] == 0 ? M_PI / 2 : 0.0;
-        doors.push_back(d);
+        // A door leads somewhere: on both sides, the way through holds no low obstacle (ground or
+        // not yet seen), unlike a gap between furniture under a shelf.
+        const Eigen::Vector2d through(std::cos(d.crossing_yaw_rad), std::sin(d.crossing_yaw_rad));
+        bool open = true;
+        for (double side : {-1.0, 1.0}) {
+            for (double s = 2 * cell; s <= params.clear_depth_m + 1e-9 && open; s += cell) {
+                const auto c = grid.cell_of(d.center + side * s * through);
+                open = !c || !grid.has_low_obstacle(c->x(), c->y());
+            }
+        }
+        if (open) doors.push_back(d);
     }
     return doors;
 }

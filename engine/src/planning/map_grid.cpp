@@ -15,12 +15,23 @@ MapGrid::Update MapGrid::update(const ScanMap& map) {
     }
     for (std::size_t i = first; i < map.size(); ++i) {
         const MappedScan& s = map.scan(static_cast<int>(i));
-        grid_.add_points(s.cloud.points, s.T_map_scan);
+        grid_.add_image(s.cloud.points, s.T_map_scan);
+        const Eigen::Vector3d robot = (s.T_map_scan * T_scan_robot_).translation();
+        grid_.mark_driven(robot.head<2>(), grid_.config().robot_radius_m);
         poses_.push_back(s.T_map_scan);
+    }
+    if (moved) {
+        for (const auto& [a, b] : driven_) grid_.mark_driven_segment(a, b, grid_.config().robot_radius_m);
     }
     grid_.update_indirect();
     revision_ = map.revision();
     return moved ? Update::Rebuilt : Update::Incremental;
+}
+
+void MapGrid::add_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    driven_.emplace_back(a, b);
+    grid_.mark_driven_segment(a, b, grid_.config().robot_radius_m);
+    grid_.update_indirect();
 }
 
 }  // namespace nbv

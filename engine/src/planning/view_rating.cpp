@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "nbv/engine/math/angles.hpp"
 #include "nbv/engine/math/parallel.hpp"
 
 namespace nbv {
@@ -14,7 +15,9 @@ enum Kind : std::uint8_t { kNone = 0, kWall = 1, kUnknown = 2 };
 constexpr int kChunks = 2;  // direction chunks, each with its own sums (fixed: deterministic)
 
 struct Sums {
-    std::vector<float> bins;  ///< cell-major, orientation_bins per cell
+    std::vector<float> bins;          ///< cell-major, orientation_bins per cell: G
+    std::vector<float> unknown_bins;  ///< the unknown hits' part of G
+    std::vector<std::uint16_t> wall_bins, unknown_count_bins;  ///< hits per bin
     std::vector<std::uint16_t> walls, unknowns;
 };
 
@@ -48,6 +51,10 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
     out.yaw_rad.assign(n, 0.0f);
     out.wall_hits.assign(n, 0);
     out.unknown_hits.assign(n, 0);
+    out.gain.assign(n, 0.0f);
+    out.window_wall_hits.assign(n, 0);
+    out.window_unknown_hits.assign(n, 0);
+    out.window_beams = std::clamp(static_cast<int>(std::lround(params.window_rad / (2.0 * M_PI) * params.beams)), 1, params.beams);
     if (n == 0) return out;
 
     // The traced region: the explored cells' bounding box and one unexplored cell around it
@@ -55,7 +62,7 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
     int c0 = cols, c1 = -1, r0 = rows, r1 = -1;
     for (int r = 0; r < rows; ++r) {
         for (int c = 0; c < cols; ++c) {
-            if (grid.at(c, r).points == 0) continue;
+            if (!grid.at(c, r).is_explored()) continue;
             c0 = std::min(c0, c), c1 = std::max(c1, c), r0 = std::min(r0, r), r1 = std::max(r1, r);
         }
     }
@@ -70,7 +77,7 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
         for (int c = c0; c <= c1; ++c) {
             const GridCell& cell = grid.at(c, r);
             const std::size_t i = static_cast<std::size_t>(r - r0) * sub_cols + (c - c0);
-            own[i] = cell.is_wall ? kWall : cell.points == 0 ? kUnknown : kNone;
+            own[i] = cell.is_wall ? kWall : !cell.is_explored() ? kUnknown : kNone;
             if (cell.is_ground && !cell.is_near_obstacle) candidates.push_back(static_cast<std::uint32_t>(i));
         }
     }
@@ -81,6 +88,9 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
                     [&](int chunk, std::size_t first, std::size_t last) {
         Sums& s = sums[chunk];
         s.bins.assign(candidates.size() * bins, 0.0f);
+        s.unknown_bins.assign(candidates.size() * bins, 0.0f);
+        s.wall_bins.assign(candidates.size() * bins, 0);
+        s.unknown_count_bins.assign(candidates.size() * bins, 0);
         s.walls.assign(candidates.size(), 0);
         s.unknowns.assign(candidates.size(), 0);
         std::vector<std::uint16_t> steps(m);
@@ -132,9 +142,14 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
                 if (kind[i] == kNone) continue;
                 const double w = hit_weight(steps[i] * step_m, params) *
                                  (kind[i] == kWall ? params.weight_wall : params.weight_unknown);
-                s.bins[q * bins + bin] += static_cast<float>(w);
-                if (kind[i] == kWall) ++s.walls[q];
-                else ++s.unknowns[q];
+                const std::size_t b = q * bins + bin;
+                s.bins[b] += static_cast<float>(w);
+                if (kind[i] == kWall) {
+                    ++s.walls[q], ++s.wall_bins[b];
+                } else {
+                    ++s.unknowns[q], ++s.unknown_count_bins[b];
+                    s.unknown_bins[b] += static_cast<float>(w);
+                }
             }
         }
     });
@@ -159,7 +174,18 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
             if (window_sum > best) best = window_sum, best_start = start;
         }
         out.rating[i] = best;
-        out.yaw_rad[i] = static_cast<float>(2.0 * M_PI * (best_start + 0.5 * window) / bins);
+        out.yaw_rad[i] = static_cast<float>(wrap_angle(2.0 * M_PI * (best_start + 0.5 * window) / bins));
+        float gain = 0.0f;
+        int walls = 0, unknowns = 0;
+        for (int k = 0; k < window; ++k) {
+            const std::size_t b = q * bins + (best_start + k) % bins;
+            for (const Sums& s : sums) {
+                gain += s.unknown_bins[b], walls += s.wall_bins[b], unknowns += s.unknown_count_bins[b];
+            }
+        }
+        out.gain[i] = gain;
+        out.window_wall_hits[i] = static_cast<std::uint16_t>(walls);
+        out.window_unknown_hits[i] = static_cast<std::uint16_t>(unknowns);
     }
     return out;
 }
@@ -173,7 +199,7 @@ BeamHit cast_beam(const AttributedGrid& grid, int col, int row, double angle, do
         if (!c) return {d, BeamHit::Kind::Unknown};
         const GridCell& cell = grid.at(c->x(), c->y());
         if (cell.is_wall) return {d, BeamHit::Kind::Wall};
-        if (cell.points == 0) return {d, BeamHit::Kind::Unknown};
+        if (!cell.is_explored()) return {d, BeamHit::Kind::Unknown};
     }
     return {};
 }

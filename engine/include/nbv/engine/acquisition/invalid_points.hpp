@@ -1,7 +1,8 @@
 #pragma once
 // Invalid points (paper, section II.B): a point is dropped when it is out of range, when its beam
 // was reflected by two objects (a "mixed pixel" between foreground and background), or when it
-// lies on the robot.
+// lies on the robot (or right beside its silhouette in the image, where the spot may mix the
+// robot with what lies behind it).
 //
 // Mixed returns are found from the image alone: such a point hangs in the gap of a depth jump, so
 // the segments to both of its neighbours along an image axis run almost along its beam, and both

@@ -37,6 +37,14 @@ struct GridCell {
     std::uint16_t high_points = 0;
     float min_height_m = 0.0f;        ///< above the floor, of all points (valid when explored)
     float max_height_m = 0.0f;
+    /// A beam passed over the cell lower than low_obstacle_min_m on its way to the floor: free
+    /// floor, though no point fell into it (floor points grow sparse with the distance).
+    bool seen_free = false;
+    /// The robot stood here: free floor, known without a point (the scanner cannot see the floor
+    /// under and right around its own body), and no low obstacle whatever points fell here (its
+    /// own body, noise).
+    bool driven = false;
+    bool is_explored() const { return points > 0 || driven || seen_free; }
     // Indirect attributes (update_indirect()):
     bool is_wall = false;
     bool is_ground = false;
@@ -60,13 +68,20 @@ public:
     /// are stale until update_indirect().
     void add_points(const std::vector<Eigen::Vector3f>& points_map);
     void add_points(const std::vector<Eigen::Vector3f>& points_scan, const Eigen::Isometry3d& T_map_scan);
+    /// Adds one image's points (scanner frame) and the free floor its floor beams passed over: the
+    /// last part of each beam to a floor point, where it ran lower than low_obstacle_min_m.
+    void add_image(const std::vector<Eigen::Vector3f>& points_scan, const Eigen::Isometry3d& T_map_scan);
+    /// Marks the disc the robot's footprint covers at `xy` (map frame) as driven-over free floor.
+    void mark_driven(const Eigen::Vector2d& xy, double radius_m);
+    /// Marks what the footprint swept driving straight from a to b.
+    void mark_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m);
     void clear();
     /// Recomputes isWall, isGround and isNearObstacle from the direct attributes.
     void update_indirect();
 
     bool contains(int col, int row) const { return col >= 0 && row >= 0 && col < cols_ && row < rows_; }
     const GridCell& at(int col, int row) const { return cells_[static_cast<std::size_t>(row) * cols_ + col]; }
-    bool explored(int col, int row) const { return contains(col, row) && at(col, row).points > 0; }
+    bool explored(int col, int row) const { return contains(col, row) && at(col, row).is_explored(); }
     bool has_low_obstacle(int col, int row) const;
     bool has_high_obstacle(int col, int row) const;
 

@@ -14,6 +14,8 @@ struct DoorParams {
     double min_width_m = 0.6;
     double max_width_m = 1.3;
     int min_cells = 3;  ///< a door is at least this many lintel cells
+    /// The way through is free of low obstacles for this far on both sides (unseen counts free).
+    double clear_depth_m = 0.5;
 };
 
 struct Door {

@@ -1,7 +1,8 @@
 #pragma once
 // Keeps an attributed grid in step with a ScanMap: images added since the last update are
 // projected incrementally; when any earlier image's pose changed (loop closing), the grid is
-// rebuilt from all images at their new poses.
+// rebuilt from all images at their new poses. Where the robot stood for an image, the disc of its
+// footprint is driven-over free floor (GridCell::driven).
 #include <cstdint>
 #include <vector>
 
@@ -12,18 +13,28 @@ namespace nbv {
 
 class MapGrid {
 public:
-    explicit MapGrid(GridConfig config = {}) : grid_(config) {}
+    /// T_scan_robot: the robot's origin in the scanner frame (T_robot_scanner's inverse), to
+    /// find where the robot stood for each image.
+    explicit MapGrid(GridConfig config = {},
+                     const Eigen::Isometry3d& T_scan_robot = Eigen::Isometry3d::Identity())
+        : grid_(config), T_scan_robot_(T_scan_robot) {}
 
     enum class Update { UpToDate, Incremental, Rebuilt };
     /// Brings the grid up to date with `map` (indirect attributes included).
     Update update(const ScanMap& map);
 
+    /// The robot drove from a to b (map frame): its footprint swept free floor. Kept, and marked
+    /// again after a rebuild; the indirect attributes are brought up to date.
+    void add_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
     const AttributedGrid& grid() const { return grid_; }
 
 private:
     AttributedGrid grid_;
+    Eigen::Isometry3d T_scan_robot_;
     std::uint64_t revision_ = ~std::uint64_t{0};
     std::vector<Eigen::Isometry3d> poses_;  ///< of the images in the grid
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> driven_;
 };
 
 }  // namespace nbv

@@ -38,8 +38,14 @@ struct ViewRatings {
     std::vector<float> rating;        ///< best G per cell; negative where not a candidate
     std::vector<float> yaw_rad;       ///< the best orientation's centre
     std::vector<std::uint16_t> wall_hits, unknown_hits;  ///< over all beams (360 deg)
+    /// The best orientation's parts: the unknown hits' share of G (what a view would add) and the
+    /// hits t_h, t_u inside its window.
+    std::vector<float> gain;
+    std::vector<std::uint16_t> window_wall_hits, window_unknown_hits;
+    int window_beams = 0;  ///< beams inside one window
     std::size_t candidates = 0;
-    float at(int col, int row) const { return rating[static_cast<std::size_t>(row) * cols + col]; }
+    float at(int col, int row) const { return rating[index(col, row)]; }
+    std::size_t index(int col, int row) const { return static_cast<std::size_t>(row) * cols + col; }
 };
 
 /// Rates every candidate cell (isGround and not isNearObstacle); throws std::invalid_argument

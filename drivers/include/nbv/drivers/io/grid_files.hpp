@@ -1,0 +1,23 @@
+#pragma once
+// The attributed grid as a map for ROS's map_server: `grid.png` (one pixel per cell, north up:
+// walls and low obstacles black 0, free ground white 254, unknown grey 205) and `grid.yaml`
+// (image, resolution in m per pixel, origin [x, y, yaw] of the lower-left pixel, negate,
+// occupied_thresh, free_thresh).
+#include <filesystem>
+#include <opencv2/core.hpp>
+
+#include "nbv/engine/planning/attributed_grid.hpp"
+
+namespace nbv::drivers {
+
+/// Writes `stem`.png and `stem`.yaml into `dir` (atomically, each); throws FileError.
+void write_grid_map(const std::filesystem::path& dir, const AttributedGrid& grid,
+                    const std::string& stem = "grid");
+
+/// The attributes as colors, `scale` pixels per cell, north up: unknown grey, ground white,
+/// driven-over floor light green, near obstacle light blue, blocked (the centre cannot pass) blue,
+/// low obstacle orange, high obstacle only (lintels, table tops above the platform) red, wall
+/// black. BGR, 8 bit.
+cv::Mat grid_attribute_image(const AttributedGrid& grid, int scale = 1);
+
+}  // namespace nbv::drivers

@@ -1,0 +1,56 @@
+#include "nbv/drivers/io/grid_files.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "nbv/drivers/io/scan_files.hpp"
+
+namespace nbv::drivers {
+
+void write_grid_map(const std::filesystem::path& dir, const AttributedGrid& grid, const std::string& stem) {
+    cv::Mat image(std::max(grid.rows(), 1), std::max(grid.cols(), 1), CV_8UC1, cv::Scalar(205));
+    for (int r = 0; r < grid.rows(); ++r) {
+        for (int c = 0; c < grid.cols(); ++c) {
+            const GridCell& cell = grid.at(c, r);
+            std::uint8_t value = 205;
+            if (grid.has_low_obstacle(c, r)) value = 0;
+            else if (cell.is_ground) value = 254;
+            image.at<std::uint8_t>(grid.rows() - 1 - r, c) = value;  // row 0 is the top (north)
+        }
+    }
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", image, png)) throw FileError((dir / (stem + ".png")).string() + ": cannot encode the grid");
+    write_file_atomically(dir / (stem + ".png"), std::string(png.begin(), png.end()));
+    std::ostringstream yaml;
+    yaml.precision(9);
+    yaml << "image: " << stem << ".png\n"
+         << "resolution: " << grid.config().cell_m << "\n"
+         << "origin: [" << grid.origin().x() << ", " << grid.origin().y() << ", 0.0]\n"
+         << "negate: 0\n"
+         << "occupied_thresh: 0.65\n"
+         << "free_thresh: 0.196\n";
+    write_file_atomically(dir / (stem + ".yaml"), yaml.str());
+}
+
+cv::Mat grid_attribute_image(const AttributedGrid& grid, int scale) {
+    scale = std::max(scale, 1);
+    cv::Mat image(std::max(grid.rows(), 1) * scale, std::max(grid.cols(), 1) * scale, CV_8UC3, cv::Scalar(128, 128, 128));
+    for (int r = 0; r < grid.rows(); ++r) {
+        for (int c = 0; c < grid.cols(); ++c) {
+            const GridCell& cell = grid.at(c, r);
+            cv::Vec3b color(128, 128, 128);
+            if (cell.is_wall) color = {0, 0, 0};
+            else if (grid.has_low_obstacle(c, r)) color = {0, 140, 255};
+            else if (grid.has_high_obstacle(c, r)) color = {40, 40, 220};
+            else if (cell.is_blocked) color = {200, 120, 40};
+            else if (cell.is_near_obstacle) color = {240, 210, 170};
+            else if (cell.is_ground && cell.points == 0) color = {200, 255, 200};
+            else if (cell.is_ground) color = {255, 255, 255};
+            const int y = (grid.rows() - 1 - r) * scale, x = c * scale;
+            image(cv::Rect(x, y, scale, scale)).setTo(color);
+        }
+    }
+    return image;
+}
+
+}  // namespace nbv::drivers

@@ -1,0 +1,49 @@
+#pragma once
+// The baseline: nearest-frontier exploration (Yamauchi 1997) on the same attributed grid. A
+// frontier cell is unexplored and borders explored ground; frontier cells that touch form a
+// frontier, kept when it has at least min_frontier_cells. The robot drives to the nearest
+// reachable place (by path) within goal_reach_m of a kept frontier and takes a full 360 deg set
+// of images there (ring_images, 360/n apart). Finished when no kept frontier can be reached.
+#include "nbv/engine/exploration/exploration_planner.hpp"
+#include "nbv/engine/planning/grid_path.hpp"
+
+namespace nbv {
+
+struct FrontierParams {
+    int ring_images = 3;             ///< images per goal, 360/n apart (a full set with a 180 deg cone)
+    int min_frontier_cells = 10;     ///< smaller frontiers are noise (0.5 m at 5 cm cells)
+    double goal_reach_m = 1.0;       ///< a goal lies within this of its frontier
+    double min_goal_separation_m = 0.6;  ///< from earlier goals
+    int max_failures = 2;
+    double blacklist_radius_m = 0.5;
+    PathParams path{};
+};
+
+class FrontierPlanner final : public ExplorationPlanner {
+public:
+    explicit FrontierPlanner(FrontierParams params = {});
+
+    std::string name() const override { return "frontier"; }
+    Proposal propose(const AttributedGrid& grid, const Pose2& robot) override;
+    void report(const Proposal& proposal, const Outcome& outcome) override;
+
+    ExplorationMode mode() const override { return mode_; }
+    const std::vector<Space>& spaces() const override { return spaces_; }
+    const DoorSet& doors() const override { return doors_; }
+    const std::vector<Blacklisted>& blacklist() const override { return blacklist_; }
+
+private:
+    FrontierParams params_;
+    ExplorationMode mode_ = ExplorationMode::FastRoomScan;
+    std::vector<Space> spaces_;  ///< stays empty: the baseline knows no rooms
+    DoorSet doors_;              ///< stays empty: it drives through doors like anywhere else
+    std::vector<Blacklisted> blacklist_;
+    std::vector<std::pair<Eigen::Vector2d, int>> failures_;
+    std::vector<Eigen::Vector2d> goals_;
+};
+
+/// Frontier cells (unexplored, 4-adjacent to explored ground) grouped into 8-connected frontiers
+/// of at least min_cells; one label per cell (-1: none), and the number of frontiers.
+int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>& labels);
+
+}  // namespace nbv

@@ -1,0 +1,118 @@
+#pragma once
+// An exploration mission: the robot (through the engine's sensor interfaces), the map of its
+// registered images, the attributed grid kept in step with it, and a planner. Each step the
+// planner proposes, someone approves (the mission itself with run(), or an operator), and the
+// mission executes: it drives the proposal's path open-loop from the estimated pose, takes the
+// images, registers each against the model, closes a ring's loop and updates the grid.
+//
+// The robot's estimate is the last registered image's pose moved on by odometry since; the truth
+// is never seen here.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/exploration/exploration_planner.hpp"
+#include "nbv/engine/planning/map_grid.hpp"
+#include "nbv/engine/registration/map_loop_closing.hpp"
+#include "nbv/engine/registration/scan_map.hpp"
+#include "nbv/engine/robot_description.hpp"
+#include "nbv/engine/sensors.hpp"
+
+namespace nbv {
+
+struct MissionParams {
+    AcquisitionParams acquisition{};
+    ScanMapParams map{};
+    GridConfig grid{};
+    LoopClosingMethod loop_closing = LoopClosingMethod::Slerp;  ///< the paper's, for rings
+    int max_scans = 60;        ///< the mission stops after this many images
+    int max_proposals = 200;   ///< and after this many executed proposals: never forever
+};
+
+/// One line of the mission's log: a proposal, an outcome or an operator's action.
+struct LogEntry {
+    double mission_time_s = 0.0;
+    ExplorationMode mode = ExplorationMode::MakeFirstScan;
+    std::string event;  ///< "proposal", "outcome", "operator", "loop", "finished", "stopped"
+    std::string text;
+    Pose2 goal{};
+    ViewRating view{};
+    double path_length_m = 0.0;
+};
+
+/// One image as taken, for whoever keeps the session (its pose may change later: read it from
+/// the map).
+struct TakenImage {
+    int index = 0;
+    std::string name;
+    const ProcessedScan* scan = nullptr;
+};
+
+class Mission {
+public:
+    Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotDescription robot,
+            ExplorationPlanner& planner, MissionParams params = {});
+
+    /// The planner's next proposal (logged).
+    Proposal propose();
+    /// Executes a proposal (logged with its outcome) and tells the planner.
+    Outcome execute(const Proposal& proposal);
+    /// A view the operator asks for instead: a path from the robot to (x, y) and one image at
+    /// yaw; nullopt with `why` when the cell is not free ground or cannot be reached.
+    std::optional<Proposal> override_view(const Pose2& goal, std::string& why) const;
+    /// Proposes and executes until Finished or a limit; `on_step` sees each outcome.
+    void run(const std::function<void(const Proposal&, const Outcome&)>& on_step = {});
+
+    bool finished() const { return finished_; }
+    /// Why the mission ended ("" while it runs).
+    const std::string& end_reason() const { return end_reason_; }
+    void stop(const std::string& reason);
+    void log_operator(const std::string& text);
+
+    const ScanMap& map() const { return map_; }
+    const AttributedGrid& grid() const { return grid_.grid(); }
+    const ExplorationPlanner& planner() const { return planner_; }
+    const RobotDescription& robot() const { return robot_; }
+    Pose2 pose() const;  ///< the robot's estimated pose now
+    const std::vector<LogEntry>& log() const { return log_; }
+    double path_length_m() const { return path_length_m_; }
+    int refused_motions() const { return refused_motions_; }
+    int proposals_executed() const { return executed_; }
+    double mission_time_s() const { return base_.time_s(); }
+    /// Called with every image right after it is registered.
+    void on_image(std::function<void(const TakenImage&)> callback) { on_image_ = std::move(callback); }
+
+private:
+    void log(std::string event, std::string text, const Proposal* proposal = nullptr);
+    bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome);
+    bool turn_to(double yaw, Outcome& outcome);
+    int take_image(double& unreflected_share);
+    void anchor_to(const Eigen::Isometry3d& T_map_scan);
+
+    DepthScanner& scanner_;
+    Camera& camera_;
+    MobileBase& base_;
+    RobotDescription robot_;
+    ExplorationPlanner& planner_;
+    MissionParams params_;
+    ScanMap map_;
+    MapGrid grid_;
+    /// The estimate: anchor_ (registered) moved by odometry since odometry_at_anchor_.
+    Pose2 anchor_{};
+    Pose2 odometry_at_anchor_{};
+    Pose2 commanded_{};  ///< where the open-loop commands have put the robot, in the map
+    std::vector<LogEntry> log_;
+    double path_length_m_ = 0.0;
+    int refused_motions_ = 0;
+    int executed_ = 0;
+    bool finished_ = false;
+    std::string end_reason_;
+    std::function<void(const TakenImage&)> on_image_;
+};
+
+/// The robot's planar pose from an image's pose (the scanner's mount removed, projected).
+Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot);
+
+}  // namespace nbv

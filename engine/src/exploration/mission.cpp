@@ -1,0 +1,236 @@
+#include "nbv/engine/exploration/mission.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "nbv/engine/planning/grid_path.hpp"
+
+namespace nbv {
+namespace {
+
+std::string image_name(std::size_t index) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "scan%03zu", index);
+    return buffer;
+}
+
+}  // namespace
+
+Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot) {
+    const Eigen::Isometry3d T_map_robot = T_map_scan * robot.T_robot_scanner.inverse();
+    const Eigen::Vector3d forward = T_map_robot.linear().col(0);
+    return {T_map_robot.translation().x(), T_map_robot.translation().y(), std::atan2(forward.y(), forward.x())};
+}
+
+Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotDescription robot,
+                 ExplorationPlanner& planner, MissionParams params)
+    : scanner_(scanner),
+      camera_(camera),
+      base_(base),
+      robot_(std::move(robot)),
+      planner_(planner),
+      params_(std::move(params)),
+      map_(params_.map),
+      grid_(params_.grid, robot_.T_robot_scanner.inverse()),
+      anchor_(base.odometry()),
+      odometry_at_anchor_(base.odometry()),
+      commanded_(base.odometry()) {
+    if (params_.max_scans < 1 || params_.max_proposals < 1) {
+        throw std::invalid_argument("MissionParams: need max_scans >= 1 and max_proposals >= 1");
+    }
+}
+
+Pose2 Mission::pose() const { return anchor_ * (odometry_at_anchor_.inverse() * base_.odometry()); }
+
+void Mission::anchor_to(const Eigen::Isometry3d& T_map_scan) {
+    anchor_ = robot_pose_from_scan(T_map_scan, robot_);
+    odometry_at_anchor_ = base_.odometry();
+}
+
+void Mission::log(std::string event, std::string text, const Proposal* proposal) {
+    LogEntry e;
+    e.mission_time_s = base_.time_s();
+    e.mode = proposal ? proposal->mode : planner_.mode();
+    e.event = std::move(event);
+    e.text = std::move(text);
+    if (proposal) e.goal = proposal->goal, e.view = proposal->view, e.path_length_m = proposal->path_length_m;
+    log_.push_back(std::move(e));
+}
+
+void Mission::log_operator(const std::string& text) { log("operator", text); }
+
+void Mission::stop(const std::string& reason) {
+    if (finished_) return;
+    finished_ = true;
+    end_reason_ = reason;
+    log("stopped", reason);
+}
+
+Proposal Mission::propose() {
+    Proposal p = planner_.propose(grid_.grid(), pose());
+    log("proposal", p.reason, &p);
+    return p;
+}
+
+bool Mission::turn_to(double yaw, Outcome& outcome) {
+    const double turn = wrap_angle(yaw - commanded_.yaw_rad);
+    if (std::abs(turn) < 1e-9) return true;
+    const MotionResult r = base_.rotate(turn);
+    if (!r.completed) {
+        ++refused_motions_;
+        outcome.failure = r.reason;
+        return false;
+    }
+    commanded_.yaw_rad = wrap_angle(yaw);
+    return true;
+}
+
+bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome) {
+    commanded_ = pose();
+    for (std::size_t k = 1; k < waypoints.size(); ++k) {
+        const Eigen::Vector2d delta = waypoints[k] - commanded_.translation();
+        const double distance = delta.norm();
+        if (distance < 1e-3) continue;
+        if (!turn_to(std::atan2(delta.y(), delta.x()), outcome)) return false;
+        const MotionResult r = base_.translate(distance);
+        if (!r.completed) {
+            ++refused_motions_;
+            outcome.failure = r.reason;
+            return false;
+        }
+        path_length_m_ += distance;
+        // Where the robot believes it drove (its estimate may have drifted since the last image).
+        const Pose2 now = pose();
+        grid_.add_driven_segment(commanded_.translation(), now.translation());
+        commanded_.x_m = waypoints[k].x(), commanded_.y_m = waypoints[k].y();
+    }
+    return turn_to(final_yaw, outcome);
+}
+
+int Mission::take_image(double& unreflected_share) {
+    ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
+    unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
+    const Eigen::Isometry3d guess = pose().to_isometry(params_.grid.floor_z_m) * robot_.T_robot_scanner;
+    const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess);
+    const MappedScan& s = map_.scan(index);
+    anchor_to(s.T_map_scan);
+    std::ostringstream text;
+    text << s.name << ": ";
+    if (index == 0) {
+        text << "defines the map frame";
+    } else if (s.registered) {
+        const Eigen::Isometry3d correction = guess.inverse() * s.T_map_scan;
+        text << "registered against " << s.model_images.size() << " images, rms "
+             << 100.0 * s.registration.rms_m << " cm, odometry corrected by "
+             << 100.0 * correction.translation().norm() << " cm";
+    } else {
+        text << "registration failed (" << s.failure << "); the odometry pose is kept";
+    }
+    log("image", text.str());
+    grid_.update(map_);
+    if (on_image_) on_image_({index, s.name, &scan});
+    return index;
+}
+
+Outcome Mission::execute(const Proposal& proposal) {
+    Outcome outcome;
+    if (finished_) {
+        outcome.failure = "the mission has ended: " + end_reason_;
+        return outcome;
+    }
+    ++executed_;
+    if (proposal.kind == Proposal::Kind::Finish) {
+        finished_ = true;
+        end_reason_ = "Finished: " + proposal.reason;
+        outcome.completed = true;
+        outcome.pose = pose();
+        log("finished", proposal.reason, &proposal);
+        planner_.report(proposal, outcome);
+        return outcome;
+    }
+    const double first_yaw = proposal.scan_yaws_rad.empty() ? proposal.goal.yaw_rad : proposal.scan_yaws_rad.front();
+    if (proposal.waypoints.empty()) {
+        outcome.failure = "the proposal has no path";
+    } else if (drive(proposal.waypoints, first_yaw, outcome)) {
+        outcome.completed = true;
+        for (std::size_t k = 0; k < proposal.scan_yaws_rad.size(); ++k) {
+            if (static_cast<int>(map_.size()) >= params_.max_scans) break;
+            if (k > 0 && !turn_to(proposal.scan_yaws_rad[k], outcome)) {
+                outcome.completed = false;
+                break;
+            }
+            double unreflected = 0.0;
+            outcome.images.push_back(take_image(unreflected));
+            outcome.unreflected_share.push_back(unreflected);
+            commanded_ = pose();
+        }
+        // A ring: its last image closes the loop back to its first.
+        const int first = proposal.loop_from_image >= 0 ? proposal.loop_from_image
+                          : outcome.images.empty() ? -1 : outcome.images.front();
+        if (outcome.completed && first >= 0 && outcome.images.size() >= 2 && outcome.images.back() - first >= 2) {
+            const LoopClosure loop = close_loop(map_, first, outcome.images.back(), params_.loop_closing);
+            std::ostringstream text;
+            if (loop.closed) {
+                text << "ring " << first << ".." << outcome.images.back() << " closed: error "
+                     << 100.0 * loop.error_before.translation().norm() << " cm before, "
+                     << 100.0 * loop.error_after.translation().norm() << " cm after";
+                anchor_to(map_.scan(outcome.images.back()).T_map_scan);
+                grid_.update(map_);
+            } else {
+                text << "ring " << first << ".." << outcome.images.back() << " not closed: " << loop.failure;
+            }
+            log("loop", text.str(), &proposal);
+        }
+    }
+    outcome.pose = pose();
+    log("outcome", outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
+                                     : "failed: " + outcome.failure, &proposal);
+    planner_.report(proposal, outcome);
+    return outcome;
+}
+
+std::optional<Proposal> Mission::override_view(const Pose2& goal, std::string& why) const {
+    const AttributedGrid& grid = grid_.grid();
+    const auto start = grid.cell_of(pose().translation());
+    const auto cell = grid.cell_of(goal.translation());
+    if (!start || !cell) {
+        why = "the goal is outside the grid";
+        return std::nullopt;
+    }
+    const PathPlanner planner(grid);
+    const GridPath path = planner.plan(*start, *cell);
+    if (!path.found) {
+        why = path.failure;
+        return std::nullopt;
+    }
+    Proposal p;
+    p.kind = Proposal::Kind::Scan;
+    p.mode = planner_.mode();
+    p.goal = goal;
+    p.scan_yaws_rad = {goal.yaw_rad};
+    p.waypoints = planner.waypoints(path);
+    p.waypoints.front() = pose().translation();
+    p.waypoints.back() = goal.translation();
+    p.path_length_m = path.length_m;
+    p.reason = "operator's view";
+    return p;
+}
+
+void Mission::run(const std::function<void(const Proposal&, const Outcome&)>& on_step) {
+    while (!finished_) {
+        if (static_cast<int>(map_.size()) >= params_.max_scans) {
+            stop("the image limit (" + std::to_string(params_.max_scans) + ") is reached");
+            break;
+        }
+        if (executed_ >= params_.max_proposals) {
+            stop("the proposal limit (" + std::to_string(params_.max_proposals) + ") is reached");
+            break;
+        }
+        const Proposal p = propose();
+        const Outcome o = execute(p);
+        if (on_step) on_step(p, o);
+    }
+}
+
+}  // namespace nbv

@@ -1,0 +1,381 @@
+#include "nbv/engine/exploration/nbv_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace nbv {
+namespace {
+
+std::string format(double value, int digits = 2) {
+    std::ostringstream out;
+    out.setf(std::ios::fixed);
+    out.precision(digits);
+    out << value;
+    return out.str();
+}
+
+std::optional<Eigen::Vector2i> cell_of(const AttributedGrid& grid, const Eigen::Vector2d& xy) {
+    return grid.cell_of(xy);
+}
+
+}  // namespace
+
+RatingParams NbvParams::make_rating(double weight_wall, double weight_unknown) {
+    RatingParams p;
+    p.weight_wall = weight_wall;
+    p.weight_unknown = weight_unknown;
+    p.window_rad = M_PI;  // RoSi's 180 deg cone looks at one half-space
+    return p;
+}
+
+NbvPlanner::NbvPlanner(NbvParams params) : params_(std::move(params)) {
+    if (params_.ring_images < 2 || params_.min_gain_share <= 0 || params_.min_overlap_share < 0 ||
+        params_.path_decay_m <= 0 || params_.max_views_per_space < 1 || params_.max_failures < 1 ||
+        params_.door_approach_m <= 0 || params_.door_exit_m <= 0) {
+        throw std::invalid_argument(
+            "NbvParams: need ring_images >= 2, min_gain_share > 0, min_overlap_share >= 0, "
+            "path_decay_m > 0, max_views_per_space >= 1, max_failures >= 1 and positive door distances");
+    }
+}
+
+Proposal NbvPlanner::ring_here(const Pose2& robot, int first, int images, std::string reason) const {
+    Proposal p;
+    p.kind = Proposal::Kind::Scan;
+    p.mode = mode_;
+    p.goal = robot;
+    const int n = params_.ring_images;
+    for (int k = first; k < first + images; ++k) p.scan_yaws_rad.push_back(wrap_angle(robot.yaw_rad + 2.0 * M_PI * k / n));
+    p.goal.yaw_rad = p.scan_yaws_rad.front();
+    p.waypoints = {robot.translation()};
+    // The ring's loop runs from its first image, which MakeFirstScan may have taken already.
+    if (first > 0 && !ring_images_.empty()) p.loop_from_image = ring_images_.front();
+    p.reason = std::move(reason);
+    return p;
+}
+
+bool NbvPlanner::blacklisted(const Eigen::Vector2d& xy) const {
+    for (const Blacklisted& b : blacklist_) {
+        if ((b.position - xy).norm() <= b.radius_m) return true;
+    }
+    return false;
+}
+
+std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid) const {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+    for (const Door& d : doors_.doors()) {
+        const double r = 0.5 * d.width_m + params_.door_keepout_m;
+        const auto lo = grid.cell_of(d.center - Eigen::Vector2d(r, r));
+        const auto hi = grid.cell_of(d.center + Eigen::Vector2d(r, r));
+        if (!lo || !hi) continue;
+        for (int row = lo->y(); row <= hi->y(); ++row) {
+            for (int col = lo->x(); col <= hi->x(); ++col) {
+                if ((grid.cell_center(col, row) - d.center).norm() <= r) {
+                    mask[static_cast<std::size_t>(row) * grid.cols() + col] = 1;
+                }
+            }
+        }
+    }
+    return mask;
+}
+
+std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const PathPlanner& planner,
+                                              const Pose2& robot, const RatingParams& rating,
+                                              std::string& why) const {
+    const auto start = cell_of(grid, robot.translation());
+    if (!start) {
+        why = "the robot is outside the grid";
+        return std::nullopt;
+    }
+    const ViewRatings ratings = rate_views(grid, rating);
+    const std::vector<float> costs = planner.costs_from(*start);
+    const double min_gain = params_.min_gain_share * ratings.window_beams * rating.weight_unknown;
+    const double min_walls = params_.min_overlap_share * ratings.window_beams;
+    std::size_t best = ratings.rating.size();
+    double best_quality = -1.0, best_gain_seen = 0.0;
+    int reachable = 0, low_overlap = 0;
+    for (int r = 0; r < grid.rows(); ++r) {
+        for (int c = 0; c < grid.cols(); ++c) {
+            const std::size_t i = ratings.index(c, r);
+            if (ratings.rating[i] < 0 || !std::isfinite(costs[i]) || !planner.passable(c, r)) continue;
+            if (planner.clearance_m(c, r) < params_.min_view_clearance_m) continue;
+            const Eigen::Vector2d xy = grid.cell_center(c, r);
+            if (blacklisted(xy)) continue;
+            const bool near_earlier = std::any_of(view_positions_.begin(), view_positions_.end(), [&](const Eigen::Vector2d& v) {
+                return (v - xy).norm() < params_.min_view_separation_m;
+            });
+            if (near_earlier) continue;
+            ++reachable;
+            best_gain_seen = std::max(best_gain_seen, static_cast<double>(ratings.gain[i]));
+            if (ratings.gain[i] < min_gain) continue;
+            if (ratings.window_wall_hits[i] < min_walls) {
+                ++low_overlap;
+                continue;
+            }
+            const double quality = ratings.rating[i] * std::exp(-costs[i] / params_.path_decay_m);
+            if (quality > best_quality) best_quality = quality, best = i;
+        }
+    }
+    if (best == ratings.rating.size()) {
+        std::ostringstream out;
+        out << "no view worth taking: best gain " << format(best_gain_seen, 1) << " < "
+            << format(min_gain, 1) << " (" << reachable << " reachable candidates";
+        if (low_overlap) out << ", " << low_overlap << " with too little overlap";
+        out << ")";
+        why = out.str();
+        return std::nullopt;
+    }
+    const int col = static_cast<int>(best % grid.cols()), row = static_cast<int>(best / grid.cols());
+    const GridPath path = planner.plan(*start, {col, row});
+    if (!path.found) {
+        why = "the best view cannot be reached: " + path.failure;
+        return std::nullopt;
+    }
+    Proposal p;
+    p.kind = Proposal::Kind::Scan;
+    p.mode = mode_;
+    const Eigen::Vector2d xy = grid.cell_center(col, row);
+    p.goal = {xy.x(), xy.y(), wrap_angle(ratings.yaw_rad[best])};
+    p.scan_yaws_rad = {p.goal.yaw_rad};
+    p.waypoints = planner.waypoints(path);
+    p.waypoints.front() = robot.translation();
+    p.path_length_m = path.length_m;
+    p.view = {ratings.rating[best], ratings.gain[best], ratings.window_wall_hits[best],
+              ratings.window_unknown_hits[best], ratings.window_beams, best_quality};
+    std::ostringstream out;
+    out << "best view: G " << format(p.view.rating, 1) << " (t_h " << p.view.wall_hits << ", t_u "
+        << p.view.unknown_hits << " of " << p.view.window_beams << " beams, gain "
+        << format(p.view.gain, 1) << "), path " << format(path.length_m) << " m, quality "
+        << format(best_quality, 1);
+    p.reason = out.str();
+    return p;
+}
+
+std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, const Pose2& robot,
+                                                  std::string& why) {
+    doors_.merge(find_doors(grid, params_.doors));
+    door_failures_.resize(doors_.doors().size(), 0);
+    const auto start = cell_of(grid, robot.translation());
+    if (!start) {
+        why = "the robot is outside the grid";
+        return std::nullopt;
+    }
+    const PathPlanner planner(grid, params_.path);
+    const std::vector<float> costs = planner.costs_from(*start);
+    const auto cost_at = [&](const Eigen::Vector2d& xy) {
+        const auto c = grid.cell_of(xy);
+        return c && planner.passable(c->x(), c->y()) ? costs[static_cast<std::size_t>(c->y()) * grid.cols() + c->x()]
+                                                     : std::numeric_limits<float>::infinity();
+    };
+    std::optional<Proposal> best;
+    int unused = 0;
+    std::string last_problem;
+    for (std::size_t d = 0; d < doors_.doors().size(); ++d) {
+        const Door& door = doors_.doors()[d];
+        if (door.used || door_failures_[d] >= params_.max_failures) continue;
+        ++unused;
+        // Centre the crossing line on the door's free band: the point of most clearance across.
+        const Eigen::Vector2d axis(std::cos(door.crossing_yaw_rad), std::sin(door.crossing_yaw_rad));
+        const Eigen::Vector2d across(-axis.y(), axis.x());
+        Eigen::Vector2d centre = door.center;
+        float most = -1.0f;
+        for (double s = -0.5 * door.width_m; s <= 0.5 * door.width_m; s += 0.25 * grid.config().cell_m) {
+            const auto c = grid.cell_of(door.center + s * across);
+            if (!c) continue;
+            const float clearance = planner.clearance_m(c->x(), c->y());
+            if (clearance > most) most = clearance, centre = grid.cell_center(c->x(), c->y());
+        }
+        // Where the robot comes from decides the way through: on each side the first place at
+        // about the approach distance from where the straight line to the door stays passable.
+        const auto line_passable = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+            const int n = static_cast<int>(std::ceil((to - from).norm() / (0.5 * grid.config().cell_m)));
+            for (int k = 0; k <= n; ++k) {
+                const auto c = grid.cell_of(from + (to - from) * (n > 0 ? static_cast<double>(k) / n : 0.0));
+                if (!c || !planner.passable(c->x(), c->y())) return false;
+            }
+            return true;
+        };
+        Eigen::Vector2d approach = centre, dir = axis;
+        float approach_cost = std::numeric_limits<float>::infinity();
+        for (const double sign : {-1.0, 1.0}) {
+            for (const double f : {1.0, 0.85, 1.15, 0.7, 1.35}) {
+                const Eigen::Vector2d at = centre + sign * f * params_.door_approach_m * axis;
+                const float cost = cost_at(at);
+                if (!std::isfinite(cost) || !line_passable(at, centre)) continue;
+                if (cost < approach_cost) approach_cost = cost, approach = at, dir = -sign * axis;
+                break;
+            }
+        }
+        if (!std::isfinite(approach_cost)) {
+            last_problem = "door " + std::to_string(d) + ": no side can be reached";
+            continue;
+        }
+        // The far side: as far as the straight line stays passable, at least the robot's radius
+        // plus a margin past the door.
+        double exit = 0.0;
+        const double step = 0.5 * grid.config().cell_m;
+        for (double s = 0.0; s <= params_.door_exit_m + 1e-9; s += step) {
+            const auto c = grid.cell_of(centre + s * dir);
+            if (!c || !planner.passable(c->x(), c->y())) break;
+            exit = s;
+        }
+        const double min_exit = grid.config().robot_radius_m + 0.2;
+        if (exit < min_exit) {
+            last_problem = "door " + std::to_string(d) + ": the far side is not known free for " +
+                           format(min_exit) + " m";
+            continue;
+        }
+        const Eigen::Vector2d beyond = centre + exit * dir;
+        const auto approach_cell = grid.cell_of(approach);
+        const GridPath path = planner.plan(*start, *approach_cell);
+        if (!path.found) {
+            last_problem = "door " + std::to_string(d) + ": " + path.failure;
+            continue;
+        }
+        const double total = path.length_m + (beyond - approach).norm();
+        if (best && best->path_length_m <= total) continue;
+        Proposal p;
+        p.kind = Proposal::Kind::CrossDoor;
+        p.mode = ExplorationMode::FindNewRoom;
+        p.door = static_cast<int>(d);
+        p.waypoints = planner.waypoints(path);
+        p.waypoints.front() = robot.translation();
+        p.waypoints.back() = approach;
+        p.waypoints.push_back(beyond);
+        const double yaw = std::atan2(dir.y(), dir.x());
+        p.goal = {beyond.x(), beyond.y(), yaw};
+        p.path_length_m = total;
+        std::ostringstream out;
+        out << "door " << d << " at (" << format(centre.x()) << ", " << format(centre.y()) << "), "
+            << format(door.width_m) << " m wide, unused: approach " << format(path.length_m)
+            << " m, cross " << format((beyond - approach).norm()) << " m (clearance "
+            << format(most) << " m at the door)";
+        p.reason = out.str();
+        best = p;
+    }
+    if (!best) {
+        why = unused == 0 ? "no unused door" : "no unused door can be crossed: " + last_problem;
+    }
+    return best;
+}
+
+Proposal NbvPlanner::propose(const AttributedGrid& grid, const Pose2& robot) {
+    if (mode_ == ExplorationMode::MakeFirstScan) {
+        return ring_here(robot, 0, 1, "the first image, from the start");
+    }
+    if (mode_ == ExplorationMode::FastRoomScan) {
+        const int images = params_.ring_images - first_ring_images_;
+        std::ostringstream out;
+        out << images << " images " << format(360.0 / params_.ring_images, 0)
+            << " deg apart here, then the loop is closed and room or floor decided";
+        return ring_here(robot, first_ring_images_, images, out.str());
+    }
+    if (mode_ == ExplorationMode::ExploreRoom || mode_ == ExplorationMode::ExploreFloor) {
+        Space& space = spaces_.at(current_space_);
+        std::string why;
+        if (static_cast<int>(space.images.size()) - params_.ring_images < params_.max_views_per_space) {
+            const RatingParams& rating = space.kind == SpaceKind::Room ? params_.room_rating : params_.floor_rating;
+            doors_.merge(find_doors(grid, params_.doors));
+            const PathPlanner within(grid, params_.path, door_keepout(grid));
+            if (auto view = best_view(grid, within, robot, rating, why)) return *view;
+        } else {
+            why = "the most views a space may take (" + std::to_string(params_.max_views_per_space) + ")";
+        }
+        space.done = true;
+        space.done_reason = why;
+        mode_ = ExplorationMode::FindNewRoom;
+    }
+    if (mode_ == ExplorationMode::FindNewRoom) {
+        std::string door_why;
+        if (auto crossing = door_crossing(grid, robot, door_why)) return *crossing;
+        // No door left: a last look over everything reachable, any space, before finishing.
+        std::string view_why;
+        const PathPlanner anywhere(grid, params_.path);
+        if (auto view = best_view(grid, anywhere, robot, params_.room_rating, view_why)) {
+            view->mode = ExplorationMode::FindNewRoom;
+            view->reason = door_why + "; left over anywhere reachable: " + view->reason;
+            return *view;
+        }
+        mode_ = ExplorationMode::Finished;
+        Proposal p;
+        p.kind = Proposal::Kind::Finish;
+        p.mode = mode_;
+        p.goal = robot;
+        p.reason = door_why + "; " + view_why;
+        return p;
+    }
+    Proposal p;
+    p.kind = Proposal::Kind::Finish;
+    p.mode = ExplorationMode::Finished;
+    p.goal = robot;
+    p.reason = "finished";
+    return p;
+}
+
+void NbvPlanner::note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure) {
+    for (auto& [where, tries] : failures_) {
+        if ((where - xy).norm() < params_.blacklist_radius_m) {
+            if (++tries >= params_.max_failures) {
+                blacklist_.push_back({xy, params_.blacklist_radius_m,
+                                      what + " failed " + std::to_string(tries) + " times: " + failure});
+            }
+            return;
+        }
+    }
+    failures_.emplace_back(xy, 1);
+    if (params_.max_failures <= 1) {
+        blacklist_.push_back({xy, params_.blacklist_radius_m, what + " failed: " + failure});
+    }
+}
+
+void NbvPlanner::report(const Proposal& proposal, const Outcome& outcome) {
+    if (!outcome.completed) {
+        if (proposal.kind == Proposal::Kind::CrossDoor && proposal.door >= 0) {
+            door_failures_.resize(doors_.doors().size(), 0);
+            ++door_failures_.at(proposal.door);
+        }
+        note_failure(proposal.goal.translation(),
+                     proposal.kind == Proposal::Kind::CrossDoor ? "crossing the door" : "the view",
+                     outcome.failure);
+        return;
+    }
+    for (std::size_t k = 0; k < outcome.images.size(); ++k) view_positions_.push_back(outcome.pose.translation());
+    if (proposal.kind == Proposal::Kind::CrossDoor) {
+        doors_.mark_used(static_cast<std::size_t>(proposal.door));
+        mode_ = ExplorationMode::FastRoomScan;
+        first_ring_images_ = 0;
+        return;
+    }
+    if (proposal.kind != Proposal::Kind::Scan) return;
+    if (mode_ == ExplorationMode::MakeFirstScan) {
+        ring_images_.assign(outcome.images.begin(), outcome.images.end());
+        ring_unreflected_ = outcome.unreflected_share;
+        first_ring_images_ = static_cast<int>(outcome.images.size());
+        mode_ = ExplorationMode::FastRoomScan;
+        return;
+    }
+    if (mode_ == ExplorationMode::FastRoomScan) {
+        if (first_ring_images_ == 0) ring_images_.clear(), ring_unreflected_.clear();
+        ring_images_.insert(ring_images_.end(), outcome.images.begin(), outcome.images.end());
+        ring_unreflected_.insert(ring_unreflected_.end(), outcome.unreflected_share.begin(), outcome.unreflected_share.end());
+        first_ring_images_ = 0;
+        Space space;
+        space.ring_center = outcome.pose.translation();
+        double sum = 0.0;
+        for (double s : ring_unreflected_) sum += s;
+        space.unreflected_share = ring_unreflected_.empty() ? 0.0 : sum / ring_unreflected_.size();
+        space.kind = space.unreflected_share >= params_.floor_unreflected_share ? SpaceKind::Floor : SpaceKind::Room;
+        space.images = ring_images_;
+        spaces_.push_back(space);
+        current_space_ = static_cast<int>(spaces_.size()) - 1;
+        mode_ = space.kind == SpaceKind::Room ? ExplorationMode::ExploreRoom : ExplorationMode::ExploreFloor;
+        return;
+    }
+    if (current_space_ >= 0) {
+        Space& space = spaces_[current_space_];
+        space.images.insert(space.images.end(), outcome.images.begin(), outcome.images.end());
+    }
+}
+
+}  // namespace nbv

@@ -1,0 +1,153 @@
+#include "commands/explore_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli_support.hpp"
+#include "exploration_summary.hpp"
+#include "nbv/drivers/io/grid_files.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+#include "nbv/drivers/io/session_files.hpp"
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/engine/exploration/frontier_planner.hpp"
+#include "nbv/engine/exploration/nbv_planner.hpp"
+#include "session_dir.hpp"
+#include "world_options.hpp"
+
+namespace nbv::station {
+namespace {
+
+struct ExploreArguments {
+    WorldArguments world;
+    std::string start;
+    std::string planner = "nbv";
+    std::uint64_t seed = 1;
+    int max_scans = 60;
+    int ring_images = 3;
+    std::string loop_closing = "slerp";
+    std::string out;
+    bool force = false;
+};
+
+/// Where the robot starts when --start is not given: room A of the built-in building, else the
+/// place of the world with the most room around it (sampled every 0.25 m).
+Pose2 default_start(const WorldArguments& world, const drivers::WorldMesh& mesh, const RobotDescription& robot) {
+    if (world.path.empty()) return {4.6, 4.0, 0.0};
+    const drivers::ObstacleMap map(mesh, robot.height_m);
+    const Eigen::AlignedBox3f b = mesh.bounds();
+    Pose2 best{};
+    double most = -1.0;
+    for (double y = b.min().y(); y <= b.max().y(); y += 0.25) {
+        for (double x = b.min().x(); x <= b.max().x(); x += 0.25) {
+            const double c = map.clearance_m({x, y});
+            if (c > most) most = c, best = {x, y, 0.0};
+        }
+    }
+    return best;
+}
+
+std::string ply_name(const std::string& image) { return image + ".ply"; }
+
+int run_explore(const ExploreArguments& args) {
+    const auto begin = std::chrono::steady_clock::now();
+    const std::filesystem::path out = args.out;
+    const std::filesystem::path partial = begin_session(out, args.force);
+    const drivers::WorldMesh world = load_world_from(args.world);
+    const RobotDescription robot;
+    const Pose2 start = args.start.empty() ? default_start(args.world, world, robot) : parse_pose2(args.start, "--start");
+
+    drivers::SimulationConfig config;
+    config.seed = args.seed;
+    std::unique_ptr<drivers::SimulatedRobot> sim;
+    try {
+        sim = std::make_unique<drivers::SimulatedRobot>(world, start, robot, config);
+    } catch (const std::invalid_argument& e) {
+        std::filesystem::remove_all(partial);
+        throw InputError(std::string("--start: ") + e.what());
+    }
+    std::unique_ptr<ExplorationPlanner> planner;
+    if (args.planner == "frontier") {
+        FrontierParams p;
+        p.ring_images = args.ring_images;
+        planner = std::make_unique<FrontierPlanner>(p);
+    } else {
+        NbvParams p;
+        p.ring_images = args.ring_images;
+        planner = std::make_unique<NbvPlanner>(p);
+    }
+    MissionParams params;
+    params.max_scans = args.max_scans;
+    params.loop_closing = args.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
+    Mission mission(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
+    mission.on_image([&](const TakenImage& image) {
+        drivers::write_scan(partial / "images" / ply_name(image.name), image.scan->mesh, Eigen::Isometry3d::Identity());
+    });
+    spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, at most {} images",
+                 planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed, args.max_scans);
+    mission.run([&](const Proposal& p, const Outcome& o) {
+        const Pose2 at = mission.pose();
+        spdlog::info("[{:2d} images, {:5.1f} min, {:5.1f} m] {}: {}{}", mission.map().size(),
+                     mission.mission_time_s() / 60.0, mission.path_length_m(), to_string(p.mode), p.reason,
+                     o.completed ? "" : " -- FAILED: " + o.failure);
+        spdlog::debug("  now at ({:.2f}, {:.2f}, {:.0f} deg)", at.x_m, at.y_m, rad_to_deg(at.yaw_rad));
+    });
+
+    std::vector<drivers::SessionPose> poses;
+    for (std::size_t i = 0; i < mission.map().size(); ++i) {
+        const MappedScan& s = mission.map().scan(static_cast<int>(i));
+        poses.push_back({s.name, s.T_map_scan, s.registered || i == 0, s.failure});
+    }
+    drivers::write_poses_json(partial / "poses.json", poses);
+    drivers::write_grid_map(partial, mission.grid());
+    std::vector<unsigned char> png;
+    cv::imencode(".png", drivers::grid_attribute_image(mission.grid(), 2), png);
+    drivers::write_file_atomically(partial / "grid_attributes.png", std::string(png.begin(), png.end()));
+    RunFacts facts;
+    facts.world = args.world.path.empty() ? "built-in building" : args.world.path;
+    facts.start = start;
+    facts.seed = args.seed;
+    facts.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    const nlohmann::json summary = exploration_summary(mission, facts);
+    drivers::write_file_atomically(partial / "summary.json", summary.dump(2) + "\n");
+    finish_session(partial, out);
+    std::printf("%s after %zu images, %.1f m, %.1f min of mission time (%.1f s compute): %s\nwrote %s\n",
+                summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),
+                mission.path_length_m(), mission.mission_time_s() / 60.0, facts.compute_time_s,
+                mission.end_reason().c_str(), out.string().c_str());
+    return summary["finished"].get<bool>() ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void register_explore_command(CLI::App& app, std::function<int()>& run) {
+    auto args = std::make_shared<ExploreArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "explore", "Explore a simulated world autonomously to Finished and write the session: every "
+                   "depth image with its estimated pose, grid.png + grid.yaml, summary.json");
+    add_world_options(*cmd, args->world);
+    cmd->add_option("--start", args->start,
+                    "Start pose X,Y,YAW (m, m, deg); it becomes the map frame. Default: room A of the "
+                    "built-in building, else the place with the most room around it");
+    cmd->add_option("--planner", args->planner,
+                    "nbv (the paper's next-best-view strategy, default) or frontier (nearest frontier, "
+                    "Yamauchi 1997, a full set of images at each goal)")
+        ->check(CLI::IsMember({"nbv", "frontier"}));
+    cmd->add_option("--seed", args->seed, "Seed of the sensor and odometry noise (default 1)");
+    cmd->add_option("--max-scans", args->max_scans, "Stop after this many depth images (default 60)")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--ring-images", args->ring_images,
+                    "Images per full turn at one place (FastRoomScan's n, and the frontier baseline's "
+                    "set; default 3: the 180 deg cone overlaps 60 deg)")
+        ->check(CLI::Range(2, 12));
+    cmd->add_option("--loop-closing", args->loop_closing, "How a ring's loop is closed: slerp (the paper's, default) or pose-graph")
+        ->check(CLI::IsMember({"slerp", "pose-graph"}));
+    cmd->add_option("--out", args->out, "The session folder to write (created; see --force)")->required();
+    cmd->add_flag("--force", args->force, "Replace an existing session in --out (never a folder that holds anything else)");
+    cmd->callback([&run, args] { run = [args] { return run_explore(*args); }; });
+}
+
+}  // namespace nbv::station
