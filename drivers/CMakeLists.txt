@@ -22,6 +22,7 @@ add_library(nbv_drivers
   src/io/read_ply.cpp
   src/io/session_files.cpp
   src/io/grid_files.cpp
+  src/sim/model_evaluation.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

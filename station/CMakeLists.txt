@@ -10,6 +10,7 @@ add_library(nbv_station_cli STATIC
   src/commands/register_command.cpp
   src/commands/replay_command.cpp
   src/commands/explore_command.cpp
+  src/commands/session_commands.cpp
   src/exploration_summary.cpp
   src/session_dir.cpp
   src/registration_options.cpp

@@ -51,6 +51,11 @@ nbv_test(planning_tests
   planning/test_grid_path.cpp
   planning/test_doors.cpp)
 
+nbv_test(exploration_tests
+  exploration/test_nbv_planner.cpp
+  exploration/test_exploration_builtin.cpp)
+target_link_libraries(exploration_tests PRIVATE nbv_building_plan)
+
 # PCL reads our PCD files back: an independent oracle for the writer.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 nbv_test(scan_files_tests drivers/test_scan_files.cpp drivers/test_recorded_scans.cpp
@@ -58,7 +63,8 @@ nbv_test(scan_files_tests drivers/test_scan_files.cpp drivers/test_recorded_scan
 target_include_directories(scan_files_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(scan_files_tests PRIVATE ${PCL_LIBRARIES})
 
-nbv_test(station_tests station/test_station_cli.cpp station/test_station_registration_cli.cpp)
+nbv_test(station_tests station/test_station_cli.cpp station/test_station_registration_cli.cpp
+  station/test_station_explore_cli.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(station_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>")

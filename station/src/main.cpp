@@ -11,6 +11,7 @@
 #include "commands/register_command.hpp"
 #include "commands/replay_command.hpp"
 #include "commands/scan_command.hpp"
+#include "commands/session_commands.hpp"
 
 int main(int argc, char** argv) {
     using namespace nbv::station;
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
     register_register_command(app, run);
     register_replay_command(app, run);
     register_explore_command(app, run);
+    register_export_command(app, run);
+    register_evaluate_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

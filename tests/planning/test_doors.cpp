@@ -11,27 +11,7 @@
 namespace nbv {
 namespace {
 
-// Two rooms (x 0-4, 4-8, y 0-4) with an opening at y 1.55 to 1.55 + width in the wall x = 4,
-// a lintel from 2.0 m over it when `lintel`.
-AttributedGrid rooms_with_opening(float width, bool lintel) {
-    std::vector<Eigen::Vector3f> points;
-    testing::add_floor(points, 0.0f, 8.0f, 0.0f, 4.0f);
-    testing::add_wall(points, 0.0f, 8.0f, 0.0f, 0.04f);
-    testing::add_wall(points, 0.0f, 8.0f, 3.96f, 4.0f);
-    testing::add_wall(points, 3.98f, 4.02f, 0.0f, 1.55f);
-    testing::add_wall(points, 3.98f, 4.02f, 1.55f + width, 4.0f);
-    if (lintel) {
-        for (float y = 1.55f; y <= 1.55f + width; y += 0.02f) {
-            for (float x = 3.98f; x <= 4.02f; x += 0.02f) {
-                for (float z = 2.0f; z < 2.3f; z += 0.05f) points.emplace_back(x, y, z);
-            }
-        }
-    }
-    AttributedGrid grid;
-    grid.add_points(points);
-    grid.update_indirect();
-    return grid;
-}
+using testing::rooms_with_opening;
 
 TEST(Doors, ALintelBetweenWallsIsADoor) {
     const std::vector<Door> doors = find_doors(rooms_with_opening(0.9f, true));

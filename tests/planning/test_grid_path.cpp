@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "nbv/engine/planning/grid_path.hpp"
 #include "synthetic_grids.hpp"
@@ -70,6 +71,83 @@ TEST(GridPath, SaysWhyThereIsNone) {
     const std::vector<float> lengths = path_lengths_from(closed, start);
     const Eigen::Vector2i other = *closed.cell_of({7.0, 1.0});
     EXPECT_TRUE(std::isinf(lengths[static_cast<std::size_t>(other.y()) * closed.cols() + other.x()]));
+}
+
+}  // namespace
+}  // namespace nbv
+
+namespace nbv {
+namespace {
+
+TEST(GridPath, ClearanceIsTheDistanceToTheNearestLowObstacleOrUnexploredCell) {
+    const AttributedGrid grid = testing::rooms_with_opening(0.9f, true);
+    const std::vector<float> field = clearance_field(grid);
+    // Brute force over all hazard cells, at a sample of cells.
+    for (int r = 0; r < grid.rows(); r += 7) {
+        for (int c = 0; c < grid.cols(); c += 5) {
+            double best = std::numeric_limits<double>::infinity();
+            for (int rr = 0; rr < grid.rows(); ++rr) {
+                for (int cc = 0; cc < grid.cols(); ++cc) {
+                    if (grid.explored(cc, rr) && !grid.has_low_obstacle(cc, rr)) continue;
+                    best = std::min(best, (grid.cell_center(cc, rr) - grid.cell_center(c, r)).norm());
+                }
+            }
+            ASSERT_NEAR(field[static_cast<std::size_t>(r) * grid.cols() + c], best, 1e-4) << c << ", " << r;
+        }
+    }
+}
+
+TEST(GridPath, NearObstaclesOnlyTheMiddleOfAPassageIsPassable) {
+    {
+        // An opening only 0.8 m wide: the centre fits by the grid (radius 0.4 m) but keeps no
+        // safety margin; only its middle, the ridge of the clearance, is passable.
+        const AttributedGrid tight = testing::rooms_with_opening(0.8f, true);
+        const PathPlanner planner(tight);
+        const int col = tight.cell_of({4.0, 2.0})->x();
+        int passable = 0, middle = -1;
+        for (int r = tight.cell_of({4.0, 1.5})->y(); r <= tight.cell_of({4.0, 2.4})->y(); ++r) {
+            if (!planner.passable(col, r)) continue;
+            ++passable, middle = r;
+            EXPECT_LT(planner.clearance_m(col, r), 0.45f);
+        }
+        EXPECT_GE(passable, 1);
+        EXPECT_LE(passable, 2);
+        EXPECT_NEAR(tight.cell_center(col, middle).y(), 1.95, 0.05);
+    }
+    const AttributedGrid grid = testing::rooms_with_opening(0.9f, true);  // opening y 1.55-2.45 at x 4
+    const PathPlanner planner(grid);
+    // Beside a wall, the robot's radius but not the safety margin away: not passable (no ridge
+    // there), although its centre would fit by the grid.
+    const int col = grid.cell_of({2.0, 1.0})->x();
+    int beside = -1;
+    for (int r = 0; r < grid.rows() && beside < 0; ++r) {
+        if (traversable(grid, col, r)) beside = r;
+    }
+    ASSERT_GE(beside, 0);
+    EXPECT_LT(planner.clearance_m(col, beside), 0.45f);
+    EXPECT_FALSE(planner.passable(col, beside));
+    // A path from room to room: its waypoints are joined by passable straight segments and it
+    // crosses the opening within a cell of its middle.
+    const GridPath path = planner.plan(*grid.cell_of({2.0, 3.0}), *grid.cell_of({6.0, 1.0}));
+    ASSERT_TRUE(path.found) << path.failure;
+    EXPECT_GE(path.cost, path.length_m);
+    const std::vector<Eigen::Vector2d> points = planner.waypoints(path);
+    ASSERT_GE(points.size(), 2u);
+    bool crossed = false;
+    for (std::size_t k = 1; k < points.size(); ++k) {
+        const Eigen::Vector2d a = points[k - 1], b = points[k];
+        for (double t = 0.0; t <= 1.0; t += 0.01) {
+            const Eigen::Vector2d p = a + t * (b - a);
+            const auto cell = grid.cell_of(p);
+            ASSERT_TRUE(cell);
+            if (k > 1 || t > 0.2) ASSERT_TRUE(planner.passable(cell->x(), cell->y())) << p.transpose();
+            if (std::abs(p.x() - 4.0) < 0.01) {
+                crossed = true;
+                EXPECT_NEAR(p.y(), 2.0, 0.06);
+            }
+        }
+    }
+    EXPECT_TRUE(crossed);
 }
 
 }  // namespace

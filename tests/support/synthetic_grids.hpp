@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "nbv/engine/planning/attributed_grid.hpp"
+
 namespace nbv::testing {
 
 /// Adds a floor [x0, x1] x [y0, y1] at z = 0, sampled every 2 cm.
@@ -19,6 +21,30 @@ inline void add_wall(std::vector<Eigen::Vector3f>& points, float x0, float x1, f
             for (float z = 0.1f; z < 2.3f; z += 0.1f) points.emplace_back(x, y, z);
         }
     }
+}
+
+/// Two rooms (x 0-4, 4-8, y 0-4) with an opening at y 1.55 to 1.55 + width in the wall x = 4,
+/// a lintel from 2.0 m over it when `lintel`; the grid's indirect attributes up to date.
+inline AttributedGrid rooms_with_opening(float width, bool lintel) {
+    std::vector<Eigen::Vector3f> points;
+    add_floor(points, 0.0f, 8.0f, 0.0f, 4.0f);
+    add_wall(points, 0.0f, 8.0f, 0.0f, 0.04f);
+    add_wall(points, 0.0f, 8.0f, 3.96f, 4.0f);
+    add_wall(points, 0.0f, 0.04f, 0.0f, 4.0f);
+    add_wall(points, 7.96f, 8.0f, 0.0f, 4.0f);
+    add_wall(points, 3.98f, 4.02f, 0.0f, 1.55f);
+    add_wall(points, 3.98f, 4.02f, 1.55f + width, 4.0f);
+    if (lintel) {
+        for (float y = 1.55f; y <= 1.55f + width; y += 0.02f) {
+            for (float x = 3.98f; x <= 4.02f; x += 0.02f) {
+                for (float z = 2.0f; z < 2.3f; z += 0.05f) points.emplace_back(x, y, z);
+            }
+        }
+    }
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    return grid;
 }
 
 }  // namespace nbv::testing

@@ -77,6 +77,33 @@ std::vector<SessionPose> read_poses_json(const std::filesystem::path& path) {
     return poses;
 }
 
+std::vector<SessionImage> read_session_images(const std::filesystem::path& session) {
+    const std::filesystem::path poses_file = session / "poses.json";
+    if (!std::filesystem::exists(poses_file)) throw FileError(poses_file.string() + ": missing (not a session?)");
+    std::vector<SessionImage> out;
+    for (SessionPose& pose : read_poses_json(poses_file)) {
+        const std::filesystem::path image = session / "images" / (pose.name + ".ply");
+        if (!std::filesystem::exists(image)) throw FileError(image.string() + ": missing; poses.json names it");
+        out.push_back({std::move(pose), read_ply(image)});
+    }
+    return out;
+}
+
+ScanMesh session_model_points(const std::vector<SessionImage>& images) {
+    ScanMesh mesh;
+    for (const SessionImage& image : images) {
+        const Eigen::Isometry3f T = image.pose.T_map_scan.cast<float>();
+        const RecordedScan& s = image.scan;
+        for (std::size_t i = 0; i < s.points.size(); ++i) {
+            mesh.vertices.push_back(T * s.points[i]);
+            mesh.normals.push_back(s.normals.empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f(T.linear() * s.normals[i]));
+            mesh.remission.push_back(s.remission.empty() ? 0.5f : s.remission[i]);
+            mesh.colors.push_back(s.colors.empty() ? Rgb8{128, 128, 128} : s.colors[i]);
+        }
+    }
+    return mesh;
+}
+
 void write_surfels(const std::filesystem::path& path, const SurfelCloud& cloud) {
     ScanMesh mesh;
     mesh.vertices = cloud.points;

@@ -8,10 +8,12 @@
 
 namespace nbv {
 
-int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>& labels) {
+int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>& labels,
+                    const std::vector<std::uint8_t>& excluded) {
     const int cols = grid.cols(), rows = grid.rows();
     const auto is_frontier = [&](int c, int r) {
         if (!grid.contains(c, r) || grid.explored(c, r)) return false;
+        if (!excluded.empty() && excluded[static_cast<std::size_t>(r) * cols + c]) return false;
         constexpr int k4[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
         for (const auto& d : k4) {
             const int nc = c + d[0], nr = r + d[1];
@@ -80,7 +82,21 @@ Proposal FrontierPlanner::propose(const AttributedGrid& grid, const Pose2& robot
     mode_ = ExplorationMode::ExploreFloor;
     const auto start = grid.cell_of(robot.translation());
     std::vector<int> labels;
-    const int frontiers = label_frontiers(grid, params_.min_frontier_cells, labels);
+    if (give_up_pending_ && !goals_.empty()) {
+        // What is still frontier near the last goal was in view and stayed unknown.
+        label_frontiers(grid, 1, labels);
+        for (std::size_t i = 0; i < labels.size(); ++i) {
+            if (labels[i] < 0) continue;
+            const Eigen::Vector2d xy = grid.cell_center(static_cast<int>(i % grid.cols()), static_cast<int>(i / grid.cols()));
+            if ((xy - goals_.back()).norm() <= params_.give_up_radius_m) given_up_.push_back(xy);
+        }
+        give_up_pending_ = false;
+    }
+    std::vector<std::uint8_t> excluded(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+    for (const Eigen::Vector2d& xy : given_up_) {
+        if (const auto c = grid.cell_of(xy)) excluded[static_cast<std::size_t>(c->y()) * grid.cols() + c->x()] = 1;
+    }
+    const int frontiers = label_frontiers(grid, params_.min_frontier_cells, labels, excluded);
     const PathPlanner planner(grid, params_.path);
     // Cells within goal_reach_m of a frontier: a breadth-first wave from all frontier cells.
     const int cols = grid.cols();
@@ -158,6 +174,7 @@ void FrontierPlanner::report(const Proposal& proposal, const Outcome& outcome) {
     const Eigen::Vector2d xy = proposal.goal.translation();
     if (outcome.completed) {
         goals_.push_back(outcome.pose.translation());
+        give_up_pending_ = true;
         return;
     }
     goals_.push_back(xy);  // counts as visited for a first try's failure ...

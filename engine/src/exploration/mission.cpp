@@ -46,6 +46,8 @@ Pose2 Mission::pose() const { return anchor_ * (odometry_at_anchor_.inverse() * 
 void Mission::anchor_to(const Eigen::Isometry3d& T_map_scan) {
     anchor_ = robot_pose_from_scan(T_map_scan, robot_);
     odometry_at_anchor_ = base_.odometry();
+    driven_since_anchor_m_ = 0.0;
+    turned_since_anchor_rad_ = 0.0;
 }
 
 void Mission::log(std::string event, std::string text, const Proposal* proposal) {
@@ -83,6 +85,7 @@ bool Mission::turn_to(double yaw, Outcome& outcome) {
         return false;
     }
     commanded_.yaw_rad = wrap_angle(yaw);
+    turned_since_anchor_rad_ += std::abs(turn);
     return true;
 }
 
@@ -100,6 +103,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
             return false;
         }
         path_length_m_ += distance;
+        driven_since_anchor_m_ += distance;
         // Where the robot believes it drove (its estimate may have drifted since the last image).
         const Pose2 now = pose();
         grid_.add_driven_segment(commanded_.translation(), now.translation());
@@ -112,9 +116,23 @@ int Mission::take_image(double& unreflected_share) {
     ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
     const Eigen::Isometry3d guess = pose().to_isometry(params_.grid.floor_z_m) * robot_.T_robot_scanner;
-    const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess);
+    CorrectionLimit limit;
+    limit.translation_m = params_.correction_base_m + params_.correction_per_m * driven_since_anchor_m_;
+    limit.rotation_rad = params_.correction_base_rad + params_.correction_rad_per_m * driven_since_anchor_m_ +
+                         params_.correction_rad_per_rad * turned_since_anchor_rad_;
+    const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
     const MappedScan& s = map_.scan(index);
-    anchor_to(s.T_map_scan);
+    // A failed registration keeps the guess; the next image's bound still counts from the last
+    // registered one.
+    if (s.registered || index == 0) {
+        anchor_to(s.T_map_scan);
+    } else {
+        const Pose2 p = pose();
+        const double driven = driven_since_anchor_m_, turned = turned_since_anchor_rad_;
+        anchor_to(s.T_map_scan);
+        anchor_ = p;
+        driven_since_anchor_m_ = driven, turned_since_anchor_rad_ = turned;
+    }
     std::ostringstream text;
     text << s.name << ": ";
     if (index == 0) {
@@ -150,6 +168,7 @@ Outcome Mission::execute(const Proposal& proposal) {
         return outcome;
     }
     const double first_yaw = proposal.scan_yaws_rad.empty() ? proposal.goal.yaw_rad : proposal.scan_yaws_rad.front();
+    const int refusals_before = refused_motions_;
     if (proposal.waypoints.empty()) {
         outcome.failure = "the proposal has no path";
     } else if (drive(proposal.waypoints, first_yaw, outcome)) {
@@ -165,9 +184,19 @@ Outcome Mission::execute(const Proposal& proposal) {
             outcome.unreflected_share.push_back(unreflected);
             commanded_ = pose();
         }
-        // A ring: its last image closes the loop back to its first.
+        // A ring: its last image closes the loop back to its first. Images of it whose
+        // registration failed (too little overlap with one neighbour) try again, with both.
         const int first = proposal.loop_from_image >= 0 ? proposal.loop_from_image
                           : outcome.images.empty() ? -1 : outcome.images.front();
+        if (first >= 0 && outcome.images.size() >= 2) {
+            for (int i = first; i <= outcome.images.back(); ++i) {
+                if (map_.scan(i).registered) continue;
+                const bool ok = map_.retry_registration(i, CorrectionLimit{params_.correction_base_m, params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI});
+                log("image", map_.scan(i).name + (ok ? ": registered on a second try, against the whole ring"
+                                                     : ": still not registered (" + map_.scan(i).failure + ")"));
+            }
+            grid_.update(map_);
+        }
         if (outcome.completed && first >= 0 && outcome.images.size() >= 2 && outcome.images.back() - first >= 2) {
             const LoopClosure loop = close_loop(map_, first, outcome.images.back(), params_.loop_closing);
             std::ostringstream text;
@@ -182,6 +211,17 @@ Outcome Mission::execute(const Proposal& proposal) {
             }
             log("loop", text.str(), &proposal);
         }
+    }
+    // A refused motion means the map and the world disagree where the robot is, most likely its
+    // estimated pose: one image from where it stopped registers it again before the next plan.
+    if (!outcome.completed && refused_motions_ > refusals_before && static_cast<int>(map_.size()) < params_.max_scans &&
+        params_.relocalise_after_refusal) {
+        double unreflected = 0.0;
+        commanded_ = pose();
+        const int index = take_image(unreflected);
+        log("relocalise", "after the refused motion: " + map_.scan(index).name + " from where the robot stopped", &proposal);
+        outcome.images.push_back(index);
+        outcome.unreflected_share.push_back(unreflected);
     }
     outcome.pose = pose();
     log("outcome", outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"

@@ -331,6 +331,11 @@ void NbvPlanner::note_failure(const Eigen::Vector2d& xy, const std::string& what
 
 void NbvPlanner::report(const Proposal& proposal, const Outcome& outcome) {
     if (!outcome.completed) {
+        // Images taken anyway (the mission's re-localisation) belong to the space.
+        for (int image : outcome.images) {
+            view_positions_.push_back(outcome.pose.translation());
+            if (current_space_ >= 0) spaces_[current_space_].images.push_back(image);
+        }
         if (proposal.kind == Proposal::Kind::CrossDoor && proposal.door >= 0) {
             door_failures_.resize(doors_.doors().size(), 0);
             ++door_failures_.at(proposal.door);

@@ -101,7 +101,7 @@ PathPlanner::PathPlanner(const AttributedGrid& grid, PathParams params, std::vec
     }
     const int cols = grid.cols(), rows = grid.rows();
     const float safe = radius + static_cast<float>(params.safety_margin_m);
-    const float tolerance = 0.01f * static_cast<float>(grid.config().cell_m);
+    const float tolerance = 0.05f * static_cast<float>(grid.config().cell_m);
     const auto clearance = [&](int c, int r) {
         return grid.contains(c, r) ? clearance_[static_cast<std::size_t>(r) * cols + c] : 0.0f;
     };
@@ -112,11 +112,13 @@ PathPlanner::PathPlanner(const AttributedGrid& grid, PathParams params, std::vec
             if (!traversable(grid, c, r) || (!forbidden_.empty() && forbidden_[i])) continue;
             const float here = clearance_[i] + tolerance;
             bool ok = clearance_[i] >= safe;
-            // On a ridge: not lower than both neighbours across some direction.
+            // On a ridge: across some direction neither neighbour is higher and one is lower (a
+            // ridge two cells wide has one equal neighbour; along a wall both are equal).
             constexpr int kAcross[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
             for (int k = 0; !ok && k < 4; ++k) {
-                ok = clearance(c + kAcross[k][0], r + kAcross[k][1]) <= here &&
-                     clearance(c - kAcross[k][0], r - kAcross[k][1]) <= here;
+                const float a = clearance(c + kAcross[k][0], r + kAcross[k][1]);
+                const float b = clearance(c - kAcross[k][0], r - kAcross[k][1]);
+                ok = a <= here && b <= here && std::min(a, b) < clearance_[i] - 2.0f * tolerance;
             }
             passable_[i] = ok;
         }

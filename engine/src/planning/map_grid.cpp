@@ -15,10 +15,13 @@ MapGrid::Update MapGrid::update(const ScanMap& map) {
     }
     for (std::size_t i = first; i < map.size(); ++i) {
         const MappedScan& s = map.scan(static_cast<int>(i));
+        poses_.push_back(s.T_map_scan);
+        // An image whose registration failed may sit anywhere its odometry guess put it: it would
+        // draw walls where there are none. It stays out of the grid.
+        if (!s.registered && i > 0) continue;
         grid_.add_image(s.cloud.points, s.T_map_scan);
         const Eigen::Vector3d robot = (s.T_map_scan * T_scan_robot_).translation();
         grid_.mark_driven(robot.head<2>(), grid_.config().robot_radius_m);
-        poses_.push_back(s.T_map_scan);
     }
     if (moved) {
         for (const auto& [a, b] : driven_) grid_.mark_driven_segment(a, b, grid_.config().robot_radius_m);

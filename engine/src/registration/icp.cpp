@@ -75,7 +75,8 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
             const double w = source.weight[i] / (1.0 + u * u);
             sys.H += w * J.transpose() * J;
             sys.g += w * J.transpose() * r;
-            if (evaluate) sys.unweighted_H += J.transpose() * J, sys.sum_sq += r.squaredNorm();
+            sys.unweighted_H += J.transpose() * J;
+            if (evaluate) sys.sum_sq += r.squaredNorm();
             continue;
         }
         const Eigen::Vector3d n = target.normals[best].cast<double>();
@@ -86,7 +87,8 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
         const double w = source.weight[i] / (1.0 + u * u);  // Cauchy
         sys.H += w * J * J.transpose();
         sys.g += w * r * J;
-        if (evaluate) sys.unweighted_H += J * J.transpose(), sys.sum_sq += r * r;
+        sys.unweighted_H += J * J.transpose();
+        if (evaluate) sys.sum_sq += r * r;
         if (remission_weight > 0) {
             // Remission predicted at p from the target's tangent-plane gradient.
             const Eigen::Vector3d d = gradients[best].cast<double>();
@@ -96,11 +98,9 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
             const double uc = e / 0.1;
             const double wc = remission_weight * source.weight[i] / (1.0 + uc * uc);
             sys.H += wc * Jc * Jc.transpose();
-            if (evaluate) {
-                sys.remission_sum_sq += e * e;
-                // At the nominal weight: the information the remission holds, for the check.
-                sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
-            }
+            // At the nominal weight: the information the remission holds, for the check.
+            sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
+            if (evaluate) sys.remission_sum_sq += e * e;
             sys.g += wc * e * Jc;
         }
     }
@@ -166,8 +166,16 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
 // The information moved to the source's centroid c (in the target frame) and with rotations
 // scaled to displacements at the RMS radius L around it: eigenvalues comparable between a bunny
 // and a building.
+Matrix6d scale_free_basis(const SurfelCloud& source, const Eigen::Isometry3d& T);
+
 Matrix6d scale_free_information(const Matrix6d& H, const SurfelCloud& source,
                                 const Eigen::Isometry3d& T) {
+    const Matrix6d M = scale_free_basis(source, T);
+    return M.transpose() * H * M;
+}
+
+// The change of coordinates behind scale_free_information: delta = M delta_scale_free.
+Matrix6d scale_free_basis(const SurfelCloud& source, const Eigen::Isometry3d& T) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& p : source.points) c += T * p.cast<double>();
     c /= std::max<std::size_t>(1, source.size());
@@ -181,7 +189,32 @@ Matrix6d scale_free_information(const Matrix6d& H, const SurfelCloud& source,
     A.bottomLeftCorner<3, 3>() = c_hat;
     Matrix6d S = Matrix6d::Identity();
     S.diagonal().head<3>().setConstant(1.0 / L);
-    return S * A.transpose() * H * A * S;
+    return A * S;
+}
+
+/// The directions (columns, in delta coordinates) the pairs constrain: scale-free information
+/// per pair at least min_information.
+Eigen::MatrixXd constrained_directions(const LinearSystem& sys, const SurfelCloud& source,
+                                       const Eigen::Isometry3d& T, double min_information) {
+    const Matrix6d M = scale_free_basis(source, T);
+    const Matrix6d info = M.transpose() * ((sys.unweighted_H + sys.remission_H) / std::max(1, sys.pairs)) * M;
+    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(info);
+    Eigen::MatrixXd B(6, 0);
+    for (int k = 0; k < 6; ++k) {
+        if (eig.eigenvalues()[k] < min_information) continue;
+        B.conservativeResize(6, B.cols() + 1);
+        B.col(B.cols() - 1) = M * eig.eigenvectors().col(k);
+    }
+    return B;
+}
+
+/// The Gauss-Newton step restricted to the directions B; the others keep their value.
+Eigen::Matrix<double, 6, 1> constrained_step(const LinearSystem& sys, const Eigen::MatrixXd& B) {
+    if (B.cols() == 6) return sys.H.ldlt().solve(-sys.g);
+    if (B.cols() == 0) return Eigen::Matrix<double, 6, 1>::Zero();
+    const Eigen::MatrixXd Hr = B.transpose() * sys.H * B;
+    const Eigen::VectorXd gr = B.transpose() * sys.g;
+    return B * Hr.ldlt().solve(-gr);
 }
 
 double search_factor(const IcpParams& p, std::size_t level) {
@@ -259,11 +292,13 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         return result;
     }
     bool finest_converged = false;
+    double last_step_m = 0.0, last_step_rad = 0.0;
     LinearSystem last;
     for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) {
         const double voxel = params.voxel_sizes_m[level];
         const double radius = voxel * search_factor(params, level);
         bool converged = false;
+        Eigen::MatrixXd directions;
         for (int it = 0; it < params.max_iterations_per_level; ++it) {
             last = linearise(target.levels[level], target.hashes[level],
                              target.remission_gradients[level], source[level],
@@ -273,9 +308,21 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
                                          : params.finest_remission_residual_weight);
             ++result.iterations;
             if (last.pairs < 6) break;
-            const Eigen::Matrix<double, 6, 1> delta = last.H.ldlt().solve(-last.g);
+            Eigen::Matrix<double, 6, 1> delta;
+            if (params.keep_guess_in_degenerate_directions) {
+                // The constrained directions are decided once per level, so that the steps
+                // settle instead of switching subspaces.
+                if (it == 0) {
+                    directions = constrained_directions(last, source[level], result.T_target_source,
+                                                        params.degenerate_direction_information);
+                }
+                delta = constrained_step(last, directions);
+            } else {
+                delta = last.H.ldlt().solve(-last.g);
+            }
             if (!delta.allFinite()) break;
             result.T_target_source = exp_left(delta) * result.T_target_source;
+            last_step_m = delta.tail<3>().norm(), last_step_rad = delta.head<3>().norm();
             if (delta.tail<3>().norm() < params.converged_translation_m &&
                 delta.head<3>().norm() < params.converged_rotation_rad) {
                 converged = true;
@@ -305,14 +352,23 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
                                result.T_target_source));
     if (!finest_converged) {
         why << "did not converge in " << params.max_iterations_per_level
-            << " iterations at the finest level";
+            << " iterations at the finest level (last step " << last_step_m * 1000.0 << " mm, "
+            << last_step_rad * 180.0 / M_PI << " deg)";
     } else if (result.overlap < params.min_overlap) {
         why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
     } else if (result.rms_m > params.max_rms_m) {
         why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_m << " m";
     } else if (eig.eigenvalues().minCoeff() < params.min_information) {
-        why << "degenerate geometry: smallest normalised information "
-            << eig.eigenvalues().minCoeff();
+        int degenerate = 0;
+        const double floor = params.keep_guess_in_degenerate_directions ? params.degenerate_direction_information : params.min_information;
+        for (int k = 0; k < 6; ++k) degenerate += eig.eigenvalues()[k] < floor;
+        result.degenerate_directions = degenerate;
+        if (!params.keep_guess_in_degenerate_directions || degenerate > params.max_degenerate_directions) {
+            why << "degenerate geometry: smallest normalised information " << eig.eigenvalues().minCoeff();
+            if (params.keep_guess_in_degenerate_directions) why << " in " << degenerate << " directions";
+        }
+    } else {
+        result.degenerate_directions = 0;
     }
     result.failure = why.str();
     result.converged = result.failure.empty();

@@ -1,7 +1,9 @@
 #include "nbv/engine/registration/scan_map.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace nbv {
 
@@ -23,7 +25,8 @@ ScanMap::ScanMap(ScanMapParams params) : params_(std::move(params)) {
 std::vector<int> ScanMap::overlapping(const Eigen::Isometry3d& T_map_scan, int exclude) const {
     std::vector<std::pair<double, int>> near;
     for (int i = 0; i < static_cast<int>(scans_.size()); ++i) {
-        if (i == exclude) continue;
+        // An image whose registration failed holds only its guess: no reference for others.
+        if (i == exclude || !scans_[i].registered) continue;
         const double d = (scans_[i].T_map_scan.translation() - T_map_scan.translation()).norm();
         if (d <= params_.overlap_distance_m) near.emplace_back(d, i);
     }
@@ -42,51 +45,108 @@ SurfelCloud ScanMap::merged(const std::vector<int>& images) const {
     return voxel_downsample(all, params_.model_voxel_m);
 }
 
-int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& guess) {
+void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit) {
+    const Eigen::Isometry3d guess = scan.T_map_scan;
+    scan.model_images = overlapping(guess, index);
+    // Without an overlapping image, the nearest one is the model (the guess may be far off).
+    if (scan.model_images.empty()) scan.model_images = {index > 0 ? index - 1 : 1};
+    const RegistrationTarget target = prepare_target(merged(scan.model_images), params_.icp);
+    const std::vector<SurfelCloud> source = prepare_source(scan.cloud, params_.icp);
+    // Where the guess's heading is uncertain by more than a hypothesis step, the registration
+    // starts from headings across that uncertainty (about the scanner, around the vertical)
+    // and the best accepted result wins: most overlap, then least rms.
+    std::vector<double> yaws = {0.0};
+    if (limit && params_.yaw_hypothesis_step_rad > 0) {
+        const double range = std::min(limit->rotation_rad, params_.max_yaw_hypothesis_rad);
+        for (double a = params_.yaw_hypothesis_step_rad; a <= range + 1e-9; a += params_.yaw_hypothesis_step_rad) {
+            yaws.push_back(a), yaws.push_back(-a);
+        }
+    }
+    std::optional<IcpResult> best;
+    IcpResult first;
+    std::string first_failure;
+    for (std::size_t k = 0; k < yaws.size(); ++k) {
+        Eigen::Isometry3d start = guess;
+        start.linear() = Eigen::AngleAxisd(yaws[k], Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+        IcpResult r = register_icp(target, source, start, params_.icp);
+        if (r.converged && limit) {
+            const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
+            const double moved = correction.translation().norm();
+            const double turned = Eigen::AngleAxisd(correction.linear()).angle();
+            if (moved > limit->translation_m || turned > limit->rotation_rad) {
+                r.converged = false;
+                r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
+                            std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "
+                            "uncertainty allows (" + std::to_string(limit->translation_m) + " m, " +
+                            std::to_string(limit->rotation_rad * 180.0 / M_PI) + " deg)";
+            }
+        }
+        if (k == 0) first = r;
+        if (!r.converged) continue;
+        const bool better = !best || r.overlap > best->overlap + 1e-3 ||
+                            (std::abs(r.overlap - best->overlap) <= 1e-3 && r.rms_m < best->rms_m);
+        if (better) best = r;
+    }
+    scan.registration = best ? *best : first;
+    scan.registered = scan.registration.converged;
+    scan.failure = scan.registration.failure;
+    if (scan.registered) scan.T_map_scan = scan.registration.T_target_source;
+}
+
+PoseConstraint ScanMap::constraint_to_model(const MappedScan& scan, int index) const {
+    // One constraint to the nearest model image: measured by the registration, or by the
+    // odometry increment where registration failed.
+    const int anchor = scan.model_images.front();
+    PoseConstraint c;
+    c.a = anchor, c.b = index;
+    c.T_a_b = scans_[anchor].T_map_scan.inverse() * scan.T_map_scan;
+    if (scan.registered) {
+        // The information is of T_map_scan (left perturbation in the map); move it to the
+        // anchor's frame: delta_map = Ad(T_map_anchor) delta_anchor.
+        const Eigen::Isometry3d& T = scans_[anchor].T_map_scan;
+        Matrix6d Ad = Matrix6d::Zero();
+        const Eigen::Vector3d t = T.translation();
+        Eigen::Matrix3d t_hat;
+        t_hat << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+        Ad.topLeftCorner<3, 3>() = T.linear();
+        Ad.bottomRightCorner<3, 3>() = T.linear();
+        Ad.bottomLeftCorner<3, 3>() = t_hat * T.linear();
+        c.information = Ad.transpose() * scan.registration.information * Ad;
+    } else {
+        c.information = isotropic_information(params_.odometry_sigma_m, params_.odometry_sigma_rad);
+        c.source = PoseConstraint::Source::Odometry;
+    }
+    return c;
+}
+
+int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& guess,
+                      const std::optional<CorrectionLimit>& limit) {
     MappedScan scan;
     scan.name = std::move(name);
     scan.T_map_scan = scan.T_map_scan_guess = guess;
+    scan.cloud = std::move(cloud);
     const int index = static_cast<int>(scans_.size());
     if (scans_.empty()) {
         scan.registered = true;
     } else {
-        scan.model_images = overlapping(guess);
-        // Without an overlapping image, the nearest one is the model (the guess may be far off).
-        if (scan.model_images.empty()) scan.model_images = {index - 1};
-        const SurfelCloud target = merged(scan.model_images);
-        scan.registration = register_icp(target, cloud, guess, params_.icp);
-        scan.registered = scan.registration.converged;
-        scan.failure = scan.registration.failure;
-        if (scan.registered) scan.T_map_scan = scan.registration.T_target_source;
-
-        // One constraint to the nearest model image: measured by the registration, or by the
-        // odometry increment where registration failed.
-        const int anchor = scan.model_images.front();
-        PoseConstraint c;
-        c.a = anchor, c.b = index;
-        c.T_a_b = scans_[anchor].T_map_scan.inverse() * scan.T_map_scan;
-        if (scan.registered) {
-            // The information is of T_map_scan (left perturbation in the map); move it to the
-            // anchor's frame: delta_map = Ad(T_map_anchor) delta_anchor.
-            const Eigen::Isometry3d& T = scans_[anchor].T_map_scan;
-            Matrix6d Ad = Matrix6d::Zero();
-            const Eigen::Vector3d t = T.translation();
-            Eigen::Matrix3d t_hat;
-            t_hat << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-            Ad.topLeftCorner<3, 3>() = T.linear();
-            Ad.bottomRightCorner<3, 3>() = T.linear();
-            Ad.bottomLeftCorner<3, 3>() = t_hat * T.linear();
-            c.information = Ad.transpose() * scan.registration.information * Ad;
-        } else {
-            c.information = isotropic_information(params_.odometry_sigma_m, params_.odometry_sigma_rad);
-            c.source = PoseConstraint::Source::Odometry;
-        }
-        constraints_.push_back(c);
+        register_scan(scan, index, limit);
+        constraints_.push_back(constraint_to_model(scan, index));
     }
-    scan.cloud = std::move(cloud);
     scans_.push_back(std::move(scan));
     ++revision_;
     return index;
+}
+
+bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>& limit) {
+    MappedScan& scan = scans_.at(index);
+    if (scan.registered) return true;
+    MappedScan attempt = scan;
+    register_scan(attempt, index, limit);
+    if (!attempt.registered) return false;
+    scan = std::move(attempt);
+    constraints_.push_back(constraint_to_model(scan, index));
+    ++revision_;
+    return true;
 }
 
 std::vector<Eigen::Isometry3d> ScanMap::poses() const {

@@ -81,10 +81,15 @@ int run_explore(const ExploreArguments& args) {
     }
     MissionParams params;
     params.max_scans = args.max_scans;
+    params.grid.floor_z_m = world.floor_z();  // the map frame is the world's: the start pose's
     params.loop_closing = args.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
     Mission mission(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
+    // The simulator's truth, kept beside the session for evaluation tools only.
+    nlohmann::json truth = nlohmann::json::array();
     mission.on_image([&](const TakenImage& image) {
         drivers::write_scan(partial / "images" / ply_name(image.name), image.scan->mesh, Eigen::Isometry3d::Identity());
+        const Pose2 t = sim->true_pose();
+        truth.push_back({{"name", image.name}, {"x", t.x_m}, {"y", t.y_m}, {"yaw_deg", rad_to_deg(t.yaw_rad)}});
     });
     spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, at most {} images",
                  planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed, args.max_scans);
@@ -113,6 +118,10 @@ int run_explore(const ExploreArguments& args) {
     facts.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     const nlohmann::json summary = exploration_summary(mission, facts);
     drivers::write_file_atomically(partial / "summary.json", summary.dump(2) + "\n");
+    drivers::write_file_atomically(partial / "truth.json",
+                                   nlohmann::json{{"format", "nbv-simulator-truth"}, {"version", 1},
+                                                  {"note", "true robot poses at each image; for evaluation only"},
+                                                  {"images", truth}}.dump(2) + "\n");
     finish_session(partial, out);
     std::printf("%s after %zu images, %.1f m, %.1f min of mission time (%.1f s compute): %s\nwrote %s\n",
                 summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),

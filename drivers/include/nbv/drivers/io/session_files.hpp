@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "nbv/drivers/io/recorded_scans.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/engine/registration/surfel_cloud.hpp"
 
@@ -30,6 +31,17 @@ void write_poses_json(const std::filesystem::path& path, const std::vector<Sessi
 /// not JSON, missing fields, not 16 finite numbers, a last row other than 0 0 0 1, or a
 /// rotation that is not orthonormal.
 std::vector<SessionPose> read_poses_json(const std::filesystem::path& path);
+
+/// A session's images with their poses: SESSION/poses.json and SESSION/images/NAME.ply (each in
+/// its scanner frame). Throws FileError naming what is missing or corrupt.
+struct SessionImage {
+    SessionPose pose;
+    RecordedScan scan;
+};
+std::vector<SessionImage> read_session_images(const std::filesystem::path& session);
+
+/// All images' points moved into the map frame (with colors and remission where present).
+ScanMesh session_model_points(const std::vector<SessionImage>& images);
 
 /// Writes surfels as a PLY point cloud (positions, normals, colors, remission as intensity).
 void write_surfels(const std::filesystem::path& path, const SurfelCloud& cloud);

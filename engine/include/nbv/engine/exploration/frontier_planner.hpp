@@ -11,9 +11,12 @@ namespace nbv {
 
 struct FrontierParams {
     int ring_images = 3;             ///< images per goal, 360/n apart (a full set with a 180 deg cone)
-    int min_frontier_cells = 10;     ///< smaller frontiers are noise (0.5 m at 5 cm cells)
+    int min_frontier_cells = 16;     ///< smaller frontiers are noise (the robot's width at 5 cm cells)
     double goal_reach_m = 1.0;       ///< a goal lies within this of its frontier
     double min_goal_separation_m = 0.6;  ///< from earlier goals
+    /// Frontier cells this close to a goal that stay unexplored after its images are given up
+    /// (seen from nearby and still unknown: the scanner cannot see them).
+    double give_up_radius_m = 1.5;
     int max_failures = 2;
     double blacklist_radius_m = 0.5;
     PathParams path{};
@@ -40,10 +43,14 @@ private:
     std::vector<Blacklisted> blacklist_;
     std::vector<std::pair<Eigen::Vector2d, int>> failures_;
     std::vector<Eigen::Vector2d> goals_;
+    std::vector<Eigen::Vector2d> given_up_;  ///< frontier cells' centres (map frame)
+    bool give_up_pending_ = false;           ///< after a goal's images, at the next proposal
 };
 
-/// Frontier cells (unexplored, 4-adjacent to explored ground) grouped into 8-connected frontiers
-/// of at least min_cells; one label per cell (-1: none), and the number of frontiers.
-int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>& labels);
+/// Frontier cells (unexplored, 4-adjacent to explored ground, not `excluded`) grouped into
+/// 8-connected frontiers of at least min_cells; one label per cell (-1: none), and the number
+/// of frontiers. `excluded` (optional) has one byte per cell.
+int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>& labels,
+                    const std::vector<std::uint8_t>& excluded = {});
 
 }  // namespace nbv

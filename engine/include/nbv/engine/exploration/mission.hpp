@@ -24,11 +24,27 @@ namespace nbv {
 
 struct MissionParams {
     AcquisitionParams acquisition{};
-    ScanMapParams map{};
+    /// Registration keeps the odometry guess along directions the pairs leave unconstrained
+    /// (a corridor's axis) instead of failing: the base's odometry is good over one move.
+    ScanMapParams map = [] {
+        ScanMapParams p;
+        p.icp.keep_guess_in_degenerate_directions = true;
+        return p;
+    }();
     GridConfig grid{};
     LoopClosingMethod loop_closing = LoopClosingMethod::Slerp;  ///< the paper's, for rings
     int max_scans = 60;        ///< the mission stops after this many images
     int max_proposals = 200;   ///< and after this many executed proposals: never forever
+    /// After a refused motion, one image where the robot stopped, to register its pose again.
+    bool relocalise_after_refusal = true;
+    /// A registration may correct the odometry guess by at most these bounds (about three sigma
+    /// of the simulated base's odometry): a base part and one per metre driven and per radian
+    /// turned since the last registered image.
+    double correction_base_m = 0.15;
+    double correction_per_m = 0.08;
+    double correction_base_rad = 0.05;
+    double correction_rad_per_m = 0.06;
+    double correction_rad_per_rad = 0.04;
 };
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
@@ -103,6 +119,8 @@ private:
     Pose2 anchor_{};
     Pose2 odometry_at_anchor_{};
     Pose2 commanded_{};  ///< where the open-loop commands have put the robot, in the map
+    double driven_since_anchor_m_ = 0.0;
+    double turned_since_anchor_rad_ = 0.0;
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;
     int refused_motions_ = 0;

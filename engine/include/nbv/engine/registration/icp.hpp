@@ -63,6 +63,16 @@ struct IcpParams {
     /// radius (scale-free). Measured: a plain simulated corridor without remission 0.009-0.017,
     /// with remission ~0.1; rooms 0.06-0.17; the real 3DTK corridor 0.043.
     double min_information = 0.03;
+    /// Where the pairs leave directions unconstrained (information below min_information, as
+    /// along a plain corridor), solve only in the constrained ones and keep the guess in the
+    /// others, and accept the result with at most max_degenerate_directions of them (its
+    /// information says how little it measured there). Off: such a result fails.
+    bool keep_guess_in_degenerate_directions = false;
+    int max_degenerate_directions = 2;
+    /// In that mode, a direction counts as unconstrained below this information. Measured in a
+    /// plain corridor (Freiburg 52): at 0.005 the few door jambs along it are solved for and
+    /// the image slides slowly without converging; at min_information the guess is kept.
+    double degenerate_direction_information = 0.03;
 };
 
 struct IcpResult {
@@ -79,6 +89,8 @@ struct IcpResult {
     /// Information of (rotation [rad], translation [m]) at the solution: J^T J / rms^2 over the
     /// pairs, applied on the left (T = exp(delta) * T_target_source). Its inverse is a covariance.
     Matrix6d information = Matrix6d::Zero();
+    /// Directions the pairs did not constrain (see keep_guess_in_degenerate_directions).
+    int degenerate_directions = 0;
 };
 
 /// A cloud prepared for registration: its voxel pyramid and hashes, built once and reused.

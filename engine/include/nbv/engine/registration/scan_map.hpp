@@ -8,6 +8,7 @@
 // by revision(): it changes whenever a pose does, and the model is rebuilt on the next request.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,17 @@ struct ScanMapParams {
     /// odometry_sigma_m and odometry_sigma_rad.
     double odometry_sigma_m = 0.05;
     double odometry_sigma_rad = 0.02;
+    /// With a CorrectionLimit, registration also starts from headings this far apart across the
+    /// limit's rotation (0: only from the guess).
+    double yaw_hypothesis_step_rad = 0.05;
+    double max_yaw_hypothesis_rad = 0.21;  ///< ... up to this far (12 deg) either way
+};
+
+/// How far a registration may move an image from its guess before it is not believed: the
+/// guess's own uncertainty (odometry since the last registered image), a few sigma of it.
+struct CorrectionLimit {
+    double translation_m = 0.0;
+    double rotation_rad = 0.0;
 };
 
 struct MappedScan {
@@ -55,7 +67,14 @@ public:
 
     /// Registers `cloud` against the model, starting from T_map_scan_guess, and adds it. The
     /// first image defines the map frame at its guess. Returns the new image's index.
-    int add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& T_map_scan_guess);
+    /// With a `limit`, a registration that moves the image farther from its guess fails (the
+    /// model then probably holds too little of the image to match it right).
+    int add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& T_map_scan_guess,
+                 const std::optional<CorrectionLimit>& limit = std::nullopt);
+
+    /// Registers a flagged image again against the model as it is now (more images may overlap
+    /// it), from its current pose; on success its pose and flag change and a constraint is added.
+    bool retry_registration(int index, const std::optional<CorrectionLimit>& limit = std::nullopt);
 
     std::size_t size() const { return scans_.size(); }
     const MappedScan& scan(int index) const { return scans_.at(index); }
@@ -67,8 +86,9 @@ public:
     std::uint64_t revision() const { return revision_; }
     const ScanMapParams& params() const { return params_; }
 
-    /// The images within overlap_distance_m of `T_map_scan` (nearest first, at most
-    /// max_model_images), leaving out `exclude`.
+    /// The registered images within overlap_distance_m of `T_map_scan` (nearest first, at most
+    /// max_model_images), leaving out `exclude`. Images whose registration failed are no
+    /// reference: their pose is only a guess.
     std::vector<int> overlapping(const Eigen::Isometry3d& T_map_scan, int exclude = -1) const;
     /// The given images merged in the map frame at model_voxel_m.
     SurfelCloud merged(const std::vector<int>& images) const;
@@ -76,6 +96,9 @@ public:
     const SurfelCloud& model() const;
 
 private:
+    void register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit);
+    PoseConstraint constraint_to_model(const MappedScan& scan, int index) const;
+
     ScanMapParams params_;
     std::vector<MappedScan> scans_;
     std::vector<PoseConstraint> constraints_;

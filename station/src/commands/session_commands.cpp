@@ -1,0 +1,123 @@
+#include "commands/session_commands.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "nbv/drivers/io/session_files.hpp"
+#include "nbv/drivers/sim/model_evaluation.hpp"
+#include "session_dir.hpp"
+#include "world_options.hpp"
+
+namespace nbv::station {
+namespace {
+
+std::vector<drivers::SessionImage> load_session(const std::filesystem::path& dir) {
+    require_session(dir, "session");
+    try {
+        return drivers::read_session_images(dir);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+/// The start pose a session's summary.json records.
+Pose2 session_start(const std::filesystem::path& dir) {
+    const std::filesystem::path file = dir / "summary.json";
+    std::ifstream in(file);
+    if (!in) throw InputError(file.string() + ": missing; evaluate needs an exploration session");
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        const auto& s = j.at("start");
+        return {s.at("x").get<double>(), s.at("y").get<double>(), deg_to_rad(s.at("yaw_deg").get<double>())};
+    } catch (const std::exception& e) {
+        throw InputError(file.string() + ": no usable start pose (" + e.what() + ")");
+    }
+}
+
+struct ExportArguments {
+    std::string session, format = "ply", out;
+};
+
+int run_export(const ExportArguments& args) {
+    const std::filesystem::path out = args.out;
+    check_output_path(out);
+    if (out.extension() != ".ply") throw InputError("--out '" + args.out + "': the ply format needs a .ply file");
+    const auto images = load_session(args.session);
+    const ScanMesh model = drivers::session_model_points(images);
+    try {
+        drivers::write_scan(out, model, Eigen::Isometry3d::Identity());
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    std::printf("wrote %s: %zu points of %zu images (world frame, metres)\n", out.string().c_str(), model.size(), images.size());
+    return kExitOk;
+}
+
+struct EvaluateArguments {
+    std::string session;
+    WorldArguments world;
+    int rays = 6000;
+};
+
+int run_evaluate(const EvaluateArguments& args) {
+    const auto begin = std::chrono::steady_clock::now();
+    const auto images = load_session(args.session);
+    const Pose2 start = session_start(args.session);
+    const drivers::WorldMesh world = load_world_from(args.world);
+    const ScanMesh model = drivers::session_model_points(images);
+    drivers::EvaluationParams params;
+    params.rays_per_probe = args.rays;
+    drivers::ModelEvaluation e;
+    try {
+        e = drivers::evaluate_model(world, model.vertices, start, params);
+    } catch (const std::invalid_argument& error) {
+        throw InputError(std::string("session start: ") + error.what() + " (is --world the session's world?)");
+    }
+    const nlohmann::json j = {
+        {"session", args.session},
+        {"images", images.size()},
+        {"completeness", e.completeness},
+        {"visible_samples", e.visible_samples},
+        {"covered_samples", e.covered_samples},
+        {"completeness_distance_m", params.completeness_distance_m},
+        {"probes", e.probes},
+        {"model_points", e.model_points},
+        {"accuracy", {{"mean_m", e.mean_error_m}, {"median_m", e.median_error_m}, {"p95_m", e.p95_error_m},
+                      {"share_beyond_m", params.outlier_distance_m}, {"share_beyond", e.share_beyond_outlier}}},
+        {"time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()}};
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_export_command(CLI::App& app, std::function<int()>& run) {
+    auto args = std::make_shared<ExportArguments>();
+    CLI::App* cmd = app.add_subcommand("export", "Write a session's registered model (all images' points, world frame)");
+    cmd->add_option("session", args->session, "The session folder")->required();
+    cmd->add_option("--format", args->format, "Output format: ply (points with normals, colors, remission)")
+        ->check(CLI::IsMember({"ply"}));
+    cmd->add_option("--out", args->out, "Output file")->required();
+    cmd->callback([&run, args] { run = [args] { return run_export(*args); }; });
+}
+
+void register_evaluate_command(CLI::App& app, std::function<int()>& run) {
+    auto args = std::make_shared<EvaluateArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "evaluate", "Compare an exploration session's model with the world's mesh (the truth): completeness "
+                    "(share of the surfaces visible from the free space with a model point within 5 cm) "
+                    "and accuracy (model points' distances to the surface), as JSON");
+    cmd->add_option("session", args->session, "The session folder")->required();
+    add_world_options(*cmd, args->world);
+    cmd->add_option("--rays", args->rays, "Rays per probe position for the visible surface (default 6000)")
+        ->check(CLI::Range(100, 200000));
+    cmd->callback([&run, args] { run = [args] { return run_evaluate(*args); }; });
+}
+
+}  // namespace nbv::station

@@ -1,0 +1,150 @@
+// The paper's strategy step by step on synthetic floor plans: the first image and the ring, room
+// or floor from the unreflected share, the door crossed through its middle, Finished only when
+// no door is left, and goals given up after repeated failures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "nbv/engine/exploration/frontier_planner.hpp"
+#include "nbv/engine/exploration/nbv_planner.hpp"
+#include "synthetic_grids.hpp"
+
+namespace nbv {
+namespace {
+
+Outcome done(std::vector<int> images, double unreflected, const Pose2& at) {
+    Outcome o;
+    o.completed = true;
+    o.images = std::move(images);
+    o.unreflected_share.assign(o.images.size(), unreflected);
+    o.pose = at;
+    return o;
+}
+
+/// Runs MakeFirstScan and FastRoomScan at `at` with the given unreflected share.
+void first_ring(NbvPlanner& planner, const AttributedGrid& grid, const Pose2& at, double unreflected) {
+    const Proposal first = planner.propose(grid, at);
+    ASSERT_EQ(first.mode, ExplorationMode::MakeFirstScan);
+    ASSERT_EQ(first.scan_yaws_rad.size(), 1u);
+    planner.report(first, done({0}, unreflected, at));
+    const Proposal ring = planner.propose(grid, at);
+    ASSERT_EQ(ring.mode, ExplorationMode::FastRoomScan);
+    ASSERT_EQ(ring.scan_yaws_rad.size(), 2u);
+    EXPECT_EQ(ring.loop_from_image, 0);
+    EXPECT_NEAR(std::abs(wrap_angle(ring.scan_yaws_rad[0] - at.yaw_rad)), 2 * M_PI / 3, 1e-9);
+    EXPECT_NEAR(std::abs(wrap_angle(ring.scan_yaws_rad[1] - at.yaw_rad)), 2 * M_PI / 3, 1e-9);
+    planner.report(ring, done({1, 2}, unreflected, at));
+}
+
+TEST(NbvPlanner, TheRingDecidesRoomOrFloorByTheUnreflectedShare) {
+    const AttributedGrid grid = testing::rooms_with_opening(0.9f, true);
+    NbvPlanner room;
+    first_ring(room, grid, {2.0, 2.0, 0.0}, 0.0);
+    ASSERT_EQ(room.spaces().size(), 1u);
+    EXPECT_EQ(room.spaces()[0].kind, SpaceKind::Room);
+    EXPECT_EQ(room.mode(), ExplorationMode::ExploreRoom);
+    NbvPlanner floor;
+    first_ring(floor, grid, {2.0, 2.0, 0.0}, 0.01);
+    EXPECT_EQ(floor.spaces()[0].kind, SpaceKind::Floor);
+    EXPECT_EQ(floor.mode(), ExplorationMode::ExploreFloor);
+}
+
+TEST(NbvPlanner, CrossesTheDoorThroughItsMiddleAndFinishesWhenNoDoorIsLeft) {
+    const AttributedGrid grid = testing::rooms_with_opening(0.9f, true);  // the door: y 1.55-2.45
+    NbvPlanner planner;
+    const Pose2 start{2.0, 2.0, 0.0};
+    first_ring(planner, grid, start, 0.0);
+    // Everything is known: no view is worth taking, so the door is next.
+    const Proposal cross = planner.propose(grid, start);
+    ASSERT_EQ(cross.kind, Proposal::Kind::CrossDoor) << cross.reason;
+    EXPECT_TRUE(planner.spaces()[0].done);
+    ASSERT_GE(cross.waypoints.size(), 3u);
+    const Eigen::Vector2d a = cross.waypoints[cross.waypoints.size() - 2], b = cross.waypoints.back();
+    EXPECT_LT(a.x(), 4.0);
+    EXPECT_GT(b.x(), 4.6);  // the robot's radius and a margin past the wall
+    // Straight through the middle of the opening.
+    EXPECT_NEAR(a.y(), 2.0, 0.05);
+    EXPECT_NEAR(b.y(), 2.0, 0.05);
+    const Pose2 beyond{b.x(), b.y(), 0.0};
+    planner.report(cross, done({}, 0.0, beyond));
+    EXPECT_TRUE(planner.doors().doors().at(cross.door).used);
+    EXPECT_EQ(planner.mode(), ExplorationMode::FastRoomScan);
+    const Proposal ring = planner.propose(grid, beyond);
+    EXPECT_EQ(ring.scan_yaws_rad.size(), 3u);
+    planner.report(ring, done({3, 4, 5}, 0.0, beyond));
+    const Proposal last = planner.propose(grid, beyond);
+    EXPECT_EQ(last.kind, Proposal::Kind::Finish) << last.reason;
+    EXPECT_EQ(planner.mode(), ExplorationMode::Finished);
+    EXPECT_EQ(planner.spaces().size(), 2u);
+}
+
+TEST(NbvPlanner, AViewIntoTheUnknownIsWorthTakingAndReachable) {
+    // Only the left room is known: views near the opening see into the unknown right one.
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 4.0f, 0.0f, 4.0f);
+    testing::add_wall(points, 0.0f, 4.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 4.0f, 3.96f, 4.0f);
+    testing::add_wall(points, 0.0f, 0.04f, 0.0f, 4.0f);
+    testing::add_wall(points, 3.98f, 4.02f, 0.0f, 1.0f);
+    testing::add_wall(points, 3.98f, 4.02f, 3.0f, 4.0f);
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    NbvPlanner planner;
+    const Pose2 start{1.0, 2.0, 0.0};
+    first_ring(planner, grid, start, 0.0);
+    const Proposal view = planner.propose(grid, start);
+    ASSERT_EQ(view.kind, Proposal::Kind::Scan) << view.reason;
+    EXPECT_EQ(view.mode, ExplorationMode::ExploreRoom);
+    EXPECT_GT(view.view.unknown_hits, 0);
+    EXPECT_GE(view.view.gain, planner.params().min_gain_share * view.view.window_beams);
+    // Facing the opening (east), from inside the known room, with a path to it.
+    EXPECT_LT(std::abs(wrap_angle(view.goal.yaw_rad)), M_PI / 2);
+    EXPECT_LT(view.goal.x_m, 4.0);
+    EXPECT_GT(view.path_length_m, 0.0);
+    EXPECT_NEAR((view.waypoints.back() - view.goal.translation()).norm(), 0.0, 1e-9);
+}
+
+TEST(NbvPlanner, GivesUpAGoalAfterRepeatedFailures) {
+    const AttributedGrid grid = testing::rooms_with_opening(0.9f, true);
+    NbvPlanner planner;
+    const Pose2 start{2.0, 2.0, 0.0};
+    first_ring(planner, grid, start, 0.0);
+    const Proposal cross = planner.propose(grid, start);
+    ASSERT_EQ(cross.kind, Proposal::Kind::CrossDoor);
+    Outcome refused;
+    refused.failure = "refused: the robot would hit an obstacle";
+    refused.pose = start;
+    planner.report(cross, refused);
+    EXPECT_TRUE(planner.blacklist().empty());
+    planner.report(cross, refused);
+    ASSERT_EQ(planner.blacklist().size(), 1u);
+    EXPECT_NE(planner.blacklist()[0].reason.find("refused"), std::string::npos);
+    // The door is not proposed again: nothing is left.
+    const Proposal next = planner.propose(grid, start);
+    EXPECT_EQ(next.kind, Proposal::Kind::Finish);
+    EXPECT_NE(next.reason.find("no unused door"), std::string::npos) << next.reason;
+}
+
+TEST(FrontierPlanner, FrontiersAreUnknownCellsBesideGroundLargeEnough) {
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 3.0f, 0.0f, 2.0f);
+    testing::add_wall(points, 0.0f, 3.0f, 0.0f, 0.04f);
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    std::vector<int> labels;
+    // The open sides (north, east, west) make one frontier around the floor.
+    EXPECT_EQ(label_frontiers(grid, 10, labels), 1);
+    EXPECT_EQ(label_frontiers(grid, 100000, labels), 0);
+    FrontierPlanner planner;
+    const Proposal first = planner.propose(grid, {1.5, 1.0, 0.0});
+    EXPECT_EQ(first.scan_yaws_rad.size(), 3u);  // a full set at the start
+    planner.report(first, done({0, 1, 2}, 0.0, {1.5, 1.0, 0.0}));
+    const Proposal next = planner.propose(grid, {1.5, 1.0, 0.0});
+    ASSERT_EQ(next.kind, Proposal::Kind::Scan) << next.reason;
+    EXPECT_EQ(next.scan_yaws_rad.size(), 3u);
+}
+
+}  // namespace
+}  // namespace nbv

@@ -1,0 +1,111 @@
+// `station explore`, `export` and `evaluate` as a user runs them: a short exploration writes a
+// complete session, which export and evaluate read; bad input gets exit code 2 and a message
+// naming the problem, and an existing session is never overwritten without --force.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "station_runner.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::station;
+
+nlohmann::json read_json(const fs::path& file) {
+    std::ifstream in(file);
+    return nlohmann::json::parse(in);
+}
+
+TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
+    const fs::path dir = testing::temp_dir("explore_cli");
+    const fs::path session = dir / "session";
+    const auto run = station("explore --max-scans 4 --out " + session.string());
+    // Stopped by the image limit: exit 1, a complete session all the same.
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_NE(run.output.find("the image limit (4) is reached"), std::string::npos) << run.output;
+    for (const char* file : {"poses.json", "grid.png", "grid.yaml", "summary.json", "truth.json",
+                             "images/scan000.ply", "images/scan003.ply"}) {
+        EXPECT_TRUE(fs::exists(session / file)) << file;
+    }
+    EXPECT_FALSE(fs::exists(dir / "session.partial"));
+    const nlohmann::json summary = read_json(session / "summary.json");
+    EXPECT_EQ(summary["scans"], 4);
+    EXPECT_FALSE(summary["finished"].get<bool>());
+    for (const char* key : {"path_length_m", "mission_time_s", "compute_time_s", "rooms", "doors", "log"}) {
+        EXPECT_TRUE(summary.contains(key)) << key;
+    }
+    EXPECT_EQ(summary["rooms"].size(), 1u);
+    EXPECT_EQ(summary["rooms"][0]["kind"], "room");
+    EXPECT_EQ(summary["log"][0]["mode"], "MakeFirstScan");
+    EXPECT_NE(testing::read_file(session / "grid.yaml").find("resolution: 0.05"), std::string::npos);
+
+    const auto exported = station("export " + session.string() + " --format ply --out " + (dir / "model.ply").string());
+    EXPECT_EQ(exported.exit_code, 0) << exported.output;
+    EXPECT_GT(fs::file_size(dir / "model.ply"), 100000u);
+
+    const auto evaluated = station("evaluate " + session.string() + " --rays 1000", false);
+    ASSERT_EQ(evaluated.exit_code, 0) << evaluated.output;
+    const nlohmann::json e = nlohmann::json::parse(evaluated.output);
+    EXPECT_GT(e["completeness"].get<double>(), 0.1);  // one room of four
+    EXPECT_LT(e["completeness"].get<double>(), 0.6);
+    EXPECT_LT(e["accuracy"]["share_beyond"].get<double>(), 0.01);
+
+    // Never overwritten without --force.
+    const auto again = station("explore --max-scans 1 --out " + session.string());
+    EXPECT_EQ(again.exit_code, 2);
+    EXPECT_NE(again.output.find("already holds a session; use --force"), std::string::npos) << again.output;
+    EXPECT_EQ(read_json(session / "summary.json")["scans"], 4);
+    const auto forced = station("explore --max-scans 1 --force --out " + session.string());
+    EXPECT_EQ(forced.exit_code, 1) << forced.output;
+    EXPECT_EQ(read_json(session / "summary.json")["scans"], 1);
+}
+
+TEST(StationExplore, BadInputIsNamedWithExitCode2) {
+    const fs::path dir = testing::temp_dir("explore_cli_bad");
+    const auto planner = station("explore --planner greedy --out " + (dir / "s").string());
+    EXPECT_EQ(planner.exit_code, 2);
+    EXPECT_NE(planner.output.find("--planner"), std::string::npos) << planner.output;
+
+    const auto wall = station("explore --start 6.05,4,0 --out " + (dir / "s").string());
+    EXPECT_EQ(wall.exit_code, 2);
+    EXPECT_NE(wall.output.find("--start"), std::string::npos) << wall.output;
+    EXPECT_FALSE(fs::exists(dir / "s")) << "nothing is left behind";
+    EXPECT_FALSE(fs::exists(dir / "s.partial"));
+
+    const auto outside = station("explore --start 40,40,0 --out " + (dir / "s").string());
+    EXPECT_EQ(outside.exit_code, 2);
+
+    const auto missing = station("explore --out " + (dir / "no/such/folder").string());
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
+
+    fs::create_directories(dir / "other");
+    std::ofstream(dir / "other" / "notes.txt") << "keep me";
+    const auto other = station("explore --force --out " + (dir / "other").string());
+    EXPECT_EQ(other.exit_code, 2);
+    EXPECT_NE(other.output.find("other files"), std::string::npos) << other.output;
+    EXPECT_TRUE(fs::exists(dir / "other" / "notes.txt"));
+
+    const auto no_session = station("export " + (dir / "other").string() + " --out " + (dir / "m.ply").string());
+    EXPECT_EQ(no_session.exit_code, 2);
+    EXPECT_NE(no_session.output.find("not a session"), std::string::npos) << no_session.output;
+    const auto format = station("export " + (dir / "other").string() + " --format obj --out " + (dir / "m.obj").string());
+    EXPECT_EQ(format.exit_code, 2);
+}
+
+TEST(StationExplore, HelpExplainsEveryOption) {
+    const auto help = station("explore --help");
+    EXPECT_EQ(help.exit_code, 0);
+    for (const char* option : {"--world", "--start", "--planner", "--seed", "--max-scans", "--ring-images",
+                               "--loop-closing", "--out", "--force"}) {
+        EXPECT_NE(help.output.find(option), std::string::npos) << option;
+    }
+}
+
+}  // namespace
+}  // namespace nbv
