@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One-command set-up on Debian 12: installs the missing Debian packages, builds in Release, then
-#   scripts/setup.sh run    runs the main job on the built-in building
+#   scripts/setup.sh run    explores the built-in building (out/session) and evaluates the model
 #   scripts/setup.sh test   runs the whole test suite with CTest
 # Idempotent: packages already installed are not touched, an existing build is reused.
 set -euo pipefail
@@ -36,7 +36,9 @@ cmake --build build -j"$jobs"
 
 if [ "$mode" = run ]; then
   mkdir -p out
-  ./build/station/station scan --pose 3,1,0 --out out/first_scan.ply
+  # The main job: explore the built-in building to Finished, then measure the model against it.
+  ./build/station/station explore --force --out out/session
+  ./build/station/station evaluate out/session
 else
   ctest --test-dir build --output-on-failure -j"$jobs"
 fi

@@ -1,12 +1,21 @@
-// The planner's hot paths: the attributed grid's update for one depth image.
+// The planner's hot paths: the attributed grid's update for one depth image, the rating of all
+// views, doors, paths, and one whole exploration of the built-in building (simulation,
+// acquisition, registration and planning), for both planners.
 #include <benchmark/benchmark.h>
 
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/drivers/world/world_loader.hpp"
+#include "nbv/engine/exploration/frontier_planner.hpp"
+#include "nbv/engine/exploration/mission.hpp"
+#include "nbv/engine/exploration/nbv_planner.hpp"
 #include "nbv/engine/planning/attributed_grid.hpp"
+#include "nbv/engine/planning/grid_path.hpp"
 #include "nbv/engine/planning/doors.hpp"
 #include "nbv/engine/planning/view_rating.hpp"
 #include "nbv/engine/registration/surfel_cloud.hpp"
 #include "building_grid.hpp"
 #include "registration_pair.hpp"
+#include "test_worlds.hpp"
 
 namespace {
 
@@ -29,6 +38,22 @@ void BM_GridAddImage(benchmark::State& state) {
     state.counters["cells"] = base.cols() * base.rows();
 }
 BENCHMARK(BM_GridAddImage)->Unit(benchmark::kMillisecond);
+
+// The same with the free floor the image's floor beams passed over (what the mission does).
+void BM_GridAddImageWithFreeFloor(benchmark::State& state) {
+    const auto& pair = benchmarks::pair();
+    const RobotDescription robot;
+    const Eigen::Isometry3d T_world_a = Pose2{2.0, 3.3, 0.5}.to_isometry() * robot.T_robot_scanner;
+    AttributedGrid base;
+    base.add_image(pair.target.vertices, T_world_a);
+    for (auto _ : state) {
+        AttributedGrid grid = base;
+        grid.add_image(pair.source.vertices, T_world_a * pair.truth);
+        grid.update_indirect();
+        benchmark::DoNotOptimize(grid);
+    }
+}
+BENCHMARK(BM_GridAddImageWithFreeFloor)->Unit(benchmark::kMillisecond);
 
 // The built-in building scanned from six places (its three rooms and the corridor, true poses):
 // every candidate cell rated with 720 beams and 72 orientations.
@@ -54,6 +79,39 @@ void BM_FindDoors(benchmark::State& state) {
     state.counters["doors"] = static_cast<double>(doors.size());
 }
 BENCHMARK(BM_FindDoors)->Unit(benchmark::kMillisecond);
+
+// A path planner for the building's grid (clearance field, passable cells) and the costs to every
+// cell from room A: what each view choice needs.
+void BM_PathCostsFromRoomA(benchmark::State& state) {
+    const AttributedGrid& grid = building_grid();
+    const Eigen::Vector2i start = *grid.cell_of({2.0, 3.3});
+    for (auto _ : state) {
+        const PathPlanner planner(grid);
+        benchmark::DoNotOptimize(planner.costs_from(start));
+    }
+}
+BENCHMARK(BM_PathCostsFromRoomA)->Unit(benchmark::kMillisecond);
+
+// One whole exploration from room A to Finished, as `station explore` runs it (wall time; the
+// counters give images, path and mission time).
+template <typename Planner>
+void BM_Exploration(benchmark::State& state) {
+    const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+    const RobotDescription robot;
+    for (auto _ : state) {
+        drivers::SimulatedRobot sim(world, {4.6, 4.0, 0.0}, robot);
+        Planner planner;
+        MissionParams params;
+        params.max_scans = 90;
+        Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
+        mission.run();
+        state.counters["images"] = static_cast<double>(mission.map().size());
+        state.counters["path_m"] = mission.path_length_m();
+        state.counters["mission_min"] = mission.mission_time_s() / 60.0;
+    }
+}
+BENCHMARK_TEMPLATE(BM_Exploration, NbvPlanner)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_TEMPLATE(BM_Exploration, FrontierPlanner)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -189,11 +189,21 @@ Outcome Mission::execute(const Proposal& proposal) {
         const int first = proposal.loop_from_image >= 0 ? proposal.loop_from_image
                           : outcome.images.empty() ? -1 : outcome.images.front();
         if (first >= 0 && outcome.images.size() >= 2) {
-            for (int i = first; i <= outcome.images.back(); ++i) {
-                if (map_.scan(i).registered) continue;
-                const bool ok = map_.retry_registration(i, CorrectionLimit{params_.correction_base_m, params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI});
-                log("image", map_.scan(i).name + (ok ? ": registered on a second try, against the whole ring"
-                                                     : ": still not registered (" + map_.scan(i).failure + ")"));
+            // Each image after the ring's first was registered against its predecessors alone
+            // (one 60 deg overlap for the second): again against the whole ring, both sides.
+            const CorrectionLimit limit{params_.correction_base_m,
+                                        params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI};
+            for (int i = first + 1; i <= outcome.images.back(); ++i) {
+                const bool was = map_.scan(i).registered;
+                const Eigen::Isometry3d before = map_.scan(i).T_map_scan;
+                const bool ok = map_.retry_registration(i, limit, /*refine=*/true);
+                const Eigen::Isometry3d moved = before.inverse() * map_.scan(i).T_map_scan;
+                std::ostringstream text;
+                text << map_.scan(i).name << ": "
+                     << (ok ? (was ? "registered again against the whole ring, moved " : "registered on a second try, against the whole ring, moved ")
+                            : "not registered against the whole ring (" + map_.scan(i).failure + ")");
+                if (ok) text << 100.0 * moved.translation().norm() << " cm";
+                log("image", text.str());
             }
             grid_.update(map_);
         }
@@ -214,8 +224,11 @@ Outcome Mission::execute(const Proposal& proposal) {
     }
     // A refused motion means the map and the world disagree where the robot is, most likely its
     // estimated pose: one image from where it stopped registers it again before the next plan.
+    const bool image_here = map_.size() > 0 &&
+        (robot_pose_from_scan(map_.scan(static_cast<int>(map_.size()) - 1).T_map_scan, robot_).translation() -
+         pose().translation()).norm() < 0.3;
     if (!outcome.completed && refused_motions_ > refusals_before && static_cast<int>(map_.size()) < params_.max_scans &&
-        params_.relocalise_after_refusal) {
+        params_.relocalise_after_refusal && !image_here) {
         double unreflected = 0.0;
         commanded_ = pose();
         const int index = take_image(unreflected);

@@ -175,17 +175,39 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
         const Door& door = doors_.doors()[d];
         if (door.used || door_failures_[d] >= params_.max_failures) continue;
         ++unused;
-        // Centre the crossing line on the door's free band: the point of most clearance across.
+        // Centre the crossing line on the door's free band: across the door, at a few depths
+        // through it, the middle of the run of free cells around the point of most clearance
+        // (sub-cell: the run's ends are the jambs' cells on either side).
         const Eigen::Vector2d axis(std::cos(door.crossing_yaw_rad), std::sin(door.crossing_yaw_rad));
         const Eigen::Vector2d across(-axis.y(), axis.x());
-        Eigen::Vector2d centre = door.center;
+        const double cell_m = grid.config().cell_m;
+        const auto free_at = [&](const Eigen::Vector2d& p) {
+            const auto c = grid.cell_of(p);
+            return c && grid.explored(c->x(), c->y()) && !grid.has_low_obstacle(c->x(), c->y());
+        };
+        double offset_sum = 0.0;
+        int offsets = 0;
         float most = -1.0f;
-        for (double s = -0.5 * door.width_m; s <= 0.5 * door.width_m; s += 0.25 * grid.config().cell_m) {
-            const auto c = grid.cell_of(door.center + s * across);
-            if (!c) continue;
-            const float clearance = planner.clearance_m(c->x(), c->y());
-            if (clearance > most) most = clearance, centre = grid.cell_center(c->x(), c->y());
+        for (double depth = -2 * cell_m; depth <= 2 * cell_m + 1e-9; depth += cell_m) {
+            const Eigen::Vector2d base = door.center + depth * axis;
+            double best_s = 0.0;
+            float best_clearance = -1.0f;
+            for (double s = -0.5 * door.width_m; s <= 0.5 * door.width_m; s += 0.25 * cell_m) {
+                const auto c = grid.cell_of(base + s * across);
+                if (!c) continue;
+                const float clearance = planner.clearance_m(c->x(), c->y());
+                if (clearance > best_clearance) best_clearance = clearance, best_s = s;
+            }
+            if (best_clearance <= 0.0f || !free_at(base + best_s * across)) continue;
+            double lo = best_s, hi = best_s;
+            const double step = 0.25 * cell_m;
+            while (hi - lo < params_.doors.max_width_m && free_at(base + (lo - step) * across)) lo -= step;
+            while (hi - lo < params_.doors.max_width_m && free_at(base + (hi + step) * across)) hi += step;
+            if (hi - lo >= params_.doors.max_width_m) continue;  // not between the jambs here
+            offset_sum += 0.5 * (lo + hi), ++offsets;
+            most = std::max(most, best_clearance);
         }
+        const Eigen::Vector2d centre = door.center + (offsets ? offset_sum / offsets : 0.0) * across;
         // Where the robot comes from decides the way through: on each side the first place at
         // about the approach distance from where the straight line to the door stays passable.
         const auto line_passable = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
@@ -269,7 +291,13 @@ Proposal NbvPlanner::propose(const AttributedGrid& grid, const Pose2& robot) {
         std::ostringstream out;
         out << images << " images " << format(360.0 / params_.ring_images, 0)
             << " deg apart here, then the loop is closed and room or floor decided";
-        return ring_here(robot, first_ring_images_, images, out.str());
+        if (first_ring_images_ > 0) return ring_here(robot, first_ring_images_, images, out.str());
+        // After a door the ring starts looking back through it: its first image overlaps the
+        // known side, the others then overlap it.
+        Pose2 back = robot;
+        back.yaw_rad = wrap_angle(robot.yaw_rad + M_PI);
+        out << " (the first looking back through the door)";
+        return ring_here(back, 0, images, out.str());
     }
     if (mode_ == ExplorationMode::ExploreRoom || mode_ == ExplorationMode::ExploreFloor) {
         Space& space = spaces_.at(current_space_);

@@ -137,9 +137,9 @@ int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry
     return index;
 }
 
-bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>& limit) {
+bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>& limit, bool refine) {
     MappedScan& scan = scans_.at(index);
-    if (scan.registered) return true;
+    if (scan.registered && !refine) return true;
     MappedScan attempt = scan;
     register_scan(attempt, index, limit);
     if (!attempt.registered) return false;

@@ -72,9 +72,11 @@ public:
     int add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& T_map_scan_guess,
                  const std::optional<CorrectionLimit>& limit = std::nullopt);
 
-    /// Registers a flagged image again against the model as it is now (more images may overlap
-    /// it), from its current pose; on success its pose and flag change and a constraint is added.
-    bool retry_registration(int index, const std::optional<CorrectionLimit>& limit = std::nullopt);
+    /// Registers a flagged image (or with `refine` any image) again against the model as it is
+    /// now (more images may overlap it), from its current pose; on success its pose and flag
+    /// change and a constraint is added. A registered image that fails to refine keeps its pose.
+    bool retry_registration(int index, const std::optional<CorrectionLimit>& limit = std::nullopt,
+                            bool refine = false);
 
     std::size_t size() const { return scans_.size(); }
     const MappedScan& scan(int index) const { return scans_.at(index); }
