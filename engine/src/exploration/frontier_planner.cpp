@@ -55,7 +55,9 @@ int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>&
     return count;
 }
 
-FrontierPlanner::FrontierPlanner(FrontierParams params) : params_(std::move(params)) {
+FrontierPlanner::FrontierPlanner(FrontierParams params)
+    : ExplorationPlanner(ExplorationMode::FastRoomScan, params.max_failures, params.blacklist_radius_m),
+      params_(std::move(params)) {
     if (params_.ring_images < 1 || params_.min_frontier_cells < 1 || params_.goal_reach_m <= 0 ||
         params_.max_failures < 1) {
         throw std::invalid_argument(
@@ -134,10 +136,7 @@ Proposal FrontierPlanner::propose(const AttributedGrid& grid, const Pose2& robot
             const bool visited = std::any_of(goals_.begin(), goals_.end(), [&](const Eigen::Vector2d& g) {
                 return (g - xy).norm() < params_.min_goal_separation_m;
             });
-            const bool banned = std::any_of(blacklist_.begin(), blacklist_.end(), [&](const Blacklisted& b) {
-                return (b.position - xy).norm() <= b.radius_m;
-            });
-            if (visited || banned) continue;
+            if (visited || blacklisted(xy)) continue;
             best_cost = costs[i], best = i;
         }
     }
@@ -177,17 +176,8 @@ void FrontierPlanner::report(const Proposal& proposal, const Outcome& outcome) {
         give_up_pending_ = true;
         return;
     }
-    goals_.push_back(xy);  // counts as visited for a first try's failure ...
-    for (auto& [where, tries] : failures_) {
-        if ((where - xy).norm() < params_.blacklist_radius_m) {
-            if (++tries >= params_.max_failures) {
-                blacklist_.push_back({xy, params_.blacklist_radius_m, "failed " + std::to_string(tries) + " times: " + outcome.failure});
-            }
-            return;
-        }
-    }
-    failures_.emplace_back(xy, 1);  // ... and a second one blacklists
-    if (params_.max_failures <= 1) blacklist_.push_back({xy, params_.blacklist_radius_m, "failed: " + outcome.failure});
+    goals_.push_back(xy);  // not proposed again (nearest frontiers would retry it forever)
+    note_failure(xy, "the goal", outcome.failure);
 }
 
 }  // namespace nbv

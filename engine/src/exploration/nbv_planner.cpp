@@ -30,7 +30,9 @@ RatingParams NbvParams::make_rating(double weight_wall, double weight_unknown) {
     return p;
 }
 
-NbvPlanner::NbvPlanner(NbvParams params) : params_(std::move(params)) {
+NbvPlanner::NbvPlanner(NbvParams params)
+    : ExplorationPlanner(ExplorationMode::MakeFirstScan, params.max_failures, params.blacklist_radius_m),
+      params_(std::move(params)) {
     if (params_.ring_images < 2 || params_.min_gain_share <= 0 || params_.min_overlap_share < 0 ||
         params_.path_decay_m <= 0 || params_.max_views_per_space < 1 || params_.max_failures < 1 ||
         params_.door_approach_m <= 0 || params_.door_exit_m <= 0) {
@@ -53,13 +55,6 @@ Proposal NbvPlanner::ring_here(const Pose2& robot, int first, int images, std::s
     if (first > 0 && !ring_images_.empty()) p.loop_from_image = ring_images_.front();
     p.reason = std::move(reason);
     return p;
-}
-
-bool NbvPlanner::blacklisted(const Eigen::Vector2d& xy) const {
-    for (const Blacklisted& b : blacklist_) {
-        if ((b.position - xy).norm() <= b.radius_m) return true;
-    }
-    return false;
 }
 
 std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid) const {
@@ -339,22 +334,6 @@ Proposal NbvPlanner::propose(const AttributedGrid& grid, const Pose2& robot) {
     p.goal = robot;
     p.reason = "finished";
     return p;
-}
-
-void NbvPlanner::note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure) {
-    for (auto& [where, tries] : failures_) {
-        if ((where - xy).norm() < params_.blacklist_radius_m) {
-            if (++tries >= params_.max_failures) {
-                blacklist_.push_back({xy, params_.blacklist_radius_m,
-                                      what + " failed " + std::to_string(tries) + " times: " + failure});
-            }
-            return;
-        }
-    }
-    failures_.emplace_back(xy, 1);
-    if (params_.max_failures <= 1) {
-        blacklist_.push_back({xy, params_.blacklist_radius_m, what + " failed: " + failure});
-    }
 }
 
 void NbvPlanner::report(const Proposal& proposal, const Outcome& outcome) {

@@ -17,4 +17,24 @@ const char* to_string(ExplorationMode mode) {
 
 const char* to_string(SpaceKind kind) { return kind == SpaceKind::Room ? "room" : "floor"; }
 
+bool ExplorationPlanner::blacklisted(const Eigen::Vector2d& xy) const {
+    for (const Blacklisted& b : blacklist_) {
+        if ((b.position - xy).norm() <= b.radius_m) return true;
+    }
+    return false;
+}
+
+void ExplorationPlanner::note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure) {
+    for (auto& [where, tries] : failures_) {
+        if ((where - xy).norm() < blacklist_radius_m_) {
+            if (++tries == max_failures_) {
+                blacklist_.push_back({xy, blacklist_radius_m_, what + " failed " + std::to_string(tries) + " times: " + failure});
+            }
+            return;
+        }
+    }
+    failures_.emplace_back(xy, 1);
+    if (max_failures_ <= 1) blacklist_.push_back({xy, blacklist_radius_m_, what + " failed: " + failure});
+}
+
 }  // namespace nbv

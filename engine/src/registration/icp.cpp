@@ -294,10 +294,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     bool finest_converged = false;
     double last_step_m = 0.0, last_step_rad = 0.0;
     LinearSystem last;
-    for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) {
+    const auto run_level = [&](std::size_t level) {
         const double voxel = params.voxel_sizes_m[level];
         const double radius = voxel * search_factor(params, level);
-        bool converged = false;
         Eigen::MatrixXd directions;
         for (int it = 0; it < params.max_iterations_per_level; ++it) {
             last = linearise(target.levels[level], target.hashes[level],
@@ -307,7 +306,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
                                          ? params.remission_residual_weight
                                          : params.finest_remission_residual_weight);
             ++result.iterations;
-            if (last.pairs < 6) break;
+            if (last.pairs < 6) return false;
             Eigen::Matrix<double, 6, 1> delta;
             if (params.keep_guess_in_degenerate_directions) {
                 // The constrained directions are decided once per level, so that the steps
@@ -320,16 +319,42 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
             } else {
                 delta = last.H.ldlt().solve(-last.g);
             }
-            if (!delta.allFinite()) break;
+            if (!delta.allFinite()) return false;
             result.T_target_source = exp_left(delta) * result.T_target_source;
             last_step_m = delta.tail<3>().norm(), last_step_rad = delta.head<3>().norm();
             if (delta.tail<3>().norm() < params.converged_translation_m &&
                 delta.head<3>().norm() < params.converged_rotation_rad) {
-                converged = true;
-                break;
+                return true;
             }
         }
-        finest_converged = converged;
+        return false;
+    };
+    for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) finest_converged = run_level(level);
+    if (params.keep_guess_in_degenerate_directions) {
+        // Coarse levels may have moved the image along directions the finest level does not
+        // constrain (a corridor's axis looks constrained in 0.4 m voxels): those parts of the
+        // correction go back to the guess, and the finest level runs again from there.
+        const std::size_t fine_level = params.voxel_sizes_m.size() - 1;
+        const double voxel = params.voxel_sizes_m[fine_level];
+        const LinearSystem at = linearise(target.levels[fine_level], target.hashes[fine_level],
+                                          target.remission_gradients[fine_level], source[fine_level],
+                                          result.T_target_source, voxel * search_factor(params, fine_level),
+                                          params.kernel_scale_voxels * voxel, params,
+                                          params.finest_remission_residual_weight);
+        const Eigen::MatrixXd B = constrained_directions(at, source[fine_level], result.T_target_source,
+                                                         params.degenerate_direction_information);
+        if (at.pairs >= 6 && B.cols() > 0 && B.cols() < 6) {
+            const Eigen::Isometry3d C = result.T_target_source * guess.inverse();
+            const Eigen::AngleAxisd aa(C.linear());
+            Eigen::Matrix<double, 6, 1> d;
+            d << aa.angle() * aa.axis(), C.translation();
+            const Matrix6d M_inv = scale_free_basis(source[fine_level], result.T_target_source).inverse();
+            // The correction's part in the constrained directions (orthogonal projection in the
+            // scale-free metric, where B's columns are orthonormal).
+            const Eigen::Matrix<double, 6, 1> kept = B * (B.transpose() * M_inv.transpose() * M_inv * d);
+            result.T_target_source = exp_left(kept) * guess;
+            finest_converged = run_level(fine_level);
+        }
     }
     // Evaluate the result at the finest level with pairs closer than two voxels.
     const double fine = params.voxel_sizes_m.back();

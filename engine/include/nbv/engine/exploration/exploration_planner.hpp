@@ -41,10 +41,28 @@ public:
     /// What came of `proposal` (the one executed, after an operator's override maybe).
     virtual void report(const Proposal& proposal, const Outcome& outcome) = 0;
 
-    virtual ExplorationMode mode() const = 0;
-    virtual const std::vector<Space>& spaces() const = 0;
-    virtual const DoorSet& doors() const = 0;
-    virtual const std::vector<Blacklisted>& blacklist() const = 0;
+    ExplorationMode mode() const { return mode_; }
+    const std::vector<Space>& spaces() const { return spaces_; }
+    const DoorSet& doors() const { return doors_; }
+    const std::vector<Blacklisted>& blacklist() const { return blacklist_; }
+
+protected:
+    ExplorationPlanner(ExplorationMode first_mode, int max_failures, double blacklist_radius_m)
+        : mode_(first_mode), max_failures_(max_failures), blacklist_radius_m_(blacklist_radius_m) {}
+    /// Counts a failed try at the goal near `xy`; after max_failures tries it is blacklisted
+    /// with `what` and the failure as its reason.
+    void note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure);
+    bool blacklisted(const Eigen::Vector2d& xy) const;
+
+    ExplorationMode mode_;
+    std::vector<Space> spaces_;
+    DoorSet doors_;
+    std::vector<Blacklisted> blacklist_;
+
+private:
+    int max_failures_;
+    double blacklist_radius_m_;
+    std::vector<std::pair<Eigen::Vector2d, int>> failures_;  ///< goal, failed tries
 };
 
 }  // namespace nbv

@@ -30,18 +30,10 @@ public:
     Proposal propose(const AttributedGrid& grid, const Pose2& robot) override;
     void report(const Proposal& proposal, const Outcome& outcome) override;
 
-    ExplorationMode mode() const override { return mode_; }
-    const std::vector<Space>& spaces() const override { return spaces_; }
-    const DoorSet& doors() const override { return doors_; }
-    const std::vector<Blacklisted>& blacklist() const override { return blacklist_; }
-
 private:
+    // spaces() and doors() stay empty: the baseline knows no rooms and drives through doors
+    // like anywhere else.
     FrontierParams params_;
-    ExplorationMode mode_ = ExplorationMode::FastRoomScan;
-    std::vector<Space> spaces_;  ///< stays empty: the baseline knows no rooms
-    DoorSet doors_;              ///< stays empty: it drives through doors like anywhere else
-    std::vector<Blacklisted> blacklist_;
-    std::vector<std::pair<Eigen::Vector2d, int>> failures_;
     std::vector<Eigen::Vector2d> goals_;
     std::vector<Eigen::Vector2d> given_up_;  ///< frontier cells' centres (map frame)
     bool give_up_pending_ = false;           ///< after a goal's images, at the next proposal

@@ -48,10 +48,6 @@ public:
     Proposal propose(const AttributedGrid& grid, const Pose2& robot) override;
     void report(const Proposal& proposal, const Outcome& outcome) override;
 
-    ExplorationMode mode() const override { return mode_; }
-    const std::vector<Space>& spaces() const override { return spaces_; }
-    const DoorSet& doors() const override { return doors_; }
-    const std::vector<Blacklisted>& blacklist() const override { return blacklist_; }
     const NbvParams& params() const { return params_; }
 
     /// The best view from `robot` (nullopt when none is worth taking; `why` says why), rated
@@ -64,16 +60,9 @@ private:
     Proposal ring_here(const Pose2& robot, int first, int images, std::string reason) const;
     std::optional<Proposal> door_crossing(const AttributedGrid& grid, const Pose2& robot, std::string& why);
     std::vector<std::uint8_t> door_keepout(const AttributedGrid& grid) const;
-    bool blacklisted(const Eigen::Vector2d& xy) const;
-    void note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure);
 
     NbvParams params_;
-    ExplorationMode mode_ = ExplorationMode::MakeFirstScan;
-    std::vector<Space> spaces_;
-    DoorSet doors_;
     std::vector<int> door_failures_;
-    std::vector<Blacklisted> blacklist_;
-    std::vector<std::pair<Eigen::Vector2d, int>> failures_;  ///< goal, failed tries
     std::vector<Eigen::Vector2d> view_positions_;            ///< where images were taken
     int first_ring_images_ = 0;  ///< images the ring already has (MakeFirstScan's one)
     int current_space_ = -1;
