@@ -16,10 +16,6 @@ std::string format(double value, int digits = 2) {
     return out.str();
 }
 
-std::optional<Eigen::Vector2i> cell_of(const AttributedGrid& grid, const Eigen::Vector2d& xy) {
-    return grid.cell_of(xy);
-}
-
 }  // namespace
 
 RatingParams NbvParams::make_rating(double weight_wall, double weight_unknown) {
@@ -78,7 +74,7 @@ std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid) c
 std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const PathPlanner& planner,
                                               const Pose2& robot, const RatingParams& rating,
                                               std::string& why) const {
-    const auto start = cell_of(grid, robot.translation());
+    const auto start = grid.cell_of(robot.translation());
     if (!start) {
         why = "the robot is outside the grid";
         return std::nullopt;
@@ -151,7 +147,7 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
                                                   std::string& why) {
     doors_.merge(find_doors(grid, params_.doors));
     door_failures_.resize(doors_.doors().size(), 0);
-    const auto start = cell_of(grid, robot.translation());
+    const auto start = grid.cell_of(robot.translation());
     if (!start) {
         why = "the robot is outside the grid";
         return std::nullopt;
