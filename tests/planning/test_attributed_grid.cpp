@@ -5,6 +5,7 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/planning/map_grid.hpp"
+#include "synthetic_grids.hpp"
 #include "test_worlds.hpp"
 
 namespace nbv {
@@ -131,6 +132,46 @@ TEST(MapGrid, FollowsTheMapIncrementallyAndRebuildsWhenPosesMove) {
     moved.update(map);
     EXPECT_TRUE(same_cells(tracked.grid(), moved.grid()));
     EXPECT_FALSE(same_cells(tracked.grid(), fresh.grid()));
+}
+
+}  // namespace
+}  // namespace nbv
+
+namespace nbv {
+namespace {
+
+TEST(AttributedGrid, FloorBeamsMarkTheFloorTheyPassedOverFree) {
+    // A scanner 0.85 m above the floor sees floor points 4 m and 6 m ahead; between them nothing.
+    Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
+    T_map_scan.translation() = Eigen::Vector3d(0.0, 0.0, 0.85);
+    const std::vector<Eigen::Vector3f> points = {{4.0f, 0.0f, -0.85f}, {6.0f, 0.0f, -0.85f}};
+    AttributedGrid grid;
+    grid.add_image(points, T_map_scan);
+    grid.update_indirect();
+    const auto at = [&](double x) { return grid.at(grid.cell_of({x, 0.0})->x(), grid.cell_of({x, 0.0})->y()); };
+    // The beam to the point at 4 m runs below 6 cm from 3.72 m on: free floor there, no point.
+    EXPECT_TRUE(at(3.8).seen_free);
+    EXPECT_EQ(at(3.8).points, 0);
+    EXPECT_TRUE(at(3.8).is_ground);
+    EXPECT_FALSE(at(3.5).is_explored());  // higher up: a low obstacle could stand there
+    EXPECT_TRUE(at(5.7).seen_free);       // the beam to 6 m: from 5.58 m on
+    EXPECT_FALSE(at(5.0).is_explored());
+}
+
+TEST(AttributedGrid, WhereTheRobotStoodNothingLowIs) {
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 3.0f, 0.0f, 3.0f);
+    for (float z = 0.1f; z < 0.5f; z += 0.05f) points.emplace_back(1.5f, 1.5f, z);  // its own body
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    const auto c = *grid.cell_of({1.5, 1.5});
+    ASSERT_TRUE(grid.has_low_obstacle(c.x(), c.y()));
+    grid.mark_driven({1.5, 1.5}, 0.4);
+    grid.update_indirect();
+    EXPECT_FALSE(grid.has_low_obstacle(c.x(), c.y()));
+    EXPECT_TRUE(grid.at(c.x(), c.y()).is_ground);
+    EXPECT_FALSE(grid.at(c.x(), c.y()).is_blocked);
 }
 
 }  // namespace
