@@ -184,13 +184,15 @@ Outcome Mission::execute(const Proposal& proposal) {
             outcome.unreflected_share.push_back(unreflected);
             commanded_ = pose();
         }
-        // A ring: its last image closes the loop back to its first. Images of it whose
-        // registration failed (too little overlap with one neighbour) try again, with both.
+        // A ring (several images here): registered again as a whole, then its last image closes
+        // the loop back to its first.
         const int first = proposal.loop_from_image >= 0 ? proposal.loop_from_image
                           : outcome.images.empty() ? -1 : outcome.images.front();
         if (first >= 0 && outcome.images.size() >= 2) {
             // Each image after the ring's first was registered against its predecessors alone
-            // (one 60 deg overlap for the second): again against the whole ring, both sides.
+            // (one 60 deg overlap for the second), or failed to: again against the whole ring,
+            // both sides. (The robot's estimate stays anchored to the last image's first
+            // registration unless the loop closes.)
             const CorrectionLimit limit{params_.correction_base_m,
                                         params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI};
             for (int i = first + 1; i <= outcome.images.back(); ++i) {
