@@ -22,38 +22,28 @@ namespace {
 using namespace nbv;
 
 // One image of the benchmarks' pair (about 50k points) projected into a grid that already holds
-// the other, then the indirect attributes recomputed over the whole grid (5 cm cells).
+// the other, then the indirect attributes recomputed over the whole grid (5 cm cells). Argument
+// 1: with the free floor under the image's floor beams too (what the mission does per image).
 void BM_GridAddImage(benchmark::State& state) {
     const auto& pair = benchmarks::pair();
     const RobotDescription robot;
     const Eigen::Isometry3d T_world_a = Pose2{2.0, 3.3, 0.5}.to_isometry() * robot.T_robot_scanner;
+    const bool free_floor = state.range(0) == 1;
+    const auto add = [&](AttributedGrid& grid, const std::vector<Eigen::Vector3f>& points, const Eigen::Isometry3d& T) {
+        if (free_floor) grid.add_image(points, T);
+        else grid.add_points(points, T);
+    };
     AttributedGrid base;
-    base.add_points(pair.target.vertices, T_world_a);
+    add(base, pair.target.vertices, T_world_a);
     for (auto _ : state) {
         AttributedGrid grid = base;
-        grid.add_points(pair.source.vertices, T_world_a * pair.truth);
+        add(grid, pair.source.vertices, T_world_a * pair.truth);
         grid.update_indirect();
         benchmark::DoNotOptimize(grid);
     }
     state.counters["cells"] = base.cols() * base.rows();
 }
-BENCHMARK(BM_GridAddImage)->Unit(benchmark::kMillisecond);
-
-// The same with the free floor the image's floor beams passed over (what the mission does).
-void BM_GridAddImageWithFreeFloor(benchmark::State& state) {
-    const auto& pair = benchmarks::pair();
-    const RobotDescription robot;
-    const Eigen::Isometry3d T_world_a = Pose2{2.0, 3.3, 0.5}.to_isometry() * robot.T_robot_scanner;
-    AttributedGrid base;
-    base.add_image(pair.target.vertices, T_world_a);
-    for (auto _ : state) {
-        AttributedGrid grid = base;
-        grid.add_image(pair.source.vertices, T_world_a * pair.truth);
-        grid.update_indirect();
-        benchmark::DoNotOptimize(grid);
-    }
-}
-BENCHMARK(BM_GridAddImageWithFreeFloor)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GridAddImage)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The built-in building scanned from six places (its three rooms and the corridor, true poses):
 // every candidate cell rated with 720 beams and 72 orientations.
