@@ -11,24 +11,9 @@
 namespace nbv {
 namespace {
 
-// Two rooms 4 x 4 m side by side (x 0-4 and 4-8), a wall at x = 4 with a door 0.9 m wide at
-// y 1.55-2.45 when `open` (the built-in building's doors: 5 cm to spare each side of the robot).
-AttributedGrid two_rooms(bool open) {
-    std::vector<Eigen::Vector3f> points;
-    testing::add_floor(points, 0.0f, 8.0f, 0.0f, 4.0f);
-    const auto wall = [&](float x0, float x1, float y0, float y1) { testing::add_wall(points, x0, x1, y0, y1); };
-    wall(0.0f, 8.0f, 0.0f, 0.04f);
-    wall(0.0f, 8.0f, 3.96f, 4.0f);
-    wall(0.0f, 0.04f, 0.0f, 4.0f);
-    wall(7.96f, 8.0f, 0.0f, 4.0f);
-    wall(3.98f, 4.02f, 0.0f, 1.55f);
-    wall(3.98f, 4.02f, 2.45f, 4.0f);
-    if (!open) wall(3.98f, 4.02f, 1.55f, 2.45f);
-    AttributedGrid grid;
-    grid.add_points(points);
-    grid.update_indirect();
-    return grid;
-}
+// Two rooms side by side with a door 0.9 m wide (the built-in building's doors: 5 cm to spare
+// each side of the robot), or with the wall closed (an opening 0 m wide).
+AttributedGrid two_rooms(bool open) { return testing::rooms_with_opening(open ? 0.9f : 0.0f, false); }
 
 TEST(GridPath, GoesThroughTheDoorOnFreeCells) {
     const AttributedGrid grid = two_rooms(true);
@@ -140,7 +125,9 @@ TEST(GridPath, NearObstaclesOnlyTheMiddleOfAPassageIsPassable) {
             const Eigen::Vector2d p = a + t * (b - a);
             const auto cell = grid.cell_of(p);
             ASSERT_TRUE(cell);
-            if (k > 1 || t > 0.2) ASSERT_TRUE(planner.passable(cell->x(), cell->y())) << p.transpose();
+            if (k > 1 || t > 0.2) {
+                ASSERT_TRUE(planner.passable(cell->x(), cell->y())) << p.transpose();
+            }
             if (std::abs(p.x() - 4.0) < 0.01) {
                 crossed = true;
                 EXPECT_NEAR(p.y(), 2.0, 0.06);

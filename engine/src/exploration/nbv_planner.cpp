@@ -201,21 +201,13 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
         const Eigen::Vector2d centre = door.center + (offsets ? offset_sum / offsets : 0.0) * across;
         // Where the robot comes from decides the way through: on each side the first place at
         // about the approach distance from where the straight line to the door stays passable.
-        const auto line_passable = [&](const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
-            const int n = static_cast<int>(std::ceil((to - from).norm() / (0.5 * grid.config().cell_m)));
-            for (int k = 0; k <= n; ++k) {
-                const auto c = grid.cell_of(from + (to - from) * (n > 0 ? static_cast<double>(k) / n : 0.0));
-                if (!c || !planner.passable(c->x(), c->y())) return false;
-            }
-            return true;
-        };
         Eigen::Vector2d approach = centre, dir = axis;
         float approach_cost = std::numeric_limits<float>::infinity();
         for (const double sign : {-1.0, 1.0}) {
             for (const double f : {1.0, 0.85, 1.15, 0.7, 1.35}) {
                 const Eigen::Vector2d at = centre + sign * f * params_.door_approach_m * axis;
                 const float cost = cost_at(at);
-                if (!std::isfinite(cost) || !line_passable(at, centre)) continue;
+                if (!std::isfinite(cost) || !planner.segment_passable(at, centre)) continue;
                 if (cost < approach_cost) approach_cost = cost, approach = at, dir = -sign * axis;
                 break;
             }

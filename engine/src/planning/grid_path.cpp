@@ -229,8 +229,8 @@ std::vector<float> PathPlanner::costs_from(const Eigen::Vector2i& start) const {
     return g;
 }
 
-bool PathPlanner::segment_keeps_clearance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                                          float clearance) const {
+bool PathPlanner::segment_passable(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                   float clearance) const {
     const double step = 0.25 * grid_.config().cell_m;
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
     for (int k = 0; k <= n; ++k) {
@@ -257,7 +257,7 @@ std::vector<Eigen::Vector2d> PathPlanner::waypoints(const GridPath& path) const 
             const float need = std::min(path_min, preferred);
             // The first segment leaves the robot's own cell, which need not be passable.
             const Eigen::Vector2d a = from == 0 ? centre(std::min<std::size_t>(1, to)) : centre(from);
-            if (segment_keeps_clearance(a, centre(to), need)) best = to;
+            if (segment_passable(a, centre(to), need)) best = to;
         }
         out.push_back(centre(best));
         from = best;

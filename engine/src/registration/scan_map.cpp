@@ -64,7 +64,6 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     }
     std::optional<IcpResult> best;
     IcpResult first;
-    std::string first_failure;
     for (std::size_t k = 0; k < yaws.size(); ++k) {
         Eigen::Isometry3d start = guess;
         start.linear() = Eigen::AngleAxisd(yaws[k], Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();

@@ -58,6 +58,10 @@ public:
     /// spans where every cell along it is traversable and keeps the clearance the cells had.
     std::vector<Eigen::Vector2d> waypoints(const GridPath& path) const;
 
+    /// Whether every cell along the straight segment a -> b (map frame) is passable, with at least
+    /// min_clearance_m of clearance.
+    bool segment_passable(const Eigen::Vector2d& a, const Eigen::Vector2d& b, float min_clearance_m = 0.0f) const;
+
     float clearance_m(int col, int row) const { return clearance_[index(col, row)]; }
     bool passable(int col, int row) const;
 
@@ -65,7 +69,6 @@ private:
     std::size_t index(int col, int row) const { return static_cast<std::size_t>(row) * grid_.cols() + col; }
     void search(const Eigen::Vector2i& start, int goal_index, std::vector<float>& g,
                 std::vector<std::int32_t>& parent) const;
-    bool segment_keeps_clearance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, float clearance) const;
 
     const AttributedGrid& grid_;
     PathParams params_;
