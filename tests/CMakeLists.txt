@@ -43,7 +43,8 @@ nbv_test(registration_tests
   registration/test_loop_closing.cpp
   registration/test_real_data.cpp
   registration/test_scan_map.cpp
-  registration/test_ablation.cpp)
+  registration/test_ablation.cpp
+  registration/test_free_space.cpp)
 
 nbv_test(planning_tests
   planning/test_attributed_grid.cpp

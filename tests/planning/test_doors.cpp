@@ -36,8 +36,12 @@ TEST(Doors, TheSetKeepsEachDoorOnceWithItsFlag) {
     set.mark_used(0);
     Door again = found[0];
     again.center.y() += 0.3;  // seen again, a little elsewhere: the same door
+    again.width_m = 0.85;
     EXPECT_EQ(set.merge({again}), 0);
     EXPECT_TRUE(set.doors()[0].used);
+    // The later detection's geometry (the grid has grown since the first).
+    EXPECT_NEAR(set.doors()[0].center.y(), again.center.y(), 1e-12);
+    EXPECT_DOUBLE_EQ(set.doors()[0].width_m, 0.85);
     EXPECT_EQ(set.nearest_unused({0.0, 0.0}), -1);
     Door other = found[0];
     other.center = {10.0, 2.0};

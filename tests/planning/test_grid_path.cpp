@@ -43,6 +43,42 @@ TEST(GridPath, GoesThroughTheDoorOnFreeCells) {
     EXPECT_GE(path.cost, path.length_m - 1e-6);
 }
 
+TEST(GridPath, ASegmentThroughTheDoorMustKeepToItsMiddle) {
+    // The 0.9 m door spans y 1.55..2.45 in the wall at x = 4. Straight through its middle (the
+    // clearance ridge) passes; the same line 3 cm off the middle, or crossing the door at an
+    // angle, comes closer to a jamb than the middle's clearance allows (the nearest cell's
+    // value would not tell: a cell is 5 cm).
+    const AttributedGrid grid = two_rooms(true);
+    const PathPlanner planner(grid);
+    double middle_y = 0.0;
+    float middle = 0.0f;
+    for (double y = 1.6; y <= 2.4; y += grid.config().cell_m) {
+        const Eigen::Vector2i c = *grid.cell_of({4.0, y});
+        if (planner.clearance_m(c.x(), c.y()) > middle) middle = planner.clearance_m(c.x(), c.y()), middle_y = grid.cell_center(c.x(), c.y()).y();
+    }
+    EXPECT_NEAR(middle_y, 2.0, 0.05);
+    EXPECT_NEAR(middle, 0.45, 0.03);
+    EXPECT_NEAR(planner.interpolated_clearance_m({4.0, middle_y}), middle, 1e-4);
+    EXPECT_NEAR(planner.interpolated_clearance_m({4.0, middle_y + 0.02}), middle - 0.02, 1e-3);
+    const float need = middle - 0.01f;
+    EXPECT_TRUE(planner.segment_passable({3.0, middle_y}, {5.0, middle_y}, need));
+    EXPECT_FALSE(planner.segment_passable({3.0, middle_y + 0.03}, {5.0, middle_y + 0.03}, need));
+    EXPECT_FALSE(planner.segment_passable({3.0, middle_y - 0.2}, {5.0, middle_y + 0.2}, need));
+    // The waypoints of a path through the door cross it on its middle line.
+    const GridPath path = plan_path(grid, *grid.cell_of({2.0, 3.5}), *grid.cell_of({6.0, 0.6}));
+    ASSERT_TRUE(path.found) << path.failure;
+    const std::vector<Eigen::Vector2d> points = planner.waypoints(path);
+    for (std::size_t k = 1; k < points.size(); ++k) {
+        const Eigen::Vector2d a = points[k - 1], b = points[k];
+        for (double t = 0; t <= 1.0; t += 0.01) {
+            const Eigen::Vector2d p = a + t * (b - a);
+            if (std::abs(p.x() - 4.0) < 0.05) {
+                EXPECT_NEAR(p.y(), middle_y, 0.015) << "at x " << p.x();
+            }
+        }
+    }
+}
+
 TEST(GridPath, SaysWhyThereIsNone) {
     const AttributedGrid closed = two_rooms(false);
     const Eigen::Vector2i start = *closed.cell_of({1.0, 3.0});

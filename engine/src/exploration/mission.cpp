@@ -142,6 +142,7 @@ int Mission::take_image(double& unreflected_share) {
         text << "registered against " << s.model_images.size() << " images, rms "
              << 100.0 * s.registration.rms_m << " cm, odometry corrected by "
              << 100.0 * correction.translation().norm() << " cm";
+        if (s.free_space.checked > 0) text << ", " << 100.0 * s.free_space.share() << "% in seen-through space";
     } else {
         text << "registration failed (" << s.failure << "); the odometry pose is kept";
     }

@@ -98,8 +98,10 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
             });
             if (near_earlier) continue;
             ++reachable;
-            best_gain_seen = std::max(best_gain_seen, static_cast<double>(ratings.gain[i]));
-            if (ratings.gain[i] < min_gain) continue;
+            if (ratings.gain[i] < min_gain) {
+                best_gain_seen = std::max(best_gain_seen, static_cast<double>(ratings.gain[i]));
+                continue;
+            }
             if (ratings.window_wall_hits[i] < min_walls) {
                 ++low_overlap;
                 continue;
@@ -112,7 +114,10 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
         std::ostringstream out;
         out << "no view worth taking: best gain " << format(best_gain_seen, 1) << " < "
             << format(min_gain, 1) << " (" << reachable << " reachable candidates";
-        if (low_overlap) out << ", " << low_overlap << " with too little overlap";
+        if (low_overlap) {
+            out << "; " << low_overlap << " more would gain enough but see too few known walls ("
+                << format(min_walls, 0) << " beams) to be registered";
+        }
         out << ")";
         why = out.str();
         return std::nullopt;

@@ -95,12 +95,19 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
 int DoorSet::merge(const std::vector<Door>& found) {
     int added = 0;
     for (const Door& d : found) {
-        const bool known = std::any_of(doors_.begin(), doors_.end(), [&](const Door& k) {
+        const auto known = std::find_if(doors_.begin(), doors_.end(), [&](const Door& k) {
             return (k.center - d.center).norm() < std::max(k.width_m, d.width_m);
         });
-        if (known) continue;
-        doors_.push_back(d);
-        ++added;
+        if (known == doors_.end()) {
+            doors_.push_back(d);
+            ++added;
+            continue;
+        }
+        // The grid has grown since: a door first seen from afar (part of a wall not yet seen
+        // low, which reads as more door) takes the newer geometry. It stays used if it was.
+        const bool used = known->used;
+        *known = d;
+        known->used = used;
     }
     return added;
 }

@@ -10,6 +10,7 @@ namespace {
 
 constexpr int kMoves[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
 constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kRidgeSag_m = 0.01;
 
 struct Open {
     float f;
@@ -234,10 +235,26 @@ bool PathPlanner::segment_passable(const Eigen::Vector2d& a, const Eigen::Vector
     const double step = 0.25 * grid_.config().cell_m;
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
     for (int k = 0; k <= n; ++k) {
-        const auto c = grid_.cell_of(a + (b - a) * (static_cast<double>(k) / n));
-        if (!c || !passable(c->x(), c->y()) || clearance_m(c->x(), c->y()) < clearance) return false;
+        const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
+        const auto c = grid_.cell_of(p);
+        if (!c || !passable(c->x(), c->y()) || interpolated_clearance_m(p) < clearance) return false;
     }
     return true;
+}
+
+float PathPlanner::interpolated_clearance_m(const Eigen::Vector2d& xy) const {
+    // Bilinear between the four cell centres around xy: a segment that leaves a door's ridge
+    // by 2 cm loses 2 cm of clearance, which the nearest cell's value would not show (a cell is
+    // 5 cm, the spare in a 0.88 m door 4 cm).
+    const Eigen::Vector2d f = (xy - grid_.origin()) / grid_.config().cell_m - Eigen::Vector2d::Constant(0.5);
+    const int c0 = static_cast<int>(std::floor(f.x())), r0 = static_cast<int>(std::floor(f.y()));
+    const double u = f.x() - c0, v = f.y() - r0;
+    const auto at = [&](int c, int r) {
+        c = std::clamp(c, 0, grid_.cols() - 1), r = std::clamp(r, 0, grid_.rows() - 1);
+        return std::min(static_cast<double>(clearance_m(c, r)), 1e3);  // no inf * 0
+    };
+    return static_cast<float>((1 - u) * (1 - v) * at(c0, r0) + u * (1 - v) * at(c0 + 1, r0) +
+                              (1 - u) * v * at(c0, r0 + 1) + u * v * at(c0 + 1, r0 + 1));
 }
 
 std::vector<Eigen::Vector2d> PathPlanner::waypoints(const GridPath& path) const {
@@ -254,7 +271,8 @@ std::vector<Eigen::Vector2d> PathPlanner::waypoints(const GridPath& path) const 
         float path_min = kInf;
         for (std::size_t to = from + 1; to < path.cells.size(); ++to) {
             path_min = std::min(path_min, clearance_m(path.cells[to].x(), path.cells[to].y()));
-            const float need = std::min(path_min, preferred);
+            // Less a centimetre: between ridge cells the interpolated ridge sags a little.
+            const float need = std::min(path_min, preferred) - static_cast<float>(kRidgeSag_m);
             // The first segment leaves the robot's own cell, which need not be passable.
             const Eigen::Vector2d a = from == 0 ? centre(std::min<std::size_t>(1, to)) : centre(from);
             if (segment_passable(a, centre(to), need)) best = to;

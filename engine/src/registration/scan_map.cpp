@@ -20,6 +20,11 @@ ScanMap::ScanMap(ScanMapParams params) : params_(std::move(params)) {
         !(params_.odometry_sigma_rad > 0)) {
         throw std::invalid_argument("scan map: distances, sigmas and max_model_images must be positive");
     }
+    if (params_.check_free_space &&
+        (!(params_.free_space.max_violation_share >= 0) || params_.free_space.max_violation_share > 1 ||
+         !(params_.free_space.margin_m >= 0) || !(params_.free_space.bin_rad > 0))) {
+        throw std::invalid_argument("scan map: the free-space check needs a share in [0, 1], a margin >= 0 and bins > 0");
+    }
 }
 
 std::vector<int> ScanMap::overlapping(const Eigen::Isometry3d& T_map_scan, int exclude) const {
@@ -52,22 +57,35 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     if (scan.model_images.empty()) scan.model_images = {index > 0 ? index - 1 : 1};
     const RegistrationTarget target = prepare_target(merged(scan.model_images), params_.icp);
     const std::vector<SurfelCloud> source = prepare_source(scan.cloud, params_.icp);
-    // Where the guess's heading is uncertain by more than a hypothesis step, the registration
-    // starts from headings across that uncertainty (about the scanner, around the vertical)
-    // and the best accepted result wins: most overlap, then least rms.
-    std::vector<double> yaws = {0.0};
-    if (limit && params_.yaw_hypothesis_step_rad > 0) {
-        const double range = std::min(limit->rotation_rad, params_.max_yaw_hypothesis_rad);
-        for (double a = params_.yaw_hypothesis_step_rad; a <= range + 1e-9; a += params_.yaw_hypothesis_step_rad) {
-            yaws.push_back(a), yaws.push_back(-a);
-        }
+    std::vector<FreeSpaceReference> references;
+    if (params_.check_free_space) {
+        for (int m : scan.model_images) references.push_back({&scans_.at(m).ranges, scans_.at(m).T_map_scan});
     }
-    std::optional<IcpResult> best;
-    IcpResult first;
-    for (std::size_t k = 0; k < yaws.size(); ++k) {
-        Eigen::Isometry3d start = guess;
-        start.linear() = Eigen::AngleAxisd(yaws[k], Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
-        IcpResult r = register_icp(target, source, start, params_.icp);
+
+    struct Attempt {
+        IcpResult result;
+        FreeSpaceViolation free_space;
+    };
+    // The pyramid without its coarsest level, for a second try (below).
+    RegistrationTarget finer_target;
+    std::vector<SurfelCloud> finer_source;
+    IcpParams finer_params = params_.icp;
+    if (params_.icp.voxel_sizes_m.size() > 1) {
+        finer_target.levels.assign(target.levels.begin() + 1, target.levels.end());
+        finer_target.hashes.assign(target.hashes.begin() + 1, target.hashes.end());
+        finer_target.remission_gradients.assign(target.remission_gradients.begin() + 1,
+                                                target.remission_gradients.end());
+        finer_source.assign(source.begin() + 1, source.end());
+        finer_params.voxel_sizes_m.erase(finer_params.voxel_sizes_m.begin());
+        // The hashes were built for the refining levels' search radius.
+        finer_params.search_radius_factor = finer_params.refine_search_radius_factor;
+    }
+    // One registration from `start`, judged by the limit and the model's seen-through space.
+    const auto attempt = [&](const Eigen::Isometry3d& start, bool finer) {
+        Attempt a{finer ? register_icp(finer_target, finer_source, start, finer_params)
+                        : register_icp(target, source, start, params_.icp),
+                  {}};
+        IcpResult& r = a.result;
         if (r.converged && limit) {
             const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
             const double moved = correction.translation().norm();
@@ -80,13 +98,64 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
                             std::to_string(limit->rotation_rad * 180.0 / M_PI) + " deg)";
             }
         }
-        if (k == 0) first = r;
-        if (!r.converged) continue;
-        const bool better = !best || r.overlap > best->overlap + 1e-3 ||
-                            (std::abs(r.overlap - best->overlap) <= 1e-3 && r.rms_m < best->rms_m);
-        if (better) best = r;
+        if (r.converged && !references.empty()) {
+            a.free_space = free_space_violation(scan.cloud, r.T_target_source, references, params_.free_space);
+            if (a.free_space.share() > params_.free_space.max_violation_share) {
+                r.converged = false;
+                r.failure = "the registration puts " + std::to_string(100.0 * a.free_space.share()) +
+                            "% of the image's points where the model's images saw through (at most " +
+                            std::to_string(100.0 * params_.free_space.max_violation_share) + "%)";
+            }
+        }
+        return a;
+    };
+    std::optional<Attempt> best, first;
+    bool rejected_by_free_space = false;
+    const auto consider = [&](Attempt a) {
+        rejected_by_free_space |= !a.result.converged && a.free_space.checked > 0;
+        if (!first) first = a;
+        if (!a.result.converged) return;
+        // The best accepted result: most overlap, then least rms.
+        const IcpResult& r = a.result;
+        const bool better = !best || r.overlap > best->result.overlap + 1e-3 ||
+                            (std::abs(r.overlap - best->result.overlap) <= 1e-3 && r.rms_m < best->result.rms_m);
+        if (better) best = std::move(a);
+    };
+
+    // Where the guess's heading is uncertain by more than a hypothesis step, the registration
+    // starts from headings across that uncertainty (about the scanner, around the vertical).
+    std::vector<double> yaws = {0.0};
+    if (limit && params_.yaw_hypothesis_step_rad > 0) {
+        const double range = std::min(limit->rotation_rad, params_.max_yaw_hypothesis_rad);
+        for (double a = params_.yaw_hypothesis_step_rad; a <= range + 1e-9; a += params_.yaw_hypothesis_step_rad) {
+            yaws.push_back(a), yaws.push_back(-a);
+        }
     }
-    scan.registration = best ? *best : first;
+    const auto from_yaws = [&](bool finer) {
+        for (double yaw : yaws) {
+            Eigen::Isometry3d start = guess;
+            start.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+            consider(attempt(start, finer));
+        }
+    };
+    from_yaws(false);
+    // A result the free space refutes is a wrong minimum near the guess. The coarsest level's
+    // contours are the usual cause: in 0.4 m voxels a door's jambs blur, and through a door
+    // the image slides along the wall (Freiburg 52: 0.28 m, from a guess 5 cm off). So again
+    // without that level, and then from guesses shifted across the translation's uncertainty.
+    if (!best && rejected_by_free_space && !finer_source.empty()) from_yaws(true);
+    if (!best && rejected_by_free_space && limit && params_.translation_hypothesis_share > 0) {
+        const double step = params_.translation_hypothesis_share * limit->translation_m;
+        for (int k = 0; k < 8; ++k) {
+            const double a = k * M_PI / 4.0;
+            Eigen::Isometry3d start = guess;
+            start.translation() += step * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
+            consider(attempt(start, false));
+        }
+    }
+    const Attempt& chosen = best ? *best : *first;
+    scan.registration = chosen.result;
+    scan.free_space = chosen.free_space;
     scan.registered = scan.registration.converged;
     scan.failure = scan.registration.failure;
     if (scan.registered) scan.T_map_scan = scan.registration.T_target_source;
@@ -124,6 +193,7 @@ int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry
     scan.name = std::move(name);
     scan.T_map_scan = scan.T_map_scan_guess = guess;
     scan.cloud = std::move(cloud);
+    if (params_.check_free_space) scan.ranges = SphericalRangeImage(scan.cloud.points, params_.free_space.bin_rad);
     const int index = static_cast<int>(scans_.size());
     if (scans_.empty()) {
         scan.registered = true;

@@ -25,10 +25,13 @@ namespace nbv {
 struct MissionParams {
     AcquisitionParams acquisition{};
     /// Registration keeps the odometry guess along directions the pairs leave unconstrained
-    /// (a corridor's axis) instead of failing: the base's odometry is good over one move.
+    /// (a corridor's axis) instead of failing: the base's odometry is good over one move. And
+    /// it rejects results that the model's seen-through space refutes (after a door crossing
+    /// the jambs alone hold the image along the wall).
     ScanMapParams map = [] {
         ScanMapParams p;
         p.icp.keep_guess_in_degenerate_directions = true;
+        p.check_free_space = true;
         return p;
     }();
     GridConfig grid{};

@@ -31,7 +31,8 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
 class DoorSet {
 public:
     /// Adds the doors not already known (a known door lies within one door width); returns how
-    /// many were new. Known doors keep their used flag.
+    /// many were new. Known doors take the found geometry (the grid has grown) and keep their
+    /// used flag.
     int merge(const std::vector<Door>& found);
     void mark_used(std::size_t index) { doors_.at(index).used = true; }
     const std::vector<Door>& doors() const { return doors_; }

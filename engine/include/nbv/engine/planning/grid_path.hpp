@@ -63,6 +63,8 @@ public:
     bool segment_passable(const Eigen::Vector2d& a, const Eigen::Vector2d& b, float min_clearance_m = 0.0f) const;
 
     float clearance_m(int col, int row) const { return clearance_[index(col, row)]; }
+    /// The clearance at a point, interpolated between cell centres.
+    float interpolated_clearance_m(const Eigen::Vector2d& xy) const;
     bool passable(int col, int row) const;
 
 private:

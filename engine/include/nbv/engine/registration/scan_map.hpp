@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "nbv/engine/registration/free_space.hpp"
 #include "nbv/engine/registration/icp.hpp"
 #include "nbv/engine/registration/surfel_cloud.hpp"
 
@@ -41,6 +42,12 @@ struct ScanMapParams {
     /// limit's rotation (0: only from the guess).
     double yaw_hypothesis_step_rad = 0.05;
     double max_yaw_hypothesis_rad = 0.21;  ///< ... up to this far (12 deg) either way
+    /// Reject registrations that put the image where the model's images saw through (see
+    /// free_space.hpp). With a CorrectionLimit, a rejected registration starts again from
+    /// guesses shifted by translation_hypothesis_share of the limit in eight directions.
+    bool check_free_space = false;
+    FreeSpaceCheckParams free_space{};
+    double translation_hypothesis_share = 0.3;
 };
 
 /// How far a registration may move an image from its guess before it is not believed: the
@@ -59,6 +66,10 @@ struct MappedScan {
     std::string failure;
     IcpResult registration;            ///< against its model (empty for the first image)
     std::vector<int> model_images;     ///< the images it was registered against
+    /// Of the accepted registration against the model images' seen-through space (with
+    /// ScanMapParams::check_free_space).
+    FreeSpaceViolation free_space;
+    SphericalRangeImage ranges;        ///< its own ranges, a reference for later images
 };
 
 class ScanMap {
