@@ -115,6 +115,41 @@ TEST(RecordedScans, OurPlyAndPcdReadBackWithRemissionAndColor) {
     const RecordedScan a = read_ply(dir / "ascii.ply");
     ASSERT_EQ(a.points.size(), 2u);
     EXPECT_FLOAT_EQ(a.remission[1], 0.2f);  // scaled by the largest value
+    EXPECT_TRUE(a.triangles.empty());
+}
+
+TEST(RecordedScans, PlyFacesReadBackAsTriangles) {
+    ScanMesh m;
+    m.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    m.normals.assign(4, Eigen::Vector3f(0, 0, 1));
+    m.remission.assign(4, 0.5f);
+    m.colors.assign(4, Rgb8{1, 2, 3});
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    const auto dir = testing::temp_dir("recorded_faces");
+    write_scan(dir / "mesh.ply", m, Eigen::Isometry3d::Identity());
+    const RecordedScan binary = read_ply(dir / "mesh.ply");
+    ASSERT_EQ(binary.triangles.size(), 2u);
+    EXPECT_EQ(binary.triangles[1], Eigen::Vector3i(0, 2, 3));
+    // ASCII, with a quad (two triangles of a fan) after a triangle.
+    const std::string header =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+    write_text(dir / "quad.ply", header + "3 0 1 2\n4 0 1 2 3\n");
+    const RecordedScan ascii = read_ply(dir / "quad.ply");
+    ASSERT_EQ(ascii.triangles.size(), 3u);
+    EXPECT_EQ(ascii.triangles[2], Eigen::Vector3i(0, 2, 3));
+    // Indices past the vertices and truncated faces name the file and line.
+    write_text(dir / "bad_index.ply", header + "3 0 1 7\n3 0 1 2\n");
+    EXPECT_NE(error_of([&] { read_ply(dir / "bad_index.ply"); }).find("bad_index.ply:14: face 0 names vertex 7 of 4"),
+              std::string::npos) << error_of([&] { read_ply(dir / "bad_index.ply"); });
+    write_text(dir / "few_faces.ply", header + "3 0 1 2\n");
+    EXPECT_NE(error_of([&] { read_ply(dir / "few_faces.ply"); }).find("truncated: 1 of 2 faces"), std::string::npos);
+    std::string cut = testing::read_file(dir / "mesh.ply");
+    cut.resize(cut.size() - 6);
+    write_text(dir / "cut.ply", cut);
+    EXPECT_NE(error_of([&] { read_ply(dir / "cut.ply"); }).find("face 1"), std::string::npos)
+        << error_of([&] { read_ply(dir / "cut.ply"); });
 }
 
 TEST(RecordedScans, BadFilesNameTheFileAndLine) {

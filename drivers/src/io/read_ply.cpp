@@ -1,4 +1,7 @@
-// PLY point clouds and meshes: the vertex element (ascii or binary little endian).
+// PLY point clouds and meshes: the vertex element and the faces after it (ascii or binary
+// little endian).
+#include <cstring>
+
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "parse_support.hpp"
 #include "recorded_scan_fields.hpp"
@@ -11,6 +14,7 @@ struct PlyElement {
     std::size_t count = 0;
     std::vector<Field> properties;
     bool has_list = false;
+    Field list_count, list_index;  ///< the list's types (one list per element is read: faces)
     std::size_t line = 0;
 };
 
@@ -27,6 +31,84 @@ bool ply_type(const std::string& name, Field& f) {
         }
     }
     return false;
+}
+
+std::uint64_t read_unsigned(const char* p, const Field& f) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, p, static_cast<std::size_t>(f.size));  // little endian
+    if (f.type == 'I' && f.size < 8 && (v >> (8 * f.size - 1)) & 1) return ~std::uint64_t{0};  // negative
+    return v;
+}
+
+// Appends the fan of one polygon, checking its indices.
+void add_polygon(const std::vector<std::uint64_t>& corners, std::size_t vertices, std::vector<Eigen::Vector3i>& out,
+                 const std::filesystem::path& path, std::size_t line, std::size_t face) {
+    for (std::uint64_t c : corners) {
+        if (c >= vertices) {
+            throw parse::error_at(path, line, "face " + std::to_string(face) + " names vertex " +
+                                                  std::to_string(static_cast<long long>(c)) + " of " +
+                                                  std::to_string(vertices));
+        }
+    }
+    for (std::size_t k = 2; k < corners.size(); ++k) {
+        out.emplace_back(static_cast<int>(corners[0]), static_cast<int>(corners[k - 1]), static_cast<int>(corners[k]));
+    }
+}
+
+std::vector<Eigen::Vector3i> read_binary_faces(const std::string& text, std::size_t offset, const PlyElement& face,
+                                               std::size_t vertices, const std::filesystem::path& path) {
+    std::vector<Eigen::Vector3i> out;
+    out.reserve(face.count);
+    std::vector<std::uint64_t> corners;
+    for (std::size_t i = 0; i < face.count; ++i) {
+        if (offset + face.list_count.size > text.size()) {
+            throw parse::error_at(path, face.line, "truncated binary data: face " + std::to_string(i) + " of " +
+                                                       std::to_string(face.count));
+        }
+        const std::uint64_t n = read_unsigned(text.data() + offset, face.list_count);
+        offset += face.list_count.size;
+        if (n > 64 || offset + n * face.list_index.size > text.size()) {
+            throw parse::error_at(path, face.line, "truncated or corrupt face " + std::to_string(i));
+        }
+        corners.resize(n);
+        for (std::size_t k = 0; k < n; ++k, offset += face.list_index.size) {
+            corners[k] = read_unsigned(text.data() + offset, face.list_index);
+        }
+        add_polygon(corners, vertices, out, path, face.line, i);
+    }
+    return out;
+}
+
+std::vector<Eigen::Vector3i> read_ascii_faces(const std::string& text, std::size_t data_offset, std::size_t header_lines,
+                                              std::size_t skip_lines,
+                                              const PlyElement& face, std::size_t vertices,
+                                              const std::filesystem::path& path) {
+    std::vector<Eigen::Vector3i> out;
+    parse::LineReader data{text, data_offset, header_lines};
+    std::size_t skipped = 0, row = 0;
+    std::vector<std::uint64_t> corners;
+    for (std::string l; row < face.count && data.next(l);) {
+        const auto w = parse::split_words(l);
+        if (w.empty()) continue;
+        if (skipped < skip_lines) {
+            ++skipped;
+            continue;
+        }
+        const long n = parse::integer(w[0], path, data.line);
+        if (n < 0 || static_cast<std::size_t>(n) + 1 != w.size()) {
+            throw parse::error_at(path, data.line, "face " + std::to_string(row) + ": the count does not match its indices");
+        }
+        corners.clear();
+        for (std::size_t k = 1; k < w.size(); ++k) {
+            const long c = parse::integer(w[k], path, data.line);
+            corners.push_back(c < 0 ? ~std::uint64_t{0} : static_cast<std::uint64_t>(c));
+        }
+        add_polygon(corners, vertices, out, path, data.line, row++);
+    }
+    if (row < face.count) {
+        throw parse::error_at(path, face.line, "truncated: " + std::to_string(row) + " of " + std::to_string(face.count) + " faces");
+    }
+    return out;
 }
 
 }  // namespace
@@ -55,12 +137,17 @@ RecordedScan read_ply(const std::filesystem::path& path) {
             if (w.size() != 3) throw parse::error_at(path, line, "bad element line");
             const long count = parse::integer(w[2], path, line);
             if (count < 0) throw parse::error_at(path, line, "negative element count");
-            elements.push_back({w[1], static_cast<std::size_t>(count), {}, false, line});
+            elements.push_back({w[1], static_cast<std::size_t>(count), {}, false, {}, {}, line});
         } else if (w[0] == "property") {
             if (elements.empty()) throw parse::error_at(path, line, "property before any element");
             PlyElement& e = elements.back();
             if (w.size() >= 2 && w[1] == "list") {
                 e.has_list = true;
+                if (w.size() != 5 || !ply_type(w[2], e.list_count) || !ply_type(w[3], e.list_index) ||
+                    e.list_count.type == 'F' || e.list_index.type == 'F') {
+                    throw parse::error_at(path, line, "bad list property line");
+                }
+                e.list_index.name = w[4];
                 continue;
             }
             Field f;
@@ -135,7 +222,20 @@ RecordedScan read_ply(const std::filesystem::path& path) {
         }
         table.set_from_interleaved(text.data() + data_offset + skip_bytes);
     }
-    return table.to_scan(path.stem().string(), false);
+    RecordedScan scan = table.to_scan(path.stem().string(), false);
+    // A face element right after the vertices: its polygons as triangles (fans).
+    const std::size_t vertex_index = static_cast<std::size_t>(vertex - elements.data());
+    if (vertex_index + 1 < elements.size() && elements[vertex_index + 1].name == "face") {
+        const PlyElement& face = elements[vertex_index + 1];
+        if (!face.has_list || !face.properties.empty()) {
+            throw parse::error_at(path, face.line, "the face element must hold one list of vertex indices");
+        }
+        scan.triangles = format == "ascii"
+                             ? read_ascii_faces(text, data_offset, header_lines, skip_lines + vertex->count, face, scan.points.size(), path)
+                             : read_binary_faces(text, data_offset + skip_bytes + vertex->count * table.point_size(), face,
+                                                 scan.points.size(), path);
+    }
+    return scan;
 }
 
 }  // namespace nbv::drivers

@@ -38,6 +38,7 @@ struct RecordedScan {
     std::vector<Eigen::Vector3f> normals;  ///< empty unless the file has them
     std::vector<float> remission;          ///< empty unless the file has them; [0, 1]
     std::vector<Rgb8> colors;              ///< empty unless the file has them
+    std::vector<Eigen::Vector3i> triangles;///< PLY faces (polygons as fans); empty otherwise
     /// The pose the file states (3DTK .pose, PCD VIEWPOINT when not the identity).
     std::optional<Eigen::Isometry3d> T_map_scan;
     std::size_t dropped = 0;               ///< invalid points left out
