@@ -138,12 +138,16 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
             consider(attempt(start, finer));
         }
     };
-    from_yaws(false);
-    // A result the free space refutes is a wrong minimum near the guess. The coarsest level's
-    // contours are the usual cause: in 0.4 m voxels a door's jambs blur, and through a door
-    // the image slides along the wall (Freiburg 52: 0.28 m, from a guess 5 cm off). So again
-    // without that level, and then from guesses shifted across the translation's uncertainty.
-    if (!best && rejected_by_free_space && !finer_source.empty()) from_yaws(true);
+    // The coarsest level's contours serve guesses that are far off; where the guess is known
+    // to be closer than that level's voxel, they only add wrong minima: in 0.4 m voxels a
+    // door's jambs blur, and through a door the image slides along the wall (Freiburg 52: 0.28
+    // m, from a guess 5 cm off). Such a guess starts one level finer.
+    const bool close_guess = params_.start_at_uncertainty_level && limit && !finer_source.empty() &&
+                             limit->translation_m < params_.icp.voxel_sizes_m.front();
+    from_yaws(close_guess);
+    // A result the free space refutes is a wrong minimum near the guess: again with the other
+    // pyramid, then from guesses shifted across the translation's uncertainty.
+    if (!best && rejected_by_free_space && !finer_source.empty()) from_yaws(!close_guess);
     if (!best && rejected_by_free_space && limit && params_.translation_hypothesis_share > 0) {
         const double step = params_.translation_hypothesis_share * limit->translation_m;
         for (int k = 0; k < 8; ++k) {

@@ -48,6 +48,8 @@ struct ScanMapParams {
     bool check_free_space = false;
     FreeSpaceCheckParams free_space{};
     double translation_hypothesis_share = 0.3;
+    /// With a CorrectionLimit below the coarsest voxel, registration starts one level finer.
+    bool start_at_uncertainty_level = false;
 };
 
 /// How far a registration may move an image from its guess before it is not believed: the
