@@ -2,6 +2,18 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+# Scenes as plain data, the session's scene, and the one file with GL code (EGL off-screen).
+add_library(nbv_render STATIC
+  src/render/scene.cpp
+  src/render/session_scene.cpp
+  src/render/gl_renderer.cpp
+)
+target_include_directories(nbv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(nbv_render PUBLIC nbv::drivers ${OpenCV_LIBS} nlohmann_json::nlohmann_json
+  PRIVATE OpenGL::EGL OpenGL::OpenGL)
 
 add_library(nbv_station_cli STATIC
   src/cli_support.cpp
@@ -11,6 +23,7 @@ add_library(nbv_station_cli STATIC
   src/commands/replay_command.cpp
   src/commands/explore_command.cpp
   src/commands/session_commands.cpp
+  src/commands/render_command.cpp
   src/exploration_summary.cpp
   src/session_dir.cpp
   src/registration_options.cpp
@@ -18,7 +31,7 @@ add_library(nbv_station_cli STATIC
 target_include_directories(nbv_station_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(nbv_station_cli PUBLIC
   NBV_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-target_link_libraries(nbv_station_cli PUBLIC nbv::drivers CLI11::CLI11 spdlog::spdlog
+target_link_libraries(nbv_station_cli PUBLIC nbv::drivers nbv_render CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json)
 
 add_executable(station src/main.cpp)

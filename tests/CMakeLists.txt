@@ -71,6 +71,16 @@ target_link_libraries(station_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>")
 add_dependencies(station_tests station)
 
+# The renderer: scenes, snapshots of a small fixed session against goldens, `station render`.
+nbv_test(render_tests station/test_render.cpp)
+target_link_libraries(render_tests PRIVATE nbv_render)
+target_compile_definitions(render_tests PRIVATE
+  NBV_STATION_EXE="$<TARGET_FILE:station>"
+  NBV_TEST_SESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/sessions/room_a"
+  NBV_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  NBV_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-output")
+add_dependencies(render_tests station)
+
 if(NBV_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

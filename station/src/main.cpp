@@ -9,6 +9,7 @@
 #include "cli_support.hpp"
 #include "commands/explore_command.hpp"
 #include "commands/register_command.hpp"
+#include "commands/render_command.hpp"
 #include "commands/replay_command.hpp"
 #include "commands/scan_command.hpp"
 #include "commands/session_commands.hpp"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
     register_explore_command(app, run);
     register_export_command(app, run);
     register_evaluate_command(app, run);
+    register_render_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

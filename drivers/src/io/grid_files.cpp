@@ -32,22 +32,40 @@ void write_grid_map(const std::filesystem::path& dir, const AttributedGrid& grid
     write_file_atomically(dir / (stem + ".yaml"), yaml.str());
 }
 
+const std::vector<GridLegendEntry>& grid_attribute_legend() {
+    static const std::vector<GridLegendEntry> legend = {
+        {GridAttributeColor::Unknown, "unknown", {128, 128, 128}},
+        {GridAttributeColor::Ground, "ground", {255, 255, 255}},
+        {GridAttributeColor::Driven, "driven over", {200, 255, 200}},
+        {GridAttributeColor::NearObstacle, "near obstacle", {240, 210, 170}},
+        {GridAttributeColor::Blocked, "blocked", {200, 120, 40}},
+        {GridAttributeColor::LowObstacle, "low obstacle", {0, 140, 255}},
+        {GridAttributeColor::HighObstacle, "high obstacle", {40, 40, 220}},
+        {GridAttributeColor::Wall, "wall", {0, 0, 0}},
+    };
+    return legend;
+}
+
 cv::Mat grid_attribute_image(const AttributedGrid& grid, int scale) {
     scale = std::max(scale, 1);
+    const auto color_of = [](GridAttributeColor a) {
+        const auto& c = grid_attribute_legend()[static_cast<std::size_t>(a)].bgr;
+        return cv::Vec3b(c[0], c[1], c[2]);
+    };
     cv::Mat image(std::max(grid.rows(), 1) * scale, std::max(grid.cols(), 1) * scale, CV_8UC3, cv::Scalar(128, 128, 128));
     for (int r = 0; r < grid.rows(); ++r) {
         for (int c = 0; c < grid.cols(); ++c) {
             const GridCell& cell = grid.at(c, r);
-            cv::Vec3b color(128, 128, 128);
-            if (cell.is_wall) color = {0, 0, 0};
-            else if (grid.has_low_obstacle(c, r)) color = {0, 140, 255};
-            else if (grid.has_high_obstacle(c, r)) color = {40, 40, 220};
-            else if (cell.is_blocked) color = {200, 120, 40};
-            else if (cell.is_near_obstacle) color = {240, 210, 170};
-            else if (cell.is_ground && cell.points == 0) color = {200, 255, 200};
-            else if (cell.is_ground) color = {255, 255, 255};
+            GridAttributeColor a = GridAttributeColor::Unknown;
+            if (cell.is_wall) a = GridAttributeColor::Wall;
+            else if (grid.has_low_obstacle(c, r)) a = GridAttributeColor::LowObstacle;
+            else if (grid.has_high_obstacle(c, r)) a = GridAttributeColor::HighObstacle;
+            else if (cell.is_blocked) a = GridAttributeColor::Blocked;
+            else if (cell.is_near_obstacle) a = GridAttributeColor::NearObstacle;
+            else if (cell.is_ground && cell.points == 0) a = GridAttributeColor::Driven;
+            else if (cell.is_ground) a = GridAttributeColor::Ground;
             const int y = (grid.rows() - 1 - r) * scale, x = c * scale;
-            image(cv::Rect(x, y, scale, scale)).setTo(color);
+            image(cv::Rect(x, y, scale, scale)).setTo(color_of(a));
         }
     }
     return image;

@@ -3,8 +3,11 @@
 // walls and low obstacles black 0, free ground white 254, unknown grey 205) and `grid.yaml`
 // (image, resolution in m per pixel, origin [x, y, yaw] of the lower-left pixel, negate,
 // occupied_thresh, free_thresh).
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "nbv/engine/planning/attributed_grid.hpp"
 
@@ -13,6 +16,15 @@ namespace nbv::drivers {
 /// Writes `stem`.png and `stem`.yaml into `dir` (atomically, each); throws FileError.
 void write_grid_map(const std::filesystem::path& dir, const AttributedGrid& grid,
                     const std::string& stem = "grid");
+
+/// The colors of grid_attribute_image, in the legend's order.
+enum class GridAttributeColor { Unknown, Ground, Driven, NearObstacle, Blocked, LowObstacle, HighObstacle, Wall };
+struct GridLegendEntry {
+    GridAttributeColor attribute;
+    const char* name;
+    std::array<std::uint8_t, 3> bgr;
+};
+const std::vector<GridLegendEntry>& grid_attribute_legend();
 
 /// The attributes as colors, `scale` pixels per cell, north up: unknown grey, ground white,
 /// driven-over floor light green, near obstacle light blue, blocked (the centre cannot pass) blue,

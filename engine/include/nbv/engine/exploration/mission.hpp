@@ -32,7 +32,6 @@ struct MissionParams {
         ScanMapParams p;
         p.icp.keep_guess_in_degenerate_directions = true;
         p.check_free_space = true;
-        p.start_at_uncertainty_level = true;
         return p;
     }();
     GridConfig grid{};

@@ -49,6 +49,8 @@ struct ScanMapParams {
     FreeSpaceCheckParams free_space{};
     double translation_hypothesis_share = 0.3;
     /// With a CorrectionLimit below the coarsest voxel, registration starts one level finer.
+    /// Measured in the built-in exploration: nbv poses within 0.6 cm (1.2 cm without), but the
+    /// frontier baseline's ring in a doorway slid 0.29 m and three motions were refused; off.
     bool start_at_uncertainty_level = false;
 };
 

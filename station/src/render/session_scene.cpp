@@ -1,0 +1,253 @@
+#include "render/session_scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "nbv/drivers/io/grid_files.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+
+namespace nbv::station {
+namespace {
+
+std::vector<SessionDoor> read_doors(const std::filesystem::path& file) {
+    std::vector<SessionDoor> doors;
+    std::ifstream in(file);
+    if (!in) return doors;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        if (!j.contains("doors")) return doors;
+        for (const auto& d : j.at("doors")) {
+            SessionDoor door;
+            door.position = {d.at("position").at(0).get<double>(), d.at("position").at(1).get<double>()};
+            door.crossing_yaw_rad = d.at("orientation_deg").get<double>() * M_PI / 180.0;
+            door.width_m = d.at("width_m").get<double>();
+            door.used = d.at("used").get<bool>();
+            doors.push_back(door);
+        }
+    } catch (const std::exception& e) {
+        throw drivers::FileError(file.string() + ": unreadable doors (" + e.what() + ")");
+    }
+    return doors;
+}
+
+// grid.yaml's resolution and origin, and the attribute picture beside it.
+GridPicture read_grid(const std::filesystem::path& dir) {
+    GridPicture g;
+    const std::filesystem::path yaml = dir / "grid.yaml", picture = dir / "grid_attributes.png", map = dir / "grid.png";
+    std::ifstream in(yaml);
+    if (!in || !std::filesystem::exists(picture)) return g;
+    double resolution = 0.0;
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+    bool have_resolution = false, have_origin = false;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("resolution:", 0) == 0) {
+            have_resolution = static_cast<bool>(std::istringstream(line.substr(11)) >> resolution);
+        } else if (line.rfind("origin:", 0) == 0) {
+            std::string rest = line.substr(7);
+            for (char& c : rest) if (c == '[' || c == ']' || c == ',') c = ' ';
+            have_origin = static_cast<bool>(std::istringstream(rest) >> origin.x() >> origin.y());
+        }
+    }
+    if (!have_resolution || !have_origin || !(resolution > 0)) {
+        throw drivers::FileError(yaml.string() + ": no usable resolution and origin");
+    }
+    g.bgr = cv::imread(picture.string(), cv::IMREAD_COLOR);
+    const cv::Mat cells = cv::imread(map.string(), cv::IMREAD_GRAYSCALE);
+    if (g.bgr.empty() || cells.empty() || cells.cols < 1) {
+        throw drivers::FileError(picture.string() + " or " + map.string() + ": not a readable PNG");
+    }
+    // grid_attributes.png may draw each cell as several pixels.
+    g.metres_per_pixel = resolution * cells.cols / g.bgr.cols;
+    g.origin = origin;
+    return g;
+}
+
+Eigen::Vector3f rgb(const Rgb8& c) { return Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f; }
+
+}  // namespace
+
+SessionContents load_session_contents(const std::filesystem::path& session) {
+    SessionContents s;
+    s.images = drivers::read_session_images(session);
+    s.doors = read_doors(session / "summary.json");
+    s.grid = read_grid(session);
+    return s;
+}
+
+std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options) {
+    std::vector<Eigen::Vector3d> out;
+    const Eigen::Isometry3d T_scanner_robot = options.T_robot_scanner.inverse();
+    for (const auto& image : session.images) {
+        const Eigen::Isometry3d T = image.pose.T_map_scan * T_scanner_robot;
+        const Eigen::Vector3d forward = T.linear().col(0);
+        out.emplace_back(T.translation().x(), T.translation().y(), std::atan2(forward.y(), forward.x()));
+    }
+    return out;
+}
+
+Scene session_scene(const SessionContents& session, const SessionSceneOptions& options) {
+    Scene scene;
+    ColoredMesh model;
+    PointSet points;
+    points.size_px = 2.0f;
+    const float cut = options.cut_height_m > 0 ? static_cast<float>(options.floor_z_m + options.cut_height_m) : 0.0f;
+    for (const auto& image : session.images) {
+        const Eigen::Isometry3f T = image.pose.T_map_scan.cast<float>();
+        const std::uint32_t base = static_cast<std::uint32_t>(model.positions.size());
+        const drivers::RecordedScan& scan = image.scan;
+        const bool has_colors = scan.colors.size() == scan.points.size();
+        const bool has_remission = scan.remission.size() == scan.points.size();
+        for (std::size_t i = 0; i < scan.points.size(); ++i) {
+            const Eigen::Vector3f p = T * scan.points[i];
+            const Eigen::Vector3f c = has_colors ? rgb(scan.colors[i])
+                                      : has_remission ? Eigen::Vector3f::Constant(scan.remission[i])
+                                                      : Eigen::Vector3f::Constant(0.7f);
+            if (options.points || scan.triangles.empty()) {
+                if (cut > 0 && p.z() > cut) continue;
+                points.positions.push_back(p), points.colors.push_back(c);
+            } else {
+                model.positions.push_back(p), model.colors.push_back(c);
+            }
+        }
+        if (!options.points) {
+            for (const Eigen::Vector3i& t : scan.triangles) {
+                if (cut > 0 && (model.positions[base + t.x()].z() > cut || model.positions[base + t.y()].z() > cut ||
+                                model.positions[base + t.z()].z() > cut)) {
+                    continue;
+                }
+                model.indices.insert(model.indices.end(), {base + static_cast<std::uint32_t>(t.x()),
+                                                           base + static_cast<std::uint32_t>(t.y()),
+                                                           base + static_cast<std::uint32_t>(t.z())});
+            }
+        }
+    }
+    if (!model.indices.empty()) scene.meshes.push_back(std::move(model));
+    if (!points.positions.empty()) scene.points.push_back(std::move(points));
+
+    // The robot: its path through the image poses, an arrow at each.
+    const float z = static_cast<float>(options.floor_z_m) + 0.03f;
+    LineSet robot;
+    const Eigen::Vector3f path_color(1.0f, 0.85f, 0.1f), pose_color(1.0f, 0.3f, 0.9f);
+    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+        const Eigen::Vector3f p(static_cast<float>(poses[k].x()), static_cast<float>(poses[k].y()), z);
+        if (k > 0) robot.add(Eigen::Vector3f(static_cast<float>(poses[k - 1].x()), static_cast<float>(poses[k - 1].y()), z), p, path_color);
+        const Eigen::Vector3f f(std::cos(static_cast<float>(poses[k].z())), std::sin(static_cast<float>(poses[k].z())), 0.0f);
+        const Eigen::Vector3f l(-f.y(), f.x(), 0.0f);
+        const Eigen::Vector3f tip = p + 0.4f * f;
+        robot.add(p, tip, pose_color);
+        robot.add(tip, tip - 0.15f * f + 0.1f * l, pose_color);
+        robot.add(tip, tip - 0.15f * f - 0.1f * l, pose_color);
+    }
+    // Doors: a bar across the opening at the floor and a post at each side, green when used.
+    for (const SessionDoor& d : session.doors) {
+        const Eigen::Vector3f color = d.used ? Eigen::Vector3f(0.1f, 0.9f, 0.2f) : Eigen::Vector3f(1.0f, 0.5f, 0.0f);
+        const Eigen::Vector2f across(-std::sin(static_cast<float>(d.crossing_yaw_rad)), std::cos(static_cast<float>(d.crossing_yaw_rad)));
+        const Eigen::Vector2f c = d.position.cast<float>();
+        const Eigen::Vector2f a = c - 0.5f * static_cast<float>(d.width_m) * across, b = c + 0.5f * static_cast<float>(d.width_m) * across;
+        robot.add({a.x(), a.y(), z}, {b.x(), b.y(), z}, color);
+        robot.add({a.x(), a.y(), z}, {a.x(), a.y(), z + 2.0f}, color);
+        robot.add({b.x(), b.y(), z}, {b.x(), b.y(), z + 2.0f}, color);
+    }
+    if (!robot.positions.empty()) scene.lines.push_back(std::move(robot));
+
+    if (options.grid_overlay && !session.grid.empty()) {
+        // One quad per pixel that is not unknown, just above the floor.
+        ColoredMesh overlay;
+        const GridPicture& g = session.grid;
+        const cv::Vec3b unknown(128, 128, 128);
+        const float s = static_cast<float>(g.metres_per_pixel), zo = static_cast<float>(options.floor_z_m) + 0.02f;
+        for (int row = 0; row < g.bgr.rows; ++row) {
+            for (int col = 0; col < g.bgr.cols; ++col) {
+                const cv::Vec3b v = g.bgr.at<cv::Vec3b>(row, col);
+                if (v == unknown) continue;
+                const float x = static_cast<float>(g.origin.x()) + col * s;
+                const float y = static_cast<float>(g.origin.y()) + (g.bgr.rows - 1 - row) * s;
+                const std::uint32_t base = static_cast<std::uint32_t>(overlay.positions.size());
+                const Eigen::Vector3f color(v[2] / 255.0f, v[1] / 255.0f, v[0] / 255.0f);
+                for (const auto& [dx, dy] : {std::pair{0.0f, 0.0f}, {s, 0.0f}, {s, s}, {0.0f, s}}) {
+                    overlay.positions.emplace_back(x + dx, y + dy, zo);
+                    overlay.colors.push_back(color);
+                }
+                overlay.indices.insert(overlay.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+            }
+        }
+        if (!overlay.indices.empty()) scene.meshes.push_back(std::move(overlay));
+    }
+    return scene;
+}
+
+cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options) {
+    cv::Mat out(size, CV_8UC3, cv::Scalar(38, 33, 31));
+    const int legend_w = std::min(200, size.width / 4);
+    const cv::Rect map_area(8, 8, size.width - legend_w - 24, size.height - 16);
+    if (session.grid.empty() || map_area.width < 16 || map_area.height < 16) {
+        cv::putText(out, "no grid in this session", {20, size.height / 2}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {220, 220, 220}, 1, cv::LINE_AA);
+        return out;
+    }
+    // The known part of the grid and a metre around it.
+    GridPicture g = session.grid;
+    {
+        cv::Mat known;
+        cv::inRange(g.bgr, cv::Scalar(128, 128, 128), cv::Scalar(128, 128, 128), known);
+        cv::bitwise_not(known, known);
+        const cv::Rect box = cv::boundingRect(known);
+        if (box.area() > 0) {
+            const int margin = static_cast<int>(std::lround(1.0 / g.metres_per_pixel));
+            const cv::Rect crop = (box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) & cv::Rect(0, 0, g.bgr.cols, g.bgr.rows);
+            // The picture's lower-left corner moves with the crop (rows count from the top).
+            g.origin += g.metres_per_pixel * Eigen::Vector2d(crop.x, g.bgr.rows - (crop.y + crop.height));
+            g.bgr = g.bgr(crop).clone();
+        }
+    }
+    const double scale = std::min(static_cast<double>(map_area.width) / g.bgr.cols, static_cast<double>(map_area.height) / g.bgr.rows);
+    cv::Mat scaled;
+    cv::resize(g.bgr, scaled, cv::Size(), scale, scale, cv::INTER_NEAREST);
+    const cv::Point offset(map_area.x + (map_area.width - scaled.cols) / 2, map_area.y + (map_area.height - scaled.rows) / 2);
+    scaled.copyTo(out(cv::Rect(offset, scaled.size())));
+    // Map (x, y) to picture pixels: north up.
+    const auto px = [&](double x, double y) {
+        const double col = (x - g.origin.x()) / g.metres_per_pixel, row = g.bgr.rows - (y - g.origin.y()) / g.metres_per_pixel;
+        return cv::Point(offset.x + static_cast<int>(std::lround(col * scale)), offset.y + static_cast<int>(std::lround(row * scale)));
+    };
+    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
+    for (std::size_t k = 1; k < poses.size(); ++k) {
+        cv::line(out, px(poses[k - 1].x(), poses[k - 1].y()), px(poses[k].x(), poses[k].y()), {26, 217, 255}, 2, cv::LINE_AA);
+    }
+    for (const Eigen::Vector3d& p : poses) {
+        const cv::Point a = px(p.x(), p.y()), b = px(p.x() + 0.4 * std::cos(p.z()), p.y() + 0.4 * std::sin(p.z()));
+        cv::circle(out, a, 3, {230, 77, 255}, cv::FILLED, cv::LINE_AA);
+        cv::arrowedLine(out, a, b, {230, 77, 255}, 1, cv::LINE_AA, 0, 0.35);
+    }
+    for (const SessionDoor& d : session.doors) {
+        const Eigen::Vector2d across(-std::sin(d.crossing_yaw_rad), std::cos(d.crossing_yaw_rad));
+        const Eigen::Vector2d a = d.position - 0.5 * d.width_m * across, b = d.position + 0.5 * d.width_m * across;
+        const cv::Scalar color = d.used ? cv::Scalar(51, 230, 26) : cv::Scalar(0, 128, 255);
+        cv::line(out, px(a.x(), a.y()), px(b.x(), b.y()), color, 3, cv::LINE_AA);
+    }
+    // The legend: the attribute colors, then the drawn things.
+    int y = 24;
+    const int x = size.width - legend_w - 8;
+    const auto entry = [&](const cv::Scalar& color, const std::string& name) {
+        cv::rectangle(out, {x, y - 11}, {x + 14, y + 3}, color, cv::FILLED);
+        cv::rectangle(out, {x, y - 11}, {x + 14, y + 3}, {90, 90, 90}, 1);
+        cv::putText(out, name, {x + 22, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {230, 230, 230}, 1, cv::LINE_AA);
+        y += 22;
+    };
+    for (const auto& e : drivers::grid_attribute_legend()) entry(cv::Scalar(e.bgr[0], e.bgr[1], e.bgr[2]), e.name);
+    entry({51, 230, 26}, "door, used");
+    entry({0, 128, 255}, "door, unused");
+    entry({26, 217, 255}, "robot path");
+    entry({230, 77, 255}, "image pose");
+    const double metres = 1.0;  // a scale bar
+    const cv::Point bar_a(x, y + 6), bar_b(x + static_cast<int>(std::lround(metres / g.metres_per_pixel * scale)), y + 6);
+    cv::line(out, bar_a, bar_b, {230, 230, 230}, 2);
+    cv::putText(out, "1 m", {bar_b.x + 6, y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {230, 230, 230}, 1, cv::LINE_AA);
+    return out;
+}
+
+}  // namespace nbv::station

@@ -1,0 +1,61 @@
+#pragma once
+// A session as something to look at: its images as one colored mesh in the map frame, the
+// robot's poses and path, the doors with their used flag, and optionally the attributed grid
+// as an overlay on the floor; and the grid as a 2D view with a legend. Reads the session's
+// files (poses.json, images/, summary.json, grid.yaml, grid_attributes.png); draws nothing.
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "nbv/drivers/io/session_files.hpp"
+#include "nbv/engine/robot_description.hpp"
+#include "render/scene.hpp"
+
+namespace nbv::station {
+
+struct SessionDoor {
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();
+    double crossing_yaw_rad = 0.0;
+    double width_m = 0.0;
+    bool used = false;
+};
+
+/// The grid's attribute image (north up) and where it lies: the map position of its lower-left
+/// corner and metres per pixel.
+struct GridPicture {
+    cv::Mat bgr;
+    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+    double metres_per_pixel = 0.05;
+    bool empty() const { return bgr.empty(); }
+};
+
+struct SessionContents {
+    std::vector<drivers::SessionImage> images;
+    std::vector<SessionDoor> doors;  ///< from summary.json; empty without one
+    GridPicture grid;                ///< empty without grid.yaml / grid_attributes.png
+};
+
+/// Throws drivers::FileError naming the file for anything missing or malformed (a partial
+/// session without summary or grid loads with those parts empty).
+SessionContents load_session_contents(const std::filesystem::path& session);
+
+struct SessionSceneOptions {
+    bool grid_overlay = false;       ///< the grid's cells as colored quads just above the floor
+    bool points = false;             ///< the images as points instead of triangles
+    double floor_z_m = 0.0;
+    /// Leaves out triangles and points higher than this above the floor (a cutaway, so that
+    /// views from above see into the rooms); 0: everything.
+    double cut_height_m = 0.0;
+    /// Where the scanner sits on the robot (the robot's pose = the scanner's times its inverse).
+    Eigen::Isometry3d T_robot_scanner = RobotDescription::default_scanner_mount();
+};
+
+Scene session_scene(const SessionContents& session, const SessionSceneOptions& options = {});
+
+/// The robot's floor position and heading (x, y, yaw) at each image (from the scanner poses).
+std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options = {});
+
+/// The grid as a 2D picture of `size` with a legend, the doors, the robot's path and poses.
+cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options = {});
+
+}  // namespace nbv::station
