@@ -4,16 +4,18 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(assimp REQUIRED)
 
 # Scenes as plain data, the session's scene, and the one file with GL code (EGL off-screen).
 add_library(nbv_render STATIC
   src/render/scene.cpp
   src/render/session_scene.cpp
   src/render/gl_renderer.cpp
+  src/render/mesh_export.cpp
 )
 target_include_directories(nbv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_render PUBLIC nbv::drivers ${OpenCV_LIBS} nlohmann_json::nlohmann_json
-  PRIVATE OpenGL::EGL OpenGL::OpenGL)
+  PRIVATE OpenGL::EGL OpenGL::OpenGL assimp::assimp)
 
 add_library(nbv_station_cli STATIC
   src/cli_support.cpp
@@ -24,6 +26,7 @@ add_library(nbv_station_cli STATIC
   src/commands/explore_command.cpp
   src/commands/session_commands.cpp
   src/commands/render_command.cpp
+  src/commands/export_command.cpp
   src/exploration_summary.cpp
   src/session_dir.cpp
   src/registration_options.cpp

@@ -72,8 +72,8 @@ target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:
 add_dependencies(station_tests station)
 
 # The renderer: scenes, snapshots of a small fixed session against goldens, `station render`.
-nbv_test(render_tests station/test_render.cpp)
-target_link_libraries(render_tests PRIVATE nbv_render)
+nbv_test(render_tests station/test_render.cpp station/test_export.cpp)
+target_link_libraries(render_tests PRIVATE nbv_render assimp::assimp)
 target_compile_definitions(render_tests PRIVATE
   NBV_STATION_EXE="$<TARGET_FILE:station>"
   NBV_TEST_SESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/sessions/room_a"

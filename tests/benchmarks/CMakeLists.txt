@@ -25,3 +25,8 @@ endif()
 
 add_executable(planning_benchmarks planning_benchmarks.cpp)
 target_link_libraries(planning_benchmarks PRIVATE benchmark::benchmark nbv_test_support)
+
+add_executable(render_benchmarks render_benchmarks.cpp)
+target_link_libraries(render_benchmarks PRIVATE benchmark::benchmark nbv_render)
+target_compile_definitions(render_benchmarks PRIVATE
+  NBV_TEST_SESSION_DIR="${PROJECT_SOURCE_DIR}/tests/data/sessions/room_a")

@@ -9,6 +9,7 @@
 // The goldens are tied to Mesa's llvmpipe (the tests force LIBGL_ALWAYS_SOFTWARE=1).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -43,6 +44,40 @@ TEST(RenderScene, CameraMatricesPutTheTargetAheadAndTheEyeAtTheOrigin) {
     EXPECT_NEAR(clip.x() / clip.w(), 0.0f, 1e-5f);
     EXPECT_GT(clip.z() / clip.w(), -1.0f);
     EXPECT_LT(clip.z() / clip.w(), 1.0f);
+}
+
+TEST(RenderScene, VertexClusteringMergesRepeatedSurfacesAndKeepsTheirShape) {
+    // Two copies of a 1 m square of 1 cm triangles, 2 mm apart (one wall in two images).
+    ColoredMesh m;
+    for (int copy = 0; copy < 2; ++copy) {
+        const std::uint32_t base = static_cast<std::uint32_t>(m.positions.size());
+        for (int j = 0; j <= 100; ++j) {
+            for (int i = 0; i <= 100; ++i) {
+                m.positions.emplace_back(0.01f * i, 0.01f * j, 0.002f * copy);
+                m.colors.emplace_back(0.2f + 0.6f * copy, 0.5f, 0.5f);
+            }
+        }
+        for (int j = 0; j < 100; ++j) {
+            for (int i = 0; i < 100; ++i) {
+                const std::uint32_t a = base + j * 101 + i;
+                m.indices.insert(m.indices.end(), {a, a + 1, a + 102, a, a + 102, a + 101});
+            }
+        }
+    }
+    const ColoredMesh c = cluster_vertices(m, 0.05);
+    // About (1 / 0.05)^2 cells of 2 triangles, once, not twice.
+    EXPECT_GT(c.triangles(), 400u);
+    EXPECT_LT(c.triangles(), 1000u);
+    Eigen::AlignedBox3f before, after;
+    for (const auto& p : m.positions) before.extend(p);
+    for (const auto& p : c.positions) after.extend(p);
+    EXPECT_LT((before.min() - after.min()).norm(), 0.05f);
+    EXPECT_LT((before.max() - after.max()).norm(), 0.05f);
+    EXPECT_NEAR(c.colors[0].x(), 0.5f, 1e-4f);  // the two copies' colors averaged
+    std::vector<bool> used(c.positions.size(), false);
+    for (std::uint32_t i : c.indices) used[i] = true;
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0);  // no vertex without a triangle
+    EXPECT_EQ(cluster_vertices(m, 0.0).triangles(), m.triangles());
 }
 
 TEST(RenderScene, OrbitZoomAndPanMoveTheCameraAsAnOperatorExpects) {
@@ -130,18 +165,21 @@ protected:
 };
 
 TEST_F(Snapshot, TopIsoAndScanViewsOfTheSmallSession) {
-    const Scene scene = session_scene(room_a());
+    // What `station render` draws: merged triangles, the walls cut for the views from outside.
+    const Scene scene = session_scene(room_a(), default_view_options(true));
     OffscreenRenderer renderer(640, 400);
-    std::printf("renderer: %s\n", renderer.description().c_str());
+    std::printf("renderer: %s, %zu triangles\n", renderer.description().c_str(), scene.triangles());
     renderer.set_scene(scene);
     const cv::Mat top = renderer.render(top_camera(scene.bounds(), 640.0 / 400.0));
-    // Looked at from above, the room fills the middle: most pixels there are not background.
+    // Looked at from above, the room fills the middle: most pixels there are not background (the
+    // floor under the robot, which no image saw, is).
     const cv::Mat middle = top(cv::Rect(220, 120, 200, 160));
     cv::Mat background_mask;
     cv::inRange(middle, cv::Scalar(36, 31, 28), cv::Scalar(40, 35, 33), background_mask);
-    EXPECT_LT(cv::countNonZero(background_mask), middle.total() / 10);
+    EXPECT_LT(cv::countNonZero(background_mask), middle.total() / 4);
     expect_matches_golden(top, "room_a_top");
     expect_matches_golden(renderer.render(iso_camera(scene.bounds())), "room_a_iso");
+    renderer.set_scene(session_scene(room_a(), default_view_options(false)));
     expect_matches_golden(renderer.render(scan_camera(room_a().images[0].pose.T_map_scan)), "room_a_scan0");
 }
 

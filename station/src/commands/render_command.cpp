@@ -19,7 +19,8 @@ namespace {
 struct RenderArguments {
     std::string session, out, view = "iso", size = "1280x720", camera;
     bool overlay = false, points = false;
-    double cut_height_m = 1.9;
+    double cut_height_m = default_view_options(true).cut_height_m;
+    double cluster_cell_m = default_view_options(true).cluster_cell_m;
 };
 
 cv::Size parse_size(const std::string& text) {
@@ -62,6 +63,7 @@ int run_render(const RenderArguments& args) {
     SessionSceneOptions options;
     options.grid_overlay = args.overlay;
     options.points = args.points;
+    options.cluster_cell_m = args.cluster_cell_m;
     // Views from outside look into the rooms over walls cut at 1.9 m; a scanner's view sees all.
     if (args.view == "top" || args.view == "iso") options.cut_height_m = args.cut_height_m;
     cv::Mat picture;
@@ -129,6 +131,10 @@ void register_render_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--cut", args->cut_height_m,
                     "top and iso views: leave out what is higher than this above the floor, metres, so that "
                     "the rooms show (default 1.9; 0 keeps the ceiling)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--merge", args->cluster_cell_m,
+                    "Merge the images' triangles by vertex clustering in cubes of this side, metres (default "
+                    "0.04: a whole building draws at interactive rates; 0: every triangle)")
         ->check(CLI::NonNegativeNumber);
     cmd->callback([&run, args] { run = [args] { return run_render(*args); }; });
 }

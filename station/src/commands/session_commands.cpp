@@ -40,25 +40,6 @@ Pose2 session_start(const std::filesystem::path& dir) {
     }
 }
 
-struct ExportArguments {
-    std::string session, format = "ply", out;
-};
-
-int run_export(const ExportArguments& args) {
-    const std::filesystem::path out = args.out;
-    check_output_path(out);
-    if (out.extension() != ".ply") throw InputError("--out '" + args.out + "': the ply format needs a .ply file");
-    const auto images = load_session(args.session);
-    const ScanMesh model = drivers::session_model_points(images);
-    try {
-        drivers::write_scan(out, model, Eigen::Isometry3d::Identity());
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
-    std::printf("wrote %s: %zu points of %zu images (world frame, metres)\n", out.string().c_str(), model.size(), images.size());
-    return kExitOk;
-}
-
 struct EvaluateArguments {
     std::string session;
     WorldArguments world;
@@ -96,16 +77,6 @@ int run_evaluate(const EvaluateArguments& args) {
 }
 
 }  // namespace
-
-void register_export_command(CLI::App& app, std::function<int()>& run) {
-    auto args = std::make_shared<ExportArguments>();
-    CLI::App* cmd = app.add_subcommand("export", "Write a session's registered model (all images' points, world frame)");
-    cmd->add_option("session", args->session, "The session folder")->required();
-    cmd->add_option("--format", args->format, "Output format: ply (points with normals, colors, remission)")
-        ->check(CLI::IsMember({"ply"}));
-    cmd->add_option("--out", args->out, "Output file")->required();
-    cmd->callback([&run, args] { run = [args] { return run_export(*args); }; });
-}
 
 void register_evaluate_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<EvaluateArguments>();

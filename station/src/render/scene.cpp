@@ -1,7 +1,10 @@
 #include "render/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace nbv::station {
 
@@ -22,6 +25,68 @@ std::size_t Scene::triangles() const {
     std::size_t n = 0;
     for (const auto& m : meshes) n += m.triangles();
     return n;
+}
+
+ColoredMesh cluster_vertices(const ColoredMesh& mesh, double cell_m) {
+    if (!(cell_m > 0)) return mesh;
+    struct Cluster {
+        Eigen::Vector3d position = Eigen::Vector3d::Zero();
+        Eigen::Vector3d color = Eigen::Vector3d::Zero();
+        int count = 0;
+    };
+    std::unordered_map<std::uint64_t, std::uint32_t> index_of;
+    std::vector<Cluster> clusters;
+    std::vector<std::uint32_t> cluster_of(mesh.positions.size());
+    const double inv = 1.0 / cell_m;
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Eigen::Vector3f& p = mesh.positions[i];
+        // 21 bits per axis: +-52 km at 5 cm, more than any building.
+        const auto key_of = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) & 0x1FFFFF; };
+        const std::uint64_t key = key_of(p.x()) | key_of(p.y()) << 21 | key_of(p.z()) << 42;
+        const auto [it, added] = index_of.try_emplace(key, static_cast<std::uint32_t>(clusters.size()));
+        if (added) clusters.emplace_back();
+        Cluster& c = clusters[it->second];
+        c.position += p.cast<double>(), c.color += mesh.colors[i].cast<double>(), ++c.count;
+        cluster_of[i] = it->second;
+    }
+    ColoredMesh out;
+    out.positions.reserve(clusters.size());
+    out.colors.reserve(clusters.size());
+    for (const Cluster& c : clusters) {
+        out.positions.push_back((c.position / c.count).cast<float>());
+        out.colors.push_back((c.color / c.count).cast<float>());
+    }
+    struct TriangleHash {
+        std::size_t operator()(const std::array<std::uint32_t, 3>& t) const {
+            std::uint64_t h = t[0];
+            h = h * 0x9E3779B97F4A7C15ull + t[1];
+            h = h * 0x9E3779B97F4A7C15ull + t[2];
+            return static_cast<std::size_t>(h ^ (h >> 29));
+        }
+    };
+    std::unordered_set<std::array<std::uint32_t, 3>, TriangleHash> seen;  // sorted clusters: one each
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        std::array<std::uint32_t, 3> v = {cluster_of[mesh.indices[t]], cluster_of[mesh.indices[t + 1]],
+                                          cluster_of[mesh.indices[t + 2]]};
+        if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
+        std::array<std::uint32_t, 3> sorted = v;
+        std::sort(sorted.begin(), sorted.end());
+        if (!seen.insert(sorted).second) continue;
+        out.indices.insert(out.indices.end(), v.begin(), v.end());
+    }
+    // Clusters left without a triangle go: every vertex is used.
+    std::vector<std::uint32_t> renumber(out.positions.size(), UINT32_MAX);
+    ColoredMesh used;
+    for (std::uint32_t& i : out.indices) {
+        if (renumber[i] == UINT32_MAX) {
+            renumber[i] = static_cast<std::uint32_t>(used.positions.size());
+            used.positions.push_back(out.positions[i]);
+            used.colors.push_back(out.colors[i]);
+        }
+        i = renumber[i];
+    }
+    used.indices = std::move(out.indices);
+    return used;
 }
 
 Eigen::Matrix4f Camera::view() const {

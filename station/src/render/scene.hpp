@@ -59,6 +59,12 @@ struct Camera {
     void pan(double right_m, double up_m);
 };
 
+/// Vertex clustering (Rossignac and Borrel): every vertex moves to the mean of the vertices in
+/// its cube of side cell_m, with their mean color; triangles that collapse or repeat (the same
+/// wall seen in several images) go. Keeps a building's whole model drawable at interactive
+/// rates on a CPU renderer.
+ColoredMesh cluster_vertices(const ColoredMesh& mesh, double cell_m);
+
 /// Views of a scene's bounds: straight down (orthographic, north up), from the south-west
 /// corner above (perspective), and from a scanner pose (its forward axis, z of the scanner
 /// frame; x is up).

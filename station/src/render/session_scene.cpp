@@ -89,6 +89,13 @@ std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const S
     return out;
 }
 
+SessionSceneOptions default_view_options(bool from_outside) {
+    SessionSceneOptions o;
+    o.cluster_cell_m = 0.04;
+    o.cut_height_m = from_outside ? 1.9 : 0.0;
+    return o;
+}
+
 Scene session_scene(const SessionContents& session, const SessionSceneOptions& options) {
     Scene scene;
     ColoredMesh model;
@@ -125,6 +132,7 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
             }
         }
     }
+    if (options.cluster_cell_m > 0) model = cluster_vertices(model, options.cluster_cell_m);
     if (!model.indices.empty()) scene.meshes.push_back(std::move(model));
     if (!points.positions.empty()) scene.points.push_back(std::move(points));
 

@@ -46,9 +46,16 @@ struct SessionSceneOptions {
     /// Leaves out triangles and points higher than this above the floor (a cutaway, so that
     /// views from above see into the rooms); 0: everything.
     double cut_height_m = 0.0;
+    /// Merges the images' triangles by vertex clustering in cubes of this side (0: every
+    /// triangle of every image).
+    double cluster_cell_m = 0.0;
     /// Where the scanner sits on the robot (the robot's pose = the scanner's times its inverse).
     Eigen::Isometry3d T_robot_scanner = RobotDescription::default_scanner_mount();
 };
+
+/// What `station render` draws by default: triangles merged in 4 cm cubes, and for views from
+/// outside (top, iso) the walls cut at 1.9 m so that the rooms show.
+SessionSceneOptions default_view_options(bool from_outside);
 
 Scene session_scene(const SessionContents& session, const SessionSceneOptions& options = {});
 

@@ -1,0 +1,26 @@
+#pragma once
+// A session's model as a mesh file through assimp: glTF 2 (.glb binary, .gltf with its .bin),
+// Wavefront OBJ, COLLADA (.dae) and binary STL. Metres; axes as each format expects: glTF is
+// Y up by its specification and OBJ and COLLADA are read Y up by most tools, so our Z-up map
+// frame (x, y, z) is written as (x, z, -y) there; STL keeps Z up. Vertex colors go with the
+// vertices (glTF COLOR_0, COLLADA, OBJ's extension); STL has none.
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "render/scene.hpp"
+
+namespace nbv::station {
+
+enum class MeshFormat { Glb, Gltf, Obj, Dae, Stl };
+
+/// "glb", "gltf", "obj", "dae", "stl"; throws std::invalid_argument otherwise.
+MeshFormat mesh_format_from_name(const std::string& name);
+const char* mesh_format_extension(MeshFormat format);
+/// Whether the format stores Y up (our Z becomes its Y).
+bool mesh_format_is_y_up(MeshFormat format);
+
+/// Writes `mesh`; throws std::runtime_error with assimp's message when it cannot.
+void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesystem::path& path);
+
+}  // namespace nbv::station

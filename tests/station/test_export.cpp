@@ -1,0 +1,69 @@
+// `station export` through assimp: each mesh format re-imports with the same vertices (or one per
+// triangle corner where the format has no shared vertices), in metres, with its axes; glb keeps
+// the vertex colors. Bad formats and extensions exit 2.
+#include <gtest/gtest.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+
+#include "render/mesh_export.hpp"
+#include "render/session_scene.hpp"
+#include "station_runner.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv::station {
+namespace {
+
+const std::filesystem::path kSession = NBV_TEST_SESSION_DIR;
+
+TEST(Export, EveryMeshFormatReimportsWithItsVerticesAndAxes) {
+    SessionSceneOptions options;
+    options.cluster_cell_m = 0.04;  // station export's default
+    const Scene scene = session_scene(load_session_contents(kSession), options);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const ColoredMesh& model = scene.meshes[0];
+    const auto dir = testing::temp_dir("export_formats");
+    for (const char* name : {"glb", "gltf", "obj", "dae", "stl"}) {
+        SCOPED_TRACE(name);
+        const MeshFormat format = mesh_format_from_name(name);
+        const auto path = dir / (std::string("model") + mesh_format_extension(format));
+        const auto run = testing::station("export " + kSession.string() + " --format " + name + " --out " + path.string());
+        ASSERT_EQ(run.exit_code, 0) << run.output;
+        Assimp::Importer importer;
+        const aiScene* s = importer.ReadFile(path.string(), 0);
+        ASSERT_NE(s, nullptr) << importer.GetErrorString();
+        std::size_t vertices = 0, faces = 0;
+        Eigen::AlignedBox3f box;
+        bool colors = false;
+        for (unsigned int k = 0; k < s->mNumMeshes; ++k) {
+            const aiMesh* m = s->mMeshes[k];
+            vertices += m->mNumVertices, faces += m->mNumFaces;
+            colors |= m->mColors[0] != nullptr;
+            for (unsigned int i = 0; i < m->mNumVertices; ++i) box.extend(Eigen::Vector3f(m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z));
+        }
+        EXPECT_EQ(faces, model.triangles());
+        if (std::string(name) == "stl" || std::string(name) == "obj" || std::string(name) == "dae") {
+            EXPECT_EQ(vertices, 3 * model.triangles());  // assimp reads these back one vertex per corner
+        } else {
+            EXPECT_EQ(vertices, model.positions.size());
+        }
+        // Room A is 6 x 5 m and 2.6 m high: the height is y in the Y-up formats, z in STL.
+        const int up = mesh_format_is_y_up(format) ? 1 : 2;
+        EXPECT_GT(box.sizes()[up], 2.3f);
+        EXPECT_LT(box.sizes()[up], 2.9f);
+        EXPECT_GT(box.sizes()[up == 1 ? 2 : 1], 4.5f);
+        if (std::string(name) == "glb") {
+            EXPECT_TRUE(colors);
+        }
+    }
+    // Points: ply and pcd as before; bad input exits 2 naming the problem.
+    EXPECT_EQ(testing::station("export " + kSession.string() + " --format pcd --out " + (dir / "p.pcd").string()).exit_code, 0);
+    const auto wrong_extension = testing::station("export " + kSession.string() + " --format glb --out " + (dir / "m.gltf").string());
+    EXPECT_EQ(wrong_extension.exit_code, 2);
+    EXPECT_NE(wrong_extension.output.find("needs a .glb file"), std::string::npos) << wrong_extension.output;
+    EXPECT_EQ(testing::station("export " + kSession.string() + " --format fbx --out " + (dir / "m.fbx").string()).exit_code, 2);
+    EXPECT_EQ(testing::station("export " + (dir / "none").string() + " --format glb --out " + (dir / "n.glb").string()).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace nbv::station
