@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One-command set-up on Debian 12: installs the missing Debian packages, builds in Release, then
 #   scripts/setup.sh run    explores the built-in building (out/session) and evaluates the model
-#   scripts/setup.sh test   runs the whole test suite with CTest
+#   scripts/setup.sh test   runs the whole test suite with CTest (also installs node and the
+#                           glTF validator for it: tests/js, from npm)
 # Idempotent: packages already installed are not touched, an existing build is reused.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +29,19 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   "${sudo_cmd[@]}" apt-get update -q
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# Node (Debian's, unless one is installed) for the JavaScript test tools in tests/js.
+if [ "$mode" = test ] && ! command -v npm >/dev/null 2>&1; then
+  echo "installing: nodejs npm"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends nodejs npm
+fi
+if [ "$mode" = test ] && [ ! -d tests/js/node_modules ]; then
+  (cd tests/js && npm ci --no-audit --no-fund)
 fi
 
 jobs="$(nproc)"

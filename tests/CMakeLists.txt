@@ -78,7 +78,8 @@ target_compile_definitions(render_tests PRIVATE
   NBV_STATION_EXE="$<TARGET_FILE:station>"
   NBV_TEST_SESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/sessions/room_a"
   NBV_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
-  NBV_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-output")
+  NBV_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/test-output"
+  NBV_JS_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js")
 add_dependencies(render_tests station)
 
 if(NBV_BUILD_BENCHMARKS)

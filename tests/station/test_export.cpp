@@ -3,8 +3,12 @@
 // the vertex colors. Bad formats and extensions exit 2.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
+
+#include <cstdio>
 
 #include "render/mesh_export.hpp"
 #include "render/session_scene.hpp"
@@ -63,6 +67,28 @@ TEST(Export, EveryMeshFormatReimportsWithItsVerticesAndAxes) {
     EXPECT_NE(wrong_extension.output.find("needs a .glb file"), std::string::npos) << wrong_extension.output;
     EXPECT_EQ(testing::station("export " + kSession.string() + " --format fbx --out " + (dir / "m.fbx").string()).exit_code, 2);
     EXPECT_EQ(testing::station("export " + (dir / "none").string() + " --format glb --out " + (dir / "n.glb").string()).exit_code, 2);
+}
+
+TEST(Export, GlbAndGltfPassTheKhronosValidator) {
+    // node and the validator come from scripts/setup.sh test (tests/js, npm).
+    const auto dir = testing::temp_dir("export_validator");
+    for (const char* name : {"glb", "gltf"}) {
+        SCOPED_TRACE(name);
+        const auto path = dir / (std::string("model.") + name);
+        const auto run = testing::station("export " + kSession.string() + " --format " + name + " --out " + path.string());
+        ASSERT_EQ(run.exit_code, 0) << run.output;
+        const std::string command = "node " + std::string(NBV_JS_TOOLS_DIR) + "/validate_gltf.js " + path.string() + " 2>&1";
+        std::string report;
+        FILE* pipe = ::popen(command.c_str(), "r");
+        ASSERT_NE(pipe, nullptr);
+        char buffer[4096];
+        while (std::fgets(buffer, sizeof buffer, pipe)) report += buffer;
+        const int status = ::pclose(pipe);
+        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+            << report << "(needs node and tests/js/node_modules: scripts/setup.sh test installs them)";
+        EXPECT_NE(report.find("\"errors\":0"), std::string::npos) << report;
+        std::printf("%s: %s", name, report.c_str());
+    }
 }
 
 }  // namespace
