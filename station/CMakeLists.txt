@@ -12,6 +12,7 @@ add_library(nbv_render STATIC
   src/render/session_scene.cpp
   src/render/gl_renderer.cpp
   src/render/mesh_export.cpp
+  src/render/session_ratings.cpp
 )
 target_include_directories(nbv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_render PUBLIC nbv::drivers ${OpenCV_LIBS} nlohmann_json::nlohmann_json

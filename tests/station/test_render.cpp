@@ -17,6 +17,7 @@
 
 #include "nbv/drivers/io/session_files.hpp"
 #include "render/gl_renderer.hpp"
+#include "render/session_ratings.hpp"
 #include "render/session_scene.hpp"
 #include "station_runner.hpp"
 #include "test_worlds.hpp"
@@ -185,6 +186,40 @@ TEST_F(Snapshot, TopIsoAndScanViewsOfTheSmallSession) {
 
 TEST_F(Snapshot, GridViewWithItsLegend) {
     expect_matches_golden(grid_view(room_a(), {640, 400}), "room_a_grid");
+}
+
+TEST(RenderRatings, TheSessionsGridRatesItsViewsAndProposesTheNextOne) {
+    const SessionRatings r = rate_session(room_a());
+    EXPECT_GT(r.ratings.candidates, 1000u);
+    ASSERT_TRUE(r.next_view.has_value()) << r.why_none;
+    // Room A (x 0..6, y 2.1..7.1) still has views worth taking after the first ring: the next
+    // one lies inside it, is reached from where the robot stands, and is rated.
+    const Proposal& p = *r.next_view;
+    EXPECT_GT(p.goal.x_m, 0.5);
+    EXPECT_LT(p.goal.x_m, 5.5);
+    EXPECT_GT(p.goal.y_m, 2.6);
+    EXPECT_LT(p.goal.y_m, 6.6);
+    ASSERT_GE(p.waypoints.size(), 2u);
+    EXPECT_LT((p.waypoints.front() - Eigen::Vector2d(4.6, 4.0)).norm(), 0.05);
+    EXPECT_GT(p.view.rating, 0.0);
+    EXPECT_GT(p.view.gain, 0.1 * p.view.window_beams * 1.0);  // worth taking by the planner's rule
+    // The overlay: one quad per candidate, and the arrows with the next view's.
+    Scene scene;
+    add_rating_overlay(scene, r, 0.0);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].triangles(), 2 * r.ratings.candidates);
+    ASSERT_EQ(scene.lines.size(), 1u);
+    EXPECT_GT(scene.lines[0].positions.size(), 100u);
+    EXPECT_TRUE(heat_color(0.0).isApprox(Eigen::Vector3f(0.10f, 0.15f, 0.55f)));
+    EXPECT_TRUE(heat_color(1.0).isApprox(Eigen::Vector3f(0.90f, 0.15f, 0.10f)));
+}
+
+TEST_F(Snapshot, RatingHeatMapFromAbove) {
+    Scene scene = session_scene(room_a(), default_view_options(true));
+    add_rating_overlay(scene, rate_session(room_a()), 0.0);
+    OffscreenRenderer renderer(640, 400);
+    renderer.set_scene(scene);
+    expect_matches_golden(renderer.render(top_camera(scene.bounds(), 640.0 / 400.0)), "room_a_ratings");
 }
 
 TEST(RenderCli, WritesAPictureAndRefusesBadInput) {

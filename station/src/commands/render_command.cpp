@@ -10,6 +10,7 @@
 #include "cli_support.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "render/gl_renderer.hpp"
+#include "render/session_ratings.hpp"
 #include "render/session_scene.hpp"
 #include "session_dir.hpp"
 
@@ -18,7 +19,7 @@ namespace {
 
 struct RenderArguments {
     std::string session, out, view = "iso", size = "1280x720", camera;
-    bool overlay = false, points = false;
+    bool overlay = false, points = false, ratings = false;
     double cut_height_m = default_view_options(true).cut_height_m;
     double cluster_cell_m = default_view_options(true).cluster_cell_m;
 };
@@ -75,7 +76,17 @@ int run_render(const RenderArguments& args) {
         if (scan_index >= static_cast<int>(session.images.size())) {
             throw InputError("--view " + args.view + ": the session has " + std::to_string(session.images.size()) + " images");
         }
-        const Scene scene = session_scene(session, options);
+        Scene scene = session_scene(session, options);
+        if (args.ratings) {
+            const SessionRatings r = rate_session(session, options);
+            add_rating_overlay(scene, r, options.floor_z_m);
+            if (r.next_view) {
+                std::printf("next view: (%.2f, %.2f) yaw %.0f deg: %s\n", r.next_view->goal.x_m, r.next_view->goal.y_m,
+                            r.next_view->goal.yaw_rad * 180.0 / M_PI, r.next_view->reason.c_str());
+            } else {
+                std::printf("next view: none (%s)\n", r.why_none.c_str());
+            }
+        }
         const double aspect = static_cast<double>(size.width) / size.height;
         Camera camera = args.view == "top" ? top_camera(scene.bounds(), aspect)
                         : args.view == "iso" ? iso_camera(scene.bounds())
@@ -128,6 +139,10 @@ void register_render_command(CLI::App& app, std::function<int()>& run) {
                     "camera; perspective, 50 deg vertical field of view)");
     cmd->add_flag("--overlay", args->overlay, "Draw the attributed grid on the floor of the 3D views");
     cmd->add_flag("--points", args->points, "Draw the images as points instead of triangles");
+    cmd->add_flag("--ratings", args->ratings,
+                  "3D views: the next-view rating G of every candidate cell as a heat map (blue low, red high) "
+                  "with arrows for the best orientations every 0.5 m, and the view the planner would take next "
+                  "from the last pose (cyan, with its path); the next view is also printed");
     cmd->add_option("--cut", args->cut_height_m,
                     "top and iso views: leave out what is higher than this above the floor, metres, so that "
                     "the rooms show (default 1.9; 0 keeps the ceiling)")
