@@ -13,6 +13,7 @@ add_library(nbv_render STATIC
   src/render/gl_renderer.cpp
   src/render/mesh_export.cpp
   src/render/session_ratings.cpp
+  src/render/session_views.cpp
 )
 target_include_directories(nbv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_render PUBLIC nbv::drivers ${OpenCV_LIBS} nlohmann_json::nlohmann_json
@@ -28,6 +29,7 @@ add_library(nbv_station_cli STATIC
   src/commands/session_commands.cpp
   src/commands/render_command.cpp
   src/commands/export_command.cpp
+  src/commands/review_command.cpp
   src/exploration_summary.cpp
   src/session_dir.cpp
   src/registration_options.cpp

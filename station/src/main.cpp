@@ -11,6 +11,7 @@
 #include "commands/register_command.hpp"
 #include "commands/render_command.hpp"
 #include "commands/replay_command.hpp"
+#include "commands/review_command.hpp"
 #include "commands/scan_command.hpp"
 #include "commands/session_commands.hpp"
 
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
     register_export_command(app, run);
     register_evaluate_command(app, run);
     register_render_command(app, run);
+    register_review_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

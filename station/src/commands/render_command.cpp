@@ -9,9 +9,7 @@
 
 #include "cli_support.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
-#include "render/gl_renderer.hpp"
-#include "render/session_ratings.hpp"
-#include "render/session_scene.hpp"
+#include "render/session_views.hpp"
 #include "session_dir.hpp"
 
 namespace nbv::station {
@@ -34,26 +32,33 @@ cv::Size parse_size(const std::string& text) {
     return {w, h};
 }
 
+Camera parse_camera(const std::string& text) {
+    const std::vector<double> n = parse_number_list(text, 9, "--camera (EYE,TARGET,UP: 9 numbers)");
+    Camera camera;
+    camera.eye = {n[0], n[1], n[2]}, camera.target = {n[3], n[4], n[5]}, camera.up = {n[6], n[7], n[8]};
+    if ((camera.target - camera.eye).norm() < 1e-6 || camera.up.norm() < 1e-6 ||
+        (camera.target - camera.eye).normalized().cross(camera.up.normalized()).norm() < 1e-6) {
+        throw InputError("--camera: EYE and TARGET must differ and UP must not point along the view");
+    }
+    return camera;
+}
+
 int run_render(const RenderArguments& args) {
     const auto begin = std::chrono::steady_clock::now();
     const std::filesystem::path out = args.out;
     if (out.extension() != ".png") throw InputError("--out '" + args.out + "': render writes a .png file");
     check_output_path(out);
-    const cv::Size size = parse_size(args.size);
-    int scan_index = -1;
-    if (args.view.rfind("scan:", 0) == 0) {
-        try {
-            std::size_t used = 0;
-            scan_index = std::stoi(args.view.substr(5), &used);
-            if (used != args.view.size() - 5 || scan_index < 0) throw std::invalid_argument("negative");
-        } catch (const std::exception&) {
-            throw InputError("--view '" + args.view + "': scan:N needs an image number N >= 0");
-        }
-    } else if (args.view != "top" && args.view != "iso" && args.view != "grid") {
-        throw InputError("--view '" + args.view + "': expected top, iso, grid or scan:N");
+    ViewRequest request;
+    request.view = args.view;
+    request.size = parse_size(args.size);
+    request.overlay = args.overlay, request.points = args.points, request.ratings = args.ratings;
+    request.cut_height_m = args.cut_height_m, request.cluster_cell_m = args.cluster_cell_m;
+    try {
+        scan_view_index(args.view);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--") + e.what());
     }
-    std::vector<double> camera_numbers;
-    if (!args.camera.empty()) camera_numbers = parse_number_list(args.camera, 9, "--camera (EYE,TARGET,UP: 9 numbers)");
+    if (!args.camera.empty()) request.camera = parse_camera(args.camera);
     require_session(args.session, "SESSION");
     SessionContents session;
     try {
@@ -61,55 +66,18 @@ int run_render(const RenderArguments& args) {
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
-    SessionSceneOptions options;
-    options.grid_overlay = args.overlay;
-    options.points = args.points;
-    options.cluster_cell_m = args.cluster_cell_m;
-    // Views from outside look into the rooms over walls cut at 1.9 m; a scanner's view sees all.
-    if (args.view == "top" || args.view == "iso") options.cut_height_m = args.cut_height_m;
-    cv::Mat picture;
-    std::string how;
-    if (args.view == "grid") {
-        picture = grid_view(session, size, options);
-        how = "2D grid view";
-    } else {
-        if (scan_index >= static_cast<int>(session.images.size())) {
-            throw InputError("--view " + args.view + ": the session has " + std::to_string(session.images.size()) + " images");
-        }
-        Scene scene = session_scene(session, options);
-        if (args.ratings) {
-            const SessionRatings r = rate_session(session, options);
-            add_rating_overlay(scene, r, options.floor_z_m);
-            if (r.next_view) {
-                std::printf("next view: (%.2f, %.2f) yaw %.0f deg: %s\n", r.next_view->goal.x_m, r.next_view->goal.y_m,
-                            r.next_view->goal.yaw_rad * 180.0 / M_PI, r.next_view->reason.c_str());
-            } else {
-                std::printf("next view: none (%s)\n", r.why_none.c_str());
-            }
-        }
-        const double aspect = static_cast<double>(size.width) / size.height;
-        Camera camera = args.view == "top" ? top_camera(scene.bounds(), aspect)
-                        : args.view == "iso" ? iso_camera(scene.bounds())
-                                             : scan_camera(session.images[scan_index].pose.T_map_scan);
-        if (!camera_numbers.empty()) {
-            camera.eye = {camera_numbers[0], camera_numbers[1], camera_numbers[2]};
-            camera.target = {camera_numbers[3], camera_numbers[4], camera_numbers[5]};
-            camera.up = {camera_numbers[6], camera_numbers[7], camera_numbers[8]};
-            if ((camera.target - camera.eye).norm() < 1e-6 || camera.up.norm() < 1e-6 ||
-                (camera.target - camera.eye).normalized().cross(camera.up.normalized()).norm() < 1e-6) {
-                throw InputError("--camera: EYE and TARGET must differ and UP must not point along the view");
-            }
-        }
-        std::unique_ptr<OffscreenRenderer> renderer;
-        try {
-            renderer = std::make_unique<OffscreenRenderer>(size.width, size.height);
-        } catch (const RenderError& e) {
-            throw InputError(e.what());
-        }
-        renderer->set_scene(scene);
-        picture = renderer->render(camera);
-        how = std::to_string(scene.triangles()) + " triangles, " + renderer->description();
+    RenderedView view;
+    try {
+        view = render_session_view(session, request);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--") + e.what());
+    } catch (const RenderError& e) {
+        throw InputError(e.what());
     }
+    if (args.ratings) std::printf("next view: %s\n", view.next_view.c_str());
+    const cv::Mat& picture = view.picture;
+    const std::string how = view.description;
+    const cv::Size size = request.size;
     std::vector<unsigned char> png;
     if (!cv::imencode(".png", picture, png)) throw InputError(out.string() + ": cannot encode the picture");
     try {

@@ -1,0 +1,129 @@
+#include "commands/review_command.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli_support.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+#include "render/session_views.hpp"
+#include "session_dir.hpp"
+
+namespace nbv::station {
+namespace {
+
+struct ReviewArguments {
+    std::string session, out, size = "1280x720";
+    bool force = false;
+};
+
+// What summary.json says (a partial session has none).
+void print_summary(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    if (!in) {
+        std::printf("summary: none (a partial session: no summary.json)\n");
+        return;
+    }
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+        throw InputError(file.string() + ": not JSON (" + e.what() + ")");
+    }
+    std::printf("outcome: %s%s\n", j.value("finished", false) ? "finished" : "not finished",
+                j.contains("end_reason") ? (": " + j["end_reason"].get<std::string>()).c_str() : "");
+    std::printf("path %.1f m, mission time %.1f min, %d refused motions\n", j.value("path_length_m", 0.0),
+                j.value("mission_time_s", 0.0) / 60.0, j.value("refused_motions", 0));
+    for (const auto& r : j.value("rooms", nlohmann::json::array())) {
+        std::printf("space: %s, %zu images, %s\n", r.value("kind", std::string("?")).c_str(),
+                    r.value("images", nlohmann::json::array()).size(), r.value("done_reason", std::string()).c_str());
+    }
+    for (const auto& d : j.value("doors", nlohmann::json::array())) {
+        std::printf("door: (%.2f, %.2f), %.2f m wide, %s\n", d["position"][0].get<double>(), d["position"][1].get<double>(),
+                    d.value("width_m", 0.0), d.value("used", false) ? "used" : "unused");
+    }
+    const auto log = j.value("log", nlohmann::json::array());
+    const std::size_t from = log.size() > 8 ? log.size() - 8 : 0;
+    for (std::size_t k = from; k < log.size(); ++k) {
+        std::printf("log %6.1f s %-14s %-9s %s\n", log[k].value("t_s", 0.0), log[k].value("mode", std::string()).c_str(),
+                    log[k].value("event", std::string()).c_str(), log[k].value("text", std::string()).c_str());
+    }
+}
+
+int run_review(const ReviewArguments& args) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(args.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+        h < 16 || w > 8192 || h > 8192) {
+        throw InputError("--size '" + args.size + "': expected WxH, each 16 to 8192 pixels");
+    }
+    require_session(args.session, "SESSION");
+    const std::filesystem::path out = args.out;
+    std::error_code ec;
+    if (std::filesystem::exists(out)) {
+        if (!std::filesystem::is_directory(out)) throw InputError("--out '" + args.out + "' is a file, not a folder");
+        if (!std::filesystem::is_empty(out) && !args.force) {
+            throw InputError("--out '" + args.out + "' is not empty (--force replaces the pictures in it)");
+        }
+    } else {
+        check_output_path(out);
+        if (!std::filesystem::create_directory(out, ec)) throw InputError("--out '" + args.out + "': cannot create it (" + ec.message() + ")");
+    }
+    SessionContents session;
+    try {
+        session = load_session_contents(args.session);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    int registered = 0;
+    for (const auto& image : session.images) registered += image.pose.registered;
+    std::printf("session %s: %zu images, %d registered\n", args.session.c_str(), session.images.size(), registered);
+    for (const auto& image : session.images) {
+        if (!image.pose.registered) std::printf("  %s not registered: %s\n", image.pose.name.c_str(), image.pose.failure.c_str());
+    }
+    print_summary(std::filesystem::path(args.session) / "summary.json");
+    std::unique_ptr<OffscreenRenderer> renderer;
+    try {
+        renderer = std::make_unique<OffscreenRenderer>(w, h);
+    } catch (const RenderError& e) {
+        throw InputError(e.what());
+    }
+    struct Picture {
+        const char* file;
+        const char* view;
+        bool ratings;
+    };
+    for (const Picture& p : {Picture{"top.png", "top", false}, Picture{"iso.png", "iso", false},
+                             Picture{"grid.png", "grid", false}, Picture{"ratings.png", "top", true}}) {
+        ViewRequest request;
+        request.view = p.view, request.size = {w, h}, request.ratings = p.ratings;
+        const RenderedView v = render_session_view(session, request, renderer.get());
+        if (p.ratings) std::printf("next view: %s\n", v.next_view.c_str());
+        std::vector<unsigned char> png;
+        if (!cv::imencode(".png", v.picture, png)) throw InputError("cannot encode " + std::string(p.file));
+        try {
+            drivers::write_file_atomically(out / p.file, std::string(png.begin(), png.end()));
+        } catch (const drivers::FileError& e) {
+            throw InputError(e.what());
+        }
+        std::printf("wrote %s\n", (out / p.file).string().c_str());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+void register_review_command(CLI::App& app, std::function<int()>& run) {
+    auto args = std::make_shared<ReviewArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "review", "Review a finished or partial session: what it holds, and its views (top, iso, grid, ratings) as PNGs");
+    cmd->add_option("session", args->session, "Session folder")->required();
+    cmd->add_option("--out", args->out, "Folder for the pictures (created; must be empty unless --force)")->required();
+    cmd->add_option("--size", args->size, "Picture size WxH (default 1280x720)");
+    cmd->add_flag("--force", args->force, "Replace the pictures in a folder that is not empty");
+    cmd->callback([&run, args] { run = [args] { return run_review(*args); }; });
+}
+
+}  // namespace nbv::station

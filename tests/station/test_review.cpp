@@ -1,0 +1,55 @@
+// `station review`: a finished or partial session's contents and its views as pictures.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "station_runner.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv::station {
+namespace {
+
+const std::filesystem::path kSession = NBV_TEST_SESSION_DIR;
+
+TEST(Review, PrintsTheSessionAndWritesItsViews) {
+    const auto dir = testing::temp_dir("review");
+    const auto out = dir / "pictures";
+    const auto run = testing::station("review " + kSession.string() + " --size 320x200 --out " + out.string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("3 images, 3 registered"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("the image limit (3) is reached"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("next view: ("), std::string::npos) << run.output;
+    for (const char* name : {"top.png", "iso.png", "grid.png", "ratings.png"}) {
+        const cv::Mat picture = cv::imread((out / name).string());
+        EXPECT_EQ(picture.cols, 320) << name;
+        EXPECT_EQ(picture.rows, 200) << name;
+    }
+    // The pictures are not replaced without --force; with it they are.
+    const auto again = testing::station("review " + kSession.string() + " --size 320x200 --out " + out.string());
+    EXPECT_EQ(again.exit_code, 2);
+    EXPECT_NE(again.output.find("not empty"), std::string::npos) << again.output;
+    EXPECT_EQ(testing::station("review " + kSession.string() + " --size 320x200 --force --out " + out.string()).exit_code, 0);
+}
+
+TEST(Review, APartialSessionWithoutSummaryOrGridStillShowsItsImages) {
+    const auto dir = testing::temp_dir("review_partial");
+    const auto partial = dir / "session";
+    std::filesystem::create_directories(partial / "images");
+    std::filesystem::copy_file(kSession / "poses.json", partial / "poses.json");
+    for (const auto& f : std::filesystem::directory_iterator(kSession / "images")) {
+        std::filesystem::copy_file(f.path(), partial / "images" / f.path().filename());
+    }
+    const auto run = testing::station("review " + partial.string() + " --size 320x200 --out " + (dir / "p").string());
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("partial session"), std::string::npos) << run.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "p" / "iso.png"));
+    // A corrupt image names the file.
+    std::filesystem::resize_file(partial / "images" / "scan001.ply", 1000);
+    const auto corrupt = testing::station("review " + partial.string() + " --size 320x200 --out " + (dir / "q").string());
+    EXPECT_EQ(corrupt.exit_code, 2);
+    EXPECT_NE(corrupt.output.find("scan001.ply"), std::string::npos) << corrupt.output;
+}
+
+}  // namespace
+}  // namespace nbv::station
