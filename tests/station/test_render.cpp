@@ -233,6 +233,16 @@ TEST(RenderCli, WritesAPictureAndRefusesBadInput) {
     const auto top = testing::station("render " + session + " --view top --size 320x200 --out " + (dir / "t.png").string());
     EXPECT_EQ(top.exit_code, 0) << top.output;
     EXPECT_NE(top.output.find("triangles"), std::string::npos) << top.output;
+    // Orbiting, zooming and panning the view change the picture; a zero orbit does not.
+    const auto iso = [&](const std::string& moves, const std::string& name) {
+        const auto r = testing::station("render " + session + " --view iso --size 320x200 " + moves + " --out " + (dir / name).string());
+        EXPECT_EQ(r.exit_code, 0) << r.output;
+        return cv::imread((dir / name).string());
+    };
+    const cv::Mat plain = iso("", "i0.png"), still = iso("--orbit 0,0 --zoom 1 --pan 0,0", "i1.png");
+    const cv::Mat moved = iso("--orbit 90,10 --zoom 0.7 --pan 0.5,0", "i2.png");
+    EXPECT_EQ(cv::norm(plain, still, cv::NORM_L1), 0.0);
+    EXPECT_GT(cv::norm(plain, moved, cv::NORM_L1), 0.05 * 255 * plain.total());
     struct Case {
         std::string args, message;
     };
@@ -246,6 +256,8 @@ TEST(RenderCli, WritesAPictureAndRefusesBadInput) {
         {"render " + session + " --camera 1,2,3 --out " + (dir / "x.png").string(), "--camera"},
         {"render " + session + " --camera 0,0,1,0,0,0,0,0,1 --out " + (dir / "x.png").string(), "UP must not point along the view"},
         {"render " + (dir / "nothing").string() + " --out " + (dir / "x.png").string(), "nothing"},
+        {"render " + session + " --orbit 30 --out " + (dir / "x.png").string(), "--orbit"},
+        {"render " + session + " --zoom 0 --out " + (dir / "x.png").string(), "--zoom"},
     };
     for (const Case& c : cases) {
         const auto run = testing::station(c.args);

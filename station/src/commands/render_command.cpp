@@ -16,7 +16,8 @@ namespace nbv::station {
 namespace {
 
 struct RenderArguments {
-    std::string session, out, view = "iso", size = "1280x720", camera;
+    std::string session, out, view = "iso", size = "1280x720", camera, orbit, pan;
+    double zoom = 1.0;
     bool overlay = false, points = false, ratings = false;
     double cut_height_m = default_view_options(true).cut_height_m;
     double cluster_cell_m = default_view_options(true).cluster_cell_m;
@@ -59,6 +60,15 @@ int run_render(const RenderArguments& args) {
         throw InputError(std::string("--") + e.what());
     }
     if (!args.camera.empty()) request.camera = parse_camera(args.camera);
+    if (!args.orbit.empty()) {
+        const std::vector<double> o = parse_number_list(args.orbit, 2, "--orbit (YAW,PITCH in degrees)");
+        request.orbit_yaw_rad = o[0] * M_PI / 180.0, request.orbit_pitch_rad = o[1] * M_PI / 180.0;
+    }
+    if (!args.pan.empty()) {
+        const std::vector<double> p = parse_number_list(args.pan, 2, "--pan (RIGHT,UP in metres)");
+        request.pan_right_m = p[0], request.pan_up_m = p[1];
+    }
+    request.zoom = args.zoom;
     require_session(args.session, "SESSION");
     SessionContents session;
     try {
@@ -105,6 +115,11 @@ void register_render_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--camera", args->camera,
                     "Camera EYE,TARGET,UP as 9 comma-separated numbers, map frame, metres (replaces the view's "
                     "camera; perspective, 50 deg vertical field of view)");
+    cmd->add_option("--orbit", args->orbit,
+                    "Then orbit the camera about its target: YAW,PITCH in degrees (yaw about the vertical)");
+    cmd->add_option("--zoom", args->zoom, "Then zoom: a factor on the distance to the target (0.5 is twice as near)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--pan", args->pan, "Then pan the camera and its target: RIGHT,UP in metres, in the view");
     cmd->add_flag("--overlay", args->overlay, "Draw the attributed grid on the floor of the 3D views");
     cmd->add_flag("--points", args->points, "Draw the images as points instead of triangles");
     cmd->add_flag("--ratings", args->ratings,

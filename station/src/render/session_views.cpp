@@ -57,10 +57,13 @@ RenderedView render_session_view(const SessionContents& session, const ViewReque
         out.next_view = text.str();
     }
     const double aspect = static_cast<double>(request.size.width) / request.size.height;
-    const Camera camera = request.camera ? *request.camera
+    Camera camera = request.camera ? *request.camera
                           : request.view == "top" ? top_camera(scene.bounds(), aspect)
                           : request.view == "iso" ? iso_camera(scene.bounds())
                                                   : scan_camera(session.images[scan_index].pose.T_map_scan);
+    if (request.orbit_yaw_rad != 0.0 || request.orbit_pitch_rad != 0.0) camera.orbit(request.orbit_yaw_rad, request.orbit_pitch_rad);
+    camera.zoom(request.zoom);
+    camera.pan(request.pan_right_m, request.pan_up_m);
     std::unique_ptr<OffscreenRenderer> own;
     if (!renderer) {
         own = std::make_unique<OffscreenRenderer>(request.size.width, request.size.height);

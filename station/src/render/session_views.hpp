@@ -15,6 +15,9 @@ struct ViewRequest {
     std::string view = "iso";       ///< top, iso, grid or scan:N
     cv::Size size{1280, 720};
     std::optional<Camera> camera;   ///< replaces the view's own camera (3D views)
+    /// Then moved as an operator moves it: orbit about the target (yaw around Z, pitch), zoom
+    /// (a factor on the distance, or the height of an orthographic view), pan (right, up; m).
+    double orbit_yaw_rad = 0.0, orbit_pitch_rad = 0.0, zoom = 1.0, pan_right_m = 0.0, pan_up_m = 0.0;
     bool overlay = false;           ///< the grid on the floor
     bool points = false;            ///< points instead of triangles
     bool ratings = false;           ///< the rating heat map and the next view
