@@ -18,6 +18,9 @@ json to_json(const LogEntry& e) {
     if (e.event == "proposal") {
         j["goal"] = pose_json(e.goal);
         j["path_length_m"] = e.path_length_m;
+        json waypoints = json::array();
+        for (const Eigen::Vector2d& w : e.waypoints) waypoints.push_back({w.x(), w.y()});
+        j["waypoints"] = waypoints;
         if (e.view.window_beams > 0) {
             j["rating"] = {{"G", e.view.rating}, {"gain", e.view.gain}, {"t_h", e.view.wall_hits},
                            {"t_u", e.view.unknown_hits}, {"window_beams", e.view.window_beams},

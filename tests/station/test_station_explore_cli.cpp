@@ -42,6 +42,16 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     EXPECT_EQ(summary["rooms"].size(), 1u);
     EXPECT_EQ(summary["rooms"][0]["kind"], "room");
     EXPECT_EQ(summary["log"][0]["mode"], "MakeFirstScan");
+    // Each proposal keeps the path it sent the robot along, from where the robot stood; the
+    // fourth image is a view 1-2 m away, reached on such a path.
+    int driven = 0;
+    for (const auto& e : summary["log"]) {
+        if (e["event"] != "proposal") continue;
+        ASSERT_TRUE(e.contains("waypoints")) << e.dump();
+        ASSERT_GE(e["waypoints"].size(), 1u) << e.dump();
+        driven += e["waypoints"].size() >= 2;
+    }
+    EXPECT_GE(driven, 1);
     EXPECT_NE(testing::read_file(session / "grid.yaml").find("resolution: 0.05"), std::string::npos);
 
     const auto exported = station("export " + session.string() + " --format ply --out " + (dir / "model.ply").string());

@@ -57,6 +57,7 @@ void Mission::log(std::string event, std::string text, const Proposal* proposal)
     e.event = std::move(event);
     e.text = std::move(text);
     if (proposal) e.goal = proposal->goal, e.view = proposal->view, e.path_length_m = proposal->path_length_m;
+    if (proposal && e.event == "proposal") e.waypoints = proposal->waypoints;
     log_.push_back(std::move(e));
 }
 

@@ -13,25 +13,37 @@
 namespace nbv::station {
 namespace {
 
-std::vector<SessionDoor> read_doors(const std::filesystem::path& file) {
-    std::vector<SessionDoor> doors;
+// The doors and the driven paths summary.json records.
+void read_summary(const std::filesystem::path& file, SessionContents& s) {
     std::ifstream in(file);
-    if (!in) return doors;
+    if (!in) return;
     try {
         const nlohmann::json j = nlohmann::json::parse(in);
-        if (!j.contains("doors")) return doors;
+        const nlohmann::json log = j.value("log", nlohmann::json::array());
+        for (std::size_t k = 0; k < log.size(); ++k) {
+            if (log[k].value("event", std::string()) != "proposal" || !log[k].contains("waypoints")) continue;
+            DrivenPath path;
+            for (const auto& w : log[k].at("waypoints")) path.waypoints.emplace_back(w.at(0).get<double>(), w.at(1).get<double>());
+            // Its outcome is the next "outcome" entry.
+            for (std::size_t n = k + 1; n < log.size(); ++n) {
+                if (log[n].value("event", std::string()) != "outcome") continue;
+                path.completed = log[n].value("text", std::string()).rfind("done", 0) == 0;
+                break;
+            }
+            if (path.waypoints.size() >= 2) s.paths.push_back(std::move(path));
+        }
+        if (!j.contains("doors")) return;
         for (const auto& d : j.at("doors")) {
             SessionDoor door;
             door.position = {d.at("position").at(0).get<double>(), d.at("position").at(1).get<double>()};
             door.crossing_yaw_rad = d.at("orientation_deg").get<double>() * M_PI / 180.0;
             door.width_m = d.at("width_m").get<double>();
             door.used = d.at("used").get<bool>();
-            doors.push_back(door);
+            s.doors.push_back(door);
         }
     } catch (const std::exception& e) {
-        throw drivers::FileError(file.string() + ": unreadable doors (" + e.what() + ")");
+        throw drivers::FileError(file.string() + ": unreadable doors or log (" + e.what() + ")");
     }
-    return doors;
 }
 
 // grid.yaml's resolution and origin, and the attribute picture beside it.
@@ -73,9 +85,18 @@ Eigen::Vector3f rgb(const Rgb8& c) { return Eigen::Vector3f(c[0], c[1], c[2]) / 
 SessionContents load_session_contents(const std::filesystem::path& session) {
     SessionContents s;
     s.images = drivers::read_session_images(session);
-    s.doors = read_doors(session / "summary.json");
+    read_summary(session / "summary.json", s);
     s.grid = read_grid(session);
     return s;
+}
+
+std::vector<DrivenPath> robot_path(const SessionContents& session, const SessionSceneOptions& options) {
+    if (!session.paths.empty()) return session.paths;
+    DrivenPath through_poses;
+    through_poses.completed = true;
+    for (const Eigen::Vector3d& p : robot_poses(session, options)) through_poses.waypoints.push_back(p.head<2>());
+    if (through_poses.waypoints.size() < 2) return {};
+    return {through_poses};
 }
 
 std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options) {
@@ -140,10 +161,16 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
     const float z = static_cast<float>(options.floor_z_m) + 0.03f;
     LineSet robot;
     const Eigen::Vector3f path_color(1.0f, 0.85f, 0.1f), pose_color(1.0f, 0.3f, 0.9f);
+    const Eigen::Vector3f failed_color(0.95f, 0.2f, 0.2f);
+    for (const DrivenPath& path : robot_path(session, options)) {
+        for (std::size_t k = 1; k < path.waypoints.size(); ++k) {
+            const Eigen::Vector2f a = path.waypoints[k - 1].cast<float>(), b = path.waypoints[k].cast<float>();
+            robot.add({a.x(), a.y(), z}, {b.x(), b.y(), z}, path.completed ? path_color : failed_color);
+        }
+    }
     const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
     for (std::size_t k = 0; k < poses.size(); ++k) {
         const Eigen::Vector3f p(static_cast<float>(poses[k].x()), static_cast<float>(poses[k].y()), z);
-        if (k > 0) robot.add(Eigen::Vector3f(static_cast<float>(poses[k - 1].x()), static_cast<float>(poses[k - 1].y()), z), p, path_color);
         const Eigen::Vector3f f(std::cos(static_cast<float>(poses[k].z())), std::sin(static_cast<float>(poses[k].z())), 0.0f);
         const Eigen::Vector3f l(-f.y(), f.x(), 0.0f);
         const Eigen::Vector3f tip = p + 0.4f * f;
@@ -222,10 +249,13 @@ cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSc
         const double col = (x - g.origin.x()) / g.metres_per_pixel, row = g.bgr.rows - (y - g.origin.y()) / g.metres_per_pixel;
         return cv::Point(offset.x + static_cast<int>(std::lround(col * scale)), offset.y + static_cast<int>(std::lround(row * scale)));
     };
-    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
-    for (std::size_t k = 1; k < poses.size(); ++k) {
-        cv::line(out, px(poses[k - 1].x(), poses[k - 1].y()), px(poses[k].x(), poses[k].y()), {26, 217, 255}, 2, cv::LINE_AA);
+    for (const DrivenPath& path : robot_path(session, options)) {
+        for (std::size_t k = 1; k < path.waypoints.size(); ++k) {
+            cv::line(out, px(path.waypoints[k - 1].x(), path.waypoints[k - 1].y()), px(path.waypoints[k].x(), path.waypoints[k].y()),
+                     path.completed ? cv::Scalar(26, 217, 255) : cv::Scalar(51, 51, 242), 2, cv::LINE_AA);
+        }
     }
+    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
     for (const Eigen::Vector3d& p : poses) {
         const cv::Point a = px(p.x(), p.y()), b = px(p.x() + 0.4 * std::cos(p.z()), p.y() + 0.4 * std::sin(p.z()));
         cv::circle(out, a, 3, {230, 77, 255}, cv::FILLED, cv::LINE_AA);
@@ -250,6 +280,7 @@ cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSc
     entry({51, 230, 26}, "door, used");
     entry({0, 128, 255}, "door, unused");
     entry({26, 217, 255}, "robot path");
+    entry({51, 51, 242}, "path not completed");
     entry({230, 77, 255}, "image pose");
     const double metres = 1.0;  // a scale bar
     const cv::Point bar_a(x, y + 6), bar_b(x + static_cast<int>(std::lround(metres / g.metres_per_pixel * scale)), y + 6);

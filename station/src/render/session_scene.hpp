@@ -29,9 +29,16 @@ struct GridPicture {
     bool empty() const { return bgr.empty(); }
 };
 
+/// A path the robot was sent along (a proposal's waypoints) and whether it got there.
+struct DrivenPath {
+    std::vector<Eigen::Vector2d> waypoints;
+    bool completed = false;
+};
+
 struct SessionContents {
     std::vector<drivers::SessionImage> images;
     std::vector<SessionDoor> doors;  ///< from summary.json; empty without one
+    std::vector<DrivenPath> paths;   ///< from summary.json's log (sessions since session 4)
     GridPicture grid;                ///< empty without grid.yaml / grid_attributes.png
 };
 
@@ -58,6 +65,10 @@ struct SessionSceneOptions {
 SessionSceneOptions default_view_options(bool from_outside);
 
 Scene session_scene(const SessionContents& session, const SessionSceneOptions& options = {});
+
+/// The robot's path: the driven waypoints where the session's log has them, else straight lines
+/// through the image poses. Each piece with whether the robot completed it.
+std::vector<DrivenPath> robot_path(const SessionContents& session, const SessionSceneOptions& options = {});
 
 /// The robot's floor position and heading (x, y, yaw) at each image (from the scanner poses).
 std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options = {});

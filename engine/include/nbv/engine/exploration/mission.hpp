@@ -59,6 +59,7 @@ struct LogEntry {
     Pose2 goal{};
     ViewRating view{};
     double path_length_m = 0.0;
+    std::vector<Eigen::Vector2d> waypoints;  ///< of a proposal: the path to drive
 };
 
 /// One image as taken, for whoever keeps the session (its pose may change later: read it from
