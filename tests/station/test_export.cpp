@@ -9,6 +9,7 @@
 #include <assimp/scene.h>
 
 #include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 
 #include "render/mesh_export.hpp"
 #include "render/session_scene.hpp"
@@ -58,6 +59,26 @@ TEST(Export, EveryMeshFormatReimportsWithItsVerticesAndAxes) {
         EXPECT_GT(box.sizes()[up == 1 ? 2 : 1], 4.5f);
         if (std::string(name) == "glb") {
             EXPECT_TRUE(colors);
+        }
+        if (std::string(name) == "obj") {
+            // The MTL names the texture beside it; each triangle's corners sample its color.
+            ASSERT_EQ(s->mNumMeshes, 1u);
+            const aiMesh* m = s->mMeshes[0];
+            ASSERT_NE(m->mTextureCoords[0], nullptr);
+            aiString texture;
+            ASSERT_EQ(s->mMaterials[m->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &texture), aiReturn_SUCCESS);
+            EXPECT_STREQ(texture.C_Str(), "model.png");
+            const cv::Mat picture = cv::imread((dir / texture.C_Str()).string());
+            ASSERT_FALSE(picture.empty());
+            for (unsigned int f = 0; f < m->mNumFaces; f += 997) {
+                const aiVector3D uv = m->mTextureCoords[0][m->mFaces[f].mIndices[0]];
+                const int x = static_cast<int>(uv.x * picture.cols), y = static_cast<int>((1.0f - uv.y) * picture.rows);
+                const cv::Vec3b texel = picture.at<cv::Vec3b>(y, x);
+                const Eigen::Vector3f c = (model.colors[model.indices[3 * f]] + model.colors[model.indices[3 * f + 1]] +
+                                           model.colors[model.indices[3 * f + 2]]) / 3.0f * 255.0f;
+                EXPECT_NEAR(texel[2], c.x(), 1.0) << "face " << f;
+                EXPECT_NEAR(texel[0], c.z(), 1.0) << "face " << f;
+            }
         }
     }
     // Points: ply and pcd as before; bad input exits 2 naming the problem.

@@ -3,7 +3,14 @@
 #include <assimp/Exporter.hpp>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "nbv/drivers/io/scan_files.hpp"
 
 namespace nbv::station {
 
@@ -35,7 +42,7 @@ const char* assimp_format_id(MeshFormat format) {
     switch (format) {
         case MeshFormat::Glb: return "glb2";
         case MeshFormat::Gltf: return "gltf2";
-        case MeshFormat::Obj: return "obj";
+        case MeshFormat::Obj: return "obj";  // not used: write_textured_obj
         case MeshFormat::Dae: return "collada";
         case MeshFormat::Stl: return "stlb";
     }
@@ -44,8 +51,61 @@ const char* assimp_format_id(MeshFormat format) {
 
 }  // namespace
 
+namespace {
+
+// OBJ with its MTL and a texture: each triangle's color (its corners' mean) is one texel of
+// NAME.png, and all three corners of the triangle use that texel's centre, so any reader's
+// filtering shows the color exactly. Positions are shared as OBJ allows (texture coordinates are
+// indexed apart); assimp's OBJ writer would need a vertex per corner (three times the file).
+void write_textured_obj(const ColoredMesh& mesh, const std::filesystem::path& path) {
+    const std::size_t faces = mesh.indices.size() / 3;
+    const int side = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(faces)))));
+    cv::Mat texture(side, side, CV_8UC3, cv::Scalar(128, 128, 128));
+    const std::string stem = path.stem().string();
+    std::ostringstream obj;
+    obj << "# nbv-station model: metres, Y up (map x, z, -y); one texel per triangle in " << stem << ".png\n"
+        << "mtllib " << stem << ".mtl\nusemtl model\n";
+    char line[96];
+    for (const Eigen::Vector3f& p : mesh.positions) {
+        std::snprintf(line, sizeof line, "v %.4f %.4f %.4f\n", p.x(), p.z(), -p.y());
+        obj << line;
+    }
+    for (std::size_t f = 0; f < faces; ++f) {
+        const int x = static_cast<int>(f % side), y = static_cast<int>(f / side);
+        const Eigen::Vector3f c = (mesh.colors[mesh.indices[3 * f]] + mesh.colors[mesh.indices[3 * f + 1]] +
+                                   mesh.colors[mesh.indices[3 * f + 2]]) / 3.0f * 255.0f;
+        texture.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(std::lround(c.z())), cv::saturate_cast<uchar>(std::lround(c.y())),
+                                                cv::saturate_cast<uchar>(std::lround(c.x())));
+        // OBJ's v runs up the picture: row y from the top is v = 1 - (y + 0.5) / side.
+        std::snprintf(line, sizeof line, "vt %.7f %.7f\n", (x + 0.5) / side, 1.0 - (y + 0.5) / side);
+        obj << line;
+    }
+    for (std::size_t f = 0; f < faces; ++f) {
+        std::snprintf(line, sizeof line, "f %u/%zu %u/%zu %u/%zu\n", mesh.indices[3 * f] + 1, f + 1, mesh.indices[3 * f + 1] + 1,
+                      f + 1, mesh.indices[3 * f + 2] + 1, f + 1);
+        obj << line;
+    }
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", texture, png)) throw std::runtime_error(path.string() + ": cannot encode the texture");
+    const std::filesystem::path dir = path.parent_path();
+    try {
+        drivers::write_file_atomically(dir / (stem + ".png"), std::string(png.begin(), png.end()));
+        drivers::write_file_atomically(dir / (stem + ".mtl"), "newmtl model\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " +
+                                                               stem + ".png\n");
+        drivers::write_file_atomically(path, obj.str());
+    } catch (const drivers::FileError& e) {
+        throw std::runtime_error(e.what());
+    }
+}
+
+}  // namespace
+
 void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesystem::path& path) {
     if (mesh.indices.empty()) throw std::runtime_error(path.string() + ": nothing to export (no triangles)");
+    if (format == MeshFormat::Obj) {
+        write_textured_obj(mesh, path);
+        return;
+    }
     // The scene owns what it points to: aiScene's destructor frees meshes, materials and nodes.
     auto scene = std::make_unique<aiScene>();
     scene->mRootNode = new aiNode("model");

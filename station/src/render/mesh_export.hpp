@@ -1,9 +1,10 @@
 #pragma once
-// A session's model as a mesh file through assimp: glTF 2 (.glb binary, .gltf with its .bin),
-// Wavefront OBJ, COLLADA (.dae) and binary STL. Metres; axes as each format expects: glTF is
-// Y up by its specification and OBJ and COLLADA are read Y up by most tools, so our Z-up map
-// frame (x, y, z) is written as (x, z, -y) there; STL keeps Z up. Vertex colors go with the
-// vertices (glTF COLOR_0, COLLADA, OBJ's extension); STL has none.
+// A session's model as a mesh file: glTF 2 (.glb binary, .gltf with its .bin), COLLADA (.dae)
+// and binary STL through assimp, and Wavefront OBJ with its MTL and a texture (our writer, see
+// mesh_export.cpp). Metres; axes as each format expects: glTF is Y up by its specification and
+// OBJ and COLLADA are read Y up by most tools, so our Z-up map frame (x, y, z) is written as
+// (x, z, -y) there; STL keeps Z up. Colors: vertex colors (glTF COLOR_0, COLLADA), the texture
+// (OBJ: one texel per triangle); STL has none.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
