@@ -222,6 +222,11 @@ TEST_F(Snapshot, RatingHeatMapFromAbove) {
     expect_matches_golden(renderer.render(top_camera(scene.bounds(), 640.0 / 400.0)), "room_a_ratings");
 }
 
+TEST_F(Snapshot, GridViewWithTheRatingsAndTheNextView) {
+    const SessionRatings r = rate_session(room_a());
+    expect_matches_golden(grid_view(room_a(), {640, 400}, {}, &r), "room_a_grid_ratings");
+}
+
 TEST(RenderCli, WritesAPictureAndRefusesBadInput) {
     const auto dir = testing::temp_dir("render_cli");
     const std::string session = kSession.string();

@@ -9,6 +9,7 @@
 
 #include "nbv/drivers/io/grid_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
+#include "render/session_ratings.hpp"
 
 namespace nbv::station {
 namespace {
@@ -79,6 +80,49 @@ GridPicture read_grid(const std::filesystem::path& dir) {
 }
 
 Eigen::Vector3f rgb(const Rgb8& c) { return Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f; }
+
+// The heat map blended over the grid picture, arrows every 0.5 m, the next view in cyan.
+template <class ToPixel>
+void draw_ratings_2d(cv::Mat& out, const SessionRatings& r, const ToPixel& px) {
+    const ViewRatings& v = r.ratings;
+    float best = 0.0f;
+    for (float g : v.rating) best = std::max(best, g);
+    if (best <= 0.0f) return;
+    const int every = std::max(1, static_cast<int>(std::lround(0.5 / r.grid.config().cell_m)));
+    const cv::Rect frame(0, 0, out.cols, out.rows);
+    for (int row = 0; row < v.rows; ++row) {
+        for (int col = 0; col < v.cols; ++col) {
+            const float g = v.at(col, row);
+            if (g < 0) continue;
+            const Eigen::Vector2d c = r.grid.cell_center(col, row);
+            const double h = 0.5 * r.grid.config().cell_m;
+            const cv::Rect box = cv::Rect(px(c.x() - h, c.y() + h), px(c.x() + h, c.y() - h)) & frame;
+            if (box.area() == 0) continue;
+            const Eigen::Vector3f color = heat_color(g / best) * 255.0f;
+            cv::Mat area = out(box);
+            cv::addWeighted(area, 0.35, cv::Mat(box.size(), CV_8UC3, cv::Scalar(color.z(), color.y(), color.x())), 0.65, 0.0, area);
+        }
+    }
+    for (int row = 0; row < v.rows; row += every) {
+        for (int col = 0; col < v.cols; col += every) {
+            const float g = v.at(col, row);
+            if (g < 0) continue;
+            const Eigen::Vector2d c = r.grid.cell_center(col, row);
+            const double yaw = v.yaw_rad[v.index(col, row)], length = 0.1 + 0.25 * g / best;
+            cv::arrowedLine(out, px(c.x(), c.y()), px(c.x() + length * std::cos(yaw), c.y() + length * std::sin(yaw)),
+                            {245, 245, 245}, 1, cv::LINE_AA, 0, 0.3);
+        }
+    }
+    if (r.next_view) {
+        const Proposal& p = *r.next_view;
+        for (std::size_t k = 1; k < p.waypoints.size(); ++k) {
+            cv::line(out, px(p.waypoints[k - 1].x(), p.waypoints[k - 1].y()), px(p.waypoints[k].x(), p.waypoints[k].y()),
+                     {242, 242, 26}, 2, cv::LINE_AA);
+        }
+        const Eigen::Vector2d tip = p.goal.translation() + 0.8 * Eigen::Vector2d(std::cos(p.goal.yaw_rad), std::sin(p.goal.yaw_rad));
+        cv::arrowedLine(out, px(p.goal.x_m, p.goal.y_m), px(tip.x(), tip.y()), {242, 242, 26}, 3, cv::LINE_AA, 0, 0.3);
+    }
+}
 
 }  // namespace
 
@@ -216,7 +260,8 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
     return scene;
 }
 
-cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options) {
+cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options,
+                  const SessionRatings* ratings) {
     cv::Mat out(size, CV_8UC3, cv::Scalar(38, 33, 31));
     const int legend_w = std::min(200, size.width / 4);
     const cv::Rect map_area(8, 8, size.width - legend_w - 24, size.height - 16);
@@ -249,6 +294,7 @@ cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSc
         const double col = (x - g.origin.x()) / g.metres_per_pixel, row = g.bgr.rows - (y - g.origin.y()) / g.metres_per_pixel;
         return cv::Point(offset.x + static_cast<int>(std::lround(col * scale)), offset.y + static_cast<int>(std::lround(row * scale)));
     };
+    if (ratings) draw_ratings_2d(out, *ratings, px);
     for (const DrivenPath& path : robot_path(session, options)) {
         for (std::size_t k = 1; k < path.waypoints.size(); ++k) {
             cv::line(out, px(path.waypoints[k - 1].x(), path.waypoints[k - 1].y()), px(path.waypoints[k].x(), path.waypoints[k].y()),
@@ -268,13 +314,18 @@ cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSc
         cv::line(out, px(a.x(), a.y()), px(b.x(), b.y()), color, 3, cv::LINE_AA);
     }
     // The legend: the attribute colors, then the drawn things.
-    int y = 24;
+    // Entries 22 px apart where the height allows, closer (and smaller) where it does not.
+    const int entries = static_cast<int>(drivers::grid_attribute_legend().size()) + 6 + (ratings ? 4 : 0);
+    const int step = std::clamp((size.height - 24) / (entries + 1), 10, 22);
+    const double text_scale = 0.45 * step / 22.0;
+    const int box = std::max(6, step * 14 / 22);
+    int y = step + 2;
     const int x = size.width - legend_w - 8;
     const auto entry = [&](const cv::Scalar& color, const std::string& name) {
-        cv::rectangle(out, {x, y - 11}, {x + 14, y + 3}, color, cv::FILLED);
-        cv::rectangle(out, {x, y - 11}, {x + 14, y + 3}, {90, 90, 90}, 1);
-        cv::putText(out, name, {x + 22, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {230, 230, 230}, 1, cv::LINE_AA);
-        y += 22;
+        cv::rectangle(out, {x, y - box + 3}, {x + box, y + 3}, color, cv::FILLED);
+        cv::rectangle(out, {x, y - box + 3}, {x + box, y + 3}, {90, 90, 90}, 1);
+        cv::putText(out, name, {x + box + 8, y}, cv::FONT_HERSHEY_SIMPLEX, text_scale, {230, 230, 230}, 1, cv::LINE_AA);
+        y += step;
     };
     for (const auto& e : drivers::grid_attribute_legend()) entry(cv::Scalar(e.bgr[0], e.bgr[1], e.bgr[2]), e.name);
     entry({51, 230, 26}, "door, used");
@@ -282,10 +333,16 @@ cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSc
     entry({26, 217, 255}, "robot path");
     entry({51, 51, 242}, "path not completed");
     entry({230, 77, 255}, "image pose");
+    if (ratings) {
+        entry({140, 38, 26}, "rating G: low");
+        entry({26, 217, 242}, "rating G: middle");
+        entry({26, 38, 230}, "rating G: high");
+        entry({242, 242, 26}, "next view");
+    }
     const double metres = 1.0;  // a scale bar
-    const cv::Point bar_a(x, y + 6), bar_b(x + static_cast<int>(std::lround(metres / g.metres_per_pixel * scale)), y + 6);
+    const cv::Point bar_a(x, y - step / 3), bar_b(x + static_cast<int>(std::lround(metres / g.metres_per_pixel * scale)), y - step / 3);
     cv::line(out, bar_a, bar_b, {230, 230, 230}, 2);
-    cv::putText(out, "1 m", {bar_b.x + 6, y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {230, 230, 230}, 1, cv::LINE_AA);
+    cv::putText(out, "1 m", {bar_b.x + 6, y}, cv::FONT_HERSHEY_SIMPLEX, text_scale, {230, 230, 230}, 1, cv::LINE_AA);
     return out;
 }
 

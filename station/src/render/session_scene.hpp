@@ -73,7 +73,12 @@ std::vector<DrivenPath> robot_path(const SessionContents& session, const Session
 /// The robot's floor position and heading (x, y, yaw) at each image (from the scanner poses).
 std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options = {});
 
-/// The grid as a 2D picture of `size` with a legend, the doors, the robot's path and poses.
-cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options = {});
+struct SessionRatings;  // session_ratings.hpp
+
+/// The grid as a 2D picture of `size` with a legend, the doors, the robot's path and poses;
+/// with `ratings`, the rating heat map over the candidate cells, the best orientations every
+/// 0.5 m and the next view.
+cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options = {},
+                  const SessionRatings* ratings = nullptr);
 
 }  // namespace nbv::station

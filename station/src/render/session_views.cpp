@@ -34,18 +34,12 @@ RenderedView render_session_view(const SessionContents& session, const ViewReque
     // Views from outside look into the rooms over the cut walls; a scanner's view sees all.
     if (request.view == "top" || request.view == "iso") options.cut_height_m = request.cut_height_m;
     RenderedView out;
-    if (request.view == "grid") {
-        out.picture = grid_view(session, request.size, options);
-        out.description = "2D grid view";
-        return out;
-    }
     if (scan_index >= static_cast<int>(session.images.size())) {
         throw std::invalid_argument("view " + request.view + ": the session has " + std::to_string(session.images.size()) + " images");
     }
-    Scene scene = session_scene(session, options);
+    std::optional<SessionRatings> ratings;
     if (request.ratings) {
-        const SessionRatings r = rate_session(session, options);
-        add_rating_overlay(scene, r, options.floor_z_m);
+        const SessionRatings& r = ratings.emplace(rate_session(session, options));
         std::ostringstream text;
         text.precision(3);
         if (r.next_view) {
@@ -56,6 +50,13 @@ RenderedView render_session_view(const SessionContents& session, const ViewReque
         }
         out.next_view = text.str();
     }
+    if (request.view == "grid") {
+        out.picture = grid_view(session, request.size, options, ratings ? &*ratings : nullptr);
+        out.description = "2D grid view";
+        return out;
+    }
+    Scene scene = session_scene(session, options);
+    if (ratings) add_rating_overlay(scene, *ratings, options.floor_z_m);
     const double aspect = static_cast<double>(request.size.width) / request.size.height;
     Camera camera = request.camera ? *request.camera
                           : request.view == "top" ? top_camera(scene.bounds(), aspect)
