@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -32,6 +33,16 @@ std::vector<double> parse_number_list(const std::string& text, std::size_t expec
                          " comma-separated numbers, got '" + text + "'");
     }
     return values;
+}
+
+std::pair<int, int> parse_picture_size(const std::string& text, const std::string& what) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+        h < 16 || w > 8192 || h > 8192) {
+        throw InputError(what + " '" + text + "': expected WxH, each 16 to 8192 pixels (e.g. 1280x720)");
+    }
+    return {w, h};
 }
 
 Pose2 parse_pose2(const std::string& text, const std::string& what) {

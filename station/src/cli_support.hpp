@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nbv/engine/math/pose2.hpp"
@@ -24,6 +25,9 @@ public:
 /// the option in the error message.
 std::vector<double> parse_number_list(const std::string& text, std::size_t expected,
                                       const std::string& what);
+/// "WxH" in pixels, each 16 to 8192 (a picture's size); `what` names the option.
+std::pair<int, int> parse_picture_size(const std::string& text, const std::string& what);
+
 /// "X,Y,YAW" with X, Y in metres and YAW in degrees.
 Pose2 parse_pose2(const std::string& text, const std::string& what);
 

@@ -226,6 +226,9 @@ void validate(const IcpParams& p) {
     for (double v : p.voxel_sizes_m) {
         if (!(v > 0)) throw std::invalid_argument("icp: voxel sizes must be positive");
     }
+    if (p.first_level < 0 || p.first_level >= static_cast<int>(p.voxel_sizes_m.size())) {
+        throw std::invalid_argument("icp: first_level must name one of the voxel sizes");
+    }
     if (!(p.search_radius_factor > 0) || !(p.refine_search_radius_factor > 0) ||
         p.max_iterations_per_level < 1) {
         throw std::invalid_argument("icp: search_radius_factor and iterations must be positive");
@@ -329,7 +332,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         }
         return false;
     };
-    for (std::size_t level = 0; level < params.voxel_sizes_m.size(); ++level) finest_converged = run_level(level);
+    for (std::size_t level = static_cast<std::size_t>(params.first_level); level < params.voxel_sizes_m.size(); ++level) {
+        finest_converged = run_level(level);
+    }
     if (params.keep_guess_in_degenerate_directions) {
         // Coarse levels may have moved the image along directions the finest level does not
         // constrain (a corridor's axis looks constrained in 0.4 m voxels): those parts of the

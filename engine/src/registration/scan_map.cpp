@@ -67,24 +67,12 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
         FreeSpaceViolation free_space;
     };
     // The pyramid without its coarsest level, for a second try (below).
-    RegistrationTarget finer_target;
-    std::vector<SurfelCloud> finer_source;
+    const bool has_finer = params_.icp.voxel_sizes_m.size() > 1;
     IcpParams finer_params = params_.icp;
-    if (params_.icp.voxel_sizes_m.size() > 1) {
-        finer_target.levels.assign(target.levels.begin() + 1, target.levels.end());
-        finer_target.hashes.assign(target.hashes.begin() + 1, target.hashes.end());
-        finer_target.remission_gradients.assign(target.remission_gradients.begin() + 1,
-                                                target.remission_gradients.end());
-        finer_source.assign(source.begin() + 1, source.end());
-        finer_params.voxel_sizes_m.erase(finer_params.voxel_sizes_m.begin());
-        // The hashes were built for the refining levels' search radius.
-        finer_params.search_radius_factor = finer_params.refine_search_radius_factor;
-    }
+    finer_params.first_level = 1;
     // One registration from `start`, judged by the limit and the model's seen-through space.
     const auto attempt = [&](const Eigen::Isometry3d& start, bool finer) {
-        Attempt a{finer ? register_icp(finer_target, finer_source, start, finer_params)
-                        : register_icp(target, source, start, params_.icp),
-                  {}};
+        Attempt a{register_icp(target, source, start, finer ? finer_params : params_.icp), {}};
         IcpResult& r = a.result;
         if (r.converged && limit) {
             const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
@@ -142,12 +130,12 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     // to be closer than that level's voxel, they only add wrong minima: in 0.4 m voxels a
     // door's jambs blur, and through a door the image slides along the wall (Freiburg 52: 0.28
     // m, from a guess 5 cm off). Such a guess starts one level finer.
-    const bool close_guess = params_.start_at_uncertainty_level && limit && !finer_source.empty() &&
+    const bool close_guess = params_.start_at_uncertainty_level && limit && has_finer &&
                              limit->translation_m < params_.icp.voxel_sizes_m.front();
     from_yaws(close_guess);
     // A result the free space refutes is a wrong minimum near the guess: again with the other
     // pyramid, then from guesses shifted across the translation's uncertainty.
-    if (!best && rejected_by_free_space && !finer_source.empty()) from_yaws(!close_guess);
+    if (!best && rejected_by_free_space && has_finer) from_yaws(!close_guess);
     if (!best && rejected_by_free_space && limit && params_.translation_hypothesis_share > 0) {
         const double step = params_.translation_hypothesis_share * limit->translation_m;
         for (int k = 0; k < 8; ++k) {

@@ -23,16 +23,6 @@ struct RenderArguments {
     double cluster_cell_m = default_view_options(true).cluster_cell_m;
 };
 
-cv::Size parse_size(const std::string& text) {
-    int w = 0, h = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-        h < 16 || w > 8192 || h > 8192) {
-        throw InputError("--size '" + text + "': expected WxH, each 16 to 8192 pixels (e.g. 1280x720)");
-    }
-    return {w, h};
-}
-
 Camera parse_camera(const std::string& text) {
     const std::vector<double> n = parse_number_list(text, 9, "--camera (EYE,TARGET,UP: 9 numbers)");
     Camera camera;
@@ -51,7 +41,8 @@ int run_render(const RenderArguments& args) {
     check_output_path(out);
     ViewRequest request;
     request.view = args.view;
-    request.size = parse_size(args.size);
+    const auto [width, height] = parse_picture_size(args.size, "--size");
+    request.size = {width, height};
     request.overlay = args.overlay, request.points = args.points, request.ratings = args.ratings;
     request.cut_height_m = args.cut_height_m, request.cluster_cell_m = args.cluster_cell_m;
     try {

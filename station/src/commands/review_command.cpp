@@ -53,12 +53,7 @@ void print_summary(const std::filesystem::path& file) {
 }
 
 int run_review(const ReviewArguments& args) {
-    int w = 0, h = 0;
-    char x = 0, rest = 0;
-    if (std::sscanf(args.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-        h < 16 || w > 8192 || h > 8192) {
-        throw InputError("--size '" + args.size + "': expected WxH, each 16 to 8192 pixels");
-    }
+    const auto [w, h] = parse_picture_size(args.size, "--size");
     require_session(args.session, "SESSION");
     const std::filesystem::path out = args.out;
     std::error_code ec;

@@ -49,6 +49,9 @@ struct IcpParams {
     /// remission's noise adds on a room pair (0.25 -> 0.09 mm, as PCL GICP), but lets one
     /// corridor slide of the 100 simulated pairs converge and be accepted; 0.04 keeps it failing.
     double finest_remission_residual_weight = 0.04;
+    /// Levels coarser than this are skipped (the guess is known closer than their voxels); the
+    /// first level run uses refine_search_radius_factor when it is not level 0.
+    int first_level = 0;
     int max_iterations_per_level = 40;
     int threads = 0;  ///< 0: all cores; results do not depend on it
     double converged_translation_m = 1e-4;
