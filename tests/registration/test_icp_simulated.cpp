@@ -156,5 +156,27 @@ TEST_F(IcpSimulated, FastRoomScanRingClosesWithOdometryDrift) {
     EXPECT_LT(worst_r, 0.2);
 }
 
+TEST_F(IcpSimulated, AGuessCloserThanTheCoarsestVoxelMayStartOneLevelFiner) {
+    // Room B, two places 0.3 m apart; the guess 6 cm and 1.5 deg off. Started at the 0.2 m level
+    // (first_level 1) the pair registers as well as through the whole pyramid.
+    const Scan target = scan_at({9.0, 4.0, 0.2}, 501), source = scan_at({8.75, 3.85, 0.35}, 502);
+    const Eigen::Isometry3d truth = target.T_world_scanner.inverse() * source.T_world_scanner;
+    Eigen::Isometry3d guess = truth;
+    guess.translation() += Eigen::Vector3d(0.05, -0.03, 0.0);
+    guess.linear() = Eigen::AngleAxisd(deg_to_rad(1.5), Eigen::Vector3d::UnitZ()).toRotationMatrix() * guess.linear();
+    IcpParams finer;
+    finer.first_level = 1;
+    for (const IcpParams& params : {IcpParams{}, finer}) {
+        const IcpResult r = register_icp(target.surfels, source.surfels, guess, params);
+        ASSERT_TRUE(r.converged) << r.failure;
+        const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+        EXPECT_LT(error.translation().norm(), 0.01);
+        EXPECT_LT(rotation_deg(error), 0.2);
+    }
+    IcpParams none;
+    none.first_level = static_cast<int>(none.voxel_sizes_m.size());
+    EXPECT_THROW(register_icp(target.surfels, source.surfels, guess, none), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace nbv
