@@ -30,6 +30,19 @@ TEST(Review, PrintsTheSessionAndWritesItsViews) {
     EXPECT_EQ(again.exit_code, 2);
     EXPECT_NE(again.output.find("not empty"), std::string::npos) << again.output;
     EXPECT_EQ(testing::station("review " + kSession.string() + " --size 320x200 --force --out " + out.string()).exit_code, 0);
+    // Any view, as asked; an unknown one is refused before anything is written.
+    const auto chosen = testing::station("review " + kSession.string() + " --size 320x200 --views scan:2,grid --out " +
+                                         (dir / "chosen").string());
+    ASSERT_EQ(chosen.exit_code, 0) << chosen.output;
+    EXPECT_TRUE(std::filesystem::exists(dir / "chosen" / "scan_2.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "chosen" / "iso.png"));
+    const auto bad = testing::station("review " + kSession.string() + " --views top,side --out " + (dir / "bad").string());
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("--views: view 'side'"), std::string::npos) << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+    const auto beyond = testing::station("review " + kSession.string() + " --views scan:7 --out " + (dir / "beyond").string());
+    EXPECT_EQ(beyond.exit_code, 2);
+    EXPECT_NE(beyond.output.find("the session has 3 images"), std::string::npos) << beyond.output;
 }
 
 TEST(Review, APartialSessionWithoutSummaryOrGridStillShowsItsImages) {

@@ -15,7 +15,7 @@ namespace nbv::station {
 namespace {
 
 struct ReviewArguments {
-    std::string session, out, size = "1280x720";
+    std::string session, out, size = "1280x720", views = "top,iso,grid,ratings";
     bool force = false;
 };
 
@@ -54,6 +54,21 @@ void print_summary(const std::filesystem::path& file) {
 
 int run_review(const ReviewArguments& args) {
     const auto [w, h] = parse_picture_size(args.size, "--size");
+    // The views, checked before anything is written.
+    std::vector<std::string> views;
+    for (std::size_t from = 0; from <= args.views.size();) {
+        const std::size_t comma = std::min(args.views.find(',', from), args.views.size());
+        const std::string name = args.views.substr(from, comma - from);
+        if (name != "ratings") {
+            try {
+                scan_view_index(name);
+            } catch (const std::invalid_argument& e) {
+                throw InputError(std::string("--views: ") + e.what() + " (or ratings)");
+            }
+        }
+        views.push_back(name);
+        from = comma + 1;
+    }
     require_session(args.session, "SESSION");
     const std::filesystem::path out = args.out;
     std::error_code ec;
@@ -85,25 +100,28 @@ int run_review(const ReviewArguments& args) {
     } catch (const RenderError& e) {
         throw InputError(e.what());
     }
-    struct Picture {
-        const char* file;
-        const char* view;
-        bool ratings;
-    };
-    for (const Picture& p : {Picture{"top.png", "top", false}, Picture{"iso.png", "iso", false},
-                             Picture{"grid.png", "grid", false}, Picture{"ratings.png", "top", true}}) {
+    for (const std::string& name : views) {
+        // "ratings" is the top view with the rating heat map and the next view.
         ViewRequest request;
-        request.view = p.view, request.size = {w, h}, request.ratings = p.ratings;
-        const RenderedView v = render_session_view(session, request, renderer.get());
-        if (p.ratings) std::printf("next view: %s\n", v.next_view.c_str());
-        std::vector<unsigned char> png;
-        if (!cv::imencode(".png", v.picture, png)) throw InputError("cannot encode " + std::string(p.file));
+        request.view = name == "ratings" ? "top" : name, request.size = {w, h}, request.ratings = name == "ratings";
+        RenderedView v;
         try {
-            drivers::write_file_atomically(out / p.file, std::string(png.begin(), png.end()));
+            v = render_session_view(session, request, renderer.get());
+        } catch (const std::invalid_argument& e) {
+            throw InputError(std::string("--views: ") + e.what());
+        }
+        if (request.ratings) std::printf("next view: %s\n", v.next_view.c_str());
+        std::string file = name;
+        for (char& c : file) if (c == ':') c = '_';
+        file += ".png";
+        std::vector<unsigned char> png;
+        if (!cv::imencode(".png", v.picture, png)) throw InputError("cannot encode " + file);
+        try {
+            drivers::write_file_atomically(out / file, std::string(png.begin(), png.end()));
         } catch (const drivers::FileError& e) {
             throw InputError(e.what());
         }
-        std::printf("wrote %s\n", (out / p.file).string().c_str());
+        std::printf("wrote %s\n", (out / file).string().c_str());
     }
     return kExitOk;
 }
@@ -117,6 +135,9 @@ void register_review_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("session", args->session, "Session folder")->required();
     cmd->add_option("--out", args->out, "Folder for the pictures (created; must be empty unless --force)")->required();
     cmd->add_option("--size", args->size, "Picture size WxH (default 1280x720)");
+    cmd->add_option("--views", args->views,
+                    "Comma-separated views to write, each as NAME.png: top, iso, grid, scan:N (as scan_N.png), "
+                    "ratings (top with the rating heat map and the next view); default top,iso,grid,ratings");
     cmd->add_flag("--force", args->force, "Replace the pictures in a folder that is not empty");
     cmd->callback([&run, args] { run = [args] { return run_review(*args); }; });
 }
