@@ -270,6 +270,13 @@ TEST(RenderCli, WritesAPictureAndRefusesBadInput) {
         EXPECT_NE(run.output.find(c.message), std::string::npos) << c.args << "\n" << run.output;
     }
     EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+    // Without EGL (GLVND told of no vendor library): the message says what is missing and how
+    // to get it, exit 2, nothing written.
+    const auto no_egl = testing::station("render " + session + " --view top --out " + (dir / "x.png").string(),
+                                         true, "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json");
+    EXPECT_EQ(no_egl.exit_code, 2) << no_egl.output;
+    EXPECT_NE(no_egl.output.find("apt-get install libegl-mesa0 libgl1-mesa-dri"), std::string::npos) << no_egl.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
 }  // namespace

@@ -13,9 +13,10 @@ struct CliRun {
     std::string output;  ///< stdout and stderr
 };
 
-inline CliRun station(const std::string& args, bool with_stderr = true) {
-    const std::string command =
-        std::string(NBV_STATION_EXE) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+/// Runs `station ARGS`; `environment` (e.g. "NAME=value") is set for that run only.
+inline CliRun station(const std::string& args, bool with_stderr = true, const std::string& environment = "") {
+    const std::string command = (environment.empty() ? "" : "env " + environment + " ") + std::string(NBV_STATION_EXE) +
+                                " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
     CliRun run;
     FILE* pipe = ::popen(command.c_str(), "r");
     std::array<char, 4096> buffer{};
