@@ -30,6 +30,7 @@ add_library(nbv_station_cli STATIC
   src/commands/render_command.cpp
   src/commands/export_command.cpp
   src/commands/review_command.cpp
+  src/commands/command_files.cpp
   src/exploration_summary.cpp
   src/session_dir.cpp
   src/registration_options.cpp

@@ -6,12 +6,12 @@
 #include <memory>
 
 #include "cli_support.hpp"
+#include "commands/command_files.hpp"
 #include "commands/session_commands.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "render/mesh_export.hpp"
 #include "render/session_scene.hpp"
-#include "session_dir.hpp"
 
 namespace nbv::station {
 namespace {
@@ -30,13 +30,7 @@ int run_export(const ExportArguments& args) {
     if (out.extension() != extension) {
         throw InputError("--out '" + args.out + "': the " + args.format + " format needs a " + extension + " file");
     }
-    require_session(args.session, "session");
-    SessionContents session;
-    try {
-        session = load_session_contents(args.session);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
+    const SessionContents session = open_session(args.session, "session");
     std::string what;
     if (points) {
         const ScanMesh model = drivers::session_model_points(session.images);

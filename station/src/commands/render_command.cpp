@@ -5,12 +5,10 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
 #include "cli_support.hpp"
-#include "nbv/drivers/io/scan_files.hpp"
+#include "commands/command_files.hpp"
 #include "render/session_views.hpp"
-#include "session_dir.hpp"
 
 namespace nbv::station {
 namespace {
@@ -60,13 +58,7 @@ int run_render(const RenderArguments& args) {
         request.pan_right_m = p[0], request.pan_up_m = p[1];
     }
     request.zoom = args.zoom;
-    require_session(args.session, "SESSION");
-    SessionContents session;
-    try {
-        session = load_session_contents(args.session);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
+    const SessionContents session = open_session(args.session, "SESSION");
     RenderedView view;
     try {
         view = render_session_view(session, request);
@@ -79,13 +71,7 @@ int run_render(const RenderArguments& args) {
     const cv::Mat& picture = view.picture;
     const std::string how = view.description;
     const cv::Size size = request.size;
-    std::vector<unsigned char> png;
-    if (!cv::imencode(".png", picture, png)) throw InputError(out.string() + ": cannot encode the picture");
-    try {
-        drivers::write_file_atomically(out, std::string(png.begin(), png.end()));
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
+    write_png(out, picture);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     std::printf("wrote %s: %s view, %dx%d, %zu images (%s), %.2f s\n", out.string().c_str(), args.view.c_str(),
                 size.width, size.height, session.images.size(), how.c_str(), seconds);

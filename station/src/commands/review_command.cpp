@@ -4,12 +4,10 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "cli_support.hpp"
-#include "nbv/drivers/io/scan_files.hpp"
+#include "commands/command_files.hpp"
 #include "render/session_views.hpp"
-#include "session_dir.hpp"
 
 namespace nbv::station {
 namespace {
@@ -69,7 +67,7 @@ int run_review(const ReviewArguments& args) {
         views.push_back(name);
         from = comma + 1;
     }
-    require_session(args.session, "SESSION");
+    const SessionContents session = open_session(args.session, "SESSION");
     const std::filesystem::path out = args.out;
     std::error_code ec;
     if (std::filesystem::exists(out)) {
@@ -80,12 +78,6 @@ int run_review(const ReviewArguments& args) {
     } else {
         check_output_path(out);
         if (!std::filesystem::create_directory(out, ec)) throw InputError("--out '" + args.out + "': cannot create it (" + ec.message() + ")");
-    }
-    SessionContents session;
-    try {
-        session = load_session_contents(args.session);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
     }
     int registered = 0;
     for (const auto& image : session.images) registered += image.pose.registered;
@@ -114,13 +106,7 @@ int run_review(const ReviewArguments& args) {
         std::string file = name;
         for (char& c : file) if (c == ':') c = '_';
         file += ".png";
-        std::vector<unsigned char> png;
-        if (!cv::imencode(".png", v.picture, png)) throw InputError("cannot encode " + file);
-        try {
-            drivers::write_file_atomically(out / file, std::string(png.begin(), png.end()));
-        } catch (const drivers::FileError& e) {
-            throw InputError(e.what());
-        }
+        write_png(out / file, v.picture);
         std::printf("wrote %s\n", (out / file).string().c_str());
     }
     return kExitOk;

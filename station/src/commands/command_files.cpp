@@ -1,0 +1,31 @@
+#include "commands/command_files.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+#include "session_dir.hpp"
+
+namespace nbv::station {
+
+SessionContents open_session(const std::string& dir, const std::string& what) {
+    require_session(dir, what);
+    try {
+        return load_session_contents(dir);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+void write_png(const std::filesystem::path& path, const cv::Mat& picture) {
+    std::vector<unsigned char> png;
+    if (!cv::imencode(".png", picture, png)) throw InputError(path.string() + ": cannot encode the picture");
+    try {
+        drivers::write_file_atomically(path, std::string(png.begin(), png.end()));
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+}  // namespace nbv::station
