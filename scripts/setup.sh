@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One-command set-up on Debian 12: installs the missing Debian packages, builds in Release, then
-#   scripts/setup.sh run    explores the built-in building (out/session) and evaluates the model
+#   scripts/setup.sh run    a supervised exploration of the built-in building on the web station
+#                           (prints the address and the operator token; out/session), evaluated
 #   scripts/setup.sh test   runs the whole test suite with CTest (also installs node and the
 #                           glTF validator for it: tests/js, from npm)
 # Idempotent: packages already installed are not touched, an existing build is reused.
@@ -31,7 +32,22 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-# Node (Debian's, unless one is installed) for the JavaScript test tools in tests/js.
+# Chromium for the web station's browser test, and node (Debian's, unless one is installed) for
+# the JavaScript test tools in tests/js.
+if [ "$mode" = test ]; then
+  browser=()
+  for p in chromium chromium-driver; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || browser+=("$p")
+  done
+  if ((${#browser[@]})); then
+    echo "installing: ${browser[*]}"
+    sudo_cmd=()
+    [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+    export DEBIAN_FRONTEND=noninteractive
+    "${sudo_cmd[@]}" apt-get update -q
+    "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${browser[@]}"
+  fi
+fi
 if [ "$mode" = test ] && ! command -v npm >/dev/null 2>&1; then
   echo "installing: nodejs npm"
   sudo_cmd=()
@@ -40,7 +56,7 @@ if [ "$mode" = test ] && ! command -v npm >/dev/null 2>&1; then
   "${sudo_cmd[@]}" apt-get update -q
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends nodejs npm
 fi
-if [ "$mode" = test ] && [ ! -d tests/js/node_modules ]; then
+if [ "$mode" = test ] && [ ! -d tests/js/node_modules/playwright-core ]; then
   (cd tests/js && npm ci --no-audit --no-fund)
 fi
 
@@ -50,9 +66,14 @@ cmake --build build -j"$jobs"
 
 if [ "$mode" = run ]; then
   mkdir -p out
-  # The main job: explore the built-in building to Finished, then measure the model against it.
-  ./build/station/station explore --force --out out/session
-  ./build/station/station evaluate out/session
+  # The main job: a supervised exploration of the built-in building. The web station prints its
+  # address and the operator token; open the page, approve or override each move. When the
+  # mission ends (Finished, or the operator's stop) the session is written and measured against
+  # the building. NBV_WEB=HOST:PORT serves elsewhere (default 127.0.0.1:8080).
+  status=0
+  ./build/station/station explore --force --out out/session --web "${NBV_WEB:-127.0.0.1:8080}" --exit-when-done || status=$?
+  if [ -f out/session/summary.json ]; then ./build/station/station evaluate out/session; fi
+  exit "$status"
 else
   ctest --test-dir build --output-on-failure -j"$jobs"
 fi

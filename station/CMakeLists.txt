@@ -19,6 +19,23 @@ target_include_directories(nbv_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_render PUBLIC nbv::drivers ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE OpenGL::EGL OpenGL::OpenGL assimp::assimp)
 
+# The web station: supervised exploration and review served over HTTP (cpp-httplib from Debian
+# has no CMake config; its pkg-config defines change the library's layout, so link through it).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(Threads REQUIRED)
+add_library(nbv_web STATIC
+  src/web/station_backend.cpp
+  src/web/operator_loop.cpp
+  src/web/review_backend.cpp
+  src/web/live_views.cpp
+  src/web/web_server.cpp
+  src/exploration_summary.cpp
+)
+target_include_directories(nbv_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(nbv_web PUBLIC nbv_render nbv::drivers spdlog::spdlog nlohmann_json::nlohmann_json
+  PkgConfig::HTTPLIB Threads::Threads)
+
 add_library(nbv_station_cli STATIC
   src/cli_support.cpp
   src/world_options.cpp
@@ -31,14 +48,14 @@ add_library(nbv_station_cli STATIC
   src/commands/export_command.cpp
   src/commands/review_command.cpp
   src/commands/command_files.cpp
-  src/exploration_summary.cpp
   src/session_dir.cpp
+  src/signal_watch.cpp
   src/registration_options.cpp
 )
 target_include_directories(nbv_station_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(nbv_station_cli PUBLIC
   NBV_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-target_link_libraries(nbv_station_cli PUBLIC nbv::drivers nbv_render CLI11::CLI11 spdlog::spdlog
+target_link_libraries(nbv_station_cli PUBLIC nbv::drivers nbv_render nbv_web CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json)
 
 add_executable(station src/main.cpp)

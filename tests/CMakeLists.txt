@@ -82,6 +82,29 @@ target_compile_definitions(render_tests PRIVATE
   NBV_JS_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/js")
 add_dependencies(render_tests station)
 
+# The web station: its HTTP API on a loopback port against a live exploration of a small world,
+# and (with node and chromium) the page end to end in headless Chromium.
+nbv_test(web_tests web/test_web_api.cpp)
+target_include_directories(web_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/web)
+target_link_libraries(web_tests PRIVATE nbv_web nbv::engine)
+target_compile_definitions(web_tests PRIVATE
+  NBV_TEST_SESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/sessions/room_a")
+
+# The page end to end in Debian's headless Chromium through playwright-core (tests/js; installed
+# by scripts/setup.sh test): stream, grid, an override by clicking, a door approval, the log.
+find_program(NBV_NODE node)
+find_program(NBV_CHROMIUM chromium)
+if(NBV_NODE AND NBV_CHROMIUM AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/js/node_modules/playwright-core")
+  add_test(NAME WebStation.EndToEndInChromium
+    COMMAND ${NBV_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/js/e2e_station.js $<TARGET_FILE:station>
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/worlds/two_rooms.obj ${CMAKE_CURRENT_BINARY_DIR}/test-output/e2e)
+  set_tests_properties(WebStation.EndToEndInChromium PROPERTIES TIMEOUT 600
+    ENVIRONMENT "CHROMIUM=${NBV_CHROMIUM}")
+else()
+  message(WARNING "the browser test of the web station is left out: it needs node, chromium and "
+                  "tests/js/node_modules (scripts/setup.sh test installs them)")
+endif()
+
 if(NBV_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

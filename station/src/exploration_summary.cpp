@@ -41,7 +41,7 @@ json exploration_summary(const Mission& mission, const RunFacts& facts) {
     json doors = json::array();
     for (const Door& d : planner.doors().doors()) {
         doors.push_back({{"position", xy(d.center)}, {"orientation_deg", rad_to_deg(d.crossing_yaw_rad)},
-                         {"width_m", d.width_m}, {"used", d.used}});
+                         {"width_m", d.width_m}, {"used", d.used}, {"refused", d.refused}});
     }
     json blacklist = json::array();
     for (const Blacklisted& b : planner.blacklist()) {

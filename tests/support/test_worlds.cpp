@@ -24,6 +24,15 @@ drivers::WorldMesh box_room(float x, float y, float h) {
     return m;
 }
 
+drivers::WorldMesh two_rooms_with_door() {
+    drivers::WorldMesh m = box_room(10.1f, 4.0f, 2.6f);
+    const std::uint32_t wall = 4;
+    m.add_box({5.0f, 0.0f, 0.0f}, {5.1f, 1.55f, 2.6f}, wall, 1.0f);
+    m.add_box({5.0f, 2.45f, 0.0f}, {5.1f, 4.0f, 2.6f}, wall, 1.0f);
+    m.add_box({5.0f, 1.55f, 2.0f}, {5.1f, 2.45f, 2.6f}, wall, 1.0f);
+    return m;
+}
+
 drivers::WorldMesh repeated_corridor(float length, float period, std::uint64_t seed) {
     drivers::WorldMesh m;
     m.materials = {{"floor_remission0.4", {0.4f, 0.4f, 0.4f}, {}, 0.4f},

@@ -19,6 +19,9 @@ drivers::WorldMesh box_room(float size_x = 6.0f, float size_y = 5.0f, float heig
 drivers::WorldMesh repeated_corridor(float length_m = 30.0f, float pillar_period_m = 1.0f,
                                      std::uint64_t seed = 7);
 
+/// Two box rooms side by side, [0, 5] and [5.1, 10.1] x [0, 4] x [0, 2.6], joined by a door
+/// 0.9 m wide and 2.0 m high in the 0.1 m wall between them (centred at y = 2).
+drivers::WorldMesh two_rooms_with_door();
 /// A fresh, empty folder under the system's temp folder.
 std::filesystem::path temp_dir(const std::string& name);
 

@@ -255,6 +255,19 @@ std::optional<Proposal> Mission::override_view(const Pose2& goal, std::string& w
         why = "the goal is outside the grid";
         return std::nullopt;
     }
+    const GridCell& c = grid.at(cell->x(), cell->y());
+    if (!c.is_explored()) {
+        why = "the goal lies in unexplored space";
+        return std::nullopt;
+    }
+    if (c.is_wall || !c.is_ground) {
+        why = c.is_wall ? "the goal lies on a wall" : "the goal lies on an obstacle, not on ground";
+        return std::nullopt;
+    }
+    if (c.is_blocked) {
+        why = "the goal is too near an obstacle for the robot's footprint";
+        return std::nullopt;
+    }
     const PathPlanner planner(grid);
     const GridPath path = planner.plan(*start, *cell);
     if (!path.found) {
@@ -274,14 +287,30 @@ std::optional<Proposal> Mission::override_view(const Pose2& goal, std::string& w
     return p;
 }
 
+bool Mission::refuse_door(int door, std::string& why) {
+    if (!planner_.refuse_door(door)) {
+        why = "there is no door " + std::to_string(door) + " (" + std::to_string(planner_.doors().doors().size()) +
+              " known)";
+        return false;
+    }
+    log("operator", "door " + std::to_string(door) + " refused: it will not be crossed");
+    return true;
+}
+
+std::string Mission::limit_reached() const {
+    if (static_cast<int>(map_.size()) >= params_.max_scans) {
+        return "the image limit (" + std::to_string(params_.max_scans) + ") is reached";
+    }
+    if (executed_ >= params_.max_proposals) {
+        return "the proposal limit (" + std::to_string(params_.max_proposals) + ") is reached";
+    }
+    return {};
+}
+
 void Mission::run(const std::function<void(const Proposal&, const Outcome&)>& on_step) {
     while (!finished_) {
-        if (static_cast<int>(map_.size()) >= params_.max_scans) {
-            stop("the image limit (" + std::to_string(params_.max_scans) + ") is reached");
-            break;
-        }
-        if (executed_ >= params_.max_proposals) {
-            stop("the proposal limit (" + std::to_string(params_.max_proposals) + ") is reached");
+        if (const std::string limit = limit_reached(); !limit.empty()) {
+            stop(limit);
             break;
         }
         const Proposal p = propose();

@@ -169,7 +169,7 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
     std::string last_problem;
     for (std::size_t d = 0; d < doors_.doors().size(); ++d) {
         const Door& door = doors_.doors()[d];
-        if (door.used || door_failures_[d] >= params_.max_failures) continue;
+        if (door.used || door.refused || door_failures_[d] >= params_.max_failures) continue;
         ++unused;
         // Centre the crossing line on the door's free band: across the door, at a few depths
         // through it, the middle of the run of free cells around the point of most clearance

@@ -24,6 +24,12 @@ bool ExplorationPlanner::blacklisted(const Eigen::Vector2d& xy) const {
     return false;
 }
 
+bool ExplorationPlanner::refuse_door(int index) {
+    if (index < 0 || index >= static_cast<int>(doors_.doors().size())) return false;
+    doors_.mark_refused(static_cast<std::size_t>(index));
+    return true;
+}
+
 void ExplorationPlanner::note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure) {
     for (auto& [where, tries] : failures_) {
         if ((where - xy).norm() < blacklist_radius_m_) {

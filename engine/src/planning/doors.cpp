@@ -104,10 +104,11 @@ int DoorSet::merge(const std::vector<Door>& found) {
             continue;
         }
         // The grid has grown since: a door first seen from afar (part of a wall not yet seen
-        // low, which reads as more door) takes the newer geometry. It stays used if it was.
-        const bool used = known->used;
+        // low, which reads as more door) takes the newer geometry. It stays used or refused if it was.
+        const bool used = known->used, refused = known->refused;
         *known = d;
         known->used = used;
+        known->refused = refused;
     }
     return added;
 }
@@ -116,7 +117,7 @@ int DoorSet::nearest_unused(const Eigen::Vector2d& from) const {
     int best = -1;
     double best_d = 0;
     for (std::size_t i = 0; i < doors_.size(); ++i) {
-        if (doors_[i].used) continue;
+        if (doors_[i].used || doors_[i].refused) continue;
         const double d = (doors_[i].center - from).norm();
         if (best < 0 || d < best_d) best = static_cast<int>(i), best_d = d;
     }

@@ -16,6 +16,9 @@
 #include "nbv/engine/exploration/frontier_planner.hpp"
 #include "nbv/engine/exploration/nbv_planner.hpp"
 #include "session_dir.hpp"
+#include "signal_watch.hpp"
+#include "web/operator_loop.hpp"
+#include "web/web_server.hpp"
 #include "world_options.hpp"
 
 namespace nbv::station {
@@ -31,6 +34,9 @@ struct ExploreArguments {
     std::string loop_closing = "slerp";
     std::string out;
     bool force = false;
+    std::string web;            ///< HOST:PORT: supervised through the web station
+    bool auto_approve = false;  ///< with --web: the station approves every proposal itself
+    bool exit_when_done = false;
 };
 
 /// Where the robot starts when --start is not given: room A of the built-in building, else the
@@ -52,8 +58,51 @@ Pose2 default_start(const WorldArguments& world, const drivers::WorldMesh& mesh,
 
 std::string ply_name(const std::string& image) { return image + ".ply"; }
 
+/// The web station around a mission: the operator loop, its pictures and the HTTP server, with
+/// Ctrl-C ending the mission cleanly (the session is written) instead of the program.
+struct WebStation {
+    WebStation(Mission& mission, const ExploreArguments& args, SignalWatch& signals)
+        : signals(signals),
+          loop(mission, OperatorLoopOptions{args.auto_approve}),
+          views(loop),
+          server(loop, views, options(args.web)) {
+        signals.on_signal([this] { loop.shut_down(); });
+        std::printf("web station: %s\ntoken: %s\nto command, open %s#token=%s\n%s\n", server.url().c_str(),
+                    server.token().c_str(), server.url().c_str(), server.token().c_str(),
+                    args.auto_approve ? "every proposal is approved by the station (--auto)"
+                                      : "before each move the robot waits for the operator's approval");
+        std::fflush(stdout);
+    }
+    ~WebStation() {
+        signals.on_signal({});
+        server.stop();
+        views.stop();
+    }
+    static WebServerOptions options(const std::string& address) {
+        WebServerOptions o;
+        try {
+            parse_web_address(address, o);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(std::string("--web ") + e.what());
+        }
+        o.static_dir = assets_dir() / "web";
+        return o;
+    }
+    SignalWatch& signals;
+    OperatorLoop loop;
+    LiveViews views;
+    WebServer server;
+};
+
 int run_explore(const ExploreArguments& args) {
     const auto begin = std::chrono::steady_clock::now();
+    // Supervised: Ctrl-C ends the mission and the session is written. Taken before any thread
+    // starts (the world's ray tracer makes some), so that none of them dies of it.
+    std::unique_ptr<SignalWatch> signals;
+    if (!args.web.empty()) {
+        WebStation::options(args.web);  // a malformed address fails here, before anything is made
+        signals = std::make_unique<SignalWatch>();
+    }
     const std::filesystem::path out = args.out;
     const std::filesystem::path partial = begin_session(out, args.force);
     const drivers::WorldMesh world = load_world_from(args.world);
@@ -84,23 +133,38 @@ int run_explore(const ExploreArguments& args) {
     params.grid.floor_z_m = world.floor_z();  // the map frame is the world's: the start pose's
     params.loop_closing = args.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
     Mission mission(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
+    std::function<void(const TakenImage&)> web_images;  // the web station's copy, when there is one
     // The simulator's truth, kept beside the session for evaluation tools only.
     nlohmann::json truth = nlohmann::json::array();
     mission.on_image([&](const TakenImage& image) {
         drivers::write_scan(partial / "images" / ply_name(image.name), image.scan->mesh, Eigen::Isometry3d::Identity());
         const Pose2 t = sim->true_pose();
         truth.push_back({{"name", image.name}, {"x", t.x_m}, {"y", t.y_m}, {"yaw_deg", rad_to_deg(t.yaw_rad)}});
+        if (web_images) web_images(image);
     });
-    spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, at most {} images",
-                 planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed, args.max_scans);
-    mission.run([&](const Proposal& p, const Outcome& o) {
+    spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, at most {} images{}",
+                 planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed, args.max_scans,
+                 args.web.empty() ? "" : args.auto_approve ? ", watched on the web" : ", supervised on the web");
+    const auto on_step = [&](const Proposal& p, const Outcome& o) {
         const Pose2 at = mission.pose();
         spdlog::info("[{:2d} images, {:5.1f} min, {:5.1f} m] {}: {}{}", mission.map().size(),
                      mission.mission_time_s() / 60.0, mission.path_length_m(), to_string(p.mode), p.reason,
                      o.completed ? "" : " -- FAILED: " + o.failure);
         spdlog::debug("  now at ({:.2f}, {:.2f}, {:.0f} deg)", at.x_m, at.y_m, rad_to_deg(at.yaw_rad));
-    });
-
+    };
+    std::unique_ptr<WebStation> web;
+    if (args.web.empty()) {
+        mission.run(on_step);
+    } else {
+        try {
+            web = std::make_unique<WebStation>(mission, args, *signals);
+        } catch (const std::runtime_error& e) {
+            std::filesystem::remove_all(partial);
+            throw InputError(std::string("--web: ") + e.what());
+        }
+        web_images = [&](const TakenImage& image) { web->loop.add_image(image); };
+        web->loop.run(on_step);
+    }
     std::vector<drivers::SessionPose> poses;
     for (std::size_t i = 0; i < mission.map().size(); ++i) {
         const MappedScan& s = mission.map().scan(static_cast<int>(i));
@@ -127,6 +191,12 @@ int run_explore(const ExploreArguments& args) {
                 summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),
                 mission.path_length_m(), mission.mission_time_s() / 60.0, facts.compute_time_s,
                 mission.end_reason().c_str(), out.string().c_str());
+    std::fflush(stdout);
+    if (web && !args.exit_when_done && !signals->fired()) {
+        std::printf("the web station goes on showing the session at %s until Ctrl-C\n", web->server.url().c_str());
+        std::fflush(stdout);
+        signals->wait();
+    }
     return summary["finished"].get<bool>() ? kExitOk : kExitFailure;
 }
 
@@ -156,6 +226,13 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
         ->check(CLI::IsMember({"slerp", "pose-graph"}));
     cmd->add_option("--out", args->out, "The session folder to write (created; see --force)")->required();
     cmd->add_flag("--force", args->force, "Replace an existing session in --out (never a folder that holds anything else)");
+    cmd->add_option("--web", args->web,
+                    "Serve the web station on HOST:PORT (e.g. 127.0.0.1:8080; port 0 picks a free one) and "
+                    "wait for the operator's approval before each move; prints the address and the operator "
+                    "token (a line 'token: TOKEN')");
+    cmd->add_flag("--auto", args->auto_approve, "With --web: approve every proposal without waiting (watch only)");
+    cmd->add_flag("--exit-when-done", args->exit_when_done,
+                  "With --web: exit once the session is written instead of serving it until Ctrl-C");
     cmd->callback([&run, args] { run = [args] { return run_explore(*args); }; });
 }
 

@@ -8,6 +8,11 @@
 #include "cli_support.hpp"
 #include "commands/command_files.hpp"
 #include "render/session_views.hpp"
+#include "session_dir.hpp"
+#include "signal_watch.hpp"
+#include "web/live_views.hpp"
+#include "web/review_backend.hpp"
+#include "web/web_server.hpp"
 
 namespace nbv::station {
 namespace {
@@ -15,6 +20,7 @@ namespace {
 struct ReviewArguments {
     std::string session, out, size = "1280x720", views = "top,iso,grid,ratings";
     bool force = false;
+    std::string web;  ///< HOST:PORT: serve the session on the web station instead
 };
 
 // What summary.json says (a partial session has none).
@@ -50,7 +56,43 @@ void print_summary(const std::filesystem::path& file) {
     }
 }
 
+// The session on the web station until Ctrl-C.
+int serve_review(const ReviewArguments& args) {
+    WebServerOptions options;
+    try {
+        parse_web_address(args.web, options);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--web ") + e.what());
+    }
+    options.static_dir = assets_dir() / "web";
+    SignalWatch signals;
+    require_session(args.session, "SESSION");
+    std::unique_ptr<ReviewBackend> backend;
+    try {
+        backend = std::make_unique<ReviewBackend>(args.session);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    LiveViews views(*backend);
+    std::unique_ptr<WebServer> server;
+    try {
+        server = std::make_unique<WebServer>(*backend, views, options);
+    } catch (const std::runtime_error& e) {
+        throw InputError(std::string("--web: ") + e.what());
+    }
+    std::printf("reviewing %s (%zu images) on the web station: %s\ntoken: %s\nuntil Ctrl-C\n", args.session.c_str(),
+                backend->snapshot()->images.size(), server->url().c_str(), server->token().c_str());
+    std::fflush(stdout);
+    signals.on_signal([&] { backend->shut_down(); });
+    signals.wait();
+    server->stop();
+    views.stop();
+    return kExitOk;
+}
+
 int run_review(const ReviewArguments& args) {
+    if (!args.web.empty()) return serve_review(args);
+    if (args.out.empty()) throw InputError("--out is required (or --web HOST:PORT to serve the session)");
     const auto [w, h] = parse_picture_size(args.size, "--size");
     // The views, checked before anything is written.
     std::vector<std::string> views;
@@ -119,7 +161,10 @@ void register_review_command(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd = app.add_subcommand(
         "review", "Review a finished or partial session: what it holds, and its views (top, iso, grid, ratings) as PNGs");
     cmd->add_option("session", args->session, "Session folder")->required();
-    cmd->add_option("--out", args->out, "Folder for the pictures (created; must be empty unless --force)")->required();
+    cmd->add_option("--out", args->out, "Folder for the pictures (created; must be empty unless --force)");
+    cmd->add_option("--web", args->web,
+                    "Serve the session on the web station at HOST:PORT (e.g. 127.0.0.1:8080) until Ctrl-C, "
+                    "instead of writing pictures");
     cmd->add_option("--size", args->size, "Picture size WxH (default 1280x720)");
     cmd->add_option("--views", args->views,
                     "Comma-separated views to write, each as NAME.png: top, iso, grid, scan:N (as scan_N.png), "

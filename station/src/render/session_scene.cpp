@@ -40,6 +40,7 @@ void read_summary(const std::filesystem::path& file, SessionContents& s) {
             door.crossing_yaw_rad = d.at("orientation_deg").get<double>() * M_PI / 180.0;
             door.width_m = d.at("width_m").get<double>();
             door.used = d.at("used").get<bool>();
+            door.refused = d.value("refused", false);
             s.doors.push_back(door);
         }
     } catch (const std::exception& e) {

@@ -18,6 +18,7 @@ struct SessionDoor {
     double crossing_yaw_rad = 0.0;
     double width_m = 0.0;
     bool used = false;
+    bool refused = false;  ///< the operator refused to cross it
 };
 
 /// The grid's attribute image (north up) and where it lies: the map position of its lower-left

@@ -45,6 +45,9 @@ public:
     const std::vector<Space>& spaces() const { return spaces_; }
     const DoorSet& doors() const { return doors_; }
     const std::vector<Blacklisted>& blacklist() const { return blacklist_; }
+    /// An operator's refusal of door `index`: it is not proposed again (and does not keep the
+    /// exploration from Finished). False when there is no such door.
+    bool refuse_door(int index);
 
 protected:
     ExplorationPlanner(ExplorationMode first_mode, int max_failures, double blacklist_radius_m)

@@ -82,6 +82,9 @@ public:
     /// A view the operator asks for instead: a path from the robot to (x, y) and one image at
     /// yaw; nullopt with `why` when the cell is not free ground or cannot be reached.
     std::optional<Proposal> override_view(const Pose2& goal, std::string& why) const;
+    /// The operator refuses to cross door `door` (the planner's index): logged, never proposed
+    /// again. False with `why` for a door the planner does not know.
+    bool refuse_door(int door, std::string& why);
     /// Proposes and executes until Finished or a limit; `on_step` sees each outcome.
     void run(const std::function<void(const Proposal&, const Outcome&)>& on_step = {});
 
@@ -94,6 +97,10 @@ public:
     const ScanMap& map() const { return map_; }
     const AttributedGrid& grid() const { return grid_.grid(); }
     const ExplorationPlanner& planner() const { return planner_; }
+    int max_scans() const { return params_.max_scans; }
+    int max_proposals() const { return params_.max_proposals; }
+    /// Why the mission cannot go on ("" while it can): an end, or a limit reached.
+    std::string limit_reached() const;
     const RobotDescription& robot() const { return robot_; }
     Pose2 pose() const;  ///< the robot's estimated pose now
     const std::vector<LogEntry>& log() const { return log_; }

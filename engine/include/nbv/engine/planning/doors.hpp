@@ -23,6 +23,9 @@ struct Door {
     double crossing_yaw_rad = 0.0;  ///< direction through the door (either way)
     double width_m = 0.0;
     bool used = false;
+    /// The operator refused to cross it: never proposed again, and it does not keep the
+    /// exploration from Finished.
+    bool refused = false;
 };
 
 /// The doors the grid shows now (indirect attributes must be up to date).
@@ -32,11 +35,12 @@ class DoorSet {
 public:
     /// Adds the doors not already known (a known door lies within one door width); returns how
     /// many were new. Known doors take the found geometry (the grid has grown) and keep their
-    /// used flag.
+    /// used and refused flags.
     int merge(const std::vector<Door>& found);
     void mark_used(std::size_t index) { doors_.at(index).used = true; }
+    void mark_refused(std::size_t index) { doors_.at(index).refused = true; }
     const std::vector<Door>& doors() const { return doors_; }
-    /// The index of the nearest unused door to `from`, or -1.
+    /// The index of the nearest unused door to `from` (refused ones left out), or -1.
     int nearest_unused(const Eigen::Vector2d& from) const;
 
 private:

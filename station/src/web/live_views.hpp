@@ -1,0 +1,84 @@
+#pragma once
+// The pictures the web station serves, made once and shared by every viewer: the 3D view of the
+// model (rendered with EGL on one thread that owns the GL context, JPEG-encoded, cached per
+// camera and snapshot, so that ten viewers of one view cost one rendering per change), the
+// attributed grid and the rating heat map as PNGs (cached per snapshot). Nothing is rendered
+// while nobody watches.
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "web/station_backend.hpp"
+
+namespace nbv::station {
+
+/// A 3D view as the page asks for it: the iso view of the model, orbited about its target
+/// (degrees), zoomed (a factor on the distance), at a size in pixels.
+struct LiveCamera {
+    int yaw_deg = 0;
+    int pitch_deg = 0;
+    int zoom_percent = 100;
+    int width_px = 960;
+    int height_px = 540;
+    auto operator<=>(const LiveCamera&) const = default;
+};
+
+struct LiveFrame {
+    std::uint64_t version = 0;  ///< the snapshot it shows
+    std::string jpeg;           ///< empty when it could not be rendered (see error)
+    std::string error;
+};
+
+struct LiveViewOptions {
+    double cluster_cell_m = 0.04;  ///< each image's triangles merged in cubes of this side
+    double cut_height_m = 1.9;     ///< walls cut at this height above the floor (0: none)
+    int jpeg_quality = 80;
+    /// A view nobody asked for in this long is no longer rendered.
+    std::chrono::milliseconds forget_after{5000};
+};
+
+class LiveViews {
+public:
+    LiveViews(const StationBackend& backend, LiveViewOptions options = {});
+    ~LiveViews();
+    LiveViews(const LiveViews&) = delete;
+    LiveViews& operator=(const LiveViews&) = delete;
+
+    /// The view's latest frame; when it still shows snapshot `have`, waits up to `timeout` for a
+    /// newer one (and then returns what there is, maybe null before the first rendering).
+    std::shared_ptr<const LiveFrame> frame(const LiveCamera& camera, std::uint64_t have,
+                                           std::chrono::milliseconds timeout);
+    /// The attributed grid, one pixel per cell, north up (the geometry is in the state's "grid").
+    std::string grid_png();
+    /// The rating G of every candidate cell as a heat map over the same pixels (transparent where
+    /// no view may stand), with the largest G; cached per snapshot.
+    std::string ratings_png(double* best_rating = nullptr);
+    /// Ends the rendering thread; frame() then returns at once.
+    void stop();
+
+private:
+    void render_loop();
+
+    const StationBackend& backend_;
+    LiveViewOptions options_;
+
+    std::mutex mutex_;
+    std::condition_variable requested_, rendered_;
+    struct Wanted {
+        std::chrono::steady_clock::time_point last_asked;
+        std::shared_ptr<const LiveFrame> frame;
+    };
+    std::map<LiveCamera, Wanted> views_;
+    bool stopping_ = false;
+    std::thread thread_;
+
+    std::mutex pictures_mutex_;
+    std::uint64_t grid_version_ = 0, ratings_version_ = 0;
+    std::string grid_png_, ratings_png_;
+    double best_rating_ = 0.0;
+};
+
+}  // namespace nbv::station

@@ -1,0 +1,144 @@
+#!/usr/bin/env node
+// End to end: the web station in headless Chromium (Debian's, driven by playwright-core).
+//   node e2e_station.js STATION_EXE WORLD OUT_DIR
+// Starts a supervised exploration of WORLD with --web on a free port, opens the page with the
+// operator token, sees the 3D stream and the grid, approves the first ring, overrides one view by
+// clicking and dragging on the grid, approves a door transition, stops, and then checks in the
+// written session that the robot went where it was told. Writes OUT_DIR/page.png (a screenshot
+// while a decision waits) and OUT_DIR/session. Exits 0 when all holds, 1 with the reason if not.
+'use strict';
+const { spawn } = require('child_process');
+const fs = require('fs');
+const path = require('path');
+const { chromium } = require('playwright-core');
+
+const [stationExe, world, outDir] = process.argv.slice(2);
+if (!stationExe || !world || !outDir) {
+  console.error('usage: e2e_station.js STATION_EXE WORLD OUT_DIR');
+  process.exit(2);
+}
+fs.mkdirSync(outDir, { recursive: true });
+const session = path.join(outDir, 'session');
+const OVERRIDE = { x: 3.5, y: 1.2, yaw: 90 };
+
+function fail(why) { throw new Error(why); }
+function check(ok, why) { if (!ok) fail(why); }
+
+function startStation() {
+  const child = spawn(stationExe, ['explore', '--world', world, '--start', '2,2,0', '--max-scans', '20',
+    '--web', '127.0.0.1:0', '--exit-when-done', '--force', '--out', session], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let stdout = '';
+  child.stderr.on('data', (d) => fs.appendFileSync(path.join(outDir, 'station.log'), d));
+  const exited = new Promise((resolve) => child.on('exit', (code) => resolve(code)));
+  const ready = new Promise((resolve, reject) => {
+    child.stdout.on('data', (d) => {
+      stdout += d;
+      fs.appendFileSync(path.join(outDir, 'station.log'), d);
+      const url = /web station: (\S+)/.exec(stdout), token = /^token: (\S+)$/m.exec(stdout);
+      if (url && token) resolve({ url: url[1], token: token[1] });
+    });
+    exited.then((code) => reject(new Error('the station exited (' + code + ') before serving: ' + stdout)));
+  });
+  return { child, ready, exited };
+}
+
+async function waitForDecision(page, kind, timeoutMs = 120000) {
+  await page.waitForFunction((k) => state && state.phase === 'waiting' && state.pending && (!k || state.pending.kind === k),
+    kind, { timeout: timeoutMs, polling: 100 });
+  return page.evaluate(() => state.pending);
+}
+
+async function main() {
+  const station = startStation();
+  const { url, token } = await station.ready;
+  console.log('station at', url);
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--no-first-run', '--disable-gpu'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    page.on('dialog', (d) => d.accept());
+    await page.goto(url + '#token=' + token);
+    await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 20000 });
+    await page.waitForFunction(() => state && state.operator === true, null, { timeout: 20000 });
+
+    // The first ring: MakeFirstScan, then FastRoomScan's two more images.
+    for (let k = 0; k < 2; ++k) {
+      const p = await waitForDecision(page, 'view');
+      check(['MakeFirstScan', 'FastRoomScan'].includes(p.mode), 'the ring comes first, not ' + p.mode);
+      await page.click('#approve');
+      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 20000 });
+    }
+    await waitForDecision(page, 'view');
+    // The stream shows the model; the grid has its picture and heat map.
+    await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 60000 });
+    await page.waitForFunction(() => grid.image && grid.image.width > 10, null, { timeout: 30000 });
+
+    // Override: press on the cell of the chosen view, drag towards +y (north, up on the grid).
+    const at = await page.evaluate(({ x, y }) => {
+      const [px, py] = toCanvas(x, y);
+      const c = document.getElementById('grid'), r = c.getBoundingClientRect();
+      return { x: r.left + px * r.width / c.width, y: r.top + py * r.height / c.height };
+    }, OVERRIDE);
+    await page.mouse.move(at.x, at.y);
+    await page.mouse.down();
+    await page.mouse.move(at.x, at.y - 20, { steps: 4 });
+    await page.mouse.move(at.x, at.y - 40, { steps: 4 });
+    await page.mouse.up();
+    await page.waitForFunction(() => /^override: /.test(document.getElementById('answer').textContent), null, { timeout: 20000 });
+    console.log('override:', await page.textContent('#answer'));
+
+    // Views until a door transition is proposed, then approve the door.
+    let door = null;
+    for (let k = 0; k < 25 && !door; ++k) {
+      const p = await waitForDecision(page, null);
+      if (p.kind === 'door') { door = p; break; }
+      check(p.kind !== 'finish', 'the exploration finished without proposing the door');
+      await page.click('#approve');
+      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 20000 });
+    }
+    check(door, 'no door transition was proposed');
+    await page.waitForSelector('#door-approve:not([disabled])');
+    await page.screenshot({ path: path.join(outDir, 'page.png') });
+    await page.click('#door-approve');
+    await page.waitForFunction(() => /^approved crossing door/.test(document.getElementById('answer').textContent), null, { timeout: 20000 });
+    await waitForDecision(page, null);
+    await page.click('#stop');
+    await page.waitForFunction(() => /^stopping/.test(document.getElementById('answer').textContent), null, { timeout: 20000 });
+    check(errors.length === 0, 'the page had errors: ' + errors.join('; '));
+  } finally {
+    await browser.close();
+  }
+  const code = await station.exited;
+  check(code === 1, 'a stopped exploration exits 1 (not finished), not ' + code);
+
+  // The session log: the override and the door, and where the robot really went.
+  const summary = JSON.parse(fs.readFileSync(path.join(session, 'summary.json')));
+  const truth = JSON.parse(fs.readFileSync(path.join(session, 'truth.json'))).images;
+  check(summary.end_reason === 'stopped by the operator', 'end reason: ' + summary.end_reason);
+  const log = summary.log;
+  const o = log.findIndex((e) => e.event === 'operator' && e.text.startsWith('override: the view at'));
+  check(o >= 0, 'no override in the session log');
+  const m = /\(([-\d.]+), ([-\d.]+), ([-\d.]+) deg\)/.exec(log[o].text);
+  const asked = { x: +m[1], y: +m[2], yaw: +m[3] };
+  check(Math.hypot(asked.x - OVERRIDE.x, asked.y - OVERRIDE.y) < 0.1 && Math.abs(asked.yaw - OVERRIDE.yaw) < 10,
+    'the override asked for ' + JSON.stringify(asked) + ', not the clicked ' + JSON.stringify(OVERRIDE));
+  const outcome = log.slice(o).find((e) => e.event === 'outcome');
+  check(outcome && outcome.text.startsWith('done, 1 images'), 'the override was not carried out: ' + JSON.stringify(outcome));
+  // The simulator's truth of the image taken there (truth.json is for evaluation tools like this).
+  const taken = truth.find((t) => Math.hypot(t.x - asked.x, t.y - asked.y) < 0.15 &&
+    Math.abs(((t.yaw_deg - asked.yaw + 540) % 360) - 180) < 5);
+  check(taken, 'no image was taken within 0.15 m and 5 deg of ' + JSON.stringify(asked) + ': ' + JSON.stringify(truth));
+  check(log.some((e) => e.event === 'operator' && e.text.startsWith('approved crossing door')), 'no door approval in the log');
+  check(summary.doors.some((d) => d.used), 'no door is marked used');
+  // No image after the crossing (stopped at the next ring): its estimated pose says where it is.
+  check(summary.final_pose.x > 5.1, 'the robot is not in the second room: ' + JSON.stringify(summary.final_pose));
+  check(summary.refused_motions === 0, summary.refused_motions + ' refused motions');
+  console.log('ok: override to', asked, 'taken at', taken, '; door crossed; session', session);
+}
+
+main().then(() => process.exit(0), (e) => { console.error('FAILED:', e.message); process.exit(1); });
