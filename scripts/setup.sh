@@ -19,45 +19,28 @@ packages=(
   libcpp-httplib-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev
 )
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
+# Installs those of the given Debian packages that are not installed yet.
+install_missing() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  ((${#missing[@]})) || return 0
   echo "installing: ${missing[*]}"
-  sudo_cmd=()
+  local sudo_cmd=()
   [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
   export DEBIAN_FRONTEND=noninteractive
   "${sudo_cmd[@]}" apt-get update -q
   "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+}
+install_missing "${packages[@]}"
 
-# Chromium for the web station's browser test, and node (Debian's, unless one is installed) for
-# the JavaScript test tools in tests/js.
 if [ "$mode" = test ]; then
-  browser=()
-  for p in chromium chromium-driver; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || browser+=("$p")
-  done
-  if ((${#browser[@]})); then
-    echo "installing: ${browser[*]}"
-    sudo_cmd=()
-    [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-    export DEBIAN_FRONTEND=noninteractive
-    "${sudo_cmd[@]}" apt-get update -q
-    "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${browser[@]}"
-  fi
-fi
-if [ "$mode" = test ] && ! command -v npm >/dev/null 2>&1; then
-  echo "installing: nodejs npm"
-  sudo_cmd=()
-  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -q
-  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends nodejs npm
-fi
-if [ "$mode" = test ] && [ ! -d tests/js/node_modules/playwright-core ]; then
-  (cd tests/js && npm ci --no-audit --no-fund)
+  # Chromium for the web station's browser test; node (Debian's, unless one is installed) and,
+  # from npm, the JavaScript test tools pinned in tests/js/package-lock.json.
+  install_missing chromium chromium-driver
+  command -v npm >/dev/null 2>&1 || install_missing nodejs npm
+  [ -d tests/js/node_modules/playwright-core ] || (cd tests/js && npm ci --no-audit --no-fund)
 fi
 
 jobs="$(nproc)"

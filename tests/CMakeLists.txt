@@ -54,7 +54,8 @@ nbv_test(planning_tests
 
 nbv_test(exploration_tests
   exploration/test_nbv_planner.cpp
-  exploration/test_exploration_builtin.cpp)
+  exploration/test_exploration_builtin.cpp
+  exploration/test_mission_operator.cpp)
 target_link_libraries(exploration_tests PRIVATE nbv_building_plan)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
@@ -84,11 +85,14 @@ add_dependencies(render_tests station)
 
 # The web station: its HTTP API on a loopback port against a live exploration of a small world,
 # and (with node and chromium) the page end to end in headless Chromium.
-nbv_test(web_tests web/test_web_api.cpp)
+nbv_test(web_tests web/test_web_api.cpp web/test_web_cli.cpp)
 target_include_directories(web_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/web)
 target_link_libraries(web_tests PRIVATE nbv_web nbv::engine)
 target_compile_definitions(web_tests PRIVATE
+  NBV_STATION_EXE="$<TARGET_FILE:station>"
+  NBV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   NBV_TEST_SESSION_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/sessions/room_a")
+add_dependencies(web_tests station)
 
 # The page end to end in Debian's headless Chromium through playwright-core (tests/js; installed
 # by scripts/setup.sh test): stream, grid, an override by clicking, a door approval, the log.

@@ -78,7 +78,7 @@ function render(s) {
   $('legend').innerHTML = s.legend.map((l) => `<li><i style="background:${l.color}"></i>${l.name}</li>`).join('') +
     '<li><i style="background:#2bc4c4"></i>robot</li><li><i style="background:#f2e21a"></i>proposal</li>';
   grid.geometry = s.grid;
-  if (s.version !== grid.version) loadGridPictures(s.version);
+  if (s.model_version !== grid.version) loadGridPictures(s.model_version);
   drawGrid();
 }
 
@@ -109,7 +109,7 @@ function connect() {
     $('connection').textContent = 'connected';
     $('connection').className = 'badge on';
     refreshState();  // with the token: the events carry no "operator" field
-    startStream();
+    startStream(true);  // after a reconnection the old stream is gone too
   });
   events.addEventListener('state', (e) => {
     const s = JSON.parse(e.data);
@@ -124,8 +124,19 @@ function connect() {
 
 // ---- the 3D view ----
 function viewQuery() { return `yaw=${Math.round(camera.yaw)}&pitch=${Math.round(camera.pitch)}&zoom=${camera.zoom.toFixed(2)}&w=960&h=540`; }
-function startStream() { $('view').src = '/stream.mjpg?' + viewQuery() + '&t=' + Date.now(); }
-$('view').addEventListener('error', () => { $('view-note').textContent = 'no 3D view (see the station\'s log); retrying…'; setTimeout(startStream, 3000); });
+// One stream at a time: a new camera replaces it (the browser closes the old connection).
+let streaming = '';
+function startStream(force = false) {
+  const query = viewQuery();
+  if (!force && streaming === query) return;
+  streaming = query;
+  $('view').src = '/stream.mjpg?' + query + '&t=' + Date.now();
+}
+$('view').addEventListener('error', () => {
+  $('view-note').textContent = 'no 3D view (see the station\'s log); retrying…';
+  streaming = '';
+  setTimeout(startStream, 3000);
+});
 $('view').addEventListener('load', () => { $('view-note').textContent = ''; });
 let orbit = null, frameTimer = null;
 $('view').addEventListener('mousedown', (e) => { orbit = { x: e.clientX, y: e.clientY, yaw: camera.yaw, pitch: camera.pitch }; e.preventDefault(); });
@@ -133,7 +144,7 @@ window.addEventListener('mousemove', (e) => {
   if (!orbit) return;
   camera.yaw = orbit.yaw - (e.clientX - orbit.x) * 0.4;
   camera.pitch = Math.max(-60, Math.min(60, orbit.pitch + (e.clientY - orbit.y) * 0.3));
-  if (!frameTimer) frameTimer = setTimeout(() => { frameTimer = null; $('view').src = '/api/view.jpg?' + viewQuery(); }, 150);
+  if (!frameTimer) frameTimer = setTimeout(() => { frameTimer = null; streaming = ''; $('view').src = '/api/view.jpg?' + viewQuery(); }, 150);
 });
 window.addEventListener('mouseup', () => { if (orbit) { orbit = null; setTimeout(startStream, 200); } });
 $('view').addEventListener('wheel', (e) => {
@@ -155,9 +166,9 @@ async function loadGridPictures(version) {
   grid.loading = false;
   if (image) { grid.image = image; grid.heat = heat; grid.version = version; }
   drawGrid();
-  if (state && state.version !== grid.version) setTimeout(() => loadGridPictures(state.version), 500);
+  if (state && state.model_version !== grid.version) setTimeout(() => loadGridPictures(state.model_version), 500);
 }
-$('show-ratings').addEventListener('change', () => { grid.version = -1; if (state) loadGridPictures(state.version); });
+$('show-ratings').addEventListener('change', () => { grid.version = -1; if (state) loadGridPictures(state.model_version); });
 
 // map (x, y) <-> canvas pixels; north up
 function toCanvas(x, y) {

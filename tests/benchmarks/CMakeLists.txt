@@ -30,3 +30,9 @@ add_executable(render_benchmarks render_benchmarks.cpp)
 target_link_libraries(render_benchmarks PRIVATE benchmark::benchmark nbv_render)
 target_compile_definitions(render_benchmarks PRIVATE
   NBV_TEST_SESSION_DIR="${PROJECT_SOURCE_DIR}/tests/data/sessions/room_a")
+
+add_executable(web_benchmarks web_benchmarks.cpp)
+target_include_directories(web_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/tests/web)
+target_link_libraries(web_benchmarks PRIVATE benchmark::benchmark nbv_test_support nbv_web nbv::engine)
+target_compile_definitions(web_benchmarks PRIVATE
+  NBV_ASSETS_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/assets")

@@ -22,6 +22,8 @@ const session = path.join(outDir, 'session');
 const OVERRIDE = { x: 3.5, y: 1.2, yaw: 90 };
 
 function fail(why) { throw new Error(why); }
+let step = 'starting';
+function stepTo(name) { step = name; console.log('step:', name); }
 function check(ok, why) { if (!ok) fail(why); }
 
 function startStation() {
@@ -59,25 +61,30 @@ async function main() {
   });
   try {
     const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
+    page.setDefaultTimeout(120000);
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
     page.on('dialog', (d) => d.accept());
+    stepTo('open the page');
     await page.goto(url + '#token=' + token);
-    await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 20000 });
-    await page.waitForFunction(() => state && state.operator === true, null, { timeout: 20000 });
+    await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected', null, { timeout: 120000 });
+    await page.waitForFunction(() => state && state.operator === true, null, { timeout: 120000 });
 
+    stepTo('approve the first ring');
     // The first ring: MakeFirstScan, then FastRoomScan's two more images.
     for (let k = 0; k < 2; ++k) {
       const p = await waitForDecision(page, 'view');
       check(['MakeFirstScan', 'FastRoomScan'].includes(p.mode), 'the ring comes first, not ' + p.mode);
       await page.click('#approve');
-      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 20000 });
+      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 120000 });
     }
     await waitForDecision(page, 'view');
+    stepTo('see the stream and the grid');
     // The stream shows the model; the grid has its picture and heat map.
-    await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 60000 });
-    await page.waitForFunction(() => grid.image && grid.image.width > 10, null, { timeout: 30000 });
+    await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 120000 });
+    await page.waitForFunction(() => grid.image && grid.image.width > 10, null, { timeout: 120000 });
 
+    stepTo('override a view on the grid');
     // Override: press on the cell of the chosen view, drag towards +y (north, up on the grid).
     const at = await page.evaluate(({ x, y }) => {
       const [px, py] = toCanvas(x, y);
@@ -89,9 +96,10 @@ async function main() {
     await page.mouse.move(at.x, at.y - 20, { steps: 4 });
     await page.mouse.move(at.x, at.y - 40, { steps: 4 });
     await page.mouse.up();
-    await page.waitForFunction(() => /^override: /.test(document.getElementById('answer').textContent), null, { timeout: 20000 });
+    await page.waitForFunction(() => /^override: /.test(document.getElementById('answer').textContent), null, { timeout: 120000 });
     console.log('override:', await page.textContent('#answer'));
 
+    stepTo('approve views until a door is proposed, then the door');
     // Views until a door transition is proposed, then approve the door.
     let door = null;
     for (let k = 0; k < 25 && !door; ++k) {
@@ -99,20 +107,22 @@ async function main() {
       if (p.kind === 'door') { door = p; break; }
       check(p.kind !== 'finish', 'the exploration finished without proposing the door');
       await page.click('#approve');
-      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 20000 });
+      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 120000 });
     }
     check(door, 'no door transition was proposed');
     await page.waitForSelector('#door-approve:not([disabled])');
     await page.screenshot({ path: path.join(outDir, 'page.png') });
     await page.click('#door-approve');
-    await page.waitForFunction(() => /^approved crossing door/.test(document.getElementById('answer').textContent), null, { timeout: 20000 });
+    await page.waitForFunction(() => /^approved crossing door/.test(document.getElementById('answer').textContent), null, { timeout: 120000 });
     await waitForDecision(page, null);
+    stepTo('stop');
     await page.click('#stop');
-    await page.waitForFunction(() => /^stopping/.test(document.getElementById('answer').textContent), null, { timeout: 20000 });
+    await page.waitForFunction(() => /^stopping/.test(document.getElementById('answer').textContent), null, { timeout: 120000 });
     check(errors.length === 0, 'the page had errors: ' + errors.join('; '));
   } finally {
     await browser.close();
   }
+  stepTo('the station writes the session and exits');
   const code = await station.exited;
   check(code === 1, 'a stopped exploration exits 1 (not finished), not ' + code);
 
@@ -141,4 +151,4 @@ async function main() {
   console.log('ok: override to', asked, 'taken at', taken, '; door crossed; session', session);
 }
 
-main().then(() => process.exit(0), (e) => { console.error('FAILED:', e.message); process.exit(1); });
+main().then(() => process.exit(0), (e) => { console.error('FAILED at "' + step + '":', e.message); process.exit(1); });

@@ -57,6 +57,18 @@ TEST(Doors, TheSetKeepsEachDoorOnceWithItsFlag) {
 namespace nbv {
 namespace {
 
+TEST(Doors, ARefusedDoorStaysRefusedAndIsNotTheNearestUnused) {
+    const std::vector<Door> found = find_doors(rooms_with_opening(0.9f, true));
+    DoorSet set;
+    set.merge(found);
+    ASSERT_EQ(set.nearest_unused(found[0].center), 0);
+    set.mark_refused(0);
+    EXPECT_EQ(set.nearest_unused(found[0].center), -1);
+    set.merge(found);  // seen again: still refused
+    EXPECT_TRUE(set.doors()[0].refused);
+    EXPECT_FALSE(set.doors()[0].used);
+}
+
 TEST(Doors, TheBuiltInBuildingsThreeDoorsFromSimulatedImages) {
     // Images in the corridor and the three rooms at their true poses; the doors' centres are the
     // generator's (assets/generator/building_plan.cpp).

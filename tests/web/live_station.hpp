@@ -22,19 +22,23 @@ namespace nbv::testing {
 
 class LiveStation {
 public:
-    explicit LiveStation(bool auto_approve = false, int max_scans = 30)
-        : world_(two_rooms_with_door()),
-          sim_(world_, Pose2{2.0, 2.0, 0.0}, robot_),
+    /// Starts the mission at once unless `start_now` is false (then start()). By default in the
+    /// two-room world from (2, 2), facing east.
+    explicit LiveStation(bool auto_approve = false, int max_scans = 30, bool start_now = true,
+                         drivers::WorldMesh world = two_rooms_with_door(), Pose2 start_pose = {2.0, 2.0, 0.0})
+        : world_(std::move(world)),
+          sim_(world_, start_pose, robot_),
           mission_(sim_.scanner(), sim_.camera(), sim_.base(), robot_, planner_, params(max_scans, world_.floor_z())),
           loop_(mission_, station::OperatorLoopOptions{auto_approve}),
           views_(loop_),
           server_(loop_, views_, server_options()) {
         mission_.on_image([this](const TakenImage& image) { loop_.add_image(image); });
-        thread_ = std::thread([this] { loop_.run(); });
+        if (start_now) start();
     }
+    void start() { thread_ = std::thread([this] { loop_.run(); }); }
     ~LiveStation() {
         loop_.shut_down();
-        thread_.join();
+        if (thread_.joinable()) thread_.join();
         server_.stop();
         views_.stop();
     }
@@ -43,7 +47,10 @@ public:
     const std::string& token() const { return server_.token(); }
     /// The robot's true pose (the simulator's; for checking where it went).
     Pose2 true_pose() const { return sim_.true_pose(); }
-    void join() { thread_.join(); thread_ = std::thread([] {}); }
+    /// Waits until the mission has ended.
+    void join() {
+        if (thread_.joinable()) thread_.join();
+    }
 
 private:
     static MissionParams params(int max_scans, double floor_z) {

@@ -53,9 +53,10 @@ Proposal NbvPlanner::ring_here(const Pose2& robot, int first, int images, std::s
     return p;
 }
 
-std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid) const {
+std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid, bool refused_only) const {
     std::vector<std::uint8_t> mask(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
     for (const Door& d : doors_.doors()) {
+        if (refused_only && !d.refused) continue;
         const double r = 0.5 * d.width_m + params_.door_keepout_m;
         const auto lo = grid.cell_of(d.center - Eigen::Vector2d(r, r));
         const auto hi = grid.cell_of(d.center + Eigen::Vector2d(r, r));
@@ -157,7 +158,7 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
         why = "the robot is outside the grid";
         return std::nullopt;
     }
-    const PathPlanner planner(grid, params_.path);
+    const PathPlanner planner(grid, params_.path, door_keepout(grid, /*refused_only=*/true));
     const std::vector<float> costs = planner.costs_from(*start);
     const auto cost_at = [&](const Eigen::Vector2d& xy) {
         const auto c = grid.cell_of(xy);
@@ -265,7 +266,9 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
         best = p;
     }
     if (!best) {
+        const auto refused = std::count_if(doors_.doors().begin(), doors_.doors().end(), [](const Door& d) { return d.refused; });
         why = unused == 0 ? "no unused door" : "no unused door can be crossed: " + last_problem;
+        if (refused > 0) why += " (" + std::to_string(refused) + " refused by the operator)";
     }
     return best;
 }
@@ -307,7 +310,8 @@ Proposal NbvPlanner::propose(const AttributedGrid& grid, const Pose2& robot) {
         if (auto crossing = door_crossing(grid, robot, door_why)) return *crossing;
         // No door left: a last look over everything reachable, any space, before finishing.
         std::string view_why;
-        const PathPlanner anywhere(grid, params_.path);
+        // Anywhere but through a door the operator refused.
+        const PathPlanner anywhere(grid, params_.path, door_keepout(grid, /*refused_only=*/true));
         if (auto view = best_view(grid, anywhere, robot, params_.room_rating, view_why)) {
             view->mode = ExplorationMode::FindNewRoom;
             view->reason = door_why + "; left over anywhere reachable: " + view->reason;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
@@ -122,7 +123,7 @@ void LiveViews::render_loop() {
                     it = views_.erase(it);
                     continue;
                 }
-                if (!it->second.frame || it->second.frame->version != snap->version) stale.push_back(it->first);
+                if (!it->second.frame || it->second.frame->version != snap->model_version) stale.push_back(it->first);
                 ++it;
             }
             if (stale.empty()) {
@@ -131,7 +132,8 @@ void LiveViews::render_loop() {
                 continue;
             }
         }
-        if (scene_version != snap->version) {
+        const auto work_began = std::chrono::steady_clock::now();
+        if (scene_version != snap->model_version) {
             SessionContents contents;
             for (const SnapshotImage& image : snap->images) {
                 auto found = merged.find(image.scan.get());
@@ -147,17 +149,17 @@ void LiveViews::render_loop() {
             scene_options.cut_height_m = options_.cut_height_m;
             scene = session_scene(contents, scene_options);
             if (!snap->images.empty()) add_robot_marker(scene, snap->robot, snap->grid.config().robot_radius_m, static_cast<float>(scene_options.floor_z_m) + 0.05f);
-            scene_version = snap->version;
+            scene_version = snap->model_version;
         }
         for (const LiveCamera& camera : stale) {
             auto frame = std::make_shared<LiveFrame>();
-            frame->version = snap->version;
+            frame->version = snap->model_version;
             const std::pair<int, int> size{camera.width_px, camera.height_px};
             try {
                 if (!no_renderer.empty()) throw RenderError(no_renderer);
                 auto& renderer = renderers[size];
                 if (!renderer) renderer = std::make_unique<OffscreenRenderer>(size.first, size.second);
-                if (uploaded[size] != snap->version) renderer->set_scene(scene), uploaded[size] = snap->version;
+                if (uploaded[size] != snap->model_version) renderer->set_scene(scene), uploaded[size] = snap->model_version;
                 Camera view = iso_camera(scene.bounds());
                 view.orbit(camera.yaw_deg * M_PI / 180.0, camera.pitch_deg * M_PI / 180.0);
                 view.zoom(camera.zoom_percent / 100.0);
@@ -176,15 +178,23 @@ void LiveViews::render_loop() {
             }
             rendered_.notify_all();
         }
+        // Rest in proportion to the work, so that the exploration keeps the machine.
+        const auto busy = std::chrono::steady_clock::now() - work_began;
+        const double share = std::clamp(options_.max_busy_share, 0.01, 1.0);
+        std::unique_lock lock(mutex_);
+        requested_.wait_for(lock, std::chrono::duration_cast<std::chrono::nanoseconds>(busy * (1.0 / share - 1.0)),
+                            [&] { return stopping_; });
     }
 }
 
 std::string LiveViews::grid_png() {
     const std::shared_ptr<const StationSnapshot> snap = backend_.snapshot();
     std::lock_guard lock(pictures_mutex_);
-    if (grid_version_ != snap->version || grid_png_.empty()) {
-        grid_png_ = encode(".png", drivers::grid_attribute_image(snap->grid, 1));
-        grid_version_ = snap->version;
+    if (grid_version_ != snap->model_version || grid_png_.empty()) {
+        // Before the first image the grid has no cells: one unknown pixel.
+        const bool empty = snap->grid.cols() == 0 || snap->grid.rows() == 0;
+        grid_png_ = encode(".png", empty ? cv::Mat(1, 1, CV_8UC3, cv::Scalar(128, 128, 128)) : drivers::grid_attribute_image(snap->grid, 1));
+        grid_version_ = snap->model_version;
     }
     return grid_png_;
 }
@@ -192,7 +202,7 @@ std::string LiveViews::grid_png() {
 std::string LiveViews::ratings_png(double* best_rating) {
     const std::shared_ptr<const StationSnapshot> snap = backend_.snapshot();
     std::lock_guard lock(pictures_mutex_);
-    if (ratings_version_ != snap->version || ratings_png_.empty()) {
+    if (ratings_version_ != snap->model_version || ratings_png_.empty()) {
         const NbvParams params;
         const bool floor = snap->state.value("mode", std::string()) == "ExploreFloor";
         const AttributedGrid& grid = snap->grid;
@@ -212,7 +222,7 @@ std::string LiveViews::ratings_png(double* best_rating) {
             }
         }
         ratings_png_ = encode(".png", heat);
-        ratings_version_ = snap->version;
+        ratings_version_ = snap->model_version;
     }
     if (best_rating) *best_rating = best_rating_;
     return ratings_png_;

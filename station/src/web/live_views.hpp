@@ -27,7 +27,7 @@ struct LiveCamera {
 };
 
 struct LiveFrame {
-    std::uint64_t version = 0;  ///< the snapshot it shows
+    std::uint64_t version = 0;  ///< the snapshot's model_version it shows
     std::string jpeg;           ///< empty when it could not be rendered (see error)
     std::string error;
 };
@@ -38,6 +38,11 @@ struct LiveViewOptions {
     int jpeg_quality = 80;
     /// A view nobody asked for in this long is no longer rendered.
     std::chrono::milliseconds forget_after{5000};
+    /// The rendering thread keeps to this share of the time (one CPU's worth at most): after
+    /// work that took d it rests d (1 / share - 1) before the next. However many viewers and
+    /// views there are, the exploration beside it slows by about this much at most; frames of
+    /// many different views then come further apart.
+    double max_busy_share = 0.15;
 };
 
 class LiveViews {
@@ -47,14 +52,14 @@ public:
     LiveViews(const LiveViews&) = delete;
     LiveViews& operator=(const LiveViews&) = delete;
 
-    /// The view's latest frame; when it still shows snapshot `have`, waits up to `timeout` for a
+    /// The view's latest frame; when it still shows model version `have`, waits up to `timeout` for a
     /// newer one (and then returns what there is, maybe null before the first rendering).
     std::shared_ptr<const LiveFrame> frame(const LiveCamera& camera, std::uint64_t have,
                                            std::chrono::milliseconds timeout);
     /// The attributed grid, one pixel per cell, north up (the geometry is in the state's "grid").
     std::string grid_png();
     /// The rating G of every candidate cell as a heat map over the same pixels (transparent where
-    /// no view may stand), with the largest G; cached per snapshot.
+    /// no view may stand), with the largest G. Both cached per model version.
     std::string ratings_png(double* best_rating = nullptr);
     /// Ends the rendering thread; frame() then returns at once.
     void stop();

@@ -57,6 +57,26 @@ std::vector<DrivenPath> driven_paths(const std::vector<LogEntry>& log) {
     return paths;
 }
 
+// Whether the 3D view of b would draw the same as a's.
+bool same_model(const StationSnapshot& a, const StationSnapshot& b) {
+    if (a.images.size() != b.images.size() || a.doors.size() != b.doors.size() || a.paths.size() != b.paths.size()) {
+        return false;
+    }
+    if (!a.robot.translation().isApprox(b.robot.translation(), 1e-9) || std::abs(a.robot.yaw_rad - b.robot.yaw_rad) > 1e-9) {
+        return false;
+    }
+    for (std::size_t i = 0; i < a.images.size(); ++i) {
+        if (a.images[i].scan != b.images[i].scan || !a.images[i].T_map_scan.isApprox(b.images[i].T_map_scan, 1e-12)) return false;
+    }
+    for (std::size_t d = 0; d < a.doors.size(); ++d) {
+        if (a.doors[d].used != b.doors[d].used || a.doors[d].refused != b.doors[d].refused ||
+            !a.doors[d].position.isApprox(b.doors[d].position, 1e-9)) {
+            return false;
+        }
+    }
+    return true;
+}
+
 }  // namespace
 
 OperatorLoop::OperatorLoop(Mission& mission, OperatorLoopOptions options) : mission_(mission), options_(options) {
@@ -124,6 +144,7 @@ void OperatorLoop::publish() {
     {
         std::lock_guard lock(mutex_);
         s->version = ++version_;
+        s->model_version = snapshot_ && same_model(*snapshot_, *s) ? snapshot_->model_version : s->version;
         snapshot_ = std::move(s);
     }
     changed_.notify_all();
@@ -149,6 +170,7 @@ json OperatorLoop::state() const {
     std::lock_guard lock(mutex_);
     json j = snapshot_->state;
     j["version"] = version_;
+    j["model_version"] = snapshot_->model_version;
     j["phase"] = phase_name();
     j["paused"] = paused_;
     j["stop_requested"] = stop_requested_;
@@ -191,7 +213,6 @@ void OperatorLoop::set_phase(Phase phase) {
     {
         std::lock_guard lock(mutex_);
         phase_ = phase;
-        if (phase == Phase::Executing) move_started_ = std::chrono::steady_clock::now();
         if (phase != Phase::Waiting) pending_.reset();
     }
     publish();
@@ -230,13 +251,21 @@ void OperatorLoop::run(const std::function<void(const Proposal&, const Outcome&)
         flush_notes();
         if (decision.kind == Decision::Kind::Replan) continue;
         if (decision.kind == Decision::Kind::Stop) continue;  // the loop's top says why
-        set_phase(Phase::Executing);
-        Outcome outcome = mission_.execute(decision.proposal);
+        Outcome outcome = mission_.execute(decision.proposal);  // settled as Executing already
         outcome.overridden = decision.overridden;
         if (on_step) on_step(decision.proposal, outcome);
     }
     flush_notes();
     set_phase(Phase::Ended);
+}
+
+void OperatorLoop::settle(Phase next, const std::string& too_late) {
+    phase_ = next;
+    if (next == Phase::Executing) move_started_ = std::chrono::steady_clock::now();
+    pending_.reset();
+    for (Command& late : commands_) late.answer.set_value({409, too_late});
+    commands_.clear();
+    ++version_;
 }
 
 OperatorLoop::Decision OperatorLoop::await_decision(const Proposal& proposal) {
@@ -250,7 +279,9 @@ OperatorLoop::Decision OperatorLoop::await_decision(const Proposal& proposal) {
     for (;;) {
         if (stop_requested_ || shut_down_) break;
         if (!paused_ && options_.auto_approve) {
+            settle(Phase::Executing, "approved by the station (--auto)");
             lock.unlock();
+            publish();
             return {Decision::Kind::Execute, proposal, false};
         }
         if (commands_.empty()) {
@@ -268,11 +299,8 @@ OperatorLoop::Decision OperatorLoop::await_decision(const Proposal& proposal) {
             // else was asked meanwhile came too late.
             {
                 std::lock_guard relock(mutex_);
-                phase_ = decision->kind == Decision::Kind::Execute ? Phase::Executing : Phase::Planning;
-                if (phase_ == Phase::Executing) move_started_ = std::chrono::steady_clock::now();
-                pending_.reset();
-                for (Command& late : commands_) late.answer.set_value({409, "the decision was taken already"});
-                commands_.clear();
+                settle(decision->kind == Decision::Kind::Execute ? Phase::Executing : Phase::Planning,
+                       "the decision was taken already");
             }
             publish();
             command.answer.set_value(answer);
@@ -282,8 +310,7 @@ OperatorLoop::Decision OperatorLoop::await_decision(const Proposal& proposal) {
         command.answer.set_value(answer);
         lock.lock();
     }
-    for (Command& late : commands_) late.answer.set_value({409, "the mission is stopping"});
-    commands_.clear();
+    settle(Phase::Planning, "the mission is stopping");
     return {Decision::Kind::Stop, proposal, false};
 }
 
@@ -360,15 +387,17 @@ ActionResult OperatorLoop::override_view(const Pose2& goal) { return submit({Com
 ActionResult OperatorLoop::decide_door(int door, bool approve) { return submit({Command::Kind::Door, {}, door, approve, {}}); }
 
 ActionResult OperatorLoop::pause() {
+    std::string message;
     {
         std::lock_guard lock(mutex_);
         if (phase_ == Phase::Ended) return {409, "the mission has ended"};
         if (paused_) return {409, "already paused"};
         paused_ = true;
         note("paused");
+        message = phase_ == Phase::Executing ? "pausing after the current move" : "paused";
     }
     changed_.notify_all();
-    return {200, phase_ == Phase::Executing ? "pausing after the current move" : "paused"};
+    return {200, message};
 }
 
 ActionResult OperatorLoop::resume() {

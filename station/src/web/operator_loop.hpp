@@ -67,6 +67,9 @@ private:
     /// settles the proposal.
     std::optional<Decision> handle(const Command& command, const Proposal& proposal, ActionResult& answer);
     ActionResult submit(Command command);
+    /// Under the lock: the pending decision is over; the next phase, and a 409 with `too_late`
+    /// for any command still queued.
+    void settle(Phase next, const std::string& too_late);
     void set_phase(Phase phase);  // under no lock; publishes
     void publish();               // the mission's thread only
     void flush_notes();           // the mission's thread only: queued operator notes -> the log

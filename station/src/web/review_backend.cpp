@@ -12,6 +12,7 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
     SessionContents contents = load_session_contents(session);
     auto s = std::make_shared<StationSnapshot>();
     s->version = 1;
+    s->model_version = 1;
     s->grid = rate_session(contents).grid;
     s->doors = contents.doors;
     s->paths = robot_path(contents);
@@ -66,6 +67,7 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
 json ReviewBackend::state() const {
     json j = snapshot_->state;
     j["version"] = snapshot_->version;
+    j["model_version"] = snapshot_->model_version;
     j["phase"] = "review";
     j["paused"] = false;
     j["stop_requested"] = false;

@@ -36,7 +36,10 @@ struct SnapshotImage {
 
 /// The model, grid and mission state at one moment, replaced (never changed) as it goes on.
 struct StationSnapshot {
-    std::uint64_t version = 0;      ///< grows with every publication (views cache on it)
+    std::uint64_t version = 0;      ///< grows with every publication
+    /// Grows only when what the 3D view draws changes (images, poses, robot, doors, paths):
+    /// the 3D frames are cached on it.
+    std::uint64_t model_version = 0;
     nlohmann::json state;           ///< the mission's part of GET /api/state
     AttributedGrid grid;            ///< indirect attributes up to date
     std::vector<SnapshotImage> images;

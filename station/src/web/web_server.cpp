@@ -172,6 +172,12 @@ WebServer::WebServer(StationBackend& backend, LiveViews& views, WebServerOptions
     }
     const int threads = options_.threads;
     server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+    // SO_REUSEADDR (a restart binds at once) but not httplib's default SO_REUSEPORT, with which a
+    // second station would share the port with the first and get half its requests.
+    server_->set_socket_options([](int sock) {
+        int yes = 1;
+        setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    });
     server_->set_payload_max_length(options_.max_body_bytes);
     server_->set_keep_alive_max_count(100);
     add_routes();
@@ -277,30 +283,33 @@ void WebServer::add_routes() {
         res.set_header("X-Best-Rating", std::to_string(best));
         res.set_content(png, "image/png");
     });
-    s.Get("/api/view.jpg", [this](const httplib::Request& req, httplib::Response& res) {
-        LiveCamera camera;
+    // The view's camera from the query and its first frame; null after answering why not.
+    const auto first_frame = [this](const httplib::Request& req, httplib::Response& res, LiveCamera& camera)
+        -> std::shared_ptr<const LiveFrame> {
         try {
             camera = camera_from_query(req);
         } catch (const std::invalid_argument& e) {
-            return answer_error(res, 400, e.what());
+            answer_error(res, 400, e.what());
+            return nullptr;
         }
-        const auto frame = views_.frame(camera, 0, std::chrono::seconds(20));
-        if (!frame) return answer_error(res, 503, "the 3D view is not ready yet");
-        if (frame->jpeg.empty()) return answer_error(res, 503, "no 3D view: " + frame->error);
+        auto frame = views_.frame(camera, 0, std::chrono::seconds(20));
+        if (!frame || frame->jpeg.empty()) {
+            answer_error(res, 503, frame ? "no 3D view: " + frame->error : "the 3D view is not ready yet");
+            return nullptr;
+        }
+        return frame;
+    };
+    s.Get("/api/view.jpg", [first_frame](const httplib::Request& req, httplib::Response& res) {
+        LiveCamera camera;
+        const auto frame = first_frame(req, res, camera);
+        if (!frame) return;
         res.set_header("Cache-Control", "no-store");
         res.set_content(frame->jpeg, "image/jpeg");
     });
-    s.Get("/stream.mjpg", [this](const httplib::Request& req, httplib::Response& res) {
+    s.Get("/stream.mjpg", [this, first_frame](const httplib::Request& req, httplib::Response& res) {
         LiveCamera camera;
-        try {
-            camera = camera_from_query(req);
-        } catch (const std::invalid_argument& e) {
-            return answer_error(res, 400, e.what());
-        }
-        // The first frame decides between a stream and an error.
-        const auto first = views_.frame(camera, 0, std::chrono::seconds(20));
-        if (!first) return answer_error(res, 503, "the 3D view is not ready yet");
-        if (first->jpeg.empty()) return answer_error(res, 503, "no 3D view: " + first->error);
+        const auto first = first_frame(req, res, camera);
+        if (!first) return;
         res.set_header("Cache-Control", "no-store");
         res.set_content_provider("multipart/x-mixed-replace; boundary=nbvframe",
                                  [this, camera, frame = first](std::size_t, httplib::DataSink& sink) mutable {

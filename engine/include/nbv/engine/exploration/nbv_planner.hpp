@@ -59,7 +59,9 @@ public:
 private:
     Proposal ring_here(const Pose2& robot, int first, int images, std::string reason) const;
     std::optional<Proposal> door_crossing(const AttributedGrid& grid, const Pose2& robot, std::string& why);
-    std::vector<std::uint8_t> door_keepout(const AttributedGrid& grid) const;
+    /// The cells around the doors (only the refused ones with `refused_only`), as a path
+    /// planner's forbidden mask.
+    std::vector<std::uint8_t> door_keepout(const AttributedGrid& grid, bool refused_only = false) const;
 
     NbvParams params_;
     std::vector<int> door_failures_;
