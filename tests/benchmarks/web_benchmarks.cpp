@@ -122,4 +122,11 @@ BENCHMARK(BM_ApprovalToMove)->Iterations(12)->UseManualTime()->Unit(benchmark::k
 }  // namespace
 }  // namespace nbv::testing
 
-BENCHMARK_MAIN();
+// As `station explore --web` does before it starts any thread.
+int main(int argc, char** argv) {
+    nbv::station::use_one_renderer_thread();
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

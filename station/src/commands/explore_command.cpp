@@ -17,6 +17,7 @@
 #include "nbv/engine/exploration/nbv_planner.hpp"
 #include "session_dir.hpp"
 #include "signal_watch.hpp"
+#include "web/live_views.hpp"
 #include "web/operator_loop.hpp"
 #include "web/web_server.hpp"
 #include "world_options.hpp"
@@ -101,6 +102,7 @@ int run_explore(const ExploreArguments& args) {
     std::unique_ptr<SignalWatch> signals;
     if (!args.web.empty()) {
         WebStation::options(args.web);  // a malformed address fails here, before anything is made
+        use_one_renderer_thread();
         signals = std::make_unique<SignalWatch>();
     }
     const std::filesystem::path out = args.out;

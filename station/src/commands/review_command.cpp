@@ -65,6 +65,7 @@ int serve_review(const ReviewArguments& args) {
         throw InputError(std::string("--web ") + e.what());
     }
     options.static_dir = assets_dir() / "web";
+    use_one_renderer_thread();
     SignalWatch signals;
     require_session(args.session, "SESSION");
     std::unique_ptr<ReviewBackend> backend;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <opencv2/imgcodecs.hpp>
 
 #include "nbv/drivers/io/grid_files.hpp"
@@ -72,6 +73,8 @@ void add_robot_marker(Scene& scene, const Pose2& robot, double radius_m, float z
 }
 
 }  // namespace
+
+void use_one_renderer_thread() { setenv("LP_NUM_THREADS", "1", /*overwrite=*/0); }
 
 LiveViews::LiveViews(const StationBackend& backend, LiveViewOptions options)
     : backend_(backend), options_(options), thread_([this] { render_loop(); }) {}

@@ -15,6 +15,11 @@
 
 namespace nbv::station {
 
+/// Mesa's llvmpipe draws with as many threads as there are cores: the live views' share of the
+/// time (LiveViewOptions::max_busy_share) would then be a share of every core. Keeps it to one
+/// thread unless LP_NUM_THREADS is set; call it before the program starts any thread.
+void use_one_renderer_thread();
+
 /// A 3D view as the page asks for it: the iso view of the model, orbited about its target
 /// (degrees), zoomed (a factor on the distance), at a size in pixels.
 struct LiveCamera {
