@@ -5,7 +5,9 @@
 // operator token, sees the 3D stream and the grid, approves the first ring, overrides one view by
 // clicking and dragging on the grid, approves a door transition, stops, and then checks in the
 // written session that the robot went where it was told. Writes OUT_DIR/page.png (a screenshot
-// while a decision waits) and OUT_DIR/session. Exits 0 when all holds, 1 with the reason if not.
+// while a decision waits) and OUT_DIR/session. Then restarts the station on the same address
+// (reviewing that session) and checks that the page reconnects by itself. Exits 0 when all holds,
+// 1 with the reason if not.
 'use strict';
 const { spawn } = require('child_process');
 const fs = require('fs');
@@ -26,9 +28,8 @@ let step = 'starting';
 function stepTo(name) { step = name; console.log('step:', name); }
 function check(ok, why) { if (!ok) fail(why); }
 
-function startStation() {
-  const child = spawn(stationExe, ['explore', '--world', world, '--start', '2,2,0', '--max-scans', '20',
-    '--web', '127.0.0.1:0', '--exit-when-done', '--force', '--out', session], { stdio: ['ignore', 'pipe', 'pipe'] });
+function startStation(args) {
+  const child = spawn(stationExe, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   let stdout = '';
   child.stderr.on('data', (d) => fs.appendFileSync(path.join(outDir, 'station.log'), d));
   const exited = new Promise((resolve) => child.on('exit', (code) => resolve(code)));
@@ -51,8 +52,10 @@ async function waitForDecision(page, kind, timeoutMs = 120000) {
 }
 
 async function main() {
-  const station = startStation();
+  const station = startStation(['explore', '--world', world, '--start', '2,2,0', '--max-scans', '20',
+    '--web', '127.0.0.1:0', '--exit-when-done', '--force', '--out', session]);
   const { url, token } = await station.ready;
+  let review = null;
   console.log('station at', url);
   const browser = await chromium.launch({
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -118,13 +121,26 @@ async function main() {
     stepTo('stop');
     await page.click('#stop');
     await page.waitForFunction(() => /^stopping/.test(document.getElementById('answer').textContent), null, { timeout: 120000 });
+    stepTo('the station writes the session and exits');
+    const code = await station.exited;
+    check(code === 1, 'a stopped exploration exits 1 (not finished), not ' + code);
+    await page.waitForFunction(() => /^disconnected/.test(document.getElementById('connection').textContent), null, { timeout: 30000 });
+
+    // A station restarted on the same address (here: reviewing the session just written): the
+    // page reconnects by itself and shows it.
+    stepTo('the page reconnects to a restarted station');
+    review = startStation(['review', session, '--web', url.replace(/^http:\/\//, '').replace(/\/$/, '')]);
+    await review.ready;
+    await page.waitForFunction(() => document.getElementById('connection').textContent === 'connected' &&
+      state && state.station === 'review', null, { timeout: 60000 });
+    await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 60000 });
+    check(await page.evaluate(() => state.operator === false), 'the old token commands the new station');
     check(errors.length === 0, 'the page had errors: ' + errors.join('; '));
   } finally {
     await browser.close();
+    if (review) review.child.kill('SIGTERM');
   }
-  stepTo('the station writes the session and exits');
-  const code = await station.exited;
-  check(code === 1, 'a stopped exploration exits 1 (not finished), not ' + code);
+  if (review) check(await review.exited === 0, 'the review did not end cleanly on SIGTERM');
 
   // The session log: the override and the door, and where the robot really went.
   const summary = JSON.parse(fs.readFileSync(path.join(session, 'summary.json')));
