@@ -98,14 +98,20 @@ function proposalHtml(p) {
 function escapeHtml(t) { return String(t).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c])); }
 
 async function refreshState() {
-  const res = await fetch('/api/state', { headers: token ? { Authorization: 'Bearer ' + token } : {} });
-  if (res.ok) render(await res.json());
+  try {
+    const res = await fetch('/api/state', { headers: token ? { Authorization: 'Bearer ' + token } : {} });
+    if (res.ok) render(await res.json());
+  } catch (err) {
+    // The station is gone (stopped or restarting): the event stream says so and reconnects.
+  }
 }
 
 // Server-Sent Events; EventSource reconnects by itself after a station restart.
+let connections = 0;  // how often the event stream (re)connected
 function connect() {
   const events = new EventSource('/events');
   events.addEventListener('open', () => {
+    ++connections;
     $('connection').textContent = 'connected';
     $('connection').className = 'badge on';
     refreshState();  // with the token: the events carry no "operator" field
@@ -119,6 +125,9 @@ function connect() {
   events.addEventListener('error', () => {
     $('connection').textContent = 'disconnected, reconnecting…';
     $('connection').className = 'badge off';
+    // EventSource retries by itself, but gives up (CLOSED) on some failures, such as a refused
+    // connection while the station restarts: then a new one, until the station is back.
+    if (events.readyState === EventSource.CLOSED) setTimeout(connect, 2000);
   });
 }
 
@@ -164,20 +173,42 @@ async function loadGridPictures(version) {
   const [image, heat] = await Promise.all([loadImage('/api/grid.png?v=' + version),
     $('show-ratings').checked ? loadImage('/api/ratings.png?v=' + version) : Promise.resolve(null)]);
   grid.loading = false;
-  if (image) { grid.image = image; grid.heat = heat; grid.version = version; }
+  if (image) { grid.image = image; grid.heat = heat; grid.version = version; grid.crop = exploredBox(image); }
   drawGrid();
   if (state && state.model_version !== grid.version) setTimeout(() => loadGridPictures(state.model_version), 500);
 }
 $('show-ratings').addEventListener('change', () => { grid.version = -1; if (state) loadGridPictures(state.model_version); });
 
-// map (x, y) <-> canvas pixels; north up
+// The part of the grid picture that is not unknown (grey 128), with a margin: what is drawn.
+function exploredBox(image) {
+  const c = document.createElement('canvas');
+  c.width = image.width; c.height = image.height;
+  const ctx = c.getContext('2d');
+  ctx.drawImage(image, 0, 0);
+  const px = ctx.getImageData(0, 0, c.width, c.height).data;
+  let x0 = c.width, y0 = c.height, x1 = -1, y1 = -1;
+  for (let y = 0; y < c.height; ++y) {
+    for (let x = 0; x < c.width; ++x) {
+      const i = 4 * (y * c.width + x);
+      if (px[i] === 128 && px[i + 1] === 128 && px[i + 2] === 128) continue;
+      if (x < x0) x0 = x; if (x > x1) x1 = x; if (y < y0) y0 = y; if (y > y1) y1 = y;
+    }
+  }
+  if (x1 < 0) return { x: 0, y: 0, w: c.width, h: c.height };
+  const m = 12;
+  x0 = Math.max(0, x0 - m); y0 = Math.max(0, y0 - m);
+  x1 = Math.min(c.width - 1, x1 + m); y1 = Math.min(c.height - 1, y1 + m);
+  return { x: x0, y: y0, w: x1 - x0 + 1, h: y1 - y0 + 1 };
+}
+
+// map (x, y) <-> canvas pixels; north up, the drawn part of the picture from its crop's corner
 function toCanvas(x, y) {
-  const g = grid.geometry;
-  return [(x - g.origin[0]) / g.cell_m * grid.scale, (g.rows - (y - g.origin[1]) / g.cell_m) * grid.scale];
+  const g = grid.geometry, c = grid.crop || { x: 0, y: 0 };
+  return [((x - g.origin[0]) / g.cell_m - c.x) * grid.scale, (g.rows - (y - g.origin[1]) / g.cell_m - c.y) * grid.scale];
 }
 function toMap(px, py) {
-  const g = grid.geometry;
-  return [g.origin[0] + px / grid.scale * g.cell_m, g.origin[1] + (g.rows - py / grid.scale) * g.cell_m];
+  const g = grid.geometry, c = grid.crop || { x: 0, y: 0 };
+  return [g.origin[0] + (px / grid.scale + c.x) * g.cell_m, g.origin[1] + (g.rows - (py / grid.scale + c.y)) * g.cell_m];
 }
 
 function arrow(ctx, x, y, yawDeg, length, color, width) {
@@ -195,10 +226,13 @@ function drawGrid() {
   const g = grid.geometry;
   ctx.fillStyle = '#0c0d10'; ctx.fillRect(0, 0, canvas.width, canvas.height);
   if (!g || !grid.image || g.cols === 0) return;
-  grid.scale = Math.min(canvas.width / g.cols, canvas.height / g.rows);
+  const c = grid.crop || { x: 0, y: 0, w: g.cols, h: g.rows };
+  grid.scale = Math.min(canvas.width / c.w, canvas.height / c.h);
   ctx.imageSmoothingEnabled = false;
-  ctx.drawImage(grid.image, 0, 0, grid.image.width * grid.scale, grid.image.height * grid.scale);
-  if (grid.heat && $('show-ratings').checked) ctx.drawImage(grid.heat, 0, 0, grid.heat.width * grid.scale, grid.heat.height * grid.scale);
+  ctx.drawImage(grid.image, c.x, c.y, c.w, c.h, 0, 0, c.w * grid.scale, c.h * grid.scale);
+  if (grid.heat && $('show-ratings').checked && grid.heat.width === grid.image.width) {
+    ctx.drawImage(grid.heat, c.x, c.y, c.w, c.h, 0, 0, c.w * grid.scale, c.h * grid.scale);
+  }
   const s = state;
   ctx.lineWidth = 2;
   for (const path of s.paths || []) {

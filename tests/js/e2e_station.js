@@ -114,6 +114,8 @@ async function main() {
     }
     check(door, 'no door transition was proposed');
     await page.waitForSelector('#door-approve:not([disabled])');
+    await page.waitForFunction(() => { const v = document.getElementById('view'); return v.naturalWidth === 960; });
+    check(await page.evaluate(() => connections) === 1, 'the event stream reconnected while the station ran');
     await page.screenshot({ path: path.join(outDir, 'page.png') });
     await page.click('#door-approve');
     await page.waitForFunction(() => /^approved crossing door/.test(document.getElementById('answer').textContent), null, { timeout: 120000 });
@@ -136,6 +138,19 @@ async function main() {
     await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 60000 });
     check(await page.evaluate(() => state.operator === false), 'the old token commands the new station');
     check(errors.length === 0, 'the page had errors: ' + errors.join('; '));
+  } catch (e) {
+    // What the page showed when it failed.
+    const page = browser.contexts()[0] && browser.contexts()[0].pages()[0];
+    if (page) {
+      await page.screenshot({ path: path.join(outDir, 'failure.png') }).catch(() => {});
+      const seen = await page.evaluate(() => ({
+        connection: document.getElementById('connection').textContent, connections,
+        phase: state && state.phase, station: state && state.station, answer: document.getElementById('answer').textContent,
+        view: { src: document.getElementById('view').src, width: document.getElementById('view').naturalWidth },
+      })).catch((err) => 'unreadable: ' + err.message);
+      console.error('the page then:', JSON.stringify(seen));
+    }
+    throw e;
   } finally {
     await browser.close();
     if (review) review.child.kill('SIGTERM');

@@ -315,15 +315,18 @@ void WebServer::add_routes() {
                                  [this, camera, frame = first](std::size_t, httplib::DataSink& sink) mutable {
             auto last_sent = std::chrono::steady_clock::time_point{};
             std::uint64_t sent = 0;
+            // Each part ends with the next boundary: a browser shows a part when it sees the
+            // boundary after it, so the frame shows now, not when the next one comes.
+            if (!sink.write("--nbvframe\r\n", 12)) return false;
             while (!stopping_ && sink.is_writable()) {
                 // A frame when the view changes, and the last one again every few seconds (a
                 // late-joining proxy or a browser that dropped one still shows the view).
                 const auto now = std::chrono::steady_clock::now();
                 if (frame && !frame->jpeg.empty() && (frame->version != sent || now - last_sent > std::chrono::seconds(3))) {
-                    std::string part = "--nbvframe\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                                       std::to_string(frame->jpeg.size()) + "\r\n\r\n";
-                    if (!sink.write(part.data(), part.size()) || !sink.write(frame->jpeg.data(), frame->jpeg.size()) ||
-                        !sink.write("\r\n", 2)) {
+                    const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
+                                             std::to_string(frame->jpeg.size()) + "\r\n\r\n";
+                    if (!sink.write(head.data(), head.size()) || !sink.write(frame->jpeg.data(), frame->jpeg.size()) ||
+                        !sink.write("\r\n--nbvframe\r\n", 14)) {
                         return false;
                     }
                     sent = frame->version, last_sent = now;
