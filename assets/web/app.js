@@ -69,7 +69,7 @@ function render(s) {
   $('pause').disabled = !(commanding && !s.paused && s.phase !== 'ended');
   $('resume').disabled = !(commanding && s.paused && s.phase !== 'ended');
   $('stop').disabled = !(commanding && s.phase !== 'ended' && !s.stop_requested);
-  $('proposal').innerHTML = p ? proposalHtml(p) : `<p>${s.phase === 'ended' || s.phase === 'review' ? 'the mission has ended' : 'no decision pending (' + s.phase + ')'}</p>`;
+  $('proposal').innerHTML = p ? proposalHtml(p, s.rating_weights) : `<p>${s.phase === 'ended' || s.phase === 'review' ? 'the mission has ended' : 'no decision pending (' + s.phase + ')'}</p>`;
   $('doors').innerHTML = s.doors.map((d) =>
     `<li>door ${d.id} at (${fmt(d.position[0])}, ${fmt(d.position[1])}), ${fmt(d.width_m)} m wide: ${d.refused ? 'refused' : d.used ? 'used' : 'unused'}</li>`).join('') || '<li>none found yet</li>';
   $('log').innerHTML = s.log.map((e) =>
@@ -82,15 +82,16 @@ function render(s) {
   drawGrid();
 }
 
-function proposalHtml(p) {
+function proposalHtml(p, w) {
   const kind = { view: 'a view', door: 'a door transition', finish: 'to finish' }[p.kind];
   const r = p.rating;
   return `<dl>
     <dt>asks</dt><dd>${kind}${p.kind === 'door' ? ' (door ' + p.door + ')' : ''}</dd>
     <dt>mode</dt><dd>${p.mode}</dd>
     <dt>pose</dt><dd>(${fmt(p.goal.x)}, ${fmt(p.goal.y)}) m, ${fmt(p.goal.yaw_deg, 0)}°</dd>
-    ${r ? `<dt>rating G</dt><dd>${fmt(r.G, 1)} (gain ${fmt(r.gain, 1)}, quality ${fmt(r.quality, 1)})</dd>
-    <dt>hits</dt><dd>t_h ${r.t_h} walls, t_u ${r.t_u} unknown of ${r.window_beams} beams in the window</dd>` : ''}
+    ${r ? `<dt>rating G</dt><dd>${fmt(r.G, 1)} = walls ${fmt(r.wall_part, 1)} + unknown ${fmt(r.gain, 1)} (quality with the path ${fmt(r.quality, 1)})</dd>
+    <dt>hits</dt><dd>t_h ${r.t_h} walls, t_u ${r.t_u} unknown of ${r.window_beams} beams in the window</dd>
+    ${w ? `<dt>weights</dt><dd>w_h ${w.w_h}, w_u ${w.w_u} (${w.of}); g(d) rises to 1 at ${w.d_min_m} m, 1 to ${w.d_max_m} m, 0 at d_r ${w.d_r_m} m</dd>` : ''}` : ''}
     <dt>path</dt><dd>${fmt(p.path_length_m)} m</dd>
     <dt>reason</dt><dd>${escapeHtml(p.reason)}</dd></dl>`;
 }

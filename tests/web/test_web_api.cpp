@@ -81,7 +81,15 @@ TEST(WebApi, OverrideIsCheckedAndTheRobotGoesWhereItWasTold) {
         ASSERT_EQ(api.post("/api/approve").status, 200);
     }
     ASSERT_TRUE(api.wait_for_pending());
-    ASSERT_GE(api.state()["scans"].get<int>(), 3);
+    const json rated = api.state();
+    ASSERT_GE(rated["scans"].get<int>(), 3);
+    // A rated view, with the rating's parts and the mode's weights for the page.
+    const json& rating = rated["pending"]["rating"];
+    ASSERT_TRUE(rating.is_object()) << rated["pending"].dump();
+    EXPECT_NEAR(rating["wall_part"].get<double>() + rating["gain"].get<double>(), rating["G"].get<double>(), 1e-6);
+    EXPECT_GT(rating["t_h"].get<int>() + rating["t_u"].get<int>(), 0);
+    EXPECT_EQ(rated["rating_weights"]["w_u"], 1.0);
+    EXPECT_EQ(rated["rating_weights"]["d_r_m"], 8.0);
 
     // Malformed and out of range: 400 with a message naming the problem.
     const auto bad = [&](const std::string& body, const std::string& says, const std::string& type = "application/json") {

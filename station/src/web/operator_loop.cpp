@@ -139,6 +139,7 @@ void OperatorLoop::publish() {
                 {"log", log},
                 {"log_size", entries.size()},
                 {"paths", paths_json(s->paths)},
+                {"rating_weights", rating_weights_json(to_string(planner.mode()))},
                 {"grid", grid_geometry_json(s->grid)},
                 {"legend", grid_legend_json()}};
     {

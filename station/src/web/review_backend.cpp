@@ -59,6 +59,7 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
                 {"log", log},
                 {"log_size", log.size()},
                 {"paths", paths_json(s->paths)},
+                {"rating_weights", rating_weights_json(mode)},
                 {"grid", grid_geometry_json(s->grid)},
                 {"legend", grid_legend_json()}};
     snapshot_ = std::move(s);

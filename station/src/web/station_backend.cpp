@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "nbv/drivers/io/grid_files.hpp"
+#include "nbv/engine/exploration/nbv_planner.hpp"
 #include "nbv/engine/math/angles.hpp"
 
 namespace nbv::station {
@@ -24,10 +25,18 @@ json proposal_json(const Proposal& p) {
     if (p.kind == Proposal::Kind::CrossDoor) j["door"] = p.door;
     if (p.view.window_beams > 0) {
         j["rating"] = {{"G", p.view.rating},         {"gain", p.view.gain},
+                       {"wall_part", p.view.rating - p.view.gain},
                        {"t_h", p.view.wall_hits},    {"t_u", p.view.unknown_hits},
                        {"window_beams", p.view.window_beams}, {"quality", p.view.quality}};
     }
     return j;
+}
+
+json rating_weights_json(const std::string& mode) {
+    const NbvParams params;
+    const RatingParams& r = mode == "ExploreFloor" ? params.floor_rating : params.room_rating;
+    return {{"w_h", r.weight_wall}, {"w_u", r.weight_unknown}, {"d_min_m", r.d_min_m}, {"d_max_m", r.d_max_m},
+            {"d_r_m", r.range_m}, {"of", mode == "ExploreFloor" ? "ExploreFloor" : "ExploreRoom"}};
 }
 
 json grid_geometry_json(const AttributedGrid& grid) {

@@ -76,6 +76,9 @@ public:
 
 /// The JSON of a proposal as the page shows it: kind, mode, goal, rating parts, path, reason.
 nlohmann::json proposal_json(const Proposal& proposal);
+/// The rating's weights in `mode` (the paper's planner's: ExploreFloor's in a corridor, else
+/// ExploreRoom's): w_h, w_u and g(d)'s d_min, d_max, d_r.
+nlohmann::json rating_weights_json(const std::string& mode);
 /// The attributed grid's geometry as the page needs it to place a click: cell size, the map
 /// position of the lower-left corner, columns and rows (the pictures are north up).
 nlohmann::json grid_geometry_json(const AttributedGrid& grid);
