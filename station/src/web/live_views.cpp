@@ -8,7 +8,6 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "nbv/drivers/io/grid_files.hpp"
-#include "nbv/engine/exploration/nbv_planner.hpp"
 #include "render/gl_renderer.hpp"
 #include "render/session_ratings.hpp"
 
@@ -206,13 +205,11 @@ std::string LiveViews::ratings_png(double* best_rating) {
     const std::shared_ptr<const StationSnapshot> snap = backend_.snapshot();
     std::lock_guard lock(pictures_mutex_);
     if (ratings_version_ != snap->model_version || ratings_png_.empty()) {
-        const NbvParams params;
-        const bool floor = snap->state.value("mode", std::string()) == "ExploreFloor";
         const AttributedGrid& grid = snap->grid;
         cv::Mat heat(std::max(1, grid.rows()), std::max(1, grid.cols()), CV_8UC4, cv::Scalar(0, 0, 0, 0));
         best_rating_ = 0.0;
         if (grid.cols() > 0 && grid.rows() > 0) {
-            const ViewRatings r = rate_views(grid, floor ? params.floor_rating : params.room_rating);
+            const ViewRatings r = rate_views(grid, rating_params_for(snap->state.value("mode", std::string())));
             for (float g : r.rating) best_rating_ = std::max(best_rating_, static_cast<double>(g));
             for (int row = 0; row < r.rows && best_rating_ > 0; ++row) {
                 for (int col = 0; col < r.cols; ++col) {

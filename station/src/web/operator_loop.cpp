@@ -98,13 +98,8 @@ void OperatorLoop::publish() {
     s->grid = mission_.grid();
     s->robot = mission_.pose();
     const ExplorationPlanner& planner = mission_.planner();
-    json doors = json::array();
-    for (std::size_t d = 0; d < planner.doors().doors().size(); ++d) {
-        const Door& door = planner.doors().doors()[d];
+    for (const Door& door : planner.doors().doors()) {
         s->doors.push_back({door.center, door.crossing_yaw_rad, door.width_m, door.used, door.refused});
-        doors.push_back({{"id", d}, {"position", {door.center.x(), door.center.y()}},
-                         {"orientation_deg", rad_to_deg(door.crossing_yaw_rad)}, {"width_m", door.width_m},
-                         {"used", door.used}, {"refused", door.refused}});
     }
     s->paths = driven_paths(mission_.log());
     json rooms = json::array();
@@ -132,7 +127,7 @@ void OperatorLoop::publish() {
                 {"path_length_m", mission_.path_length_m()},
                 {"refused_motions", mission_.refused_motions()},
                 {"robot", {{"x", s->robot.x_m}, {"y", s->robot.y_m}, {"yaw_deg", rad_to_deg(s->robot.yaw_rad)}}},
-                {"doors", doors},
+                {"doors", doors_json(s->doors)},
                 {"rooms", rooms},
                 {"finished", mission_.finished() && planner.mode() == ExplorationMode::Finished},
                 {"end_reason", mission_.end_reason()},

@@ -31,13 +31,6 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
             throw drivers::FileError(file.string() + ": not JSON (" + e.what() + ")");
         }
     }
-    json doors = json::array();
-    for (std::size_t d = 0; d < s->doors.size(); ++d) {
-        const SessionDoor& door = s->doors[d];
-        doors.push_back({{"id", d}, {"position", {door.position.x(), door.position.y()}},
-                         {"orientation_deg", rad_to_deg(door.crossing_yaw_rad)}, {"width_m", door.width_m},
-                         {"used", door.used}, {"refused", door.refused}});
-    }
     json log = summary.value("log", json::array());
     for (std::size_t k = 0; k < log.size(); ++k) log[k]["index"] = k, log[k].erase("waypoints");
     const std::string mode = log.empty() ? "Finished" : log.back().value("mode", std::string("Finished"));
@@ -52,7 +45,7 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
                 {"path_length_m", summary.value("path_length_m", 0.0)},
                 {"refused_motions", summary.value("refused_motions", 0)},
                 {"robot", {{"x", s->robot.x_m}, {"y", s->robot.y_m}, {"yaw_deg", rad_to_deg(s->robot.yaw_rad)}}},
-                {"doors", doors},
+                {"doors", doors_json(s->doors)},
                 {"rooms", summary.value("rooms", json::array())},
                 {"finished", summary.value("finished", false)},
                 {"end_reason", summary.value("end_reason", std::string("a partial session: no summary.json"))},

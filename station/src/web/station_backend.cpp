@@ -32,11 +32,26 @@ json proposal_json(const Proposal& p) {
     return j;
 }
 
-json rating_weights_json(const std::string& mode) {
+RatingParams rating_params_for(const std::string& mode) {
     const NbvParams params;
-    const RatingParams& r = mode == "ExploreFloor" ? params.floor_rating : params.room_rating;
+    return mode == "ExploreFloor" ? params.floor_rating : params.room_rating;
+}
+
+json rating_weights_json(const std::string& mode) {
+    const RatingParams r = rating_params_for(mode);
     return {{"w_h", r.weight_wall}, {"w_u", r.weight_unknown}, {"d_min_m", r.d_min_m}, {"d_max_m", r.d_max_m},
             {"d_r_m", r.range_m}, {"of", mode == "ExploreFloor" ? "ExploreFloor" : "ExploreRoom"}};
+}
+
+json doors_json(const std::vector<SessionDoor>& doors) {
+    json out = json::array();
+    for (std::size_t d = 0; d < doors.size(); ++d) {
+        const SessionDoor& door = doors[d];
+        out.push_back({{"id", d}, {"position", {door.position.x(), door.position.y()}},
+                       {"orientation_deg", rad_to_deg(door.crossing_yaw_rad)}, {"width_m", door.width_m},
+                       {"used", door.used}, {"refused", door.refused}});
+    }
+    return out;
 }
 
 json grid_geometry_json(const AttributedGrid& grid) {

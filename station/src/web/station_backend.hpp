@@ -13,6 +13,7 @@
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "nbv/engine/exploration/proposal.hpp"
 #include "nbv/engine/planning/attributed_grid.hpp"
+#include "nbv/engine/planning/view_rating.hpp"
 #include "render/session_scene.hpp"
 
 namespace nbv::station {
@@ -76,9 +77,13 @@ public:
 
 /// The JSON of a proposal as the page shows it: kind, mode, goal, rating parts, path, reason.
 nlohmann::json proposal_json(const Proposal& proposal);
-/// The rating's weights in `mode` (the paper's planner's: ExploreFloor's in a corridor, else
-/// ExploreRoom's): w_h, w_u and g(d)'s d_min, d_max, d_r.
+/// The rating the paper's planner uses in `mode` (named as in the state): ExploreFloor's weights
+/// in a corridor, else ExploreRoom's.
+RatingParams rating_params_for(const std::string& mode);
+/// Those weights as the page shows them: w_h, w_u and g(d)'s d_min, d_max, d_r.
 nlohmann::json rating_weights_json(const std::string& mode);
+/// The doors as the state lists them: id, position, orientation_deg, width_m, used, refused.
+nlohmann::json doors_json(const std::vector<SessionDoor>& doors);
 /// The attributed grid's geometry as the page needs it to place a click: cell size, the map
 /// position of the lower-left corner, columns and rows (the pictures are north up).
 nlohmann::json grid_geometry_json(const AttributedGrid& grid);
