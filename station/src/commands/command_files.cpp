@@ -28,4 +28,15 @@ void write_png(const std::filesystem::path& path, const cv::Mat& picture) {
     }
 }
 
+WebServerOptions web_options(const std::string& address) {
+    WebServerOptions o;
+    try {
+        parse_web_address(address, o);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("--web ") + e.what());
+    }
+    o.static_dir = assets_dir() / "web";
+    return o;
+}
+
 }  // namespace nbv::station

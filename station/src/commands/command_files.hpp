@@ -1,11 +1,13 @@
 #pragma once
-// Files the viewing commands (render, review, export) share: a session opened for viewing and a
-// picture written out, each failing with an InputError (exit 2) that names the file.
+// What the commands share: a session opened for viewing and a picture written out (render,
+// review, export), and the web station's options from --web (explore, review), each failing with
+// an InputError (exit 2) that names the file or the option.
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
 
 #include "render/session_scene.hpp"
+#include "web/web_server.hpp"
 
 namespace nbv::station {
 
@@ -14,5 +16,7 @@ SessionContents open_session(const std::string& dir, const std::string& what);
 
 /// Encodes `picture` as PNG and writes it atomically.
 void write_png(const std::filesystem::path& path, const cv::Mat& picture);
+/// --web HOST:PORT as the web server's options, serving the page from the assets' web/ folder.
+WebServerOptions web_options(const std::string& address);
 
 }  // namespace nbv::station

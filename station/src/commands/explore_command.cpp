@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli_support.hpp"
+#include "commands/command_files.hpp"
 #include "exploration_summary.hpp"
 #include "nbv/drivers/io/grid_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
@@ -66,7 +67,7 @@ struct WebStation {
         : signals(signals),
           loop(mission, OperatorLoopOptions{args.auto_approve}),
           views(loop),
-          server(loop, views, options(args.web)) {
+          server(loop, views, web_options(args.web)) {
         signals.on_signal([this] { loop.shut_down(); });
         std::printf("web station: %s\ntoken: %s\nto command, open %s#token=%s\n%s\n", server.url().c_str(),
                     server.token().c_str(), server.url().c_str(), server.token().c_str(),
@@ -78,16 +79,6 @@ struct WebStation {
         signals.on_signal({});
         server.stop();
         views.stop();
-    }
-    static WebServerOptions options(const std::string& address) {
-        WebServerOptions o;
-        try {
-            parse_web_address(address, o);
-        } catch (const std::invalid_argument& e) {
-            throw InputError(std::string("--web ") + e.what());
-        }
-        o.static_dir = assets_dir() / "web";
-        return o;
     }
     SignalWatch& signals;
     OperatorLoop loop;
@@ -101,7 +92,7 @@ int run_explore(const ExploreArguments& args) {
     // starts (the world's ray tracer makes some), so that none of them dies of it.
     std::unique_ptr<SignalWatch> signals;
     if (!args.web.empty()) {
-        WebStation::options(args.web);  // a malformed address fails here, before anything is made
+        web_options(args.web);  // a malformed address fails here, before anything is made
         use_one_renderer_thread();
         signals = std::make_unique<SignalWatch>();
     }

@@ -58,13 +58,7 @@ void print_summary(const std::filesystem::path& file) {
 
 // The session on the web station until Ctrl-C.
 int serve_review(const ReviewArguments& args) {
-    WebServerOptions options;
-    try {
-        parse_web_address(args.web, options);
-    } catch (const std::invalid_argument& e) {
-        throw InputError(std::string("--web ") + e.what());
-    }
-    options.static_dir = assets_dir() / "web";
+    const WebServerOptions options = web_options(args.web);
     use_one_renderer_thread();
     SignalWatch signals;
     require_session(args.session, "SESSION");
