@@ -206,12 +206,16 @@ void OperatorLoop::flush_notes() {
 }
 
 void OperatorLoop::set_phase(Phase phase) {
+    // The mission's part first: whoever sees the new phase sees the state that goes with it
+    // (an "ended" with its end reason and the last log entries).
+    publish();
     {
         std::lock_guard lock(mutex_);
         phase_ = phase;
         if (phase != Phase::Waiting) pending_.reset();
+        ++version_;
     }
-    publish();
+    changed_.notify_all();
 }
 
 void OperatorLoop::run(const std::function<void(const Proposal&, const Outcome&)>& on_step) {
