@@ -140,30 +140,67 @@ void BM_Pcl_IcpPointToPlane(benchmark::State& state) {
 }
 BENCHMARK(BM_Pcl_IcpPointToPlane)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// PCL GICP end to end (downsampling and its own covariances) on one pair.
+Eigen::Isometry3d pcl_gicp(const benchmarks::Pair& p, double voxel) {
+    auto to_xyz = [](const pcl::PointCloud<pcl::PointNormal>& in) {
+        auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+        for (const auto& q : in) out->push_back({q.x, q.y, q.z});
+        return out;
+    };
+    auto target = to_xyz(*pcl_cloud(p.target, voxel));
+    auto source = to_xyz(*pcl_cloud(p.source, voxel));
+    pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+    gicp.setInputTarget(target);
+    gicp.setInputSource(source);
+    gicp.setMaxCorrespondenceDistance(0.3);
+    gicp.setMaximumIterations(50);
+    pcl::PointCloud<pcl::PointXYZ> aligned;
+    gicp.align(aligned);
+    return Eigen::Isometry3d(gicp.getFinalTransformation().cast<double>());
+}
+
 void BM_Pcl_Gicp(benchmark::State& state) {
     pair();
     const double voxel = state.range(0) / 100.0;
     Eigen::Isometry3d estimate;
-    for (auto _ : state) {
-        auto to_xyz = [](const pcl::PointCloud<pcl::PointNormal>& in) {
-            auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-            for (const auto& p : in) out->push_back({p.x, p.y, p.z});
-            return out;
-        };
-        auto target = to_xyz(*pcl_cloud(pair().target, voxel));
-        auto source = to_xyz(*pcl_cloud(pair().source, voxel));
-        pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-        gicp.setInputTarget(target);
-        gicp.setInputSource(source);
-        gicp.setMaxCorrespondenceDistance(0.3);
-        gicp.setMaximumIterations(50);
-        pcl::PointCloud<pcl::PointXYZ> aligned;
-        gicp.align(aligned);
-        estimate = Eigen::Isometry3d(gicp.getFinalTransformation().cast<double>());
-    }
+    for (auto _ : state) estimate = pcl_gicp(pair(), voxel);
     report_error(state, estimate);
 }
 BENCHMARK(BM_Pcl_Gicp)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The errors over eight noise seeds of the same places (time: all eight pairs).
+// Arg 1: ours as it is; arg 0: geometry only (no remission term), what the remission costs here.
+void BM_ErrorOverSeeds_Ours(benchmark::State& state) {
+    const auto& pairs = benchmarks::pairs_over_noise_seeds();
+    IcpParams params;
+    if (state.range(0) == 0) {
+        params.lambda_remission_m2 = 0;
+        params.remission_residual_weight = params.finest_remission_residual_weight = 0;
+    }
+    std::vector<Eigen::Isometry3d> estimates;
+    for (auto _ : state) {
+        estimates.clear();
+        for (const auto& p : pairs) {
+            estimates.push_back(register_icp(surfels_from_mesh(p.target), surfels_from_mesh(p.source),
+                                             Eigen::Isometry3d::Identity(), params)
+                                    .T_target_source);
+        }
+    }
+    benchmarks::report_errors_over_seeds(state, estimates);
+}
+BENCHMARK(BM_ErrorOverSeeds_Ours)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_ErrorOverSeeds_PclGicp(benchmark::State& state) {
+    const auto& pairs = benchmarks::pairs_over_noise_seeds();
+    const double voxel = state.range(0) / 100.0;
+    std::vector<Eigen::Isometry3d> estimates;
+    for (auto _ : state) {
+        estimates.clear();
+        for (const auto& p : pairs) estimates.push_back(pcl_gicp(p, voxel));
+    }
+    benchmarks::report_errors_over_seeds(state, estimates);
+}
+BENCHMARK(BM_ErrorOverSeeds_PclGicp)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -3,11 +3,16 @@
 // surveyed truth: each benchmark reports the share of overlapping source points within 5 cm of
 // the target surface and its distance to our result (agreement between independent methods).
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/approximate_voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/ndt.h>
 
@@ -123,6 +128,130 @@ void BM_Room_PclIcp(benchmark::State& state) {
     report(state, T);
 }
 BENCHMARK(BM_Room_PclIcp)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The 3DTK corridor (../shared/data/3dtk_corridor): each scan onto the one before, from the
+// recorded relative pose, by ours and by PCL GICP (5 cm voxels, pairs within 0.3 m). The
+// counters give each result's correction of the recorded pose (translation, angle, and its
+// pitch: the rotation about the scan's y axis, ours) and the distance between the two results.
+struct CorridorPair {
+    drivers::RecordedScan target, source;
+    SurfelCloud target_surfels, source_surfels;  // for the metric only
+    Eigen::Isometry3d recorded = Eigen::Isometry3d::Identity();  // T_target_source
+};
+
+const std::vector<CorridorPair>& corridor() {
+    static const std::vector<CorridorPair> pairs = [] {
+        const auto dir = testing::shared_data_dir() / "3dtk_corridor";
+        std::vector<drivers::RecordedScan> scans;
+        for (const char* name : {"scan000.3d", "scan001.3d", "scan002.3d"})
+            scans.push_back(drivers::read_3dtk_scan(dir / name));
+        std::vector<CorridorPair> out;
+        NormalEstimationParams normals;
+        normals.radius_m = 0.15;
+        for (std::size_t i = 1; i < scans.size(); ++i) {
+            CorridorPair p;
+            p.target = scans[i - 1], p.source = scans[i];
+            p.target_surfels = surfels_from_points(p.target.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
+            p.source_surfels = surfels_from_points(p.source.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
+            p.recorded = scans[i - 1].T_map_scan->inverse() * *scans[i].T_map_scan;
+            out.push_back(std::move(p));
+        }
+        return out;
+    }();
+    return pairs;
+}
+
+std::vector<Eigen::Isometry3d>& corridor_ours() {
+    static std::vector<Eigen::Isometry3d> results;
+    return results;
+}
+
+double angle_deg(const Eigen::Isometry3d& T) {
+    const Eigen::Quaterniond q(T.linear());
+    return rad_to_deg(2 * std::atan2(q.vec().norm(), std::abs(q.w())));
+}
+
+void report_corridor(benchmark::State& state, const CorridorPair& pair, const Eigen::Isometry3d& T,
+                     const Eigen::Isometry3d* ours) {
+    const Eigen::Isometry3d correction = pair.recorded.inverse() * T;
+    state.counters["corr_cm"] = 100 * correction.translation().norm();
+    state.counters["corr_deg"] = angle_deg(correction);
+    // Pitch of the scan relative to the one before (about y, ours), recorded and registered.
+    const auto pitch_deg = [](const Eigen::Isometry3d& X) {
+        return rad_to_deg(std::asin(std::clamp(-X.linear()(2, 0), -1.0, 1.0)));
+    };
+    state.counters["pitch_deg"] = pitch_deg(T);
+    state.counters["pitch_rec_deg"] = pitch_deg(pair.recorded);
+    auto share = testing::share_near_surface(pair.target_surfels, pair.source_surfels, T, 0.05, 0.3);
+    state.counters["share_5cm"] = share.share();
+    state.counters["median_mm"] = 1000 * share.median_m();
+    // The same for the floor and ceiling and for the walls alone: where a wrong pitch shows.
+    for (const auto kind : {testing::SurfaceKind::FloorAndCeiling, testing::SurfaceKind::Walls}) {
+        const SurfelCloud part = testing::surfaces_of_kind(pair.source_surfels, T, kind);
+        auto s = testing::share_near_surface(pair.target_surfels, part, T, 0.05, 0.3);
+        state.counters[kind == testing::SurfaceKind::Walls ? "walls_mm" : "floor_mm"] = 1000 * s.median_m();
+    }
+    if (ours != nullptr) {
+        const Eigen::Isometry3d d = ours->inverse() * T;
+        state.counters["vs_ours_cm"] = 100 * d.translation().norm();
+        state.counters["vs_ours_deg"] = angle_deg(d);
+    }
+}
+
+// The recorded poses themselves, for reference.
+void BM_Corridor_Recorded(benchmark::State& state) {
+    const CorridorPair& pair = corridor().at(static_cast<std::size_t>(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(pair.recorded);
+    report_corridor(state, pair, pair.recorded, nullptr);
+}
+BENCHMARK(BM_Corridor_Recorded)->Arg(0)->Arg(1)->Iterations(1);
+
+void BM_Corridor_Ours(benchmark::State& state) {
+    const CorridorPair& pair = corridor().at(static_cast<std::size_t>(state.range(0)));
+    IcpParams params;
+    params.max_rms_m = 0.05;  // an older SICK scanner: about 3 cm RMS between real scans
+    IcpResult r;
+    for (auto _ : state) {
+        NormalEstimationParams normals;
+        normals.radius_m = 0.15;
+        const SurfelCloud t = surfels_from_points(pair.target.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
+        const SurfelCloud s = surfels_from_points(pair.source.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
+        r = register_icp(t, s, pair.recorded, params);
+    }
+    corridor_ours().resize(corridor().size());
+    corridor_ours()[static_cast<std::size_t>(state.range(0))] = r.T_target_source;
+    state.counters["converged"] = r.converged;
+    report_corridor(state, pair, r.T_target_source, nullptr);
+}
+BENCHMARK(BM_Corridor_Ours)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_Corridor_PclGicp(benchmark::State& state) {
+    const auto index = static_cast<std::size_t>(state.range(0));
+    const CorridorPair& pair = corridor().at(index);
+    Eigen::Isometry3d T = pair.recorded;
+    for (auto _ : state) {
+        const auto voxelized = [](const std::vector<Eigen::Vector3f>& points) {
+            pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+            pcl::VoxelGrid<pcl::PointXYZ> grid;
+            grid.setLeafSize(0.05f, 0.05f, 0.05f);
+            grid.setInputCloud(to_pcl(points));
+            grid.filter(*out);
+            return out;
+        };
+        pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+        gicp.setInputTarget(voxelized(pair.target.points));
+        gicp.setInputSource(voxelized(pair.source.points));
+        gicp.setMaxCorrespondenceDistance(0.3);
+        gicp.setMaximumIterations(100);
+        pcl::PointCloud<pcl::PointXYZ> aligned;
+        gicp.align(aligned, pair.recorded.matrix().cast<float>());
+        T.matrix() = gicp.getFinalTransformation().cast<double>();
+        state.counters["converged"] = gicp.hasConverged();
+    }
+    const bool have_ours = corridor_ours().size() > index;
+    report_corridor(state, pair, T, have_ours ? &corridor_ours()[index] : nullptr);
+}
+BENCHMARK(BM_Corridor_PclGicp)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Reading a 112k-point binary_compressed PCD file: ours against PCL's reader.
 void BM_ReadPcdCompressed_Ours(benchmark::State& state) {

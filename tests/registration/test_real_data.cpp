@@ -114,6 +114,18 @@ TEST(RealData, CorridorRegistersWithSmallCorrectionsAndNoDoubledWalls) {
         EXPECT_GT(share.share(), 0.85);
         EXPECT_LT(share.median_m(), 0.015);
         EXPECT_LT(share.median_m(), share_recorded.median_m());
+        // The floor (and ceiling) on its own, where a wrong pitch shows: the recorded poses leave
+        // it doubled by about 3 cm (and so does PCL GICP from them, real_data_peer_benchmarks).
+        const auto floor_median = [&](const Eigen::Isometry3d& T) {
+            const SurfelCloud part = testing::surfaces_of_kind(b.cloud, T, testing::SurfaceKind::FloorAndCeiling);
+            return testing::share_near_surface(a.cloud, part, T, 0.05, 0.3).median_m();
+        };
+        const double floor_registered = floor_median(a.T_map_scan.inverse() * b.T_map_scan);
+        const double floor_recorded = floor_median(scans[i - 1].T_map_scan->inverse() * *scans[i].T_map_scan);
+        std::printf("  floor and ceiling: median distance %.2f cm registered, %.2f cm recorded\n",
+                    100 * floor_registered, 100 * floor_recorded);
+        EXPECT_LT(floor_registered, 0.022);
+        EXPECT_LT(floor_registered, 0.75 * floor_recorded);
     }
 }
 

@@ -47,4 +47,19 @@ inline AlignmentShare share_near_surface(const SurfelCloud& target, const Surfel
     return s;
 }
 
+enum class SurfaceKind { FloorAndCeiling, Walls };
+
+/// The source surfels whose normal, moved by T_target_source, lies within 25 deg of vertical
+/// (floor and ceiling) or of horizontal (walls): to check each kind of surface on its own.
+inline SurfelCloud surfaces_of_kind(const SurfelCloud& source, const Eigen::Isometry3d& T_target_source,
+                                    SurfaceKind kind) {
+    SurfelCloud part;
+    for (std::size_t k = 0; k < source.size(); ++k) {
+        const double nz = std::abs((T_target_source.linear() * source.normals[k].cast<double>()).z());
+        const bool keep = kind == SurfaceKind::FloorAndCeiling ? nz > 0.906 : nz < 0.423;
+        if (keep) part.push_back(source.points[k], source.normals[k], 0.0f, Eigen::Vector3f::Zero(), 1.0f);
+    }
+    return part;
+}
+
 }  // namespace nbv::testing
