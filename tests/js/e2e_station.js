@@ -45,6 +45,17 @@ function startStation(args) {
   return { child, ready, exited };
 }
 
+// After an approval: until the approved decision is no longer the pending one. (The mission may
+// execute it and propose the next before the page sees a state in between: waiting for a state
+// without a decision missed that now and then.)
+const decisionKey = (p) => JSON.stringify([p.kind, p.mode, p.goal, p.door]);
+async function waitUntilDecided(page, approved, timeoutMs = 120000) {
+  await page.waitForFunction((before) => {
+    const p = state.pending;
+    return !p || state.phase !== 'waiting' || JSON.stringify([p.kind, p.mode, p.goal, p.door]) !== before;
+  }, decisionKey(approved), { timeout: timeoutMs, polling: 100 });
+}
+
 async function waitForDecision(page, kind, timeoutMs = 120000) {
   await page.waitForFunction((k) => state && state.phase === 'waiting' && state.pending && (!k || state.pending.kind === k),
     kind, { timeout: timeoutMs, polling: 100 });
@@ -79,7 +90,7 @@ async function main() {
       const p = await waitForDecision(page, 'view');
       check(['MakeFirstScan', 'FastRoomScan'].includes(p.mode), 'the ring comes first, not ' + p.mode);
       await page.click('#approve');
-      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 120000 });
+      await waitUntilDecided(page, p);
     }
     await waitForDecision(page, 'view');
     stepTo('see the stream and the grid');
@@ -110,7 +121,7 @@ async function main() {
       if (p.kind === 'door') { door = p; break; }
       check(p.kind !== 'finish', 'the exploration finished without proposing the door');
       await page.click('#approve');
-      await page.waitForFunction(() => !state.pending || state.phase !== 'waiting', null, { timeout: 120000 });
+      await waitUntilDecided(page, p);
     }
     check(door, 'no door transition was proposed');
     await page.waitForSelector('#door-approve:not([disabled])');

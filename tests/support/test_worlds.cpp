@@ -1,8 +1,11 @@
 #include "test_worlds.hpp"
 
+#include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <unistd.h>
+#include <vector>
 
 #include "nbv/engine/math/random.hpp"
 
@@ -68,11 +71,40 @@ drivers::WorldMesh repeated_corridor(float length, float period, std::uint64_t s
     return m;
 }
 
+namespace {
+
+// The test process's temporary folders, removed when it exits (kept with NBV_KEEP_TEST_DIRS set,
+// to look at what a test wrote).
+class TempDirs {
+public:
+    void add(const std::filesystem::path& dir) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        dirs_.push_back(dir);
+    }
+    ~TempDirs() {
+        if (std::getenv("NBV_KEEP_TEST_DIRS") != nullptr) return;
+        std::error_code ignored;
+        for (const auto& dir : dirs_) std::filesystem::remove_all(dir, ignored);
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::filesystem::path> dirs_;
+};
+
+TempDirs& temp_dirs() {
+    static TempDirs dirs;
+    return dirs;
+}
+
+}  // namespace
+
 std::filesystem::path temp_dir(const std::string& name) {
     const auto dir = std::filesystem::temp_directory_path() /
                      ("nbv_test_" + name + "_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
+    temp_dirs().add(dir);
     return dir;
 }
 

@@ -22,7 +22,8 @@ drivers::WorldMesh repeated_corridor(float length_m = 30.0f, float pillar_period
 /// Two box rooms side by side, [0, 5] and [5.1, 10.1] x [0, 4] x [0, 2.6], joined by a door
 /// 0.9 m wide and 2.0 m high in the 0.1 m wall between them (centred at y = 2).
 drivers::WorldMesh two_rooms_with_door();
-/// A fresh, empty folder under the system's temp folder.
+/// A fresh folder for this test process, removed when the process exits (kept where the
+/// environment sets NBV_KEEP_TEST_DIRS).
 std::filesystem::path temp_dir(const std::string& name);
 
 std::string read_file(const std::filesystem::path& path);
