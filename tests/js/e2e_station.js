@@ -100,6 +100,9 @@ async function main() {
 
     stepTo('override a view on the grid');
     // Override: press on the cell of the chosen view, drag towards +y (north, up on the grid).
+    // First the grid picture of the current model: a newer one arriving between the press and
+    // the release crops the canvas anew, and the press would land on another cell.
+    await page.waitForFunction(() => state && grid.version === state.model_version, null, { timeout: 120000, polling: 100 });
     const at = await page.evaluate(({ x, y }) => {
       const [px, py] = toCanvas(x, y);
       const c = document.getElementById('grid'), r = c.getBoundingClientRect();
