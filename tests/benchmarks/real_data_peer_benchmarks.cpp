@@ -8,10 +8,10 @@
 #include <cmath>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/approximate_voxel_grid.h>
+#include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/ndt.h>
@@ -53,13 +53,19 @@ Eigen::Isometry3d& ours_result() {
     return T;
 }
 
+// The rotation angle of T, well defined near the identity too.
+double angle_deg(const Eigen::Isometry3d& T) {
+    const Eigen::Quaterniond q(T.linear());
+    return rad_to_deg(2 * std::atan2(q.vec().norm(), std::abs(q.w())));
+}
+
 void report(benchmark::State& state, const Eigen::Isometry3d& T) {
     const RoomPair& p = room();
     const auto share = testing::share_near_surface(p.target_surfels, p.source_surfels, T, 0.05, 0.5);
     const Eigen::Isometry3d d = ours_result().inverse() * T;
     state.counters["share_5cm"] = share.share();
     state.counters["vs_ours_cm"] = 100 * d.translation().norm();
-    state.counters["vs_ours_deg"] = rad_to_deg(Eigen::AngleAxisd(d.linear()).angle());
+    state.counters["vs_ours_deg"] = angle_deg(d);
 }
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const std::vector<Eigen::Vector3f>& points) {
@@ -139,6 +145,13 @@ struct CorridorPair {
     Eigen::Isometry3d recorded = Eigen::Isometry3d::Identity();  // T_target_source
 };
 
+// Surfels of a 3DTK scan: normals from the cell moments within 0.15 m (as the test does).
+SurfelCloud corridor_surfels(const std::vector<Eigen::Vector3f>& points) {
+    NormalEstimationParams normals;
+    normals.radius_m = 0.15;
+    return surfels_from_points(points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
+}
+
 const std::vector<CorridorPair>& corridor() {
     static const std::vector<CorridorPair> pairs = [] {
         const auto dir = testing::shared_data_dir() / "3dtk_corridor";
@@ -146,13 +159,11 @@ const std::vector<CorridorPair>& corridor() {
         for (const char* name : {"scan000.3d", "scan001.3d", "scan002.3d"})
             scans.push_back(drivers::read_3dtk_scan(dir / name));
         std::vector<CorridorPair> out;
-        NormalEstimationParams normals;
-        normals.radius_m = 0.15;
         for (std::size_t i = 1; i < scans.size(); ++i) {
             CorridorPair p;
             p.target = scans[i - 1], p.source = scans[i];
-            p.target_surfels = surfels_from_points(p.target.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
-            p.source_surfels = surfels_from_points(p.source.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
+            p.target_surfels = corridor_surfels(p.target.points);
+            p.source_surfels = corridor_surfels(p.source.points);
             p.recorded = scans[i - 1].T_map_scan->inverse() * *scans[i].T_map_scan;
             out.push_back(std::move(p));
         }
@@ -164,11 +175,6 @@ const std::vector<CorridorPair>& corridor() {
 std::vector<Eigen::Isometry3d>& corridor_ours() {
     static std::vector<Eigen::Isometry3d> results;
     return results;
-}
-
-double angle_deg(const Eigen::Isometry3d& T) {
-    const Eigen::Quaterniond q(T.linear());
-    return rad_to_deg(2 * std::atan2(q.vec().norm(), std::abs(q.w())));
 }
 
 void report_corridor(benchmark::State& state, const CorridorPair& pair, const Eigen::Isometry3d& T,
@@ -212,11 +218,8 @@ void BM_Corridor_Ours(benchmark::State& state) {
     params.max_rms_m = 0.05;  // an older SICK scanner: about 3 cm RMS between real scans
     IcpResult r;
     for (auto _ : state) {
-        NormalEstimationParams normals;
-        normals.radius_m = 0.15;
-        const SurfelCloud t = surfels_from_points(pair.target.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
-        const SurfelCloud s = surfels_from_points(pair.source.points, {}, {}, {}, Eigen::Vector3f::Zero(), normals);
-        r = register_icp(t, s, pair.recorded, params);
+        r = register_icp(corridor_surfels(pair.target.points), corridor_surfels(pair.source.points),
+                         pair.recorded, params);
     }
     corridor_ours().resize(corridor().size());
     corridor_ours()[static_cast<std::size_t>(state.range(0))] = r.T_target_source;
