@@ -76,17 +76,14 @@ inline void report_error(benchmark::State& state, const Eigen::Isometry3d& estim
 }
 
 /// Ours end to end from the triangulated images (normals come from the grid with the mesh).
-inline void run_ours_icp(benchmark::State& state, const IcpParams& params = {}) {
+inline void run_ours_icp(benchmark::State& state) {
     pair();  // simulate the pair before the clock runs
     Eigen::Isometry3d estimate;
-    int iterations = 0;
     for (auto _ : state) {
         const IcpResult r = register_icp(surfels_from_mesh(pair().target),
-                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity(), params);
+                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity());
         estimate = r.T_target_source;
-        iterations = r.iterations;
     }
-    state.counters["iterations"] = iterations;
     report_error(state, estimate);
 }
 

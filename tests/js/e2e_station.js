@@ -48,12 +48,11 @@ function startStation(args) {
 // After an approval: until the approved decision is no longer the pending one. (The mission may
 // execute it and propose the next before the page sees a state in between: waiting for a state
 // without a decision missed that now and then.)
-const decisionKey = (p) => JSON.stringify([p.kind, p.mode, p.goal, p.door]);
 async function waitUntilDecided(page, approved, timeoutMs = 120000) {
   await page.waitForFunction((before) => {
-    const p = state.pending;
-    return !p || state.phase !== 'waiting' || JSON.stringify([p.kind, p.mode, p.goal, p.door]) !== before;
-  }, decisionKey(approved), { timeout: timeoutMs, polling: 100 });
+    const key = (p) => JSON.stringify([p.kind, p.mode, p.goal, p.door]);
+    return !state.pending || state.phase !== 'waiting' || key(state.pending) !== key(before);
+  }, approved, { timeout: timeoutMs, polling: 100 });
 }
 
 async function waitForDecision(page, kind, timeoutMs = 120000) {
