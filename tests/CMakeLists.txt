@@ -12,7 +12,7 @@ function(nbv_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-add_library(nbv_test_support STATIC support/test_worlds.cpp)
+add_library(nbv_test_support STATIC support/test_worlds.cpp support/freiburg_corridor.cpp)
 target_include_directories(nbv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(nbv_test_support PUBLIC nbv::drivers GTest::gtest)
 target_compile_definitions(nbv_test_support PRIVATE
@@ -44,7 +44,8 @@ nbv_test(registration_tests
   registration/test_real_data.cpp
   registration/test_scan_map.cpp
   registration/test_ablation.cpp
-  registration/test_free_space.cpp)
+  registration/test_free_space.cpp
+  registration/test_corridor_axis.cpp)
 
 nbv_test(planning_tests
   planning/test_attributed_grid.cpp

@@ -14,6 +14,11 @@ target_include_directories(real_data_peer_benchmarks SYSTEM PRIVATE ${PCL_INCLUD
 target_link_libraries(real_data_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
 target_compile_options(real_data_peer_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free -Wno-maybe-uninitialized)
 
+add_executable(corridor_axis_benchmarks corridor_axis_benchmarks.cpp)
+target_include_directories(corridor_axis_benchmarks SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(corridor_axis_benchmarks PRIVATE benchmark::benchmark nbv_test_support ${PCL_LIBRARIES})
+target_compile_options(corridor_axis_benchmarks PRIVATE -Wno-array-bounds -Wno-use-after-free -Wno-maybe-uninitialized)
+
 # Open3D is an optional peer: benchmark-only, built where libopen3d-dev is installed.
 find_package(Open3D QUIET)
 if(Open3D_FOUND)

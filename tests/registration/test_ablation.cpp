@@ -32,8 +32,11 @@ std::vector<Outcome> modes() {
     geometry.lambda_remission_m2 = 0, geometry.remission_residual_weight = 0;
     IcpParams color;
     color.lambda_color_m2 = 0.01;  // a color difference of 0.1 counts like 1 cm
+    IcpParams significant;  // remission gradients the neighbours do not support shrunk away
+    significant.remission_gradient_min_f = 4.0;
     return {{"geometry only", geometry, 0, 0, {}}, {"geometry + remission", IcpParams{}, 0, 0, {}},
-            {"geometry + remission + color", color, 0, 0, {}}};
+            {"geometry + remission + color", color, 0, 0, {}},
+            {"geometry + significant remission", significant, 0, 0, {}}};
 }
 
 SurfelCloud scan_at(const drivers::WorldMesh& world, const Pose2& pose, std::uint64_t seed) {
@@ -90,6 +93,9 @@ TEST(Ablation, RemissionHoldsThePoseWhereTheCorridorsGeometrySlides) {
     EXPECT_GE(o[1].good, 11);
     EXPECT_EQ(o[1].accepted_wrong, 0);
     EXPECT_GE(o[2].good, 11);
+    // The stripes' gradients are significant: shrinking the unsupported ones keeps them.
+    EXPECT_GE(o[3].good, 11);
+    EXPECT_EQ(o[3].accepted_wrong, 0);
 }
 
 TEST(Ablation, PillarsEveryMetreDefeatAllThreeFromHalfAPeriod) {

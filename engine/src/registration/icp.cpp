@@ -132,8 +132,12 @@ Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
 }
 
 // Least-squares remission gradient of each surfel in its tangent plane, from its neighbours.
+// With min_f > 0, a gradient the neighbours' remission does not support against their own
+// scatter is shrunk towards zero: d * max(0, 1 - min_f / F), F the fit's F statistic (2 and
+// count - 3 degrees of freedom). On a surface of one material the sensor's remission noise
+// alone fits gradients whose information, summed over thousands of pairs, looks like texture.
 std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const VoxelHash& hash,
-                                                 double radius, int threads) {
+                                                 double radius, double min_f, int threads) {
     std::vector<Eigen::Vector3f> gradients(cloud.size(), Eigen::Vector3f::Zero());
     const float radius_sq = static_cast<float>(radius * radius);
     parallel_chunks(cloud.size(), kChunks, threads, [&](int, std::size_t begin, std::size_t end) {
@@ -144,6 +148,7 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
         const Eigen::Matrix3f P = Eigen::Matrix3f::Identity() - n * n.transpose();
         Eigen::Matrix3f A = Eigen::Matrix3f::Zero();
         Eigen::Vector3f b = Eigen::Vector3f::Zero();
+        float sum_sq = 0.0f;  // of the remission differences
         int count = 0;
         const auto [ranges, cells] = near.ranges(q);
         for (int r = 0; r < cells; ++r) {
@@ -151,13 +156,26 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
                 if (k == j || (cloud.points[k] - q).squaredNorm() > radius_sq) continue;
                 const Eigen::Vector3f o = P * (cloud.points[k] - q);
                 A += o * o.transpose();
-                b += o * (cloud.remission[k] - cloud.remission[j]);
+                const float dr = cloud.remission[k] - cloud.remission[j];
+                b += o * dr;
+                sum_sq += dr * dr;
                 ++count;
             }
         }
         if (count < 3) continue;
         A += n * n.transpose() * A.trace() + Eigen::Matrix3f::Identity() * 1e-6f;
-        gradients[j] = P * A.ldlt().solve(b);
+        const Eigen::Vector3f d = P * A.ldlt().solve(b);
+        if (min_f <= 0) {
+            gradients[j] = d;
+            continue;
+        }
+        if (count < 4) continue;
+        // The fit dr = d . o: its explained and residual sums of squares.
+        const float explained = std::max(0.0f, d.dot(b));
+        const float residual = std::max(sum_sq - explained, 1e-12f);
+        const float f = (explained / 2.0f) / (residual / static_cast<float>(count - 3));
+        const float shrink = f > 0 ? 1.0f - static_cast<float>(min_f) / f : 0.0f;
+        if (shrink > 0) gradients[j] = shrink * d;
     }
     });
     return gradients;
@@ -229,6 +247,9 @@ void validate(const IcpParams& p) {
     if (p.first_level < 0 || p.first_level >= static_cast<int>(p.voxel_sizes_m.size())) {
         throw std::invalid_argument("icp: first_level must name one of the voxel sizes");
     }
+    if (!(p.remission_gradient_min_f >= 0)) {
+        throw std::invalid_argument("icp: remission_gradient_min_f must be >= 0 (0: off)");
+    }
     if (!(p.search_radius_factor > 0) || !(p.refine_search_radius_factor > 0) ||
         p.max_iterations_per_level < 1) {
         throw std::invalid_argument("icp: search_radius_factor and iterations must be positive");
@@ -258,7 +279,7 @@ RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& par
         target.remission_gradients.push_back(
             params.remission_residual_weight > 0
                 ? remission_gradients(target.levels.back(), target.hashes.back(), 2.0 * voxel,
-                                      params.threads)
+                                      params.remission_gradient_min_f, params.threads)
                 : std::vector<Eigen::Vector3f>(target.levels.back().size(), Eigen::Vector3f::Zero()));
     }
     return target;

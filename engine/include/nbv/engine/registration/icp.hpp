@@ -49,6 +49,17 @@ struct IcpParams {
     /// remission's noise adds on a room pair (0.25 -> 0.09 mm, as PCL GICP), but lets one
     /// corridor slide of the 100 simulated pairs converge and be accepted; 0.04 keeps it failing.
     double finest_remission_residual_weight = 0.04;
+    /// With a value > 0, the target's remission gradients are shrunk towards zero where the
+    /// neighbours do not support them against their scatter: by max(0, 1 - min_f / F), F the
+    /// gradient fit's F statistic. Measured (corridor_axis_benchmarks, Freiburg 52's plain
+    /// corridor, one material): as fitted, the sensor's remission noise holds the corridor's
+    /// axis as if textured, and an image started at its true pose slides 1.78 m to a false
+    /// minimum that is accepted; at 4 the axis is left to the guess, as PCL GICP and our
+    /// geometry alone leave it (the printed stripes of the ablation's corridor still hold).
+    /// Off (0) by default: in whole Freiburg missions the odometry then carries the axis alone
+    /// (2% of the distance) and completeness fell, seeds 1-4: 67.7 / 75.8 / 21.8 / 48.1%
+    /// against 54.8 / 95.6 / 79.1 / 62.3% (docs/PERFORMANCE.md).
+    double remission_gradient_min_f = 0.0;
     /// Levels coarser than this are skipped (the guess is known closer than their voxels); the
     /// first level run uses refine_search_radius_factor when it is not level 0.
     int first_level = 0;
