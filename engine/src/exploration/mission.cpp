@@ -1,5 +1,6 @@
 #include "nbv/engine/exploration/mission.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -35,9 +36,13 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
       grid_(params_.grid, robot_.T_robot_scanner.inverse()),
       anchor_(base.odometry()),
       odometry_at_anchor_(base.odometry()),
-      commanded_(base.odometry()) {
+      commanded_(base.odometry()),
+      uncertainty_(params_.odometry) {
     if (params_.max_scans < 1 || params_.max_proposals < 1) {
         throw std::invalid_argument("MissionParams: need max_scans >= 1 and max_proposals >= 1");
+    }
+    if (!(params_.correction_sigmas >= 0)) {
+        throw std::invalid_argument("MissionParams: correction_sigmas must be >= 0");
     }
 }
 
@@ -48,6 +53,7 @@ void Mission::anchor_to(const Eigen::Isometry3d& T_map_scan) {
     odometry_at_anchor_ = base_.odometry();
     driven_since_anchor_m_ = 0.0;
     turned_since_anchor_rad_ = 0.0;
+    uncertainty_.reset();
 }
 
 void Mission::log(std::string event, std::string text, const Proposal* proposal) {
@@ -87,6 +93,7 @@ bool Mission::turn_to(double yaw, Outcome& outcome) {
     }
     commanded_.yaw_rad = wrap_angle(yaw);
     turned_since_anchor_rad_ += std::abs(turn);
+    uncertainty_.rotate(turn);
     return true;
 }
 
@@ -105,6 +112,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         }
         path_length_m_ += distance;
         driven_since_anchor_m_ += distance;
+        uncertainty_.translate(commanded_.yaw_rad, distance);
         // Where the robot believes it drove (its estimate may have drifted since the last image).
         const Pose2 now = pose();
         grid_.add_driven_segment(commanded_.translation(), now.translation());
@@ -121,6 +129,10 @@ int Mission::take_image(double& unreflected_share) {
     limit.translation_m = params_.correction_base_m + params_.correction_per_m * driven_since_anchor_m_;
     limit.rotation_rad = params_.correction_base_rad + params_.correction_rad_per_m * driven_since_anchor_m_ +
                          params_.correction_rad_per_rad * turned_since_anchor_rad_;
+    limit.translation_m = std::max(limit.translation_m, params_.correction_base_m +
+                                   params_.correction_sigmas * uncertainty_.position_sigma_m());
+    limit.rotation_rad = std::max(limit.rotation_rad, params_.correction_base_rad +
+                                  params_.correction_sigmas * uncertainty_.heading_sigma_rad());
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
     const MappedScan& s = map_.scan(index);
     // A failed registration keeps the guess; the next image's bound still counts from the last
@@ -130,9 +142,11 @@ int Mission::take_image(double& unreflected_share) {
     } else {
         const Pose2 p = pose();
         const double driven = driven_since_anchor_m_, turned = turned_since_anchor_rad_;
+        const OdometryUncertainty uncertainty = uncertainty_;
         anchor_to(s.T_map_scan);
         anchor_ = p;
         driven_since_anchor_m_ = driven, turned_since_anchor_rad_ = turned;
+        uncertainty_ = uncertainty;
     }
     std::ostringstream text;
     text << s.name << ": ";

@@ -14,6 +14,7 @@
 
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/exploration/exploration_planner.hpp"
+#include "nbv/engine/exploration/odometry_uncertainty.hpp"
 #include "nbv/engine/planning/map_grid.hpp"
 #include "nbv/engine/registration/map_loop_closing.hpp"
 #include "nbv/engine/registration/scan_map.hpp"
@@ -40,14 +41,20 @@ struct MissionParams {
     int max_proposals = 200;   ///< and after this many executed proposals: never forever
     /// After a refused motion, one image where the robot stopped, to register its pose again.
     bool relocalise_after_refusal = true;
-    /// A registration may correct the odometry guess by at most these bounds (about three sigma
-    /// of the simulated base's odometry): a base part and one per metre driven and per radian
-    /// turned since the last registered image.
+    /// A registration may correct the odometry guess by at most these bounds: a base part and
+    /// one per metre driven and per radian turned since the last registered image (about three
+    /// sigma of the simulated base's odometry over the short moves between views) ...
     double correction_base_m = 0.15;
     double correction_per_m = 0.08;
     double correction_base_rad = 0.05;
     double correction_rad_per_m = 0.06;
     double correction_rad_per_rad = 0.04;
+    /// ... or, where larger, the base part plus correction_sigmas of the odometry's propagated
+    /// uncertainty (odometry_uncertainty.hpp): after a long straight drive the heading's drift
+    /// puts the robot off sideways by a multiple the linear bound does not allow (Freiburg 52,
+    /// seed 4: 16 m to a door and 2 m through it, 1.63 m off, the right correction refused).
+    OdometryNoise odometry{};
+    double correction_sigmas = 3.0;
 };
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
@@ -132,6 +139,7 @@ private:
     Pose2 commanded_{};  ///< where the open-loop commands have put the robot, in the map
     double driven_since_anchor_m_ = 0.0;
     double turned_since_anchor_rad_ = 0.0;
+    OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;
     int refused_motions_ = 0;

@@ -1,0 +1,41 @@
+#pragma once
+// How uncertain the odometry's estimate has become since the last registered image: the
+// covariance of the planar pose error (x, y, heading) in the map frame, propagated through each
+// commanded motion as in an EKF's prediction. A base whose heading drifts per metre driven puts
+// the robot off sideways by about half the drift times the distance, so after one long straight
+// drive the position error grows with the square of the distance, not linearly.
+#include <Eigen/Core>
+
+#include "nbv/engine/math/angles.hpp"
+
+namespace nbv {
+
+/// The base's odometry noise, 1 sigma (defaults: the simulated base's, drivers/sim).
+struct OdometryNoise {
+    double distance_sigma_per_m = 0.02;                 ///< of the distance driven, per metre
+    double heading_sigma_rad_per_m = deg_to_rad(1.0);   ///< heading drift over one straight move, per metre
+    double turn_sigma_per_rad = 0.01;                   ///< of a turn, per radian turned
+};
+
+class OdometryUncertainty {
+public:
+    explicit OdometryUncertainty(OdometryNoise noise = {});
+
+    /// The estimate was just registered: no odometry error since.
+    void reset();
+    /// A straight move of `distance_m` (>= 0) starting at `heading_rad` (map frame).
+    void translate(double heading_rad, double distance_m);
+    /// A turn on the spot.
+    void rotate(double angle_rad);
+
+    /// Square root of the position covariance's largest eigenvalue [m].
+    double position_sigma_m() const;
+    double heading_sigma_rad() const;
+    const Eigen::Matrix3d& covariance() const { return covariance_; }
+
+private:
+    OdometryNoise noise_;
+    Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();  ///< of (x [m], y [m], heading [rad])
+};
+
+}  // namespace nbv
