@@ -8,16 +8,12 @@
 // The scene: tests/support/freiburg_corridor.hpp.
 #include <benchmark/benchmark.h>
 
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/registration/gicp.h>
-
 #include <cmath>
 
 #include "freiburg_corridor.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/math/angles.hpp"
+#include "pcl_gicp.hpp"
 
 namespace {
 
@@ -74,30 +70,11 @@ BENCHMARK(BM_CorridorAxis_OursSignificantRemission)->Arg(0)->Arg(20)->Arg(-20)->
 
 // PCL GICP on 5 cm voxels (as in the other peer benchmarks), pairs within 0.3 m.
 void BM_CorridorAxis_PclGicp(benchmark::State& state) {
-    const auto voxelized = [](const std::vector<Eigen::Vector3f>& points) {
-        pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-        for (const Eigen::Vector3f& p : points) cloud->push_back({p.x(), p.y(), p.z()});
-        pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
-        pcl::VoxelGrid<pcl::PointXYZ> grid;
-        grid.setLeafSize(0.05f, 0.05f, 0.05f);
-        grid.setInputCloud(cloud);
-        grid.filter(*out);
-        return out;
-    };
     const CorridorScene& s = scene();
-    Eigen::Isometry3d T = start_of(state);
-    for (auto _ : state) {
-        pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-        gicp.setInputTarget(voxelized(s.model.points));
-        gicp.setInputSource(voxelized(s.source.points));
-        gicp.setMaxCorrespondenceDistance(0.3);
-        gicp.setMaximumIterations(100);
-        pcl::PointCloud<pcl::PointXYZ> aligned;
-        gicp.align(aligned, start_of(state).matrix().cast<float>());
-        T.matrix() = gicp.getFinalTransformation().cast<double>();
-        state.counters["converged"] = gicp.hasConverged();
-    }
-    report(state, T);
+    benchmarks::GicpRun run;
+    for (auto _ : state) run = benchmarks::run_pcl_gicp(s.model.points, s.source.points, start_of(state));
+    state.counters["converged"] = run.converged;
+    report(state, run.T_target_source);
 }
 BENCHMARK(BM_CorridorAxis_PclGicp)->Arg(0)->Arg(20)->Arg(-20)->Unit(benchmark::kMillisecond)->Iterations(1);
 

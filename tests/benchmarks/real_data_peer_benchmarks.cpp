@@ -21,6 +21,7 @@
 #include "nbv/engine/math/angles.hpp"
 #include "nbv/engine/registration/icp.hpp"
 #include "nbv/engine/registration/point_normals.hpp"
+#include "pcl_gicp.hpp"
 #include "test_worlds.hpp"
 
 namespace {
@@ -233,23 +234,9 @@ void BM_Corridor_PclGicp(benchmark::State& state) {
     const CorridorPair& pair = corridor().at(index);
     Eigen::Isometry3d T = pair.recorded;
     for (auto _ : state) {
-        const auto voxelized = [](const std::vector<Eigen::Vector3f>& points) {
-            pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
-            pcl::VoxelGrid<pcl::PointXYZ> grid;
-            grid.setLeafSize(0.05f, 0.05f, 0.05f);
-            grid.setInputCloud(to_pcl(points));
-            grid.filter(*out);
-            return out;
-        };
-        pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-        gicp.setInputTarget(voxelized(pair.target.points));
-        gicp.setInputSource(voxelized(pair.source.points));
-        gicp.setMaxCorrespondenceDistance(0.3);
-        gicp.setMaximumIterations(100);
-        pcl::PointCloud<pcl::PointXYZ> aligned;
-        gicp.align(aligned, pair.recorded.matrix().cast<float>());
-        T.matrix() = gicp.getFinalTransformation().cast<double>();
-        state.counters["converged"] = gicp.hasConverged();
+        const benchmarks::GicpRun run = benchmarks::run_pcl_gicp(pair.target.points, pair.source.points, pair.recorded);
+        T = run.T_target_source;
+        state.counters["converged"] = run.converged;
     }
     const bool have_ours = corridor_ours().size() > index;
     report_corridor(state, pair, T, have_ours ? &corridor_ours()[index] : nullptr);
