@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/engine/exploration/mission.hpp"
+#include "nbv/engine/exploration/nbv_planner.hpp"
 #include "nbv/engine/exploration/odometry_uncertainty.hpp"
 #include "test_worlds.hpp"
 
@@ -61,6 +65,21 @@ TEST(OdometryUncertainty, MatchesTheSimulatedBasesSpreadAlongAPath) {
     for (int k = 0; k < 3; ++k) {
         SCOPED_TRACE("component " + std::to_string(k));
         EXPECT_NEAR(std::sqrt(sample(k, k)), std::sqrt(P(k, k)), 0.15 * std::sqrt(P(k, k)));
+    }
+}
+
+TEST(OdometryUncertainty, AMissionRefusesANegativeNumberOfSigmas) {
+    const drivers::WorldMesh room = testing::box_room();
+    const RobotDescription robot;
+    drivers::SimulatedRobot sim(room, {2.0, 2.5, 0.0}, robot);
+    NbvPlanner planner;
+    MissionParams params;
+    params.correction_sigmas = -1.0;
+    try {
+        Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
+        FAIL() << "a negative correction_sigmas was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("correction_sigmas"), std::string::npos) << e.what();
     }
 }
 

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "freiburg_corridor.hpp"
 #include "nbv/engine/exploration/mission.hpp"
@@ -27,6 +29,18 @@ TEST(CorridorAxis, SignificantRemissionLeavesAPlainCorridorsAxisToTheGuess) {
         EXPECT_NEAR(e.x(), offset_m, 0.03);            // the guess kept along the axis
         EXPECT_LT(std::hypot(e.y(), e.z()), 0.01);     // and the rest solved
         EXPECT_LT(rad_to_deg(Eigen::AngleAxisd(r.T_target_source.linear() * scene.T_map_source.linear().transpose()).angle()), 0.2);
+    }
+}
+
+TEST(CorridorAxis, ANegativeSignificanceIsRefused) {
+    const testing::CorridorScene& scene = testing::freiburg_corridor_scene();
+    IcpParams bad;
+    bad.remission_gradient_min_f = -1.0;
+    try {
+        register_icp(scene.model, scene.source, scene.T_map_source, bad);
+        FAIL() << "a negative remission_gradient_min_f was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("remission_gradient_min_f"), std::string::npos) << e.what();
     }
 }
 

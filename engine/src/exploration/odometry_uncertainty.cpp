@@ -1,6 +1,7 @@
 #include "nbv/engine/exploration/odometry_uncertainty.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,7 +23,7 @@ void OdometryUncertainty::translate(double heading_rad, double distance_m) {
     Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
     F(0, 2) = -d * s;
     F(1, 2) = d * c;
-    const Eigen::Vector3d along(c, s, 0.0);                        // d (x', y', h') / d e, per metre
+    const Eigen::Vector3d along(c, s, 0.0);                        // d (x', y', h') / d d', the distance's error
     const Eigen::Vector3d drift(-0.5 * d * s, 0.5 * d * c, 1.0);   // d (x', y', h') / d drift
     const double sigma_d = noise_.distance_sigma_per_m * d;
     const double sigma_drift = noise_.heading_sigma_rad_per_m * d;
