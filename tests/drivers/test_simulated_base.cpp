@@ -22,9 +22,36 @@ TEST(SimulatedBase, DrivesAsCommandedAndKeepsTheClock) {
     EXPECT_NEAR(sim.true_pose().yaw_rad, std::numbers::pi / 2, 1e-12);
 }
 
-TEST(SimulatedBase, RefusesMotionIntoObstacles) {
+TEST(SimulatedBase, StopsAtContact) {
     const WorldMesh room = testing::box_room();
     SimulatedRobot sim(room, {3, 2.5, 0}, RobotDescription{});
+    const MotionResult result = sim.base().translate(3.0);  // the east wall is 3 m ahead
+    EXPECT_FALSE(result.completed);
+    EXPECT_NE(result.reason.find("obstacle"), std::string::npos) << result.reason;
+    // It drove up to about its footprint's radius (0.4 m) from the wall: the last 1 cm check
+    // that the collision map (itself a grid) found clear.
+    EXPECT_NEAR(sim.true_pose().x_m, 5.6, 0.02);
+    EXPECT_NEAR(result.moved_m, sim.true_pose().x_m - 3.0, 1e-9);
+    EXPECT_NEAR(result.blocked_after_m, result.moved_m + 0.01, 1e-3);
+    EXPECT_NEAR(result.contact_bearing_rad, 0.0, 0.05);  // the wall is straight ahead
+    EXPECT_NEAR(sim.base().odometry().x_m, sim.true_pose().x_m, 0.2);
+    EXPECT_GT(sim.base().time_s(), 0.0);
+    // Turning in place is always free; back off, and on again is refused at once.
+    EXPECT_TRUE(sim.base().translate(-0.5).completed);
+    EXPECT_FALSE(sim.base().translate(1.0).completed);
+    // Along the north wall (y = 5) at 0.45 m from it, turned 30 deg towards it: the contact is
+    // to the left, a right angle off the wall's normal less the heading.
+    SimulatedRobot along(room, {1.0, 4.5, deg_to_rad(30)}, RobotDescription{});
+    const MotionResult grazing = along.base().translate(2.0);
+    ASSERT_FALSE(grazing.completed);
+    EXPECT_NEAR(grazing.contact_bearing_rad, deg_to_rad(60), deg_to_rad(10));
+}
+
+TEST(SimulatedBase, RefusesMotionIntoObstaclesWithoutMovingWhereConfigured) {
+    const WorldMesh room = testing::box_room();
+    SimulationConfig config;
+    config.base.stops_at_contact = false;
+    SimulatedRobot sim(room, {3, 2.5, 0}, RobotDescription{}, config);
     const Pose2 before = sim.true_pose();
     const Pose2 odometry_before = sim.base().odometry();
     const MotionResult result = sim.base().translate(3.0);  // the east wall is 3 m ahead

@@ -58,6 +58,49 @@ TEST(MissionOperator, AnOverrideIsCheckedAgainstTheGrid) {
     EXPECT_NEAR(t.sim.true_pose().y_m, 1.2, 0.1);
 }
 
+TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
+    // A path straight into the west wall (as a grid that missed it would plan): the base drives
+    // until its footprint would touch the wall and stops; the mission counts the way it went
+    // and marks the spot ahead as a low obstacle.
+    TwoRooms t;
+    t.mission.execute(t.mission.propose());
+    const double path_before = t.mission.path_length_m();
+    Proposal into_wall;
+    into_wall.kind = Proposal::Kind::Scan;
+    into_wall.goal = {0.1, 2.0, M_PI};
+    into_wall.waypoints = {{2.0, 2.0}, {0.1, 2.0}};
+    const Outcome o = t.mission.execute(into_wall);
+    EXPECT_FALSE(o.completed);
+    EXPECT_NE(o.failure.find("would hit an obstacle"), std::string::npos) << o.failure;
+    EXPECT_NEAR(t.mission.path_length_m() - path_before, 2.0 - t.sim.true_pose().x_m, 0.05);
+    EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(),
+                            [](const LogEntry& e) { return e.event == "bump"; }), 1);
+    const auto bump = std::find_if(t.mission.log().begin(), t.mission.log().end(),
+                                   [](const LogEntry& e) { return e.event == "bump"; });
+    // The base stopped the centre 0.4 m (its radius) short of the wall; the bump lies half a
+    // cell short of the wall, within the estimate's few centimetres.
+    bool bumped_near_wall = false;
+    const AttributedGrid& g = t.mission.grid();
+    for (double x = -0.05; x <= 0.15; x += 0.025) {
+        const auto c = g.cell_of({x, 2.0});
+        bumped_near_wall |= c && g.at(c->x(), c->y()).bumped;
+    }
+    EXPECT_TRUE(bumped_near_wall) << bump->text;
+    EXPECT_NEAR(t.sim.true_pose().x_m, 0.4, 0.02) << "the base stops where the footprint touches";
+}
+
+TEST(MissionOperator, ANegativeBumpReachIsRefused) {
+    TwoRooms t;
+    MissionParams params;
+    params.bump_reach_m = -0.1;
+    try {
+        Mission mission(t.sim.scanner(), t.sim.camera(), t.sim.base(), t.robot, t.planner, params);
+        FAIL() << "a negative bump_reach_m was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("bump_reach_m"), std::string::npos) << e.what();
+    }
+}
+
 TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {
     TwoRooms t;
     const std::optional<Proposal> door = t.run_until(Proposal::Kind::CrossDoor);

@@ -51,7 +51,9 @@ TEST(OdometryUncertainty, MatchesTheSimulatedBasesSpreadAlongAPath) {
         drivers::SimulatedRobot sim(room, {1.0, 1.5, 0.0}, RobotDescription{}, config);
         double yaw = 0.0;
         for (const auto& [to, distance] : path) {
-            if (to != yaw) ASSERT_TRUE(sim.base().rotate(to - yaw).completed);
+            if (to != yaw) {
+                ASSERT_TRUE(sim.base().rotate(to - yaw).completed);
+            }
             yaw = to;
             const MotionResult moved = sim.base().translate(distance);
             ASSERT_TRUE(moved.completed) << moved.reason;

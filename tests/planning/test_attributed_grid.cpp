@@ -99,17 +99,24 @@ bool same_cells(const AttributedGrid& a, const AttributedGrid& b) {
     return compared > 1000;
 }
 
-TEST(MapGrid, FollowsTheMapIncrementallyAndRebuildsWhenPosesMove) {
+// Two images of a 6 x 5 m room added to `map`; after each, `tracked` is updated (and reports it).
+void scan_box_room(ScanMap& map, MapGrid& tracked, std::vector<MapGrid::Update>& updates) {
     const drivers::WorldMesh world = testing::box_room(6.0f, 5.0f, 2.6f);
     const RobotDescription robot;
-    ScanMap map;
-    MapGrid tracked;
     for (const Pose2 pose : {Pose2{2.0, 2.0, 0.3}, Pose2{4.0, 3.0, 1.9}}) {
         drivers::SimulatedRobot sim(world, pose, robot);
         const ProcessedScan scan = process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
         map.add_scan("s", surfels_from_mesh(scan.mesh), pose.to_isometry() * robot.T_robot_scanner);
-        EXPECT_EQ(tracked.update(map), MapGrid::Update::Incremental);
+        updates.push_back(tracked.update(map));
     }
+}
+
+TEST(MapGrid, FollowsTheMapIncrementallyAndRebuildsWhenPosesMove) {
+    ScanMap map;
+    MapGrid tracked;
+    std::vector<MapGrid::Update> updates;
+    scan_box_room(map, tracked, updates);
+    EXPECT_EQ(updates, std::vector<MapGrid::Update>(2, MapGrid::Update::Incremental));
     EXPECT_EQ(tracked.update(map), MapGrid::Update::UpToDate);
     MapGrid fresh;
     fresh.update(map);
@@ -172,6 +179,69 @@ TEST(AttributedGrid, WhereTheRobotStoodNothingLowIs) {
     EXPECT_FALSE(grid.has_low_obstacle(c.x(), c.y()));
     EXPECT_TRUE(grid.at(c.x(), c.y()).is_ground);
     EXPECT_FALSE(grid.at(c.x(), c.y()).is_blocked);
+}
+
+TEST(AttributedGrid, AJambAtTheFootprintsEdgeOutlivesTheEstimatedFootprint) {
+    // The robot stood (by its estimate) at (1.5, 1.5) with a 0.4 m footprint; a door jamb's
+    // points lie 0.36 m away, inside the estimated footprint but within its error margin
+    // (5 cm): the true footprint passed it, the jamb stays.
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 3.0f, 0.0f, 3.0f);
+    for (float z = 0.1f; z < 0.9f; z += 0.05f) points.emplace_back(1.86f, 1.51f, z), points.emplace_back(1.61f, 1.51f, z);
+    GridConfig margin;
+    margin.driven_clear_margin_m = 0.05;
+    AttributedGrid grid(margin);
+    grid.add_points(points);
+    grid.mark_driven({1.5, 1.5}, 0.4);
+    grid.update_indirect();
+    const auto jamb = *grid.cell_of({1.86, 1.51}), body = *grid.cell_of({1.61, 1.51});
+    EXPECT_TRUE(grid.at(jamb.x(), jamb.y()).driven);
+    EXPECT_TRUE(grid.has_low_obstacle(jamb.x(), jamb.y()));
+    EXPECT_FALSE(grid.has_low_obstacle(body.x(), body.y()));  // well inside: its own body
+
+    // Without the margin (the default) the whole estimated footprint is trusted.
+    GridConfig no_margin;
+    AttributedGrid trusting(no_margin);
+    trusting.add_points(points);
+    trusting.mark_driven({1.5, 1.5}, 0.4);
+    trusting.update_indirect();
+    EXPECT_FALSE(trusting.has_low_obstacle(jamb.x(), jamb.y()));
+
+    no_margin.driven_clear_margin_m = -0.1;
+    EXPECT_THROW(AttributedGrid{no_margin}, std::invalid_argument);
+}
+
+TEST(AttributedGrid, ABumpIsALowObstacleWhereverTheRobotStood) {
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 3.0f, 0.0f, 3.0f);
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.mark_driven({1.5, 1.5}, 0.4);
+    grid.mark_bump({1.6, 1.5});
+    grid.update_indirect();
+    const auto bump = *grid.cell_of({1.6, 1.5}), beside = *grid.cell_of({1.6 + 0.3, 1.5});
+    EXPECT_TRUE(grid.has_low_obstacle(bump.x(), bump.y()));
+    EXPECT_FALSE(grid.at(bump.x(), bump.y()).is_ground);
+    EXPECT_TRUE(grid.at(beside.x(), beside.y()).is_blocked);  // within the radius of it
+}
+
+TEST(MapGrid, KeepsBumpsThroughARebuild) {
+    ScanMap map;
+    MapGrid tracked;
+    std::vector<MapGrid::Update> updates;
+    scan_box_room(map, tracked, updates);
+    const Eigen::Vector2d bump(3.0, 2.5);
+    const auto c = *tracked.grid().cell_of(bump);
+    ASSERT_TRUE(tracked.grid().at(c.x(), c.y()).is_ground);
+    tracked.add_bump(bump);
+    EXPECT_TRUE(tracked.grid().has_low_obstacle(c.x(), c.y()));
+    std::vector<Eigen::Isometry3d> poses = map.poses();
+    poses[1].translation().x() += 0.05;
+    map.set_poses(poses);
+    ASSERT_EQ(tracked.update(map), MapGrid::Update::Rebuilt);
+    const auto after = *tracked.grid().cell_of(bump);
+    EXPECT_TRUE(tracked.grid().has_low_obstacle(after.x(), after.y()));
+    EXPECT_FALSE(tracked.grid().at(after.x(), after.y()).is_ground);
 }
 
 }  // namespace

@@ -100,6 +100,30 @@ TEST(GridPath, SaysWhyThereIsNone) {
 namespace nbv {
 namespace {
 
+TEST(GridPath, OutOfAStartThatIsNotPassableTheFirstWaypointIsThePathsNextCell) {
+    // The robot stands 0.403 m from a bump (8 cells east, 1 north of it): clear of its radius but
+    // not of the safety margin, so its cell is not passable while the next cell east is. The
+    // drive starts from the robot itself, so the first straight segment must start at the next
+    // cell, not aim from the robot at a far waypoint planned from that cell (grazing the bump).
+    AttributedGrid grid = testing::rooms_with_opening(0.9f, true);
+    const Eigen::Vector2i bump_cell = *grid.cell_of({1.01, 1.51});
+    const Eigen::Vector2d bump = grid.cell_center(bump_cell.x(), bump_cell.y());
+    grid.mark_bump(bump);
+    grid.update_indirect();
+    const PathPlanner planner(grid);
+    const Eigen::Vector2i start = bump_cell + Eigen::Vector2i(8, 1);
+    ASSERT_FALSE(planner.passable(start.x(), start.y()));
+    ASSERT_FALSE(grid.at(start.x(), start.y()).is_blocked);
+    const GridPath path = planner.plan(start, *grid.cell_of({2.8, 3.0}));
+    ASSERT_TRUE(path.found) << path.failure;
+    ASSERT_GE(path.cells.size(), 3u);
+    ASSERT_TRUE(planner.passable(path.cells[1].x(), path.cells[1].y()));
+    const std::vector<Eigen::Vector2d> waypoints = planner.waypoints(path);
+    ASSERT_GE(waypoints.size(), 3u);
+    EXPECT_TRUE(waypoints[1].isApprox(grid.cell_center(path.cells[1].x(), path.cells[1].y())));
+    EXPECT_TRUE(waypoints.back().isApprox(grid.cell_center(path.cells.back().x(), path.cells.back().y())));
+}
+
 TEST(GridPath, ClearanceIsTheDistanceToTheNearestLowObstacleOrUnexploredCell) {
     const AttributedGrid grid = testing::rooms_with_opening(0.9f, true);
     const std::vector<float> field = clearance_field(grid);

@@ -65,6 +65,8 @@ public:
     double time_s() const override { return s_.clock_s; }
 
 private:
+    /// Drives straight by distance_m (already checked for collisions), the odometry noisy.
+    MotionResult move(double distance_m);
     SimulatedRobot::State& s_;
 };
 

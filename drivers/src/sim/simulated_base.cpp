@@ -27,16 +27,39 @@ MotionResult SimulatedBase::translate(double distance_m) {
     const Eigen::Vector2d start = s_.true_pose.translation();
     const Eigen::Vector2d heading(std::cos(s_.true_pose.yaw_rad), std::sin(s_.true_pose.yaw_rad));
     const int steps = static_cast<int>(std::ceil(std::abs(distance_m) / cfg.collision_step_m));
+    double safe = 0.0;  // the last checked distance with the footprint clear
     for (int k = 1; k <= steps; ++k) {
         const double d = distance_m * k / steps;
-        const Eigen::Vector2d p = start + d * heading;
-        if (s_.obstacles.clearance_m(p) < radius) {
+        if (s_.obstacles.clearance_m(start + d * heading) < radius) {
+            const double moved = cfg.stops_at_contact ? safe : 0.0;
+            // Only what the base itself senses: distances, not where it stands in the world.
             std::ostringstream reason;
             reason << "refused: the robot would hit an obstacle after " << std::abs(d) << " m of "
-                   << std::abs(distance_m) << " m at (" << p.x() << ", " << p.y() << ")";
-            return {false, reason.str(), 0.0};
+                   << std::abs(distance_m) << " m";
+            if (moved != 0.0) reason << "; it stopped after " << std::abs(moved) << " m";
+            // The contact's direction: down the clearance's gradient at the blocked position.
+            const Eigen::Vector2d p = start + d * heading, dx(0.02, 0.0), dy(0.0, 0.02);
+            const Eigen::Vector2d down(s_.obstacles.clearance_m(p - dx) - s_.obstacles.clearance_m(p + dx),
+                                       s_.obstacles.clearance_m(p - dy) - s_.obstacles.clearance_m(p + dy));
+            const double yaw = s_.true_pose.yaw_rad;
+            MotionResult result = move(moved);
+            result.completed = false;
+            result.reason = reason.str();
+            result.blocked_after_m = std::abs(d);
+            // (A backward motion's contact lies behind: the bearing is relative to the heading.)
+            if (down.norm() > 1e-9) result.contact_bearing_rad = wrap_angle(std::atan2(down.y(), down.x()) - yaw);
+            else if (distance_m < 0) result.contact_bearing_rad = M_PI;
+            return result;
         }
+        safe = d;
     }
+    return move(distance_m);
+}
+
+MotionResult SimulatedBase::move(double distance_m) {
+    const SimBaseConfig& cfg = s_.config.base;
+    if (distance_m == 0.0) return {true, "", 0.0, 0.0};
+    const Eigen::Vector2d heading(std::cos(s_.true_pose.yaw_rad), std::sin(s_.true_pose.yaw_rad));
     Rng rng(s_.config.seed, stream_id(RandomStream::Base, s_.motions++, 0));
     s_.true_pose.x_m += distance_m * heading.x();
     s_.true_pose.y_m += distance_m * heading.y();
@@ -48,7 +71,7 @@ MotionResult SimulatedBase::translate(double distance_m) {
     s_.odometry.x_m += reported * std::cos(yaw_mid);
     s_.odometry.y_m += reported * std::sin(yaw_mid);
     s_.odometry.yaw_rad = wrap_angle(s_.odometry.yaw_rad + drift);
-    MotionResult result{true, "", length / cfg.max_speed_mps};
+    MotionResult result{true, "", length / cfg.max_speed_mps, length};
     s_.clock_s += result.duration_s;
     return result;
 }

@@ -44,6 +44,9 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     if (!(params_.correction_sigmas >= 0)) {
         throw std::invalid_argument("MissionParams: correction_sigmas must be >= 0");
     }
+    if (!(params_.bump_reach_m >= 0)) {
+        throw std::invalid_argument("MissionParams: bump_reach_m must be >= 0");
+    }
 }
 
 Pose2 Mission::pose() const { return anchor_ * (odometry_at_anchor_.inverse() * base_.odometry()); }
@@ -105,20 +108,46 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         if (distance < 1e-3) continue;
         if (!turn_to(std::atan2(delta.y(), delta.x()), outcome)) return false;
         const MotionResult r = base_.translate(distance);
+        // A refused translation may have driven part of the way, up to where the base stopped.
+        const double moved = r.completed ? distance : std::clamp(r.moved_m, 0.0, distance);
+        if (moved > 0.0) {
+            path_length_m_ += moved;
+            driven_since_anchor_m_ += moved;
+            uncertainty_.translate(commanded_.yaw_rad, moved);
+            // Where the robot believes it drove (its estimate may have drifted since the last image).
+            const Pose2 now = pose();
+            grid_.add_driven_segment(commanded_.translation(), now.translation());
+            commanded_.x_m += moved * delta.x() / distance, commanded_.y_m += moved * delta.y() / distance;
+        }
         if (!r.completed) {
             ++refused_motions_;
             outcome.failure = r.reason;
+            // Only a contact right ahead of where it stopped is a sensed obstacle (a bumper's or
+            // a safety field's reach), not a collision a base foresaw metres ahead.
+            const double ahead = r.blocked_after_m - moved;
+            if (r.blocked_after_m >= 0 && ahead <= params_.bump_reach_m) refused_contact_ = {ahead, r.contact_bearing_rad};
             return false;
         }
-        path_length_m_ += distance;
-        driven_since_anchor_m_ += distance;
-        uncertainty_.translate(commanded_.yaw_rad, distance);
-        // Where the robot believes it drove (its estimate may have drifted since the last image).
-        const Pose2 now = pose();
-        grid_.add_driven_segment(commanded_.translation(), now.translation());
         commanded_.x_m = waypoints[k].x(), commanded_.y_m = waypoints[k].y();
     }
     return turn_to(final_yaw, outcome);
+}
+
+void Mission::mark_refusal(double blocked_after_m, double contact_bearing_rad) {
+    // The centre could not reach `blocked`: something lies within the footprint's radius of it,
+    // in the sensed contact's direction. Half a cell short of the radius, so that `blocked`
+    // itself is blocked in the grid too.
+    const Pose2 now = pose();
+    const Eigen::Vector2d ahead(std::cos(now.yaw_rad), std::sin(now.yaw_rad));
+    const double contact_yaw = now.yaw_rad + contact_bearing_rad;
+    const Eigen::Vector2d contact(std::cos(contact_yaw), std::sin(contact_yaw));
+    const GridConfig& g = grid_.grid().config();
+    const Eigen::Vector2d blocked = now.translation() + blocked_after_m * ahead;
+    const Eigen::Vector2d touched = blocked + (g.robot_radius_m - 0.5 * g.cell_m) * contact;
+    grid_.add_bump(touched);
+    std::ostringstream text;
+    text << "the base sensed an obstacle at (" << touched.x() << ", " << touched.y() << "); marked in the grid";
+    log("bump", text.str());
 }
 
 int Mission::take_image(double& unreflected_share) {
@@ -140,13 +169,10 @@ int Mission::take_image(double& unreflected_share) {
     if (s.registered || index == 0) {
         anchor_to(s.T_map_scan);
     } else {
+        // Re-base the estimate on the current odometry without touching the accumulated bound.
         const Pose2 p = pose();
-        const double driven = driven_since_anchor_m_, turned = turned_since_anchor_rad_;
-        const OdometryUncertainty uncertainty = uncertainty_;
-        anchor_to(s.T_map_scan);
+        odometry_at_anchor_ = base_.odometry();
         anchor_ = p;
-        driven_since_anchor_m_ = driven, turned_since_anchor_rad_ = turned;
-        uncertainty_ = uncertainty;
     }
     std::ostringstream text;
     text << s.name << ": ";
@@ -185,6 +211,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     }
     const double first_yaw = proposal.scan_yaws_rad.empty() ? proposal.goal.yaw_rad : proposal.scan_yaws_rad.front();
     const int refusals_before = refused_motions_;
+    refused_contact_.reset();
     if (proposal.waypoints.empty()) {
         outcome.failure = "the proposal has no path";
     } else if (drive(proposal.waypoints, first_yaw, outcome)) {
@@ -254,6 +281,9 @@ Outcome Mission::execute(const Proposal& proposal) {
         outcome.images.push_back(index);
         outcome.unreflected_share.push_back(unreflected);
     }
+    // The bump goes where the robot's estimate puts it after that image: the refusal was often
+    // the estimate's fault, and a bump drawn from the wrong pose would close a door's middle.
+    if (params_.mark_refusals && refused_contact_) mark_refusal(refused_contact_->first, refused_contact_->second);
     outcome.pose = pose();
     log("outcome", outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
                                      : "failed: " + outcome.failure, &proposal);

@@ -14,10 +14,12 @@ constexpr double kGrowMargin_m = 4.0;  // grow by more than needed: fewer copies
 AttributedGrid::AttributedGrid(GridConfig config) : config_(config) {
     if (!(config_.cell_m > 0) || !(config_.platform_height_m > config_.low_obstacle_min_m) ||
         !(config_.high_obstacle_max_m > config_.platform_height_m) || config_.min_points < 1 ||
-        !(config_.robot_radius_m > 0) || config_.near_obstacle_margin_m < 0) {
+        !(config_.robot_radius_m > 0) || !(config_.near_obstacle_margin_m >= 0) ||
+        !(config_.driven_clear_margin_m >= 0)) {
         throw std::invalid_argument(
             "grid: need cell_m > 0, low_obstacle_min_m < platform_height_m < high_obstacle_max_m, "
-            "min_points >= 1, robot_radius_m > 0 and a margin >= 0");
+            "min_points >= 1, robot_radius_m > 0, near_obstacle_margin_m >= 0 and "
+            "driven_clear_margin_m >= 0");
     }
 }
 
@@ -40,7 +42,9 @@ Eigen::Vector2d AttributedGrid::cell_center(int col, int row) const {
 
 bool AttributedGrid::has_low_obstacle(int col, int row) const {
     // Where the robot stood, nothing low was: points there are its own body or noise.
-    return contains(col, row) && !at(col, row).driven && at(col, row).low_points >= config_.min_points;
+    if (!contains(col, row)) return false;
+    const GridCell& cell = at(col, row);
+    return cell.bumped || (!cell.driven_clear && cell.low_points >= config_.min_points);
 }
 
 bool AttributedGrid::has_high_obstacle(int col, int row) const {
@@ -158,11 +162,18 @@ void AttributedGrid::mark_driven(const Eigen::Vector2d& xy, double radius_m) {
     if (!lo || !hi) return;
     for (int row = lo->y(); row <= hi->y(); ++row) {
         for (int col = lo->x(); col <= hi->x(); ++col) {
-            if ((cell_center(col, row) - xy).norm() <= radius_m) {
-                cells_[static_cast<std::size_t>(row) * cols_ + col].driven = true;
-            }
+            const double d = (cell_center(col, row) - xy).norm();
+            if (d > radius_m) continue;
+            GridCell& cell = cells_[static_cast<std::size_t>(row) * cols_ + col];
+            cell.driven = true;
+            cell.driven_clear |= d <= radius_m - config_.driven_clear_margin_m;
         }
     }
+}
+
+void AttributedGrid::mark_bump(const Eigen::Vector2d& xy) {
+    grow_to_cover(xy, xy);
+    if (const auto c = cell_of(xy)) cells_[static_cast<std::size_t>(c->y()) * cols_ + c->x()].bumped = true;
 }
 
 void AttributedGrid::mark_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m) {
@@ -174,7 +185,7 @@ void AttributedGrid::update_indirect() {
     for (int r = 0; r < rows_; ++r) {
         for (int c = 0; c < cols_; ++c) {
             GridCell& cell = cells_[static_cast<std::size_t>(r) * cols_ + c];
-            const bool low = !cell.driven && cell.low_points >= config_.min_points;
+            const bool low = cell.bumped || (!cell.driven_clear && cell.low_points >= config_.min_points);
             const bool high = cell.high_points >= config_.min_points;
             cell.is_wall = low && high;
             cell.is_ground = cell.is_explored() && !low;

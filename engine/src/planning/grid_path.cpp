@@ -264,6 +264,17 @@ std::vector<Eigen::Vector2d> PathPlanner::waypoints(const GridPath& path) const 
     const float preferred = static_cast<float>(params_.preferred_clearance_m);
     out.push_back(centre(0));
     std::size_t from = 0;
+    const auto cell_passable = [&](std::size_t k) { return passable(path.cells[k].x(), path.cells[k].y()); };
+    if (!cell_passable(0)) {
+        // Out of a start that is not passable (the robot stands nearer an obstacle than its
+        // radius and margin by the grid, as after a bump) cell by cell up to the first passable
+        // one: the drive starts at the robot itself, and a straight line from there to a cell
+        // beyond would graze what it stands near.
+        while (from + 1 < path.cells.size()) {
+            out.push_back(centre(++from));
+            if (cell_passable(from)) break;
+        }
+    }
     while (from + 1 < path.cells.size()) {
         // The farthest cell reachable in a straight line that keeps the clearance the path had
         // (capped at the preferred one, a cell's width of slack for the discretisation).

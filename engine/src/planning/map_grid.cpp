@@ -25,6 +25,7 @@ MapGrid::Update MapGrid::update(const ScanMap& map) {
     }
     if (moved) {
         for (const auto& [a, b] : driven_) grid_.mark_driven_segment(a, b, grid_.config().robot_radius_m);
+        for (const Eigen::Vector2d& xy : bumps_) grid_.mark_bump(xy);
     }
     grid_.update_indirect();
     revision_ = map.revision();
@@ -34,6 +35,12 @@ MapGrid::Update MapGrid::update(const ScanMap& map) {
 void MapGrid::add_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     driven_.emplace_back(a, b);
     grid_.mark_driven_segment(a, b, grid_.config().robot_radius_m);
+    grid_.update_indirect();
+}
+
+void MapGrid::add_bump(const Eigen::Vector2d& xy) {
+    bumps_.push_back(xy);
+    grid_.mark_bump(xy);
     grid_.update_indirect();
 }
 

@@ -28,6 +28,15 @@ struct MotionResult {
     bool completed = false;
     std::string reason;         ///< why a motion was refused; empty when completed
     double duration_s = 0.0;    ///< time the motion took
+    /// Of a translation: how far the robot drove (m, as commanded; the odometry reports its own
+    /// measure). All of it when completed; up to where it stopped when refused.
+    double moved_m = 0.0;
+    /// Of a translation the base's collision check refused: how far along it the robot's centre
+    /// could not go on (m, the base's own sensing). Negative where not known.
+    double blocked_after_m = -1.0;
+    /// ... and in which direction from there the contact lies (rad, relative to the heading;
+    /// 0: straight ahead), as a bumper ring or a safety field senses it.
+    double contact_bearing_rad = 0.0;
 };
 
 class MobileBase {

@@ -43,6 +43,10 @@ struct SimBaseConfig {
     double heading_drift_rad_per_m = deg_to_rad(1.0);  ///< sigma of heading error per metre
     double turn_noise = 0.01;              ///< sigma of turn error per radian turned
     double collision_step_m = 0.01;        ///< the path is checked at this spacing
+    /// A translation that would collide drives up to the last checked position short of the
+    /// obstacle and stops there, as a base with a bumper or a safety field does; false: it is
+    /// refused without moving at all (the collision may lie metres ahead).
+    bool stops_at_contact = true;
 };
 
 struct SimulationConfig {

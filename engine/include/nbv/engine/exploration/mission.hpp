@@ -9,6 +9,7 @@
 // is never seen here.
 #include <functional>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,15 @@ struct MissionParams {
     int max_proposals = 200;   ///< and after this many executed proposals: never forever
     /// After a refused motion, one image where the robot stopped, to register its pose again.
     bool relocalise_after_refusal = true;
+    /// Where the base refused a translation for a collision, the point its footprint would have
+    /// touched (in the contact's sensed direction, from the estimate after the relocalising
+    /// image) becomes a low obstacle in the grid (GridCell::bumped), so no plan sends it along
+    /// the same line again.
+    bool mark_refusals = true;
+    /// ... where the contact lies within this distance of where the base stopped (a bumper's or
+    /// a safety field's reach). A base that refuses without moving may foresee a collision metres
+    /// ahead; marked from there, with a map 0.2 m off, it closed the only door out (Freiburg 52).
+    double bump_reach_m = 0.3;
     /// A registration may correct the odometry guess by at most these bounds: a base part and
     /// one per metre driven and per radian turned since the last registered image (about three
     /// sigma of the simulated base's odometry over the short moves between views) ...
@@ -61,7 +71,7 @@ struct MissionParams {
 struct LogEntry {
     double mission_time_s = 0.0;
     ExplorationMode mode = ExplorationMode::MakeFirstScan;
-    std::string event;  ///< "proposal", "outcome", "operator", "loop", "finished", "stopped"
+    std::string event;  ///< "proposal", "outcome", "image", "operator", "loop", "relocalise", "bump", "finished", "stopped"
     std::string text;
     Pose2 goal{};
     ViewRating view{};
@@ -123,6 +133,7 @@ private:
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome);
     bool turn_to(double yaw, Outcome& outcome);
     int take_image(double& unreflected_share);
+    void mark_refusal(double blocked_after_m, double contact_bearing_rad);
     void anchor_to(const Eigen::Isometry3d& T_map_scan);
 
     DepthScanner& scanner_;
@@ -139,6 +150,9 @@ private:
     Pose2 commanded_{};  ///< where the open-loop commands have put the robot, in the map
     double driven_since_anchor_m_ = 0.0;
     double turned_since_anchor_rad_ = 0.0;
+    /// Of the current proposal's refused translation: how far ahead of where the base stopped it
+    /// was blocked, and the contact's bearing.
+    std::optional<std::pair<double, double>> refused_contact_;
     OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;

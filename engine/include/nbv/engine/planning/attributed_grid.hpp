@@ -29,6 +29,12 @@ struct GridConfig {
     int min_points = 2;                   ///< points a cell needs for an obstacle (noise)
     double robot_radius_m = 0.40;         ///< the footprint's radius
     double near_obstacle_margin_m = 0.10; ///< kept free beyond the radius
+    /// Where the robot stood, low-obstacle points count as its own body or noise only this far
+    /// inside its footprint: the pose it stood at is an estimate, and a door jamb that the true
+    /// footprint passed by a few centimetres need not be erased by the estimated one. Off (0) by
+    /// default: measured in docs/PERFORMANCE.md (Freiburg 52 seed 4: 75.7 -> 92.9% at 0.10 m,
+    /// but the built-in building then takes 31 images; no consistent gain at 0.05 m).
+    double driven_clear_margin_m = 0.0;
 };
 
 struct GridCell {
@@ -41,9 +47,14 @@ struct GridCell {
     /// floor, though no point fell into it (floor points grow sparse with the distance).
     bool seen_free = false;
     /// The robot stood here: free floor, known without a point (the scanner cannot see the floor
-    /// under and right around its own body), and no low obstacle whatever points fell here (its
-    /// own body, noise).
+    /// under and right around its own body).
     bool driven = false;
+    /// ... and well inside its footprint (GridConfig::driven_clear_margin_m): no low obstacle
+    /// whatever points fell here (its own body, noise).
+    bool driven_clear = false;
+    /// The base refused to drive on because its footprint would touch something here (a
+    /// sensed low obstacle the scanner's points did not show; see AttributedGrid::mark_bump).
+    bool bumped = false;
     bool is_explored() const { return points > 0 || driven || seen_free; }
     // Indirect attributes (update_indirect()):
     bool is_wall = false;
@@ -73,6 +84,9 @@ public:
     void add_image(const std::vector<Eigen::Vector3f>& points_scan, const Eigen::Isometry3d& T_map_scan);
     /// Marks the disc the robot's footprint covers at `xy` (map frame) as driven-over free floor.
     void mark_driven(const Eigen::Vector2d& xy, double radius_m);
+    /// A low obstacle the base sensed at `xy` (map frame): the cell holding it counts as one
+    /// whatever the points and the driven footprints say.
+    void mark_bump(const Eigen::Vector2d& xy);
     /// Marks what the footprint swept driving straight from a to b.
     void mark_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius_m);
     void clear();

@@ -56,6 +56,8 @@ public:
     std::vector<float> costs_from(const Eigen::Vector2i& start) const;
     /// The path as straight segments (map frame, start to goal): a segment replaces the cells it
     /// spans where every cell along it is traversable and keeps the clearance the cells had.
+    /// From a start cell that is not passable, the cells up to the first passable one are
+    /// waypoints each.
     std::vector<Eigen::Vector2d> waypoints(const GridPath& path) const;
 
     /// Whether every cell along the straight segment a -> b (map frame) is passable, with at least

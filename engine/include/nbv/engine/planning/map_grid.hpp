@@ -27,6 +27,10 @@ public:
     /// again after a rebuild; the indirect attributes are brought up to date.
     void add_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
+    /// The base sensed a low obstacle at xy (map frame) that stopped it (AttributedGrid::mark_bump).
+    /// Kept, and marked again after a rebuild; the indirect attributes are brought up to date.
+    void add_bump(const Eigen::Vector2d& xy);
+
     const AttributedGrid& grid() const { return grid_; }
 
 private:
@@ -35,6 +39,7 @@ private:
     std::uint64_t revision_ = ~std::uint64_t{0};
     std::vector<Eigen::Isometry3d> poses_;  ///< of the images in the grid
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> driven_;
+    std::vector<Eigen::Vector2d> bumps_;
 };
 
 }  // namespace nbv
