@@ -73,10 +73,9 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
     EXPECT_FALSE(o.completed);
     EXPECT_NE(o.failure.find("would hit an obstacle"), std::string::npos) << o.failure;
     EXPECT_NEAR(t.mission.path_length_m() - path_before, 2.0 - t.sim.true_pose().x_m, 0.05);
-    EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(),
-                            [](const LogEntry& e) { return e.event == "bump"; }), 1);
-    const auto bump = std::find_if(t.mission.log().begin(), t.mission.log().end(),
-                                   [](const LogEntry& e) { return e.event == "bump"; });
+    const auto is_bump = [](const LogEntry& e) { return e.event == "bump"; };
+    EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(), is_bump), 1);
+    const auto bump = std::find_if(t.mission.log().begin(), t.mission.log().end(), is_bump);
     // The base stopped the centre 0.4 m (its radius) short of the wall; the bump lies half a
     // cell short of the wall, within the estimate's few centimetres.
     bool bumped_near_wall = false;

@@ -30,7 +30,8 @@ MotionResult SimulatedBase::translate(double distance_m) {
     double safe = 0.0;  // the last checked distance with the footprint clear
     for (int k = 1; k <= steps; ++k) {
         const double d = distance_m * k / steps;
-        if (s_.obstacles.clearance_m(start + d * heading) < radius) {
+        const Eigen::Vector2d p = start + d * heading;
+        if (s_.obstacles.clearance_m(p) < radius) {
             const double moved = cfg.stops_at_contact ? safe : 0.0;
             // Only what the base itself senses: distances, not where it stands in the world.
             std::ostringstream reason;
@@ -38,16 +39,15 @@ MotionResult SimulatedBase::translate(double distance_m) {
                    << std::abs(distance_m) << " m";
             if (moved != 0.0) reason << "; it stopped after " << std::abs(moved) << " m";
             // The contact's direction: down the clearance's gradient at the blocked position.
-            const Eigen::Vector2d p = start + d * heading, dx(0.02, 0.0), dy(0.0, 0.02);
+            const Eigen::Vector2d dx(0.02, 0.0), dy(0.0, 0.02);
             const Eigen::Vector2d down(s_.obstacles.clearance_m(p - dx) - s_.obstacles.clearance_m(p + dx),
                                        s_.obstacles.clearance_m(p - dy) - s_.obstacles.clearance_m(p + dy));
-            const double yaw = s_.true_pose.yaw_rad;
-            MotionResult result = move(moved);
+            MotionResult result = move(moved);  // straight on: the heading stays
             result.completed = false;
             result.reason = reason.str();
             result.blocked_after_m = std::abs(d);
             // (A backward motion's contact lies behind: the bearing is relative to the heading.)
-            if (down.norm() > 1e-9) result.contact_bearing_rad = wrap_angle(std::atan2(down.y(), down.x()) - yaw);
+            if (down.norm() > 1e-9) result.contact_bearing_rad = wrap_angle(std::atan2(down.y(), down.x()) - s_.true_pose.yaw_rad);
             else if (distance_m < 0) result.contact_bearing_rad = M_PI;
             return result;
         }

@@ -125,7 +125,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
             // Only a contact right ahead of where it stopped is a sensed obstacle (a bumper's or
             // a safety field's reach), not a collision a base foresaw metres ahead.
             const double ahead = r.blocked_after_m - moved;
-            if (r.blocked_after_m >= 0 && ahead <= params_.bump_reach_m) refused_contact_ = {ahead, r.contact_bearing_rad};
+            if (r.blocked_after_m >= 0 && ahead <= params_.bump_reach_m) refused_contact_ = Contact{ahead, r.contact_bearing_rad};
             return false;
         }
         commanded_.x_m = waypoints[k].x(), commanded_.y_m = waypoints[k].y();
@@ -133,16 +133,16 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
     return turn_to(final_yaw, outcome);
 }
 
-void Mission::mark_refusal(double blocked_after_m, double contact_bearing_rad) {
+void Mission::mark_refusal(const Contact& sensed) {
     // The centre could not reach `blocked`: something lies within the footprint's radius of it,
     // in the sensed contact's direction. Half a cell short of the radius, so that `blocked`
     // itself is blocked in the grid too.
     const Pose2 now = pose();
     const Eigen::Vector2d ahead(std::cos(now.yaw_rad), std::sin(now.yaw_rad));
-    const double contact_yaw = now.yaw_rad + contact_bearing_rad;
+    const double contact_yaw = now.yaw_rad + sensed.bearing_rad;
     const Eigen::Vector2d contact(std::cos(contact_yaw), std::sin(contact_yaw));
     const GridConfig& g = grid_.grid().config();
-    const Eigen::Vector2d blocked = now.translation() + blocked_after_m * ahead;
+    const Eigen::Vector2d blocked = now.translation() + sensed.ahead_m * ahead;
     const Eigen::Vector2d touched = blocked + (g.robot_radius_m - 0.5 * g.cell_m) * contact;
     grid_.add_bump(touched);
     std::ostringstream text;
@@ -283,7 +283,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     }
     // The bump goes where the robot's estimate puts it after that image: the refusal was often
     // the estimate's fault, and a bump drawn from the wrong pose would close a door's middle.
-    if (params_.mark_refusals && refused_contact_) mark_refusal(refused_contact_->first, refused_contact_->second);
+    if (params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);
     outcome.pose = pose();
     log("outcome", outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
                                      : "failed: " + outcome.failure, &proposal);

@@ -40,11 +40,14 @@ Eigen::Vector2d AttributedGrid::cell_center(int col, int row) const {
     return origin_ + (Eigen::Vector2d(col, row) + Eigen::Vector2d::Constant(0.5)) * config_.cell_m;
 }
 
-bool AttributedGrid::has_low_obstacle(int col, int row) const {
-    // Where the robot stood, nothing low was: points there are its own body or noise.
-    if (!contains(col, row)) return false;
-    const GridCell& cell = at(col, row);
+bool AttributedGrid::low_obstacle(const GridCell& cell) const {
+    // Well inside where the robot stood nothing low was (points there are its own body or
+    // noise), unless the base itself met something there.
     return cell.bumped || (!cell.driven_clear && cell.low_points >= config_.min_points);
+}
+
+bool AttributedGrid::has_low_obstacle(int col, int row) const {
+    return contains(col, row) && low_obstacle(at(col, row));
 }
 
 bool AttributedGrid::has_high_obstacle(int col, int row) const {
@@ -185,7 +188,7 @@ void AttributedGrid::update_indirect() {
     for (int r = 0; r < rows_; ++r) {
         for (int c = 0; c < cols_; ++c) {
             GridCell& cell = cells_[static_cast<std::size_t>(r) * cols_ + c];
-            const bool low = cell.bumped || (!cell.driven_clear && cell.low_points >= config_.min_points);
+            const bool low = low_obstacle(cell);
             const bool high = cell.high_points >= config_.min_points;
             cell.is_wall = low && high;
             cell.is_ground = cell.is_explored() && !low;

@@ -9,7 +9,6 @@
 // is never seen here.
 #include <functional>
 #include <optional>
-#include <utility>
 #include <string>
 #include <vector>
 
@@ -133,7 +132,12 @@ private:
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome);
     bool turn_to(double yaw, Outcome& outcome);
     int take_image(double& unreflected_share);
-    void mark_refusal(double blocked_after_m, double contact_bearing_rad);
+    /// A contact the base sensed when it refused a translation.
+    struct Contact {
+        double ahead_m;      ///< how far ahead of where the base stopped the centre was blocked
+        double bearing_rad;  ///< the contact's direction from there, relative to the heading
+    };
+    void mark_refusal(const Contact& contact);
     void anchor_to(const Eigen::Isometry3d& T_map_scan);
 
     DepthScanner& scanner_;
@@ -150,9 +154,7 @@ private:
     Pose2 commanded_{};  ///< where the open-loop commands have put the robot, in the map
     double driven_since_anchor_m_ = 0.0;
     double turned_since_anchor_rad_ = 0.0;
-    /// Of the current proposal's refused translation: how far ahead of where the base stopped it
-    /// was blocked, and the contact's bearing.
-    std::optional<std::pair<double, double>> refused_contact_;
+    std::optional<Contact> refused_contact_;  ///< of the current proposal's refused translation
     OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;

@@ -105,6 +105,8 @@ public:
 
 private:
     void grow_to_cover(const Eigen::Vector2d& min_xy, const Eigen::Vector2d& max_xy);
+    /// hasLowObstacle of one cell: bumped, or enough low points outside a driven footprint's core.
+    bool low_obstacle(const GridCell& cell) const;
 
     GridConfig config_;
     Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
