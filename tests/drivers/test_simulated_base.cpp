@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "nbv/drivers/sim/obstacle_map.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "test_worlds.hpp"
 
@@ -45,6 +46,57 @@ TEST(SimulatedBase, StopsAtContact) {
     const MotionResult grazing = along.base().translate(2.0);
     ASSERT_FALSE(grazing.completed);
     EXPECT_NEAR(grazing.contact_bearing_rad, deg_to_rad(60), deg_to_rad(10));
+}
+
+// A wall 0.5 m thick at x in [5, 5.5] with a door 0.84 m wide around y = 2: 2 cm to spare on
+// each side of the 0.8 m footprint.
+WorldMesh narrow_door() {
+    WorldMesh world = testing::box_room(10.0f, 4.0f, 2.6f);
+    world.add_box({5.0f, 0.0f, 0.0f}, {5.5f, 1.58f, 2.6f}, 4, 1.0f);
+    world.add_box({5.0f, 2.42f, 0.0f}, {5.5f, 4.0f, 2.6f}, 4, 1.0f);
+    return world;
+}
+
+// Where a 1 cm step is blocked, the obstacle touched lies ahead: a step away from an obstacle
+// never comes closer to it. With the clearance read from the distance transform's cells (the
+// distance from the cell's centre, clearance_m) 390 of 3554 blocked steps in a door's mouth
+// were blocked by an obstacle behind them, and a robot wedged there was refused the same step
+// 49 times.
+TEST(SimulatedBase, AStepIsBlockedOnlyByAnObstacleAhead) {
+    const ObstacleMap map(narrow_door(), RobotDescription{}.height_m);
+    const double radius = RobotDescription{}.footprint_radius_m, step = 0.01;
+    int blocked = 0, behind = 0;
+    for (double x = 4.55; x < 5.95; x += 0.0093) {
+        for (double y = 1.94; y < 2.06; y += 0.0047) {
+            const Eigen::Vector2d from(x, y);
+            if (map.exact_clearance_m(from) < radius) continue;
+            for (int k = 0; k < 24; ++k) {
+                const Eigen::Vector2d heading(std::cos(k * M_PI / 12), std::sin(k * M_PI / 12));
+                const Eigen::Vector2d to = from + step * heading;
+                if (map.exact_clearance_m(to) >= radius) continue;
+                ++blocked;
+                const std::optional<Eigen::Vector2d> touched = map.nearest_obstacle(to, radius);
+                behind += !touched || heading.dot(*touched - from) <= 0.0;
+            }
+        }
+    }
+    EXPECT_GT(blocked, 1000);
+    EXPECT_EQ(behind, 0) << "of " << blocked << " blocked steps";
+}
+
+// In such a door, the contact reported is the jamb the footprint touched.
+TEST(SimulatedBase, InANarrowDoorTheContactIsTheJambTouched) {
+    const WorldMesh world = narrow_door();
+    for (const double yaw_deg : {1.5, -1.5, 3.0, -3.0}) {
+        SimulatedRobot sim(world, {4.0, 2.0, deg_to_rad(yaw_deg)}, RobotDescription{});
+        const MotionResult result = sim.base().translate(3.0);
+        ASSERT_FALSE(result.completed) << yaw_deg;
+        // Heading a little to the left (north) touches the north jamb: a contact on the left.
+        const double side = yaw_deg > 0 ? 1.0 : -1.0;
+        EXPECT_GT(side * result.contact_bearing_rad, deg_to_rad(20))
+            << yaw_deg << " deg: bearing " << rad_to_deg(result.contact_bearing_rad);
+        EXPECT_LT(side * result.contact_bearing_rad, deg_to_rad(120)) << yaw_deg;
+    }
 }
 
 TEST(SimulatedBase, RefusesMotionIntoObstaclesWithoutMovingWhereConfigured) {

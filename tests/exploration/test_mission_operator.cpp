@@ -3,6 +3,8 @@
 // (never proposed again), in the two-room test world.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/exploration/nbv_planner.hpp"
@@ -72,32 +74,45 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
     const Outcome o = t.mission.execute(into_wall);
     EXPECT_FALSE(o.completed);
     EXPECT_NE(o.failure.find("would hit an obstacle"), std::string::npos) << o.failure;
-    EXPECT_NEAR(t.mission.path_length_m() - path_before, 2.0 - t.sim.true_pose().x_m, 0.05);
+    // Up to the contact, and the 5 cm backed off from it.
+    EXPECT_NEAR(t.mission.path_length_m() - path_before, 2.0 - t.sim.true_pose().x_m + 2 * 0.05, 0.05);
     const auto is_bump = [](const LogEntry& e) { return e.event == "bump"; };
     EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(), is_bump), 1);
     const auto bump = std::find_if(t.mission.log().begin(), t.mission.log().end(), is_bump);
     // The base stopped the centre 0.4 m (its radius) short of the wall; the bump lies half a
-    // cell short of the wall, within the estimate's few centimetres.
+    // cell short of the wall, within the estimate's few centimetres (the relocalising image,
+    // facing the wall from 0.4 m, may not register: then within the odometry's few degrees).
     bool bumped_near_wall = false;
     const AttributedGrid& g = t.mission.grid();
     for (double x = -0.05; x <= 0.15; x += 0.025) {
-        const auto c = g.cell_of({x, 2.0});
-        bumped_near_wall |= c && g.at(c->x(), c->y()).bumped;
+        for (double y = 1.9; y <= 2.1; y += 0.025) {
+            const auto c = g.cell_of({x, y});
+            bumped_near_wall |= c && g.at(c->x(), c->y()).bumped;
+        }
     }
     EXPECT_TRUE(bumped_near_wall) << bump->text;
-    EXPECT_NEAR(t.sim.true_pose().x_m, 0.4, 0.02) << "the base stops where the footprint touches";
+    // The base stopped where the footprint touched (0.4 m from the wall), then the mission
+    // backed off 5 cm, straight away from the contact.
+    EXPECT_NEAR(t.sim.true_pose().x_m, 0.45, 0.02) << "stops where the footprint touches, backs off";
+    EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(),
+                            [](const LogEntry& e) { return e.event == "back off"; }), 1);
 }
 
-TEST(MissionOperator, ANegativeBumpReachIsRefused) {
+TEST(MissionOperator, NegativeContactDistancesAndAZeroTiltAreRefused) {
     TwoRooms t;
-    MissionParams params;
-    params.bump_reach_m = -0.1;
-    try {
-        Mission mission(t.sim.scanner(), t.sim.camera(), t.sim.base(), t.robot, t.planner, params);
-        FAIL() << "a negative bump_reach_m was accepted";
-    } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("bump_reach_m"), std::string::npos) << e.what();
-    }
+    const auto refused = [&](const char* name, const std::function<void(MissionParams&)>& set) {
+        MissionParams params;
+        set(params);
+        try {
+            Mission mission(t.sim.scanner(), t.sim.camera(), t.sim.base(), t.robot, t.planner, params);
+            ADD_FAILURE() << name << " was accepted";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+        }
+    };
+    refused("bump_reach_m", [](MissionParams& p) { p.bump_reach_m = -0.1; });
+    refused("back_off_m", [](MissionParams& p) { p.back_off_m = -0.05; });
+    refused("max_tilt_rad", [](MissionParams& p) { p.max_tilt_rad = 0.0; });
 }
 
 TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {

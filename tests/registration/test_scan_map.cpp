@@ -88,6 +88,26 @@ TEST(ScanMap, ImagesRegisterAgainstTheOverlappingModel) {
     EXPECT_GT(r_odo, 1.0);  // there was drift to correct
 }
 
+// A base on a flat floor knows its roll and pitch: a registration that tilts the image further
+// from its guess than the limit allows is not believed, whatever it finds.
+TEST(ScanMap, ARegistrationThatTiltsTheImageBeyondTheLimitFails) {
+    const Ring& r = ring();
+    // The second image's guess tilted by 2 deg about the scanner: registration levels it again.
+    Eigen::Isometry3d tilted = r.truth[1];
+    tilted.linear() = Eigen::AngleAxisd(deg_to_rad(2.0), Eigen::Vector3d::UnitX()).toRotationMatrix() * tilted.linear();
+    const CorrectionLimit generous{0.3, deg_to_rad(5.0)};
+    CorrectionLimit level = generous;
+    level.tilt_rad = deg_to_rad(0.5);
+    ScanMap map;
+    map.add_scan("first", r.clouds[0], r.truth[0]);
+    const int free_tilt = map.add_scan("free", r.clouds[1], tilted, generous);
+    ASSERT_TRUE(map.scan(free_tilt).registered) << map.scan(free_tilt).failure;
+    EXPECT_LT(rotation_deg(r.truth[1].inverse() * map.scan(free_tilt).T_map_scan), 0.2);
+    const int bounded = map.add_scan("bounded", r.clouds[1], tilted, level);
+    EXPECT_FALSE(map.scan(bounded).registered);
+    EXPECT_NE(map.scan(bounded).failure.find("tilted the image 2"), std::string::npos) << map.scan(bounded).failure;
+}
+
 TEST(ScanMap, SlerpAndPoseGraphCloseTheSameLoop) {
     // Each image registered against the one before only, so that the ring leaves a loop error.
     ScanMapParams chain;

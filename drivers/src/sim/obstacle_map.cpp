@@ -8,6 +8,8 @@
 namespace nbv::drivers {
 namespace {
 
+constexpr double kExactWithin_m = 0.6;  // beyond, the cell-centred distance (within 1.5 cm)
+
 using Polygon = std::vector<Eigen::Vector3f>;
 
 // Sutherland-Hodgman against the half space sign * (z - z0) >= 0.
@@ -87,6 +89,30 @@ double ObstacleMap::clearance_m(const Eigen::Vector2d& p) const {
     const int c = static_cast<int>((p.x() - origin_.x()) / cell_m_);
     const int r = static_cast<int>((p.y() - origin_.y()) / cell_m_);
     return clearance_cells_.at<float>(r, c) * cell_m_;
+}
+
+double ObstacleMap::exact_clearance_m(const Eigen::Vector2d& p) const {
+    const double from_cell = clearance_m(p);
+    if (from_cell > kExactWithin_m || !inside(p)) return from_cell;
+    const std::optional<Eigen::Vector2d> nearest = nearest_obstacle(p, from_cell + 2.0 * cell_m_);
+    return nearest ? (*nearest - p).norm() : from_cell;
+}
+
+std::optional<Eigen::Vector2d> ObstacleMap::nearest_obstacle(const Eigen::Vector2d& p, double within_m) const {
+    const Eigen::Vector2d q = (p - origin_) / cell_m_;  // in cells
+    const int reach = static_cast<int>(std::ceil(within_m / cell_m_)) + 1;
+    const int c0 = static_cast<int>(q.x()), r0 = static_cast<int>(q.y());
+    std::optional<Eigen::Vector2d> best;
+    double best_sq = within_m * within_m;
+    for (int r = std::max(0, r0 - reach); r <= std::min(occupied_.rows - 1, r0 + reach); ++r) {
+        for (int c = std::max(0, c0 - reach); c <= std::min(occupied_.cols - 1, c0 + reach); ++c) {
+            if (occupied_.at<std::uint8_t>(r, c) == 0) continue;
+            const Eigen::Vector2d centre = origin_ + cell_m_ * Eigen::Vector2d(c + 0.5, r + 0.5);
+            const double d_sq = (centre - p).squaredNorm();
+            if (d_sq <= best_sq) best_sq = d_sq, best = centre;
+        }
+    }
+    return best;
 }
 
 }  // namespace nbv::drivers

@@ -31,17 +31,18 @@ MotionResult SimulatedBase::translate(double distance_m) {
     for (int k = 1; k <= steps; ++k) {
         const double d = distance_m * k / steps;
         const Eigen::Vector2d p = start + d * heading;
-        if (s_.obstacles.clearance_m(p) < radius) {
+        if (s_.obstacles.exact_clearance_m(p) < radius) {
             const double moved = cfg.stops_at_contact ? safe : 0.0;
             // Only what the base itself senses: distances, not where it stands in the world.
             std::ostringstream reason;
             reason << "refused: the robot would hit an obstacle after " << std::abs(d) << " m of "
                    << std::abs(distance_m) << " m";
             if (moved != 0.0) reason << "; it stopped after " << std::abs(moved) << " m";
-            // The contact's direction: down the clearance's gradient at the blocked position.
-            const Eigen::Vector2d dx(0.02, 0.0), dy(0.0, 0.02);
-            const Eigen::Vector2d down(s_.obstacles.clearance_m(p - dx) - s_.obstacles.clearance_m(p + dx),
-                                       s_.obstacles.clearance_m(p - dy) - s_.obstacles.clearance_m(p + dy));
+            // The contact's direction: towards the obstacle nearest to the blocked position, the
+            // one the footprint touches (a bumper ring's contact point). The clearance's gradient
+            // is no guide there: between a door's jambs it points to either side.
+            const std::optional<Eigen::Vector2d> touched = s_.obstacles.nearest_obstacle(p, radius + 0.05);
+            const Eigen::Vector2d down = touched ? Eigen::Vector2d(*touched - p) : Eigen::Vector2d::Zero();
             MotionResult result = move(moved);  // straight on: the heading stays
             result.completed = false;
             result.reason = reason.str();

@@ -44,6 +44,12 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     if (!(params_.correction_sigmas >= 0)) {
         throw std::invalid_argument("MissionParams: correction_sigmas must be >= 0");
     }
+    if (!(params_.max_tilt_rad > 0)) {
+        throw std::invalid_argument("MissionParams: max_tilt_rad must be > 0 (infinity: no check)");
+    }
+    if (!(params_.back_off_m >= 0)) {
+        throw std::invalid_argument("MissionParams: back_off_m must be >= 0");
+    }
     if (!(params_.bump_reach_m >= 0)) {
         throw std::invalid_argument("MissionParams: bump_reach_m must be >= 0");
     }
@@ -150,6 +156,21 @@ void Mission::mark_refusal(const Contact& sensed) {
     log("bump", text.str());
 }
 
+void Mission::back_off(const Contact& contact) {
+    const Pose2 now = pose();
+    const double away = wrap_angle(now.yaw_rad + contact.bearing_rad + M_PI);
+    const Eigen::Vector2d to = now.translation() + params_.back_off_m * Eigen::Vector2d(std::cos(away), std::sin(away));
+    refused_contact_.reset();
+    Outcome moved;
+    const bool done = drive({now.translation(), to}, away, moved);
+    std::ostringstream text;
+    text << "backed off " << 100.0 * params_.back_off_m << " cm from the contact"
+         << (done ? "" : " (" + moved.failure + ")");
+    log("back off", text.str());
+    if (!done && params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);
+    refused_contact_.reset();
+}
+
 int Mission::take_image(double& unreflected_share) {
     ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
@@ -162,6 +183,7 @@ int Mission::take_image(double& unreflected_share) {
                                    params_.correction_sigmas * uncertainty_.position_sigma_m());
     limit.rotation_rad = std::max(limit.rotation_rad, params_.correction_base_rad +
                                   params_.correction_sigmas * uncertainty_.heading_sigma_rad());
+    limit.tilt_rad = params_.max_tilt_rad;
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
     const MappedScan& s = map_.scan(index);
     // A failed registration keeps the guess; the next image's bound still counts from the last
@@ -237,7 +259,8 @@ Outcome Mission::execute(const Proposal& proposal) {
             // both sides. (The robot's estimate stays anchored to the last image's first
             // registration unless the loop closes.)
             const CorrectionLimit limit{params_.correction_base_m,
-                                        params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI};
+                                        params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI,
+                                        params_.max_tilt_rad};
             for (int i = first + 1; i <= outcome.images.back(); ++i) {
                 const bool was = map_.scan(i).registered;
                 const Eigen::Isometry3d before = map_.scan(i).T_map_scan;
@@ -284,6 +307,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     // The bump goes where the robot's estimate puts it after that image: the refusal was often
     // the estimate's fault, and a bump drawn from the wrong pose would close a door's middle.
     if (params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);
+    if (params_.back_off_m > 0 && refused_contact_) back_off(*refused_contact_);
     outcome.pose = pose();
     log("outcome", outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
                                      : "failed: " + outcome.failure, &proposal);

@@ -78,7 +78,14 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
             const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
             const double moved = correction.translation().norm();
             const double turned = Eigen::AngleAxisd(correction.linear()).angle();
-            if (moved > limit->translation_m || turned > limit->rotation_rad) {
+            const double tilt = std::acos(std::clamp(
+                (r.T_target_source.linear() * guess.linear().transpose())(2, 2), -1.0, 1.0));
+            if (tilt > limit->tilt_rad) {
+                r.converged = false;
+                r.failure = "the registration tilted the image " + std::to_string(tilt * 180.0 / M_PI) +
+                            " deg from its guess's vertical, more than the floor allows (" +
+                            std::to_string(limit->tilt_rad * 180.0 / M_PI) + " deg)";
+            } else if (moved > limit->translation_m || turned > limit->rotation_rad) {
                 r.converged = false;
                 r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
                             std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "

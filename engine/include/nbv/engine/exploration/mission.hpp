@@ -50,6 +50,11 @@ struct MissionParams {
     /// a safety field's reach). A base that refuses without moving may foresee a collision metres
     /// ahead; marked from there, with a map 0.2 m off, it closed the only door out (Freiburg 52).
     double bump_reach_m = 0.3;
+    /// After such a contact the robot backs off this far, straight away from it (always free of
+    /// that obstacle), before the next plan. Left in contact, every plan's first step that leaned
+    /// towards the obstacle by a centimetre was refused again (Freiburg 52: the same step 38
+    /// times along a wall, from an estimate that no image could correct). 0: stays in contact.
+    double back_off_m = 0.05;
     /// A registration may correct the odometry guess by at most these bounds: a base part and
     /// one per metre driven and per radian turned since the last registered image (about three
     /// sigma of the simulated base's odometry over the short moves between views) ...
@@ -64,13 +69,19 @@ struct MissionParams {
     /// seed 4: 16 m to a door and 2 m through it, 1.63 m off, the right correction refused).
     OdometryNoise odometry{};
     double correction_sigmas = 3.0;
+    /// The base stands on the grid's flat floor, so its roll and pitch are the guess's: a
+    /// registration that tilts the image further is not believed. A tilt of 1 deg lifts the
+    /// floor 7 cm at 4 m, where the grid then sees low obstacles (Freiburg 52: corridor images
+    /// tilted 0.5-1 deg where their weakest direction mixed the corridor's axis with pitch,
+    /// and phantom obstacles closed the corridor). Infinity: no such check.
+    double max_tilt_rad = deg_to_rad(0.5);
 };
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
 struct LogEntry {
     double mission_time_s = 0.0;
     ExplorationMode mode = ExplorationMode::MakeFirstScan;
-    std::string event;  ///< "proposal", "outcome", "image", "operator", "loop", "relocalise", "bump", "finished", "stopped"
+    std::string event;  ///< "proposal", "outcome", "image", "operator", "loop", "relocalise", "bump", "back off", "finished", "stopped"
     std::string text;
     Pose2 goal{};
     ViewRating view{};
@@ -138,6 +149,8 @@ private:
         double bearing_rad;  ///< the contact's direction from there, relative to the heading
     };
     void mark_refusal(const Contact& contact);
+    /// Turns away from the contact and drives back_off_m; a contact on the way is marked too.
+    void back_off(const Contact& contact);
     void anchor_to(const Eigen::Isometry3d& T_map_scan);
 
     DepthScanner& scanner_;

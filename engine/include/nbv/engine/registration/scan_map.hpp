@@ -8,6 +8,7 @@
 // by revision(): it changes whenever a pose does, and the model is rebuilt on the next request.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,9 @@ struct ScanMapParams {
 struct CorrectionLimit {
     double translation_m = 0.0;
     double rotation_rad = 0.0;
+    /// How far the registration may tilt the image's vertical away from the guess's (a base on
+    /// a flat floor knows its roll and pitch better than any of its other coordinates).
+    double tilt_rad = std::numeric_limits<double>::infinity();
 };
 
 struct MappedScan {
