@@ -39,9 +39,10 @@ MotionResult SimulatedBase::translate(double distance_m) {
                    << std::abs(distance_m) << " m";
             if (moved != 0.0) reason << "; it stopped after " << std::abs(moved) << " m";
             // The contact's direction: towards the obstacle nearest to the blocked position, the
-            // one the footprint touches (a bumper ring's contact point). The clearance's gradient
-            // is no guide there: between a door's jambs it points to either side.
-            const std::optional<Eigen::Vector2d> touched = s_.obstacles.nearest_obstacle(p, radius + 0.05);
+            // one the footprint touches (a bumper ring's contact point; within the radius, as the
+            // test above found it). The clearance's gradient is no guide there: between a door's
+            // jambs it points to either side.
+            const std::optional<Eigen::Vector2d> touched = s_.obstacles.nearest_obstacle(p, radius);
             const Eigen::Vector2d down = touched ? Eigen::Vector2d(*touched - p) : Eigen::Vector2d::Zero();
             MotionResult result = move(moved);  // straight on: the heading stays
             result.completed = false;

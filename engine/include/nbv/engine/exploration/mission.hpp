@@ -72,7 +72,7 @@ struct MissionParams {
     /// The base stands on the grid's flat floor, so its roll and pitch are the guess's: a
     /// registration that tilts the image further is not believed. A tilt of 1 deg lifts the
     /// floor 7 cm at 4 m, where the grid then sees low obstacles (Freiburg 52: corridor images
-    /// tilted 0.5-1 deg where their weakest direction mixed the corridor's axis with pitch,
+    /// tilted 0.5-1.5 deg where their weakest direction mixed the corridor's axis with pitch,
     /// and phantom obstacles closed the corridor). Infinity: no such check.
     double max_tilt_rad = deg_to_rad(0.5);
 };
