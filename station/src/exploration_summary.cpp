@@ -24,7 +24,7 @@ json to_json(const LogEntry& e) {
         if (e.view.window_beams > 0) {
             j["rating"] = {{"G", e.view.rating}, {"gain", e.view.gain}, {"t_h", e.view.wall_hits},
                            {"t_u", e.view.unknown_hits}, {"window_beams", e.view.window_beams},
-                           {"quality", e.view.quality}};
+                           {"registrability", e.view.registrability}, {"quality", e.view.quality}};
         }
     }
     return j;

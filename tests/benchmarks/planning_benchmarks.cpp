@@ -52,14 +52,17 @@ const AttributedGrid& building_grid() {
     return grid;
 }
 
+// Arg 0: the paper's G over a full turn (RatingParams' defaults); arg 1: what the mission's
+// ExploreFloor rates (a 180 deg window, each window's registrability from the wall normals).
 void BM_RateAllViews(benchmark::State& state) {
     const AttributedGrid& grid = building_grid();
+    const RatingParams params = state.range(0) == 0 ? RatingParams{} : NbvParams{}.floor_rating;
     ViewRatings r;
-    for (auto _ : state) r = rate_views(grid);
+    for (auto _ : state) r = rate_views(grid, params);
     state.counters["candidates"] = static_cast<double>(r.candidates);
     state.counters["cells"] = grid.cols() * grid.rows();
 }
-BENCHMARK(BM_RateAllViews)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RateAllViews)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Door extraction on the same grid; the counter says how many were found (the building has 3).
 void BM_FindDoors(benchmark::State& state) {

@@ -3,6 +3,7 @@
 // (never proposed again), in the two-room test world.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
@@ -98,7 +99,40 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
                             [](const LogEntry& e) { return e.event == "back off"; }), 1);
 }
 
-TEST(MissionOperator, NegativeContactDistancesAndAZeroTiltAreRefused) {
+TEST(MissionOperator, ALongDriveStopsForAnImageWhereTheHeadingWouldDriftTooFar) {
+    // 1 deg of heading sigma allowed, 1 deg per metre of drift: a 2.4 m drive stops after 1 m
+    // for an image (registered, so the bound starts again) and drives the rest (1.4 m, less
+    // than the next 1 m plus the 0.5 m a stop must leave) from there.
+    drivers::WorldMesh world = testing::two_rooms_with_door();
+    RobotDescription robot;
+    drivers::SimulatedRobot sim{world, Pose2{2.0, 2.0, 0.0}, robot};
+    NbvPlanner planner;
+    MissionParams params;
+    params.grid.floor_z_m = world.floor_z();
+    params.relocalise_heading_sigma_rad = deg_to_rad(1.0);
+    params.relocalise_min_step_m = 0.5;
+    Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
+    mission.execute(mission.propose());
+    const std::size_t images_before = mission.map().size();
+    Proposal view;
+    view.kind = Proposal::Kind::Scan;
+    view.goal = {4.4, 2.0, 0.0};
+    view.scan_yaws_rad = {0.0};
+    view.waypoints = {{2.0, 2.0}, {4.4, 2.0}};
+    const Outcome o = mission.execute(view);
+    EXPECT_TRUE(o.completed) << o.failure;
+    EXPECT_EQ(o.images.size(), 1u) << "the stop's image is the mission's, not the view's";
+    ASSERT_EQ(mission.map().size(), images_before + 2);
+    const auto stop = std::find_if(mission.log().begin(), mission.log().end(),
+                                   [](const LogEntry& e) { return e.event == "relocalise"; });
+    ASSERT_NE(stop, mission.log().end());
+    EXPECT_NE(stop->text.find("after 1.00 m of a 2.40 m drive"), std::string::npos) << stop->text;
+    EXPECT_TRUE(mission.map().scan(static_cast<int>(images_before)).registered);
+    EXPECT_NEAR(sim.true_pose().x_m, 4.4, 0.1);
+    EXPECT_NEAR(sim.true_pose().y_m, 2.0, 0.1);
+}
+
+TEST(MissionOperator, BadContactTiltAndStopParametersAreRefused) {
     TwoRooms t;
     const auto refused = [&](const char* name, const std::function<void(MissionParams&)>& set) {
         MissionParams params;
@@ -113,6 +147,7 @@ TEST(MissionOperator, NegativeContactDistancesAndAZeroTiltAreRefused) {
     refused("bump_reach_m", [](MissionParams& p) { p.bump_reach_m = -0.1; });
     refused("back_off_m", [](MissionParams& p) { p.back_off_m = -0.05; });
     refused("max_tilt_rad", [](MissionParams& p) { p.max_tilt_rad = 0.0; });
+    refused("relocalise_min_step_m", [](MissionParams& p) { p.relocalise_min_step_m = 0.0; });
 }
 
 TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {

@@ -89,5 +89,65 @@ TEST(ViewRating, TheOpeningIsWhatAViewWants) {
     EXPECT_THROW(rate_views(grid, params), std::invalid_argument);
 }
 
+// A corridor 2 m wide explored from its closed west end (x = 0) to x = 6; beyond, unknown.
+AttributedGrid corridor_end() {
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 6.0f, 0.0f, 2.0f);
+    testing::add_wall(points, 0.0f, 6.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 6.0f, 1.96f, 2.0f);
+    testing::add_wall(points, 0.0f, 0.04f, 0.0f, 2.0f);
+    return testing::grid_of(points);
+}
+
+TEST(ViewRating, AWallCellsNormalInformationFollowsItsNeighbours) {
+    const AttributedGrid grid = corridor_end();
+    // Along the south wall (y = 0): the normal is y.
+    const Eigen::Vector2i side = *grid.cell_of({3.0, 0.02});
+    const Eigen::Vector3d m = wall_normal_information(grid, side.x(), side.y());
+    EXPECT_NEAR(m.x(), 0.0, 0.05);
+    EXPECT_NEAR(m.y(), 0.0, 0.05);
+    EXPECT_NEAR(m.z(), 1.0, 0.05);
+    // The end wall (x = 0): the normal is x.
+    const Eigen::Vector2i end = *grid.cell_of({0.02, 1.0});
+    EXPECT_NEAR(wall_normal_information(grid, end.x(), end.y()).x(), 1.0, 0.05);
+    // The corner holds both directions; a cell that is no wall holds nothing.
+    const Eigen::Vector2i corner = *grid.cell_of({0.02, 0.02});
+    const Eigen::Vector3d c = wall_normal_information(grid, corner.x(), corner.y());
+    EXPECT_GT(std::min(c.x(), c.z()), 0.2);
+    EXPECT_NEAR(c.x() + c.z(), 1.0, 1e-9);
+    const Eigen::Vector2i floor = *grid.cell_of({3.0, 1.0});
+    EXPECT_EQ(wall_normal_information(grid, floor.x(), floor.y()), Eigen::Vector3d::Zero());
+}
+
+TEST(ViewRating, InACorridorARegistrableViewLooksAtWhatHoldsItAlongTheCorridor) {
+    const AttributedGrid grid = corridor_end();
+    RatingParams params;
+    params.weight_wall = 0.15;
+    params.window_rad = M_PI;
+    const Eigen::Vector2i c = *grid.cell_of({4.5, 1.0});
+    const std::size_t i = static_cast<std::size_t>(c.y()) * grid.cols() + c.x();
+    // G alone looks east: its window holds the whole open end (+-34 deg seen from here), where
+    // the known walls all run along the corridor.
+    const ViewRatings plain = rate_views(grid, params);
+    EXPECT_LT(std::abs(plain.yaw_rad[i]), M_PI / 2 - std::atan2(1.0, 1.5) + 0.05);
+    EXPECT_EQ(plain.registrability[i], 0.0f);
+    EXPECT_EQ(plain.registrable_share(i, params), 1.0f);
+    // Asked to be registrable, it turns until its window holds enough of the end wall (4.5 m
+    // off, within +-12.5 deg of west; a beam on it holds about one beam's worth along x).
+    params.registrable_beams = 8.0;
+    const ViewRatings held = rate_views(grid, params);
+    EXPECT_GT(std::abs(held.yaw_rad[i]) + M_PI / 2, M_PI - std::atan2(1.0, 4.5) + 8 * M_PI / 360);
+    EXPECT_GE(held.registrability[i], 8.0f);
+    EXPECT_EQ(held.registrable_share(i, params), 1.0f);
+    EXPECT_LT(held.rating[i], plain.rating[i]);
+    // Near the end wall every window sees it: the plain choice stands.
+    const Eigen::Vector2i near_end = *grid.cell_of({1.0, 1.0});
+    const std::size_t j = static_cast<std::size_t>(near_end.y()) * grid.cols() + near_end.x();
+    EXPECT_FLOAT_EQ(held.rating[j], plain.rating[j]);
+    EXPECT_FLOAT_EQ(held.yaw_rad[j], plain.yaw_rad[j]);
+    params.registrable_beams = -1.0;
+    EXPECT_THROW(rate_views(grid, params), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace nbv

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +31,33 @@ TEST(CorridorAxis, SignificantRemissionLeavesAPlainCorridorsAxisToTheGuess) {
         EXPECT_NEAR(e.x(), offset_m, 0.03);            // the guess kept along the axis
         EXPECT_LT(std::hypot(e.y(), e.z()), 0.01);     // and the rest solved
         EXPECT_LT(rad_to_deg(Eigen::AngleAxisd(r.T_target_source.linear() * scene.T_map_source.linear().transpose()).angle()), 0.2);
+    }
+}
+
+// Along the corridor an image slid back towards the model overlaps it more than at its true
+// pose, so "most overlap" picks a slide among the results from the heading hypotheses; results
+// about as well supported and turned alike are decided by the smaller correction.
+TEST(CorridorAxis, AmongResultsAboutAsWellSupportedTheSmallestCorrectionIsTaken) {
+    const testing::CorridorScene& scene = testing::freiburg_corridor_scene_facing_north_east();
+    const auto axis_error = [&](double overlap_tie, double offset_m) {
+        ScanMapParams params = MissionParams{}.map;
+        params.check_free_space = false;  // the model is no single image with a viewpoint
+        params.overlap_tie = overlap_tie;
+        ScanMap map(params);
+        map.add_scan("model", scene.model, Eigen::Isometry3d::Identity());
+        Eigen::Isometry3d guess = scene.T_map_source;
+        guess.translation().x() += offset_m;
+        // A 4 m drive's bound, as the mission sets it.
+        const CorrectionLimit limit{0.55, deg_to_rad(18.0), deg_to_rad(0.5)};
+        const MappedScan& s = map.scan(map.add_scan("corridor", scene.source, guess, limit));
+        return s.registered ? s.T_map_scan.translation().x() - scene.T_map_source.translation().x()
+                            : std::numeric_limits<double>::quiet_NaN();
+    };
+    for (double offset_m : {0.0, 0.1, -0.1}) {
+        const double plain = axis_error(0.0, offset_m), tied = axis_error(0.1, offset_m);
+        std::printf("offset %+.2f m: most overlap %+.3f m, smallest correction among ties %+.3f m\n",
+                    offset_m, plain, tied);
+        EXPECT_LT(std::abs(tied), std::abs(offset_m) + 0.05) << "offset " << offset_m;
     }
 }
 

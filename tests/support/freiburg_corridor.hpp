@@ -19,4 +19,9 @@ struct CorridorScene {
 /// Simulated once per process (about 4 s).
 const CorridorScene& freiburg_corridor_scene();
 
+/// The seed-2 exploration's first corridor image 6 m along it, facing north-east (65 deg)
+/// toward the doors on its north side, against the six images its mission registered it to:
+/// the first room's ring, the ring at the corridor's west end and one view there.
+const CorridorScene& freiburg_corridor_scene_facing_north_east();
+
 }  // namespace nbv::testing

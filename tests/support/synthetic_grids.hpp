@@ -23,6 +23,14 @@ inline void add_wall(std::vector<Eigen::Vector3f>& points, float x0, float x1, f
     }
 }
 
+/// A grid of `points` with its indirect attributes up to date.
+inline AttributedGrid grid_of(const std::vector<Eigen::Vector3f>& points) {
+    AttributedGrid grid;
+    grid.add_points(points);
+    grid.update_indirect();
+    return grid;
+}
+
 /// Two rooms (x 0-4, 4-8, y 0-4) with an opening at y 1.55 to 1.55 + width in the wall x = 4,
 /// a lintel from 2.0 m over it when `lintel`; the grid's indirect attributes up to date.
 inline AttributedGrid rooms_with_opening(float width, bool lintel) {
@@ -41,10 +49,7 @@ inline AttributedGrid rooms_with_opening(float width, bool lintel) {
             }
         }
     }
-    AttributedGrid grid;
-    grid.add_points(points);
-    grid.update_indirect();
-    return grid;
+    return grid_of(points);
 }
 
 }  // namespace nbv::testing

@@ -1,6 +1,7 @@
 #include "nbv/engine/exploration/mission.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -49,6 +50,10 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     }
     if (!(params_.back_off_m >= 0)) {
         throw std::invalid_argument("MissionParams: back_off_m must be >= 0");
+    }
+    if (!(params_.relocalise_heading_sigma_rad >= 0) || !(params_.relocalise_min_step_m > 0)) {
+        throw std::invalid_argument(
+            "MissionParams: relocalise_heading_sigma_rad must be >= 0 and relocalise_min_step_m > 0");
     }
     if (!(params_.bump_reach_m >= 0)) {
         throw std::invalid_argument("MissionParams: bump_reach_m must be >= 0");
@@ -108,23 +113,20 @@ bool Mission::turn_to(double yaw, Outcome& outcome) {
 
 bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome) {
     commanded_ = pose();
+    bool stops = true;  // until a stop's image fails to register (no image every few metres then)
     for (std::size_t k = 1; k < waypoints.size(); ++k) {
         const Eigen::Vector2d delta = waypoints[k] - commanded_.translation();
         const double distance = delta.norm();
         if (distance < 1e-3) continue;
         if (!turn_to(std::atan2(delta.y(), delta.x()), outcome)) return false;
-        const MotionResult r = base_.translate(distance);
+        // Far enough for the heading to drift past the bound: up to there, an image, and on
+        // from the corrected estimate.
+        const double reach = stops ? relocalise_reach_m() : std::numeric_limits<double>::infinity();
+        const double step = distance > reach + params_.relocalise_min_step_m ? reach : distance;
+        const MotionResult r = base_.translate(step);
         // A refused translation may have driven part of the way, up to where the base stopped.
-        const double moved = r.completed ? distance : std::clamp(r.moved_m, 0.0, distance);
-        if (moved > 0.0) {
-            path_length_m_ += moved;
-            driven_since_anchor_m_ += moved;
-            uncertainty_.translate(commanded_.yaw_rad, moved);
-            // Where the robot believes it drove (its estimate may have drifted since the last image).
-            const Pose2 now = pose();
-            grid_.add_driven_segment(commanded_.translation(), now.translation());
-            commanded_.x_m += moved * delta.x() / distance, commanded_.y_m += moved * delta.y() / distance;
-        }
+        const double moved = r.completed ? step : std::clamp(r.moved_m, 0.0, step);
+        record_drive(delta / distance, moved);
         if (!r.completed) {
             ++refused_motions_;
             outcome.failure = r.reason;
@@ -134,9 +136,46 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
             if (r.blocked_after_m >= 0 && ahead <= params_.bump_reach_m) refused_contact_ = Contact{ahead, r.contact_bearing_rad};
             return false;
         }
+        if (step < distance) {
+            if (static_cast<int>(map_.size()) < params_.max_scans) {
+                double unreflected = 0.0;
+                const int index = take_image(unreflected);
+                stops = map_.scan(index).registered;
+                std::ostringstream text;
+                text.setf(std::ios::fixed);
+                text.precision(2);
+                text << "on the way, after " << step << " m of a " << distance << " m drive: " << map_.scan(index).name
+                     << (stops ? "" : " (not registered: no more stops on this drive)");
+                log("relocalise", text.str());
+            } else {
+                stops = false;
+            }
+            commanded_ = pose();
+            --k;  // the same waypoint again, from the new estimate
+            continue;
+        }
         commanded_.x_m = waypoints[k].x(), commanded_.y_m = waypoints[k].y();
     }
     return turn_to(final_yaw, outcome);
+}
+
+void Mission::record_drive(const Eigen::Vector2d& direction, double moved_m) {
+    if (!(moved_m > 0.0)) return;
+    path_length_m_ += moved_m;
+    driven_since_anchor_m_ += moved_m;
+    uncertainty_.translate(commanded_.yaw_rad, moved_m);
+    // Where the robot believes it drove (its estimate may have drifted since the last image).
+    const Pose2 now = pose();
+    grid_.add_driven_segment(commanded_.translation(), now.translation());
+    commanded_.x_m += moved_m * direction.x(), commanded_.y_m += moved_m * direction.y();
+}
+
+double Mission::relocalise_reach_m() const {
+    const double bound = params_.relocalise_heading_sigma_rad, per_m = params_.odometry.heading_sigma_rad_per_m;
+    if (!(bound > 0) || !(per_m > 0)) return std::numeric_limits<double>::infinity();
+    const double sigma = uncertainty_.heading_sigma_rad();
+    const double room = bound * bound - sigma * sigma;
+    return std::max(params_.relocalise_min_step_m, room > 0 ? std::sqrt(room) / per_m : 0.0);
 }
 
 void Mission::mark_refusal(const Contact& sensed) {

@@ -23,6 +23,10 @@ RatingParams NbvParams::make_rating(double weight_wall, double weight_unknown) {
     p.weight_wall = weight_wall;
     p.weight_unknown = weight_unknown;
     p.window_rad = M_PI;  // RoSi's 180 deg cone looks at one half-space
+    // A corridor's side walls alone do not hold an image along it: a window needs known walls
+    // facing each horizontal direction, in all worth this many beams at full weight (a door's
+    // jamb at 3 m is about 15 beams, a 2 m end wall at 7 m about 10).
+    p.registrable_beams = 8.0;
     return p;
 }
 
@@ -107,7 +111,8 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
                 ++low_overlap;
                 continue;
             }
-            const double quality = ratings.rating[i] * std::exp(-costs[i] / params_.path_decay_m);
+            const double quality = ratings.rating[i] * ratings.registrable_share(i, rating) *
+                                   std::exp(-costs[i] / params_.path_decay_m);
             if (quality > best_quality) best_quality = quality, best = i;
         }
     }
@@ -139,11 +144,13 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
     p.waypoints.front() = robot.translation();
     p.path_length_m = path.length_m;
     p.view = {ratings.rating[best], ratings.gain[best], ratings.window_wall_hits[best],
-              ratings.window_unknown_hits[best], ratings.window_beams, best_quality};
+              ratings.window_unknown_hits[best], ratings.window_beams, ratings.registrability[best],
+              best_quality};
     std::ostringstream out;
     out << "best view: G " << format(p.view.rating, 1) << " (t_h " << p.view.wall_hits << ", t_u "
         << p.view.unknown_hits << " of " << p.view.window_beams << " beams, gain "
-        << format(p.view.gain, 1) << "), path " << format(path.length_m) << " m, quality "
+        << format(p.view.gain, 1) << ", registrability " << format(p.view.registrability, 1)
+        << "), path " << format(path.length_m) << " m, quality "
         << format(best_quality, 1);
     p.reason = out.str();
     return p;

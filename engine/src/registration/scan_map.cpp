@@ -17,8 +17,9 @@ Matrix6d isotropic_information(double sigma_m, double sigma_rad) {
 ScanMap::ScanMap(ScanMapParams params) : params_(std::move(params)) {
     if (!(params_.overlap_distance_m > 0) || params_.max_model_images < 1 ||
         !(params_.model_voxel_m > 0) || !(params_.odometry_sigma_m > 0) ||
-        !(params_.odometry_sigma_rad > 0)) {
-        throw std::invalid_argument("scan map: distances, sigmas and max_model_images must be positive");
+        !(params_.odometry_sigma_rad > 0) || !(params_.overlap_tie >= 0)) {
+        throw std::invalid_argument(
+            "scan map: distances, sigmas and max_model_images must be positive, overlap_tie >= 0");
     }
     if (params_.check_free_space &&
         (!(params_.free_space.max_violation_share >= 0) || params_.free_space.max_violation_share > 1 ||
@@ -104,17 +105,13 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
         }
         return a;
     };
-    std::optional<Attempt> best, first;
+    std::optional<Attempt> first;
+    std::vector<Attempt> accepted;
     bool rejected_by_free_space = false;
     const auto consider = [&](Attempt a) {
         rejected_by_free_space |= !a.result.converged && a.free_space.checked > 0;
         if (!first) first = a;
-        if (!a.result.converged) return;
-        // The best accepted result: most overlap, then least rms.
-        const IcpResult& r = a.result;
-        const bool better = !best || r.overlap > best->result.overlap + 1e-3 ||
-                            (std::abs(r.overlap - best->result.overlap) <= 1e-3 && r.rms_m < best->result.rms_m);
-        if (better) best = std::move(a);
+        if (a.result.converged) accepted.push_back(std::move(a));
     };
 
     // Where the guess's heading is uncertain by more than a hypothesis step, the registration
@@ -140,10 +137,15 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     const bool close_guess = params_.start_at_uncertainty_level && limit && has_finer &&
                              limit->translation_m < params_.icp.voxel_sizes_m.front();
     from_yaws(close_guess);
-    // A result the free space refutes is a wrong minimum near the guess: again with the other
-    // pyramid, then from guesses shifted across the translation's uncertainty.
-    if (!best && rejected_by_free_space && has_finer) from_yaws(!close_guess);
-    if (!best && rejected_by_free_space && limit && params_.translation_hypothesis_share > 0) {
+    // The coarsest level also blurs what holds a corridor's axis: from the guess, once more
+    // without it (only where the guess's uncertainty is known, so the choice below applies).
+    if (limit && has_finer && !close_guess && params_.overlap_tie > 0) consider(attempt(guess, true));
+    // A result the free space or the limit refutes is a wrong minimum: again with the other
+    // pyramid (from a heading 6.6 deg off, a corridor image slid 2.5 m along the corridor at
+    // every heading with the coarsest level), then, where the free space refuted it, from
+    // guesses shifted across the translation's uncertainty.
+    if (accepted.empty() && has_finer) from_yaws(!close_guess);
+    if (accepted.empty() && rejected_by_free_space && limit && params_.translation_hypothesis_share > 0) {
         const double step = params_.translation_hypothesis_share * limit->translation_m;
         for (int k = 0; k < 8; ++k) {
             const double a = k * M_PI / 4.0;
@@ -151,6 +153,37 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
             start.translation() += step * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
             consider(attempt(start, false));
         }
+    }
+    const Attempt* best = nullptr;
+    for (const Attempt& a : accepted) {
+        // Most overlap, then least rms.
+        const IcpResult& r = a.result;
+        if (!best || r.overlap > best->result.overlap + 1e-3 ||
+            (std::abs(r.overlap - best->result.overlap) <= 1e-3 && r.rms_m < best->result.rms_m)) {
+            best = &a;
+        }
+    }
+    if (best && limit && params_.overlap_tie > 0) {
+        // Results about as well supported as the best: the one that corrects the guess least,
+        // measured against the limit, the guess's own uncertainty.
+        const auto correction = [&](const IcpResult& r) {
+            const Eigen::Isometry3d c = guess.inverse() * r.T_target_source;
+            return c.translation().norm() / std::max(limit->translation_m, 1e-9) +
+                   Eigen::AngleAxisd(c.linear()).angle() / std::max(limit->rotation_rad, 1e-9);
+        };
+        // Only among results turned alike: the bias is along the axis, and where results differ
+        // in rotation the overlap is what tells them apart.
+        const double floor = best->result.overlap - params_.overlap_tie;
+        const Eigen::Matrix3d best_rotation = best->result.T_target_source.linear();
+        const Attempt* nearest = best;
+        for (const Attempt& a : accepted) {
+            const double apart = Eigen::AngleAxisd(best_rotation.transpose() * a.result.T_target_source.linear()).angle();
+            if (a.result.overlap >= floor && apart <= params_.tie_rotation_rad &&
+                correction(a.result) < correction(nearest->result)) {
+                nearest = &a;
+            }
+        }
+        best = nearest;
     }
     const Attempt& chosen = best ? *best : *first;
     scan.registration = chosen.result;

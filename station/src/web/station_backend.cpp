@@ -27,7 +27,7 @@ json proposal_json(const Proposal& p) {
         j["rating"] = {{"G", p.view.rating},         {"gain", p.view.gain},
                        {"wall_part", p.view.rating - p.view.gain},
                        {"t_h", p.view.wall_hits},    {"t_u", p.view.unknown_hits},
-                       {"window_beams", p.view.window_beams}, {"quality", p.view.quality}};
+                       {"window_beams", p.view.window_beams}, {"registrability", p.view.registrability}, {"quality", p.view.quality}};
     }
     return j;
 }

@@ -75,6 +75,13 @@ struct MissionParams {
     /// tilted 0.5-1.5 deg where their weakest direction mixed the corridor's axis with pitch,
     /// and phantom obstacles closed the corridor). Infinity: no such check.
     double max_tilt_rad = deg_to_rad(0.5);
+    /// A long drive stops for an image where the odometry's heading sigma since the last
+    /// registered image would pass this, and goes on from the corrected estimate (at least
+    /// relocalise_min_step_m between such stops). The heading drifts about 1 deg per metre: a
+    /// 14 m approach to a door left a ring 8.8 deg off, which it then registered wrongly
+    /// (Freiburg 52). 0: no stops.
+    double relocalise_heading_sigma_rad = deg_to_rad(5.0);
+    double relocalise_min_step_m = 2.0;
 };
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
@@ -143,6 +150,10 @@ private:
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome);
     bool turn_to(double yaw, Outcome& outcome);
     int take_image(double& unreflected_share);
+    /// Counts a straight move of moved_m along `direction` (unit, map frame) from commanded_.
+    void record_drive(const Eigen::Vector2d& direction, double moved_m);
+    /// How far the robot may drive on before the heading's sigma passes the relocalising bound.
+    double relocalise_reach_m() const;
     /// A contact the base sensed when it refused a translation.
     struct Contact {
         double ahead_m;      ///< how far ahead of where the base stopped the centre was blocked

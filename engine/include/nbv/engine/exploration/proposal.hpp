@@ -20,7 +20,12 @@ struct ViewRating {
     int wall_hits = 0;          ///< t_h inside the window
     int unknown_hits = 0;       ///< t_u inside the window
     int window_beams = 0;       ///< beams inside the window
-    double quality = 0.0;       ///< rating discounted by the path (what the choice maximised)
+    /// lambda_min of the window's wall normal information (view_rating.hpp): the weighted beams
+    /// on known walls that hold the registration's weakest horizontal direction.
+    double registrability = 0.0;
+    /// rating x min(1, registrability / the rating's registrable_beams), discounted by the path:
+    /// what the choice maximised.
+    double quality = 0.0;
 };
 
 struct Proposal {

@@ -49,6 +49,16 @@ struct ScanMapParams {
     bool check_free_space = false;
     FreeSpaceCheckParams free_space{};
     double translation_hypothesis_share = 0.3;
+    /// With a CorrectionLimit, accepted results whose overlap is within this of the best one's
+    /// count as equally supported, and the one that corrects the guess least (translation and
+    /// rotation, each over the limit's) is taken; the pyramid without its coarsest level also
+    /// runs once from the guess. Overlap is biased along a corridor: sliding an image back
+    /// towards the model raises it (Freiburg 52: 0.58 at 0.52 m along the axis from the true
+    /// pose, 0.50 at it, rms 0.97 against 1.00 cm). 0: most overlap, then least rms.
+    double overlap_tie = 0.1;
+    /// ... among results turned within this of the best one (a heading 8 deg off the odometry's
+    /// is found by the overlap; a result near a wrong guess may overlap almost as much).
+    double tie_rotation_rad = 0.0175;
     /// With a CorrectionLimit below the coarsest voxel, registration starts one level finer.
     /// Measured in the built-in exploration: nbv poses within 0.6 cm (1.2 cm without), but the
     /// frontier baseline's ring in a doorway slid 0.29 m and three motions were refused; off.
