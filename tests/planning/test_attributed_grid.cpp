@@ -57,6 +57,25 @@ TEST(AttributedGrid, DirectAndIndirectAttributes) {
     EXPECT_FALSE(grid.cell_of({100.0, 0.0}).has_value());
 }
 
+TEST(AttributedGrid, TwoStrayPointsUnderALintelAreNoObstacle) {
+    // Freiburg 52: a cell in a doorway's middle held 46 floor points, 187 of the lintel and 2
+    // between 6 cm and 1.05 m (a mixed return behind a jamb's edge): with 2 points enough for an
+    // obstacle it blocked the door and the room behind stayed unseen.
+    const auto grid_with_low_points = [](int low) {
+        std::vector<Eigen::Vector3f> points;
+        fill(points, 0.0f, 1.0f, 0.0f, 1.0f, 0.0f);          // floor
+        fill(points, 0.0f, 1.0f, 0.0f, 1.0f, 2.1f, 0.01f);   // a lintel over all of it
+        for (int k = 0; k < low; ++k) points.emplace_back(0.51f, 0.51f, 0.3f + 0.2f * k);
+        AttributedGrid grid;
+        grid.add_points(points);
+        grid.update_indirect();
+        const Eigen::Vector2i c = *grid.cell_of({0.51, 0.51});
+        return grid.has_low_obstacle(c.x(), c.y());
+    };
+    EXPECT_FALSE(grid_with_low_points(2));
+    EXPECT_TRUE(grid_with_low_points(GridConfig{}.min_points));
+}
+
 TEST(AttributedGrid, GrowingKeepsCellsInPlace) {
     AttributedGrid grid;
     std::vector<Eigen::Vector3f> a;

@@ -26,7 +26,9 @@ struct GridConfig {
     /// Points above the platform and below this height are high obstacles; higher ones are the
     /// ceiling, which is above every cell and tells nothing.
     double high_obstacle_max_m = 2.4;
-    int min_points = 2;                   ///< points a cell needs for an obstacle (noise)
+    /// Points a cell needs for an obstacle (noise): 2 let a stray pair (mixed returns behind a
+    /// jamb's edge) block a doorway's middle in Freiburg 52.
+    int min_points = 3;
     double robot_radius_m = 0.40;         ///< the footprint's radius
     double near_obstacle_margin_m = 0.10; ///< kept free beyond the radius
     /// Where the robot stood, low-obstacle points count as its own body or noise only this far
