@@ -2,6 +2,8 @@
 // the pose graph on the same loop, and the model following pose changes.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cstdio>
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
@@ -175,6 +177,14 @@ TEST(ScanMap, BadParametersAndConstraintsAreRefused) {
     bad = {};
     bad.max_model_images = 0;
     EXPECT_THROW(ScanMap{bad}, std::invalid_argument);
+    bad = {};
+    bad.overlap_tie = -0.1;
+    try {
+        ScanMap{bad};
+        ADD_FAILURE() << "a negative overlap_tie was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("overlap_tie"), std::string::npos) << e.what();
+    }
     ScanMap map;
     map.add_scan("only", SurfelCloud{}, Eigen::Isometry3d::Identity());
     EXPECT_THROW(map.add_constraint(PoseConstraint{0, 1}), std::invalid_argument);
