@@ -2,9 +2,8 @@
 // the pose graph on the same loop, and the model following pose changes.
 #include <gtest/gtest.h>
 
-#include <string>
-
 #include <cstdio>
+#include <string>
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
