@@ -15,15 +15,18 @@ namespace nbv {
 namespace {
 
 struct TwoRooms {
+    explicit TwoRooms(const std::function<void(MissionParams&)>& adjust = {})
+        : mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, [&] {
+              MissionParams p;
+              p.grid.floor_z_m = world.floor_z();
+              if (adjust) adjust(p);
+              return p;
+          }()) {}
     drivers::WorldMesh world = testing::two_rooms_with_door();
     RobotDescription robot;
     drivers::SimulatedRobot sim{world, Pose2{2.0, 2.0, 0.0}, robot};
     NbvPlanner planner;
-    Mission mission{sim.scanner(), sim.camera(), sim.base(), robot, planner, [&] {
-                        MissionParams p;
-                        p.grid.floor_z_m = world.floor_z();
-                        return p;
-                    }()};
+    Mission mission;
     /// Proposes and executes until a proposal of `kind` comes (returned, not executed).
     std::optional<Proposal> run_until(Proposal::Kind kind, int max_steps = 20) {
         for (int k = 0; k < max_steps && !mission.finished(); ++k) {
@@ -132,6 +135,31 @@ TEST(MissionOperator, ALongDriveStopsForAnImageWhereTheHeadingWouldDriftTooFar) 
     EXPECT_NEAR(sim.true_pose().y_m, 2.0, 0.1);
 }
 
+TEST(MissionOperator, ADoorIsCrossedFromAnImageWhereThePositionGrewUncertain) {
+    // With a bound below any drive's uncertainty, the crossing stops at its approach point for
+    // an image (registered: the door's leg starts from it); with the bound off, no such image.
+    for (const double bound : {0.001, 0.0}) {
+        TwoRooms t([&](MissionParams& p) { p.door_position_sigma_m = bound; });
+        const std::optional<Proposal> door = t.run_until(Proposal::Kind::CrossDoor);
+        ASSERT_TRUE(door) << "no door transition proposed";
+        const std::size_t images = t.mission.map().size();
+        const Outcome o = t.mission.execute(*door);
+        EXPECT_TRUE(o.completed) << o.failure;
+        const auto stop = std::find_if(t.mission.log().begin(), t.mission.log().end(), [](const LogEntry& e) {
+            return e.event == "relocalise" && e.text.find("before the door") != std::string::npos;
+        });
+        if (bound > 0) {
+            ASSERT_NE(stop, t.mission.log().end());
+            EXPECT_EQ(t.mission.map().size(), images + 1 + o.images.size());
+            EXPECT_TRUE(t.mission.map().scan(static_cast<int>(images)).registered);
+        } else {
+            EXPECT_EQ(stop, t.mission.log().end()) << stop->text;
+            EXPECT_EQ(t.mission.map().size(), images + o.images.size());
+        }
+        EXPECT_GT(t.sim.true_pose().x_m, 5.1) << "through the door";
+    }
+}
+
 TEST(MissionOperator, BadContactTiltAndStopParametersAreRefused) {
     TwoRooms t;
     const auto refused = [&](const char* name, const std::function<void(MissionParams&)>& set) {
@@ -148,6 +176,7 @@ TEST(MissionOperator, BadContactTiltAndStopParametersAreRefused) {
     refused("back_off_m", [](MissionParams& p) { p.back_off_m = -0.05; });
     refused("max_tilt_rad", [](MissionParams& p) { p.max_tilt_rad = 0.0; });
     refused("relocalise_min_step_m", [](MissionParams& p) { p.relocalise_min_step_m = 0.0; });
+    refused("door_position_sigma_m", [](MissionParams& p) { p.door_position_sigma_m = -0.01; });
 }
 
 TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {

@@ -120,10 +120,11 @@ TEST(NbvPlanner, GivesUpAGoalAfterRepeatedFailures) {
     planner.report(cross, refused);
     ASSERT_EQ(planner.blacklist().size(), 1u);
     EXPECT_NE(planner.blacklist()[0].reason.find("refused"), std::string::npos);
-    // The door is not proposed again: nothing is left.
+    // The door is not proposed again: nothing is left, and the reason names the door.
     const Proposal next = planner.propose(grid, start);
     EXPECT_EQ(next.kind, Proposal::Kind::Finish);
-    EXPECT_NE(next.reason.find("no unused door"), std::string::npos) << next.reason;
+    EXPECT_NE(next.reason.find("no unused door can be crossed (door 0: given up after 2 failed crossings)"),
+              std::string::npos) << next.reason;
 }
 
 TEST(FrontierPlanner, FrontiersAreUnknownCellsBesideGroundLargeEnough) {

@@ -1,6 +1,8 @@
 // ICP on simulated depth images of the built-in building, against the simulator's truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
@@ -176,6 +178,51 @@ TEST_F(IcpSimulated, AGuessCloserThanTheCoarsestVoxelMayStartOneLevelFiner) {
     IcpParams none;
     none.first_level = static_cast<int>(none.voxel_sizes_m.size());
     EXPECT_THROW(register_icp(target.surfels, source.surfels, guess, none), std::invalid_argument);
+}
+
+TEST_F(IcpSimulated, APlanarRegistrationSolvesYawAndFloorTranslationOnly) {
+    // Room B, the target in the world frame (Z up, as a mission's map); the source's guess 0.25 m
+    // and 6 deg off on the floor, and also 1.5 cm too high and tilted 0.2 deg. Planar, the result
+    // keeps the guess's height and vertical exactly and finds the floor pose within what that
+    // wrong height and tilt allow; all six free, the height goes back towards the truth.
+    const Scan a = scan_at({9.0, 4.0, 0.2}, 511), b = scan_at({8.7, 3.8, 0.5}, 512);
+    SurfelCloud target;
+    target.append(a.surfels, a.T_world_scanner);
+    const Eigen::Isometry3d truth = b.T_world_scanner;
+    Eigen::Isometry3d floor_error = Eigen::Isometry3d::Identity();
+    floor_error.linear() = Eigen::AngleAxisd(deg_to_rad(6.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    floor_error.translation() = Eigen::Vector3d(0.2, -0.15, 0.0);
+    Eigen::Isometry3d lift = Eigen::Isometry3d::Identity();
+    lift.linear() = Eigen::AngleAxisd(deg_to_rad(0.2), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    lift.translation() = Eigen::Vector3d(0.0, 0.0, 0.015);
+    IcpParams planar;
+    planar.planar = true;
+    const auto vertical_deg = [](const Eigen::Isometry3d& x, const Eigen::Isometry3d& y) {
+        return rad_to_deg(std::acos(std::clamp((x.linear() * y.linear().transpose())(2, 2), -1.0, 1.0)));
+    };
+    const RegistrationTarget prepared = prepare_target(target);
+    const std::vector<SurfelCloud> source = prepare_source(b.surfels);
+    {
+        const Eigen::Isometry3d guess = floor_error * truth;  // the true height and vertical
+        const IcpResult r = register_icp(prepared, source, guess, planar);
+        ASSERT_TRUE(r.converged) << r.failure;
+        const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
+        EXPECT_LT(error.translation().norm(), 0.01);
+        EXPECT_LT(rotation_deg(error), 0.2);
+        EXPECT_NEAR(r.T_target_source.translation().z(), truth.translation().z(), 1e-9);
+        EXPECT_LT(vertical_deg(r.T_target_source, truth), 1e-6);
+    }
+    const Eigen::Isometry3d guess = lift * floor_error * truth;
+    const IcpResult r = register_icp(prepared, source, guess, planar);
+    ASSERT_TRUE(r.converged) << r.failure;
+    EXPECT_NEAR(r.T_target_source.translation().z(), guess.translation().z(), 1e-9);
+    EXPECT_LT(vertical_deg(r.T_target_source, guess), 1e-6);
+    const Eigen::Vector2d floor_miss = (r.T_target_source.translation() - truth.translation()).head<2>();
+    EXPECT_LT(floor_miss.norm(), 0.03);
+    const IcpResult free = register_icp(prepared, source, guess, IcpParams{});
+    ASSERT_TRUE(free.converged) << free.failure;
+    EXPECT_LT(std::abs(free.T_target_source.translation().z() - truth.translation().z()), 0.01);
+    EXPECT_LT(vertical_deg(free.T_target_source, truth), 0.1);
 }
 
 }  // namespace

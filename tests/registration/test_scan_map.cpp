@@ -169,6 +169,53 @@ TEST(ScanMap, TheModelFollowsPoseChanges) {
 namespace nbv {
 namespace {
 
+// A view mostly into what the model has not seen fails; once a later image between it and the
+// model registers, it tries again from its guess moved by its share of the error found there.
+TEST(ScanMap, AFlaggedImageRegistersOnASecondTryOnceTheNextOneDid) {
+    const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+    const RobotDescription robot;
+    const auto image = [&](const Pose2& pose, std::uint64_t seed) {
+        drivers::SimulationConfig config;
+        config.seed = seed;
+        drivers::SimulatedRobot sim(world, pose, robot, config);
+        return surfels_from_mesh(process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh);
+    };
+    const auto at = [&](const Pose2& pose) { return pose.to_isometry() * robot.T_robot_scanner; };
+    // A ring in room A (at the truth); 5 m along the corridor looking east (through the door
+    // room A saw little of it); in the corridor at the door looking north-east, into room A and
+    // along the corridor.
+    const Pose2 far{4.8, 1.0, 0.0}, door{2.95, 1.0, M_PI / 4};
+    // Both guesses off by the same drift: 12 cm and 2 deg.
+    Eigen::Isometry3d drift = Eigen::Isometry3d::Identity();
+    drift.linear() = Eigen::AngleAxisd(deg_to_rad(2.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    drift.translation() = Eigen::Vector3d(0.1, -0.07, 0.0);
+    const CorrectionLimit limit{0.3, deg_to_rad(5.0)};
+    ScanMapParams params;  // as a mission's: planar, the guess kept along a corridor's axis
+    params.icp.planar = true;
+    params.icp.keep_guess_in_degenerate_directions = true;
+    params.check_free_space = true;
+    ScanMap map(params);
+    for (int k = 0; k < 3; ++k) {
+        const Pose2 room{4.6, 4.0, deg_to_rad(-130.0 + 120.0 * k)};
+        map.add_scan("room" + std::to_string(k), image(room, 31 + k), at(room));
+    }
+    const int skipped = map.add_scan("far", image(far, 34), drift * at(far), limit);
+    ASSERT_FALSE(map.scan(skipped).registered) << "the far view should fail first";
+    std::printf("far view, first try: %s\n", map.scan(skipped).failure.c_str());
+    const int next = map.add_scan("door", image(door, 35), drift * at(door), limit);
+    ASSERT_TRUE(map.scan(next).registered) << map.scan(next).failure;
+    EXPECT_TRUE(map.retry_skipped(0, [](int) { return 1.0; }).empty());
+    const std::vector<ScanMap::SecondTry> tries = map.retry_skipped(next, [](int) { return 1.0; });
+    ASSERT_EQ(tries.size(), 1u);
+    EXPECT_EQ(tries[0].index, skipped);
+    ASSERT_TRUE(tries[0].registered) << map.scan(skipped).failure;
+    EXPECT_TRUE(map.scan(skipped).registered);
+    const Eigen::Isometry3d error = at(far).inverse() * map.scan(skipped).T_map_scan;
+    EXPECT_LT(error.translation().norm(), 0.02);
+    EXPECT_LT(rotation_deg(error), 0.3);
+    EXPECT_TRUE(map.retry_skipped(next, [](int) { return 1.0; }).empty()) << "nothing left to try";
+}
+
 TEST(ScanMap, BadParametersAndConstraintsAreRefused) {
     ScanMapParams bad;
     bad.overlap_distance_m = 0;

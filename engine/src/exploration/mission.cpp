@@ -55,6 +55,9 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
         throw std::invalid_argument(
             "MissionParams: relocalise_heading_sigma_rad must be >= 0 and relocalise_min_step_m > 0");
     }
+    if (!(params_.door_position_sigma_m >= 0)) {
+        throw std::invalid_argument("MissionParams: door_position_sigma_m must be >= 0 (0: off)");
+    }
     if (!(params_.bump_reach_m >= 0)) {
         throw std::invalid_argument("MissionParams: bump_reach_m must be >= 0");
     }
@@ -111,14 +114,34 @@ bool Mission::turn_to(double yaw, Outcome& outcome) {
     return true;
 }
 
-bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome) {
+bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome,
+                    bool precise_last) {
     commanded_ = pose();
     bool stops = true;  // until a stop's image fails to register (no image every few metres then)
+    bool door_image = precise_last;  // one at most
     for (std::size_t k = 1; k < waypoints.size(); ++k) {
         const Eigen::Vector2d delta = waypoints[k] - commanded_.translation();
         const double distance = delta.norm();
         if (distance < 1e-3) continue;
         if (!turn_to(std::atan2(delta.y(), delta.x()), outcome)) return false;
+        if (door_image && k + 1 == waypoints.size() && params_.door_position_sigma_m > 0 &&
+            uncertainty_.position_sigma_m() > params_.door_position_sigma_m &&
+            static_cast<int>(map_.size()) < params_.max_scans) {
+            // Facing the door: the image sees this side's wall and through it.
+            const double sigma = uncertainty_.position_sigma_m();
+            door_image = false;
+            double unreflected = 0.0;
+            const int index = take_image(unreflected);
+            std::ostringstream text;
+            text.setf(std::ios::fixed);
+            text.precision(1);
+            text << "before the door, the position " << 100.0 * sigma << " cm uncertain: "
+                 << map_.scan(index).name << (map_.scan(index).registered ? "" : " (not registered)");
+            log("relocalise", text.str());
+            commanded_ = pose();
+            --k;  // the door's leg from the new estimate
+            continue;
+        }
         // Far enough for the heading to drift past the bound: up to there, an image, and on
         // from the corrected estimate.
         const double reach = stops ? relocalise_reach_m() : std::numeric_limits<double>::infinity();
@@ -224,6 +247,7 @@ int Mission::take_image(double& unreflected_share) {
                                   params_.correction_sigmas * uncertainty_.heading_sigma_rad());
     limit.tilt_rad = params_.max_tilt_rad;
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
+    image_path_m_.push_back(path_length_m_);
     const MappedScan& s = map_.scan(index);
     // A failed registration keeps the guess; the next image's bound still counts from the last
     // registered one.
@@ -249,9 +273,30 @@ int Mission::take_image(double& unreflected_share) {
         text << "registration failed (" << s.failure << "); the odometry pose is kept";
     }
     log("image", text.str());
+    if (s.registered && index > 0) register_skipped_images(index);
     grid_.update(map_);
     if (on_image_) on_image_({index, s.name, &scan});
     return index;
+}
+
+void Mission::register_skipped_images(int index) {
+    int last = index - 1;
+    while (last > 0 && !map_.scan(last).registered) --last;
+    const double span = image_path_m_[index] - image_path_m_[last];
+    const auto share = [&](int i) { return span > 1e-6 ? (image_path_m_[i] - image_path_m_[last]) / span : 1.0; };
+    for (const ScanMap::SecondTry& t : map_.retry_skipped(index, share)) {
+        const MappedScan& s = map_.scan(t.index);
+        std::ostringstream text;
+        text << s.name << ": ";
+        if (t.registered) {
+            text << "registered on a second try, after " << map_.scan(index).name << ", moved "
+                 << 100.0 * t.moved_m << " cm";
+        } else {
+            text << "not registered on a second try (" << s.failure << "); its guess moved "
+                 << 100.0 * t.moved_m << " cm with " << map_.scan(index).name << "'s correction";
+        }
+        log("image", text.str());
+    }
 }
 
 Outcome Mission::execute(const Proposal& proposal) {
@@ -275,7 +320,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     refused_contact_.reset();
     if (proposal.waypoints.empty()) {
         outcome.failure = "the proposal has no path";
-    } else if (drive(proposal.waypoints, first_yaw, outcome)) {
+    } else if (drive(proposal.waypoints, first_yaw, outcome, proposal.kind == Proposal::Kind::CrossDoor)) {
         outcome.completed = true;
         for (std::size_t k = 0; k < proposal.scan_yaws_rad.size(); ++k) {
             if (static_cast<int>(map_.size()) >= params_.max_scans) break;

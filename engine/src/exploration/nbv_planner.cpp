@@ -174,11 +174,18 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
     };
     std::optional<Proposal> best;
     int unused = 0;
-    std::string last_problem;
+    std::vector<std::string> problems;  // of each unused door that cannot be crossed
+    const auto problem = [&](std::size_t d, const std::string& text) {
+        problems.push_back("door " + std::to_string(d) + ": " + text);
+    };
     for (std::size_t d = 0; d < doors_.doors().size(); ++d) {
         const Door& door = doors_.doors()[d];
-        if (door.used || door.refused || door_failures_[d] >= params_.max_failures) continue;
+        if (door.used || door.refused) continue;
         ++unused;
+        if (door_failures_[d] >= params_.max_failures) {
+            problem(d, "given up after " + std::to_string(door_failures_[d]) + " failed crossings");
+            continue;
+        }
         // Centre the crossing line on the door's free band: across the door, at a few depths
         // through it, the middle of the run of free cells around the point of most clearance
         // (sub-cell: the run's ends are the jambs' cells on either side).
@@ -226,7 +233,7 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
             }
         }
         if (!std::isfinite(approach_cost)) {
-            last_problem = "door " + std::to_string(d) + ": no side can be reached";
+            problem(d, "no side can be reached");
             continue;
         }
         // The far side: as far as the straight line stays passable, at least the robot's radius
@@ -240,15 +247,14 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
         }
         const double min_exit = grid.config().robot_radius_m + 0.2;
         if (exit < min_exit) {
-            last_problem = "door " + std::to_string(d) + ": the far side is not known free for " +
-                           format(min_exit) + " m";
+            problem(d, "the far side is not known free for " + format(min_exit) + " m");
             continue;
         }
         const Eigen::Vector2d beyond = centre + exit * dir;
         const auto approach_cell = grid.cell_of(approach);
         const GridPath path = planner.plan(*start, *approach_cell);
         if (!path.found) {
-            last_problem = "door " + std::to_string(d) + ": " + path.failure;
+            problem(d, path.failure);
             continue;
         }
         const double total = path.length_m + (beyond - approach).norm();
@@ -274,7 +280,9 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
     }
     if (!best) {
         const auto refused = std::count_if(doors_.doors().begin(), doors_.doors().end(), [](const Door& d) { return d.refused; });
-        why = unused == 0 ? "no unused door" : "no unused door can be crossed: " + last_problem;
+        std::string listed;
+        for (const std::string& text : problems) listed += (listed.empty() ? "" : "; ") + text;
+        why = unused == 0 ? "no unused door" : "no unused door can be crossed (" + listed + ")";
         if (refused > 0) why += " (" + std::to_string(refused) + " refused by the operator)";
     }
     return best;

@@ -181,18 +181,9 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
     return gradients;
 }
 
-// The information moved to the source's centroid c (in the target frame) and with rotations
-// scaled to displacements at the RMS radius L around it: eigenvalues comparable between a bunny
-// and a building.
-Matrix6d scale_free_basis(const SurfelCloud& source, const Eigen::Isometry3d& T);
-
-Matrix6d scale_free_information(const Matrix6d& H, const SurfelCloud& source,
-                                const Eigen::Isometry3d& T) {
-    const Matrix6d M = scale_free_basis(source, T);
-    return M.transpose() * H * M;
-}
-
-// The change of coordinates behind scale_free_information: delta = M delta_scale_free.
+// The scale-free coordinates of a motion: about the source's centroid c (in the target frame),
+// with rotations scaled to displacements at the RMS radius L around it, so that information
+// eigenvalues compare between a bunny and a building. delta = M delta_scale_free.
 Matrix6d scale_free_basis(const SurfelCloud& source, const Eigen::Isometry3d& T) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& p : source.points) c += T * p.cast<double>();
@@ -210,18 +201,44 @@ Matrix6d scale_free_basis(const SurfelCloud& source, const Eigen::Isometry3d& T)
     return A * S;
 }
 
-/// The directions (columns, in delta coordinates) the pairs constrain: scale-free information
-/// per pair at least min_information.
-Eigen::MatrixXd constrained_directions(const LinearSystem& sys, const SurfelCloud& source,
-                                       const Eigen::Isometry3d& T, double min_information) {
+/// The motions solved for (columns, in delta coordinates (rotation, translation)): all six, or
+/// with IcpParams::planar the yaw about Z and the translation along X and Y.
+Eigen::MatrixXd motion_basis(const IcpParams& params) {
+    if (!params.planar) return Eigen::MatrixXd::Identity(6, 6);
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(6, 3);
+    P(2, 0) = P(3, 1) = P(4, 2) = 1.0;
+    return P;
+}
+
+/// The scale-free information per pair (geometry plus remission) within the motions P, and the
+/// change of coordinates Mp from those scale-free ones to P's (delta_P = Mp delta_scale_free).
+/// scale_free_basis maps P's span onto itself for both P of motion_basis (a yaw about the
+/// centroid is a yaw and a horizontal translation), so Mp = P^T M P.
+struct ReducedInformation {
+    Eigen::MatrixXd info;
+    Eigen::MatrixXd Mp;
+};
+ReducedInformation reduced_information(const LinearSystem& sys, const SurfelCloud& source,
+                                       const Eigen::Isometry3d& T, const Eigen::MatrixXd& P) {
     const Matrix6d M = scale_free_basis(source, T);
-    const Matrix6d info = M.transpose() * ((sys.unweighted_H + sys.remission_H) / std::max(1, sys.pairs)) * M;
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(info);
+    ReducedInformation r;
+    r.Mp = P.transpose() * M * P;
+    r.info = r.Mp.transpose() * (P.transpose() * ((sys.unweighted_H + sys.remission_H) / std::max(1, sys.pairs)) * P) * r.Mp;
+    return r;
+}
+
+/// The directions (columns, in delta coordinates) within the motions P that the pairs
+/// constrain: scale-free information per pair at least min_information.
+Eigen::MatrixXd constrained_directions(const LinearSystem& sys, const SurfelCloud& source,
+                                       const Eigen::Isometry3d& T, double min_information,
+                                       const Eigen::MatrixXd& P) {
+    const ReducedInformation r = reduced_information(sys, source, T, P);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(r.info);
     Eigen::MatrixXd B(6, 0);
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < eig.eigenvalues().size(); ++k) {
         if (eig.eigenvalues()[k] < min_information) continue;
         B.conservativeResize(6, B.cols() + 1);
-        B.col(B.cols() - 1) = M * eig.eigenvectors().col(k);
+        B.col(B.cols() - 1) = P * (r.Mp * eig.eigenvectors().col(k));
     }
     return B;
 }
@@ -317,6 +334,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     }
     bool finest_converged = false;
     double last_step_m = 0.0, last_step_rad = 0.0;
+    const Eigen::MatrixXd motions = motion_basis(params);
     LinearSystem last;
     const auto run_level = [&](std::size_t level) {
         const double voxel = params.voxel_sizes_m[level];
@@ -337,11 +355,11 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
                 // settle instead of switching subspaces.
                 if (it == 0) {
                     directions = constrained_directions(last, source[level], result.T_target_source,
-                                                        params.degenerate_direction_information);
+                                                        params.degenerate_direction_information, motions);
                 }
                 delta = constrained_step(last, directions);
             } else {
-                delta = last.H.ldlt().solve(-last.g);
+                delta = constrained_step(last, motions);
             }
             if (!delta.allFinite()) return false;
             result.T_target_source = exp_left(delta) * result.T_target_source;
@@ -368,8 +386,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
                                           params.kernel_scale_voxels * voxel, params,
                                           params.finest_remission_residual_weight);
         const Eigen::MatrixXd B = constrained_directions(at, source[fine_level], result.T_target_source,
-                                                         params.degenerate_direction_information);
-        if (at.pairs >= 6 && B.cols() > 0 && B.cols() < 6) {
+                                                         params.degenerate_direction_information, motions);
+        if (at.pairs >= 6 && B.cols() > 0 && B.cols() < motions.cols()) {
             const Eigen::Isometry3d C = result.T_target_source * guess.inverse();
             const Eigen::AngleAxisd aa(C.linear());
             Eigen::Matrix<double, 6, 1> d;
@@ -397,10 +415,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     result.information = last.unweighted_H / sigma_sq;
 
     std::ostringstream why;
-    const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(
-        scale_free_information((last.unweighted_H + last.remission_H) / std::max(1, last.pairs),
-                               source.back(),
-                               result.T_target_source));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+        reduced_information(last, source.back(), result.T_target_source, motions).info);
     if (!finest_converged) {
         why << "did not converge in " << params.max_iterations_per_level
             << " iterations at the finest level (last step " << last_step_m * 1000.0 << " mm, "
@@ -412,7 +428,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     } else if (eig.eigenvalues().minCoeff() < params.min_information) {
         int degenerate = 0;
         const double floor = params.keep_guess_in_degenerate_directions ? params.degenerate_direction_information : params.min_information;
-        for (int k = 0; k < 6; ++k) degenerate += eig.eigenvalues()[k] < floor;
+        for (int k = 0; k < eig.eigenvalues().size(); ++k) degenerate += eig.eigenvalues()[k] < floor;
         result.degenerate_directions = degenerate;
         if (!params.keep_guess_in_degenerate_directions || degenerate > params.max_degenerate_directions) {
             why << "degenerate geometry: smallest normalised information " << eig.eigenvalues().minCoeff();

@@ -224,6 +224,7 @@ int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry
     MappedScan scan;
     scan.name = std::move(name);
     scan.T_map_scan = scan.T_map_scan_guess = guess;
+    scan.limit = limit;
     scan.cloud = std::move(cloud);
     if (params_.check_free_space) scan.ranges = SphericalRangeImage(scan.cloud.points, params_.free_space.bin_rad);
     const int index = static_cast<int>(scans_.size());
@@ -243,11 +244,41 @@ bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>
     if (scan.registered && !refine) return true;
     MappedScan attempt = scan;
     register_scan(attempt, index, limit);
-    if (!attempt.registered) return false;
+    if (!attempt.registered) {
+        if (!scan.registered) scan.failure = attempt.failure;  // why it failed this time
+        return false;
+    }
     scan = std::move(attempt);
     constraints_.push_back(constraint_to_model(scan, index));
     ++revision_;
     return true;
+}
+
+std::vector<ScanMap::SecondTry> ScanMap::retry_skipped(int index, const std::function<double(int)>& share) {
+    std::vector<SecondTry> tries;
+    const MappedScan& found = scans_.at(index);
+    if (!found.registered || index == 0) return tries;
+    int last = index - 1;
+    while (last > 0 && !scans_[last].registered) --last;
+    // The error found, about the guess's position p: turned there, then shifted.
+    const Eigen::Isometry3d error = found.T_map_scan * found.T_map_scan_guess.inverse();
+    const Eigen::AngleAxisd turn(error.linear());
+    const Eigen::Vector3d p = found.T_map_scan_guess.translation(), shift = error * p - p;
+    for (int i = last + 1; i < index; ++i) {
+        const double f = std::clamp(share(i), 0.0, 1.0);
+        Eigen::Isometry3d part = Eigen::Isometry3d::Identity();
+        part.linear() = Eigen::AngleAxisd(f * turn.angle(), turn.axis()).toRotationMatrix();
+        part.translation() = p + f * shift - part.linear() * p;
+        const Eigen::Isometry3d before = scans_[i].T_map_scan;
+        scans_[i].T_map_scan = part * before;
+        ++revision_;
+        SecondTry t;
+        t.index = i;
+        t.registered = retry_registration(i, scans_[i].limit);
+        t.moved_m = (scans_[i].T_map_scan.translation() - before.translation()).norm();
+        tries.push_back(t);
+    }
+    return tries;
 }
 
 std::vector<Eigen::Isometry3d> ScanMap::poses() const {

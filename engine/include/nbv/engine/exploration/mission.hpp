@@ -28,10 +28,15 @@ struct MissionParams {
     /// Registration keeps the odometry guess along directions the pairs leave unconstrained
     /// (a corridor's axis) instead of failing: the base's odometry is good over one move. And
     /// it rejects results that the model's seen-through space refutes (after a door crossing
-    /// the jambs alone hold the image along the wall).
+    /// the jambs alone hold the image along the wall). It is planar: the base stands on the
+    /// flat floor, so the scanner's height, roll and pitch are the mount's. Left free, the height
+    /// drifted 7 cm down over Freiburg 52's 20 m corridor, the floor's points fell below the
+    /// grid's floor band and the floor seen far through a door stayed full of unexplored holes
+    /// (no way through it).
     ScanMapParams map = [] {
         ScanMapParams p;
         p.icp.keep_guess_in_degenerate_directions = true;
+        p.icp.planar = true;
         p.check_free_space = true;
         return p;
     }();
@@ -82,6 +87,11 @@ struct MissionParams {
     /// (Freiburg 52). 0: no stops.
     double relocalise_heading_sigma_rad = deg_to_rad(5.0);
     double relocalise_min_step_m = 2.0;
+    /// Before crossing a door, an image at the approach point where the odometry's position
+    /// sigma since the last registered image passes this: a door leaves the footprint a few
+    /// centimetres on each side (Freiburg 52: 6.6 m after the last image, the estimate was 32 cm
+    /// off at the approach and the jamb stopped the crossing). 0: no such image.
+    double door_position_sigma_m = 0.05;
 };
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
@@ -147,9 +157,17 @@ public:
 
 private:
     void log(std::string event, std::string text, const Proposal* proposal = nullptr);
-    bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome);
+    /// Drives along the waypoints; with `precise_last`, the last leg (through a door) starts
+    /// from a registered image where the position has grown too uncertain.
+    bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome,
+               bool precise_last = false);
     bool turn_to(double yaw, Outcome& outcome);
     int take_image(double& unreflected_share);
+    /// After image `index` registered, the images since the last registered one that failed
+    /// (too little overlap then: a view mostly into the unknown) try again (ScanMap::retry_skipped),
+    /// each from its guess moved by the share of the odometry error `index` measured that the
+    /// path driven up to it bears.
+    void register_skipped_images(int index);
     /// Counts a straight move of moved_m along `direction` (unit, map frame) from commanded_.
     void record_drive(const Eigen::Vector2d& direction, double moved_m);
     /// How far the robot may drive on before the heading's sigma passes the relocalising bound.
@@ -182,6 +200,7 @@ private:
     OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;
+    std::vector<double> image_path_m_;  ///< path_length_m_ when each image was taken
     int refused_motions_ = 0;
     int executed_ = 0;
     bool finished_ = false;

@@ -58,7 +58,10 @@ struct IcpParams {
     /// geometry alone leave it (the printed stripes of the ablation's corridor still hold).
     /// Off (0) by default: in whole Freiburg missions the odometry then carries the axis alone
     /// (2% of the distance) and completeness fell, seeds 1-4: 67.7 / 75.8 / 21.8 / 48.1%
-    /// against 54.8 / 95.6 / 79.1 / 62.3% (docs/PERFORMANCE.md).
+    /// against 54.8 / 95.6 / 79.1 / 62.3% (docs/PERFORMANCE.md). With the missions' planar
+    /// registration, 4 again: Freiburg seeds 1-4 82.6 / 93.4 / 80.6 / 87.8% against 92.1 / 99.1
+    /// / 84.8 / 78.6%, and the built-in building fell to 88.9% (the corridor held by the odometry
+    /// alone, 7 cm off, where its floors' printed textures held it).
     double remission_gradient_min_f = 0.0;
     /// Levels coarser than this are skipped (the guess is known closer than their voxels); the
     /// first level run uses refine_search_radius_factor when it is not level 0.
@@ -83,6 +86,11 @@ struct IcpParams {
     /// information says how little it measured there). Off: such a result fails.
     bool keep_guess_in_degenerate_directions = false;
     int max_degenerate_directions = 2;
+    /// The source moves on the target frame's floor: only the yaw about its Z axis and the
+    /// translation along X and Y are solved for; roll, pitch and height keep the guess's (a base
+    /// on a flat floor knows them, its scanner's mount fixes them). The acceptance's information
+    /// and degenerate directions are then those of the three solved ones. Off: all six.
+    bool planar = false;
     /// In that mode, a direction counts as unconstrained below this information. Measured in a
     /// plain corridor (Freiburg 52): at 0.005 the few door jambs along it are solved for and
     /// the image slides slowly without converging; at min_information the guess is kept.

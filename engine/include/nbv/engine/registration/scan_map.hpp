@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +88,7 @@ struct MappedScan {
     /// Of the accepted registration against the model images' seen-through space (with
     /// ScanMapParams::check_free_space).
     FreeSpaceViolation free_space;
+    std::optional<CorrectionLimit> limit;  ///< the bound it was added with
     SphericalRangeImage ranges;        ///< its own ranges, a reference for later images
 };
 
@@ -103,9 +105,24 @@ public:
 
     /// Registers a flagged image (or with `refine` any image) again against the model as it is
     /// now (more images may overlap it), from its current pose; on success its pose and flag
-    /// change and a constraint is added. A registered image that fails to refine keeps its pose.
+    /// change and a constraint is added. A registered image that fails to refine keeps its pose;
+    /// a flagged one that fails again keeps its pose and takes the new failure.
     bool retry_registration(int index, const std::optional<CorrectionLimit>& limit = std::nullopt,
                             bool refine = false);
+
+    /// One flagged image's second try (retry_skipped).
+    struct SecondTry {
+        int index = 0;
+        bool registered = false;
+        double moved_m = 0.0;  ///< from its pose before, whether it registered or not
+    };
+    /// After image `index` registered, the flagged images since the last registered one before
+    /// it try again, against the model that now holds `index`, within the bounds they were added
+    /// with: each from its guess moved by the share share(i) in [0, 1] of the error that
+    /// `index`'s registration found in its guess (a mission: of the path driven since the last
+    /// registered image), turned about that guess's position. Images that fail again keep the
+    /// moved guess, a better estimate than the odometry's alone.
+    std::vector<SecondTry> retry_skipped(int index, const std::function<double(int)>& share);
 
     std::size_t size() const { return scans_.size(); }
     const MappedScan& scan(int index) const { return scans_.at(index); }
