@@ -119,6 +119,15 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
     commanded_ = pose();
     bool stops = true;  // until a stop's image fails to register (no image every few metres then)
     bool door_image = precise_last;  // one at most
+    // An image where the robot stands, to drive on from its registered pose; logged after `why`.
+    const auto stop_for_image = [&](const std::string& why, const std::string& if_unregistered) {
+        double unreflected = 0.0;
+        const int index = take_image(unreflected);
+        const bool registered = map_.scan(index).registered;
+        log("relocalise", why + map_.scan(index).name + (registered ? "" : if_unregistered));
+        commanded_ = pose();
+        return registered;
+    };
     for (std::size_t k = 1; k < waypoints.size(); ++k) {
         const Eigen::Vector2d delta = waypoints[k] - commanded_.translation();
         const double distance = delta.norm();
@@ -128,17 +137,12 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
             uncertainty_.position_sigma_m() > params_.door_position_sigma_m &&
             static_cast<int>(map_.size()) < params_.max_scans) {
             // Facing the door: the image sees this side's wall and through it.
-            const double sigma = uncertainty_.position_sigma_m();
             door_image = false;
-            double unreflected = 0.0;
-            const int index = take_image(unreflected);
-            std::ostringstream text;
-            text.setf(std::ios::fixed);
-            text.precision(1);
-            text << "before the door, the position " << 100.0 * sigma << " cm uncertain: "
-                 << map_.scan(index).name << (map_.scan(index).registered ? "" : " (not registered)");
-            log("relocalise", text.str());
-            commanded_ = pose();
+            std::ostringstream why;
+            why.setf(std::ios::fixed);
+            why.precision(1);
+            why << "before the door, the position " << 100.0 * uncertainty_.position_sigma_m() << " cm uncertain: ";
+            stop_for_image(why.str(), " (not registered)");
             --k;  // the door's leg from the new estimate
             continue;
         }
@@ -161,19 +165,15 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         }
         if (step < distance) {
             if (static_cast<int>(map_.size()) < params_.max_scans) {
-                double unreflected = 0.0;
-                const int index = take_image(unreflected);
-                stops = map_.scan(index).registered;
-                std::ostringstream text;
-                text.setf(std::ios::fixed);
-                text.precision(2);
-                text << "on the way, after " << step << " m of a " << distance << " m drive: " << map_.scan(index).name
-                     << (stops ? "" : " (not registered: no more stops on this drive)");
-                log("relocalise", text.str());
+                std::ostringstream why;
+                why.setf(std::ios::fixed);
+                why.precision(2);
+                why << "on the way, after " << step << " m of a " << distance << " m drive: ";
+                stops = stop_for_image(why.str(), " (not registered: no more stops on this drive)");
             } else {
                 stops = false;
+                commanded_ = pose();
             }
-            commanded_ = pose();
             --k;  // the same waypoint again, from the new estimate
             continue;
         }
@@ -280,8 +280,7 @@ int Mission::take_image(double& unreflected_share) {
 }
 
 void Mission::register_skipped_images(int index) {
-    int last = index - 1;
-    while (last > 0 && !map_.scan(last).registered) --last;
+    const int last = map_.last_registered_before(index);
     const double span = image_path_m_[index] - image_path_m_[last];
     const auto share = [&](int i) { return span > 1e-6 ? (image_path_m_[i] - image_path_m_[last]) / span : 1.0; };
     for (const ScanMap::SecondTry& t : map_.retry_skipped(index, share)) {

@@ -254,12 +254,17 @@ bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>
     return true;
 }
 
+int ScanMap::last_registered_before(int index) const {
+    int last = std::min(index, static_cast<int>(scans_.size())) - 1;
+    while (last > 0 && !scans_[last].registered) --last;  // the first image is always registered
+    return std::max(last, 0);
+}
+
 std::vector<ScanMap::SecondTry> ScanMap::retry_skipped(int index, const std::function<double(int)>& share) {
     std::vector<SecondTry> tries;
     const MappedScan& found = scans_.at(index);
     if (!found.registered || index == 0) return tries;
-    int last = index - 1;
-    while (last > 0 && !scans_[last].registered) --last;
+    const int last = last_registered_before(index);
     // The error found, about the guess's position p: turned there, then shifted.
     const Eigen::Isometry3d error = found.T_map_scan * found.T_map_scan_guess.inverse();
     const Eigen::AngleAxisd turn(error.linear());

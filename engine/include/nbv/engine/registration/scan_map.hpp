@@ -110,6 +110,9 @@ public:
     bool retry_registration(int index, const std::optional<CorrectionLimit>& limit = std::nullopt,
                             bool refine = false);
 
+    /// The last registered image before `index` (0, the map frame's, when none later is).
+    int last_registered_before(int index) const;
+
     /// One flagged image's second try (retry_skipped).
     struct SecondTry {
         int index = 0;
