@@ -177,6 +177,7 @@ TEST(MissionOperator, BadContactTiltAndStopParametersAreRefused) {
     refused("max_tilt_rad", [](MissionParams& p) { p.max_tilt_rad = 0.0; });
     refused("relocalise_min_step_m", [](MissionParams& p) { p.relocalise_min_step_m = 0.0; });
     refused("door_position_sigma_m", [](MissionParams& p) { p.door_position_sigma_m = -0.01; });
+    refused("correction_max_planar_sigmas", [](MissionParams& p) { p.correction_max_planar_sigmas = -1.0; });
 }
 
 TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {

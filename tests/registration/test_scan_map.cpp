@@ -2,6 +2,7 @@
 // the pose graph on the same loop, and the model following pose changes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -107,6 +108,34 @@ TEST(ScanMap, ARegistrationThatTiltsTheImageBeyondTheLimitFails) {
     const int bounded = map.add_scan("bounded", r.clouds[1], tilted, level);
     EXPECT_FALSE(map.scan(bounded).registered);
     EXPECT_NE(map.scan(bounded).failure.find("tilted the image 2"), std::string::npos) << map.scan(bounded).failure;
+}
+
+// The planar covariance knows directions: a correction of 10 cm along X is 0.7 sigma where the
+// guess is uncertain by 15 cm along X, and 5 sigma where it is uncertain by 2 cm along X (and
+// 15 cm along Y): refused there, as an image sliding along a corridor the odometry drove.
+TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
+    const Ring& r = ring();
+    Eigen::Isometry3d off = r.truth[1];
+    off.translation().x() += 0.10;
+    const auto covariance = [](double sx, double sy) {
+        return Eigen::Vector3d(sx * sx, sy * sy, std::pow(deg_to_rad(2.0), 2)).asDiagonal().toDenseMatrix();
+    };
+    EXPECT_NEAR(planar_correction_sigmas(r.truth[1], off, covariance(0.02, 0.15)), 5.0, 1e-9);
+    CorrectionLimit along_x{0.3, deg_to_rad(5.0)};
+    along_x.planar_covariance = covariance(0.15, 0.02);
+    along_x.max_planar_sigmas = 4.0;
+    CorrectionLimit across_x = along_x;
+    across_x.planar_covariance = covariance(0.02, 0.15);
+    ScanMap map;
+    map.add_scan("first", r.clouds[0], r.truth[0]);
+    const int believed = map.add_scan("uncertain along x", r.clouds[1], off, along_x);
+    ASSERT_TRUE(map.scan(believed).registered) << map.scan(believed).failure;
+    EXPECT_LT((map.scan(believed).T_map_scan.translation() - r.truth[1].translation()).norm(), 0.01);
+    const int refused = map.add_scan("certain along x", r.clouds[1], off, across_x);
+    EXPECT_FALSE(map.scan(refused).registered);
+    EXPECT_NE(map.scan(refused).failure.find("sigma of the odometry's uncertainty"), std::string::npos)
+        << map.scan(refused).failure;
+    EXPECT_TRUE(map.scan(refused).T_map_scan.isApprox(off)) << "the guess is kept";
 }
 
 TEST(ScanMap, SlerpAndPoseGraphCloseTheSameLoop) {

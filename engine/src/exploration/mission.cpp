@@ -45,6 +45,9 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     if (!(params_.correction_sigmas >= 0)) {
         throw std::invalid_argument("MissionParams: correction_sigmas must be >= 0");
     }
+    if (!(params_.correction_max_planar_sigmas >= 0)) {
+        throw std::invalid_argument("MissionParams: correction_max_planar_sigmas must be >= 0 (0: not checked)");
+    }
     if (!(params_.max_tilt_rad > 0)) {
         throw std::invalid_argument("MissionParams: max_tilt_rad must be > 0 (infinity: no check)");
     }
@@ -246,6 +249,17 @@ int Mission::take_image(double& unreflected_share) {
     limit.rotation_rad = std::max(limit.rotation_rad, params_.correction_base_rad +
                                   params_.correction_sigmas * uncertainty_.heading_sigma_rad());
     limit.tilt_rad = params_.max_tilt_rad;
+    if (params_.correction_max_planar_sigmas > 0) {
+        // The robot's (x, y, heading) covariance moved to the scanner ahead of it: a heading
+        // error also moves the scanner sideways by the mount's lever arm.
+        const Eigen::Vector3d lever = guess.translation() - pose().to_isometry(params_.grid.floor_z_m).translation();
+        Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+        J(0, 2) = -lever.y(), J(1, 2) = lever.x();
+        const double base_m = params_.correction_base_m / 3.0, base_rad = params_.correction_base_rad / 3.0;
+        limit.planar_covariance = J * uncertainty_.covariance() * J.transpose() +
+                                  Eigen::Vector3d(base_m * base_m, base_m * base_m, base_rad * base_rad).asDiagonal().toDenseMatrix();
+        limit.max_planar_sigmas = params_.correction_max_planar_sigmas;
+    }
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
     image_path_m_.push_back(path_length_m_);
     const MappedScan& s = map_.scan(index);

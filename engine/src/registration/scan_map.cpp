@@ -51,6 +51,16 @@ SurfelCloud ScanMap::merged(const std::vector<int>& images) const {
     return voxel_downsample(all, params_.model_voxel_m);
 }
 
+double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Isometry3d& registered,
+                                const Eigen::Matrix3d& covariance) {
+    const Eigen::Matrix3d turn = registered.linear() * guess.linear().transpose();
+    Eigen::Vector3d delta;
+    delta.head<2>() = (registered.translation() - guess.translation()).head<2>();
+    delta.z() = std::atan2(turn(1, 0), turn(0, 0));
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(covariance);
+    return std::sqrt(std::max(0.0, delta.dot(ldlt.solve(delta))));
+}
+
 void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit) {
     const Eigen::Isometry3d guess = scan.T_map_scan;
     scan.model_images = overlapping(guess, index);
@@ -92,6 +102,15 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
                             std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "
                             "uncertainty allows (" + std::to_string(limit->translation_m) + " m, " +
                             std::to_string(limit->rotation_rad * 180.0 / M_PI) + " deg)";
+            } else if (limit->max_planar_sigmas > 0) {
+                const double sigmas = planar_correction_sigmas(guess, r.T_target_source, limit->planar_covariance);
+                if (sigmas > limit->max_planar_sigmas) {
+                    r.converged = false;
+                    r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
+                                std::to_string(turned * 180.0 / M_PI) + " deg from its guess: " +
+                                std::to_string(sigmas) + " sigma of the odometry's uncertainty (at most " +
+                                std::to_string(limit->max_planar_sigmas) + ")";
+                }
             }
         }
         if (r.converged && !references.empty()) {

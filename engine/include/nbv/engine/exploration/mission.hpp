@@ -74,6 +74,13 @@ struct MissionParams {
     /// seed 4: 16 m to a door and 2 m through it, 1.63 m off, the right correction refused).
     OdometryNoise odometry{};
     double correction_sigmas = 3.0;
+    /// A correction may also measure at most this many sigma (Mahalanobis, planar) in the
+    /// odometry's propagated covariance of the scanner, plus a base of a third of
+    /// correction_base_m and correction_base_rad (5 cm, 1 deg). The norm bounds above let an
+    /// image slide along a plain corridor toward the earlier images, where the overlap grows:
+    /// Freiburg 52, the first image 3.5-4.5 m down the corridor registered 0.39-0.45 m back
+    /// (seeds 2 and 4), where the odometry knows the distance driven to 7-9 cm. 0: not checked.
+    double correction_max_planar_sigmas = 4.0;
     /// The base stands on the grid's flat floor, so its roll and pitch are the guess's: a
     /// registration that tilts the image further is not believed. A tilt of 1 deg lifts the
     /// floor 7 cm at 4 m, where the grid then sees low obstacles (Freiburg 52: corridor images

@@ -74,7 +74,18 @@ struct CorrectionLimit {
     /// How far the registration may tilt the image's vertical away from the guess's (a base on
     /// a flat floor knows its roll and pitch better than any of its other coordinates).
     double tilt_rad = std::numeric_limits<double>::infinity();
+    /// The guess's covariance of the scanner's planar pose (x [m], y [m], yaw [rad], map frame)
+    /// and the most sigmas (Mahalanobis distance) a correction may measure in it; 0: unchecked.
+    /// Unlike the bounds above it knows the directions: after a straight drive the odometry
+    /// knows the distance driven (2%) far better than the side-slip its heading drift causes.
+    Eigen::Matrix3d planar_covariance = Eigen::Matrix3d::Zero();
+    double max_planar_sigmas = 0.0;
 };
+
+/// The Mahalanobis distance of the planar correction from `guess` to `registered` (translation
+/// along the map's X and Y, yaw about its Z) in `covariance`.
+double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Isometry3d& registered,
+                                const Eigen::Matrix3d& covariance);
 
 struct MappedScan {
     std::string name;
