@@ -121,6 +121,7 @@ TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
         return Eigen::Vector3d(sx * sx, sy * sy, std::pow(deg_to_rad(2.0), 2)).asDiagonal().toDenseMatrix();
     };
     EXPECT_NEAR(planar_correction_sigmas(r.truth[1], off, covariance(0.02, 0.15)), 5.0, 1e-9);
+    EXPECT_THROW(planar_correction_sigmas(r.truth[1], off, Eigen::Matrix3d::Zero()), std::invalid_argument);
     CorrectionLimit along_x{0.3, deg_to_rad(5.0)};
     along_x.planar_covariance = covariance(0.15, 0.02);
     along_x.max_planar_sigmas = 4.0;

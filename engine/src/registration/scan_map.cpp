@@ -58,6 +58,9 @@ double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Iso
     delta.head<2>() = (registered.translation() - guess.translation()).head<2>();
     delta.z() = std::atan2(turn(1, 0), turn(0, 0));
     const Eigen::LDLT<Eigen::Matrix3d> ldlt(covariance);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
+        throw std::invalid_argument("planar_correction_sigmas: the covariance must be positive definite");
+    }
     return std::sqrt(std::max(0.0, delta.dot(ldlt.solve(delta))));
 }
 

@@ -83,7 +83,8 @@ struct CorrectionLimit {
 };
 
 /// The Mahalanobis distance of the planar correction from `guess` to `registered` (translation
-/// along the map's X and Y, yaw about its Z) in `covariance`.
+/// along the map's X and Y, yaw about its Z) in `covariance`. Throws std::invalid_argument where
+/// the covariance is not positive definite (a zero one with max_planar_sigmas set, say).
 double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Isometry3d& registered,
                                 const Eigen::Matrix3d& covariance);
 
