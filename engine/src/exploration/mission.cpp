@@ -239,7 +239,8 @@ void Mission::back_off(const Contact& contact) {
 int Mission::take_image(double& unreflected_share) {
     ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
-    const Eigen::Isometry3d guess = pose().to_isometry(params_.grid.floor_z_m) * robot_.T_robot_scanner;
+    const Eigen::Isometry3d T_map_robot = pose().to_isometry(params_.grid.floor_z_m);
+    const Eigen::Isometry3d guess = T_map_robot * robot_.T_robot_scanner;
     CorrectionLimit limit;
     limit.translation_m = params_.correction_base_m + params_.correction_per_m * driven_since_anchor_m_;
     limit.rotation_rad = params_.correction_base_rad + params_.correction_rad_per_m * driven_since_anchor_m_ +
@@ -252,7 +253,7 @@ int Mission::take_image(double& unreflected_share) {
     if (params_.correction_max_planar_sigmas > 0) {
         // The robot's (x, y, heading) covariance moved to the scanner ahead of it: a heading
         // error also moves the scanner sideways by the mount's lever arm.
-        const Eigen::Vector3d lever = guess.translation() - pose().to_isometry(params_.grid.floor_z_m).translation();
+        const Eigen::Vector3d lever = T_map_robot.linear() * robot_.T_robot_scanner.translation();
         Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
         J(0, 2) = -lever.y(), J(1, 2) = lever.x();
         const double base_m = params_.correction_base_m / 3.0, base_rad = params_.correction_base_rad / 3.0;
