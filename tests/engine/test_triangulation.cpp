@@ -37,6 +37,44 @@ TEST(Triangulation, ConnectsASmoothWallCompletely) {
     EXPECT_GT(mesh.triangles.size(), static_cast<std::size_t>(1.6 * full_blocks));
 }
 
+TEST(Triangulation, AVertexWithoutTrianglesGetsTheChosenNormal) {
+    // A floor 0.85 m below the scanner out to the 8 m range: far out the beams graze it, the
+    // range steps between neighbours pass the threshold and vertices stay unconnected. Unknown:
+    // their normal is zero. The reversed beam (the default) lies 70-80 deg off the floor's there.
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitX();
+    const PointGrid grid = PointGrid::from_image(testing::synthetic_image(
+        [&](const Eigen::Vector3d& d) -> std::optional<double> {
+            const auto t = testing::plane_range(d, -up, 0.85);
+            if (!t || *t > 8.0) return std::nullopt;
+            return t;
+        }));
+    for (const UnconnectedNormal choice : {UnconnectedNormal::Unknown, UnconnectedNormal::ReversedBeam}) {
+        TriangulationParams params;
+        params.unconnected_normal = choice;
+        const ScanMesh mesh = triangulate(grid, params);
+        std::vector<int> triangles_of(mesh.size(), 0);
+        for (const auto& t : mesh.triangles) {
+            for (std::uint32_t v : t) ++triangles_of[v];
+        }
+        int unconnected = 0;
+        for (std::size_t v = 0; v < mesh.size(); ++v) {
+            const Eigen::Vector3d n = mesh.normals[v].cast<double>();
+            if (triangles_of[v] > 0) {
+                ASSERT_NEAR(n.norm(), 1.0, 1e-4);
+                ASSERT_GT(n.dot(up), 0.999) << "the floor's normal, up";
+                continue;
+            }
+            ++unconnected;
+            if (choice == UnconnectedNormal::Unknown) {
+                ASSERT_TRUE(n.isZero()) << "vertex " << v << " at " << mesh.vertices[v].transpose();
+            } else {
+                ASSERT_TRUE(n.isApprox(-mesh.vertices[v].cast<double>().normalized(), 1e-5));
+            }
+        }
+        EXPECT_GT(unconnected, 100) << "the far floor should leave vertices unconnected";
+    }
+}
+
 TEST(Triangulation, NormalsAndWindingFaceTheScanner) {
     const PointGrid grid = PointGrid::from_image(testing::synthetic_image(
         [](const Eigen::Vector3d& d) -> std::optional<double> {

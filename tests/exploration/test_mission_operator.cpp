@@ -178,6 +178,7 @@ TEST(MissionOperator, BadContactTiltAndStopParametersAreRefused) {
     refused("relocalise_min_step_m", [](MissionParams& p) { p.relocalise_min_step_m = 0.0; });
     refused("door_position_sigma_m", [](MissionParams& p) { p.door_position_sigma_m = -0.01; });
     refused("correction_max_planar_sigmas", [](MissionParams& p) { p.correction_max_planar_sigmas = -1.0; });
+    refused("look_back_min_drive_m", [](MissionParams& p) { p.look_back_min_drive_m = -1.0; });
 }
 
 TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {

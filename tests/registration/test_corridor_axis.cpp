@@ -18,8 +18,10 @@ namespace {
 
 TEST(CorridorAxis, SignificantRemissionLeavesAPlainCorridorsAxisToTheGuess) {
     const testing::CorridorScene& scene = testing::freiburg_corridor_scene();
-    IcpParams params = MissionParams{}.map.icp;  // the mission's: keeps the guess where unconstrained
-    params.remission_gradient_min_f = 4.0;
+    // The mission's: keeps the guess where unconstrained, counts only remission gradients that
+    // stand above the noise (min_f 4).
+    const IcpParams params = MissionParams{}.map.icp;
+    ASSERT_GT(params.remission_gradient_min_f, 0.0);
     for (double offset_m : {0.0, 0.2, -0.2}) {
         SCOPED_TRACE("start " + std::to_string(offset_m) + " m along the corridor");
         Eigen::Isometry3d start = scene.T_map_source;
@@ -61,15 +63,23 @@ TEST(CorridorAxis, AmongResultsAboutAsWellSupportedTheSmallestCorrectionIsTaken)
     }
 }
 
-TEST(CorridorAxis, ANegativeSignificanceIsRefused) {
+TEST(CorridorAxis, ANegativeSignificanceOrANoiseQuantileOutsideZeroToOneIsRefused) {
     const testing::CorridorScene& scene = testing::freiburg_corridor_scene();
+    const auto refused = [&](const char* name, const IcpParams& bad) {
+        try {
+            register_icp(scene.model, scene.source, scene.T_map_source, bad);
+            ADD_FAILURE() << name << " was accepted";
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+        }
+    };
     IcpParams bad;
     bad.remission_gradient_min_f = -1.0;
-    try {
-        register_icp(scene.model, scene.source, scene.T_map_source, bad);
-        FAIL() << "a negative remission_gradient_min_f was accepted";
-    } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("remission_gradient_min_f"), std::string::npos) << e.what();
+    refused("remission_gradient_min_f", bad);
+    for (const double q : {0.0, 1.0}) {
+        IcpParams outside;
+        outside.remission_noise_quantile = q;
+        refused("remission_noise_quantile", outside);
     }
 }
 

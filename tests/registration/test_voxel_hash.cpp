@@ -55,5 +55,19 @@ TEST(VoxelDownsample, AveragesPerCellAndKeepsTheTotalWeight) {
     EXPECT_TRUE(out.normals[1 - first].isApprox(-n));
 }
 
+TEST(VoxelDownsample, UnknownNormalsAddNothingAndAVoxelOfOnlyThoseIsLeftOut) {
+    SurfelCloud cloud;
+    const Eigen::Vector3f n(0, 0, 1);
+    cloud.push_back({0.1f, 0.1f, 0.1f}, Eigen::Vector3f::Zero(), 0.2f, Eigen::Vector3f::Zero(), 1.0f);
+    cloud.push_back({0.3f, 0.3f, 0.3f}, -n, 0.4f, Eigen::Vector3f::Ones(), 1.0f);
+    cloud.push_back({0.5f, 0.5f, 0.5f}, -n, 0.6f, Eigen::Vector3f::Ones(), 1.0f);
+    cloud.push_back({1.5f, 0.1f, 0.1f}, Eigen::Vector3f::Zero(), 0.9f, Eigen::Vector3f::Ones(), 1.0f);
+    const SurfelCloud out = voxel_downsample(cloud, 1.0);
+    ASSERT_EQ(out.size(), 1u) << "the voxel of one point without a normal is left out";
+    EXPECT_TRUE(out.normals[0].isApprox(-n)) << "the known normals alone, not flipped by the unknown first";
+    EXPECT_TRUE(out.points[0].isApprox(Eigen::Vector3f(0.3f, 0.3f, 0.3f))) << "its point still counts";
+    EXPECT_FLOAT_EQ(out.weight[0], 3.0f);
+}
+
 }  // namespace
 }  // namespace nbv

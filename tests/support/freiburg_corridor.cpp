@@ -5,6 +5,7 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "test_worlds.hpp"
 
@@ -24,7 +25,9 @@ CorridorScene simulate_scene(const std::vector<Pose2>& model_places, const Pose2
         drivers::SimulationConfig config;
         config.seed = seed++;
         drivers::SimulatedRobot sim(world, pose, robot, config);
-        return surfels_from_mesh(process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh);
+        // Processed as the mission processes its images.
+        return surfels_from_mesh(process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot,
+                                                     MissionParams{}.acquisition).mesh);
     };
     const auto scanner_pose = [&](const Pose2& pose) { return pose.to_isometry() * robot.T_robot_scanner; };
     SurfelCloud all;

@@ -27,6 +27,8 @@ drivers::WorldMesh box_room(float x, float y, float h) {
     return m;
 }
 
+drivers::WorldMesh plain_corridor(float length) { return box_room(length, 2.2f, 2.6f); }
+
 drivers::WorldMesh two_rooms_with_door() {
     drivers::WorldMesh m = box_room(10.1f, 4.0f, 2.6f);
     const std::uint32_t wall = 4;

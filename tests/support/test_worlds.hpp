@@ -19,6 +19,11 @@ drivers::WorldMesh box_room(float size_x = 6.0f, float size_y = 5.0f, float heig
 drivers::WorldMesh repeated_corridor(float length_m = 30.0f, float pillar_period_m = 1.0f,
                                      std::uint64_t seed = 7);
 
+/// A plain corridor [0, length] x [0, 2.2] x [0, 2.6]: a box_room, one material per wall and
+/// nothing along it, closed at both ends (the east end beyond the scanner's range from the west
+/// half of a long one).
+drivers::WorldMesh plain_corridor(float length_m = 16.0f);
+
 /// Two box rooms side by side, [0, 5] and [5.1, 10.1] x [0, 4] x [0, 2.6], joined by a door
 /// 0.9 m wide and 2.0 m high in the 0.1 m wall between them (centred at y = 2).
 drivers::WorldMesh two_rooms_with_door();

@@ -50,11 +50,11 @@ ScanMesh triangulate(const PointGrid& grid, const TriangulationParams& params) {
             if (connectable(grid, range, i00, i11, i10, params)) emit(i00, i11, i10);
         }
     }
-    compute_grid_normals(mesh);
+    compute_grid_normals(mesh, params.unconnected_normal);
     return mesh;
 }
 
-void compute_grid_normals(ScanMesh& mesh) {
+void compute_grid_normals(ScanMesh& mesh, UnconnectedNormal unconnected) {
     mesh.normals.assign(mesh.vertices.size(), Eigen::Vector3f::Zero());
     for (const auto& t : mesh.triangles) {
         const Eigen::Vector3f& p0 = mesh.vertices[t[0]];
@@ -67,8 +67,10 @@ void compute_grid_normals(ScanMesh& mesh) {
         const float length = n.norm();
         if (length > 1e-12f) {
             n /= length;
-        } else {
+        } else if (unconnected == UnconnectedNormal::ReversedBeam) {
             n = -mesh.vertices[v].normalized();
+        } else {
+            continue;  // unknown: stays zero
         }
         if (n.dot(mesh.vertices[v]) > 0.0f) n = -n;
     }

@@ -64,6 +64,9 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     if (!(params_.bump_reach_m >= 0)) {
         throw std::invalid_argument("MissionParams: bump_reach_m must be >= 0");
     }
+    if (!(params_.look_back_min_drive_m >= 0)) {
+        throw std::invalid_argument("MissionParams: look_back_min_drive_m must be >= 0");
+    }
 }
 
 Pose2 Mission::pose() const { return anchor_ * (odometry_at_anchor_.inverse() * base_.odometry()); }
@@ -236,7 +239,7 @@ void Mission::back_off(const Contact& contact) {
     refused_contact_.reset();
 }
 
-int Mission::take_image(double& unreflected_share) {
+int Mission::take_image(double& unreflected_share, bool may_look_back, const CorrectionLimit* limit_override) {
     ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
     const Eigen::Isometry3d T_map_robot = pose().to_isometry(params_.grid.floor_z_m);
@@ -261,6 +264,7 @@ int Mission::take_image(double& unreflected_share) {
                                   Eigen::Vector3d(base_m * base_m, base_m * base_m, base_rad * base_rad).asDiagonal().toDenseMatrix();
         limit.max_planar_sigmas = params_.correction_max_planar_sigmas;
     }
+    if (limit_override) limit = *limit_override;
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
     image_path_m_.push_back(path_length_m_);
     const MappedScan& s = map_.scan(index);
@@ -291,7 +295,58 @@ int Mission::take_image(double& unreflected_share) {
     if (s.registered && index > 0) register_skipped_images(index);
     grid_.update(map_);
     if (on_image_) on_image_({index, s.name, &scan});
+    if (may_look_back) look_back(index);
     return index;
+}
+
+void Mission::look_back(int index) {
+    const MappedScan& s = map_.scan(index);
+    if (!params_.look_back_where_unconstrained || index == 0 || !s.registered ||
+        s.registration.degenerate_directions == 0 || static_cast<int>(map_.size()) >= params_.max_scans ||
+        image_path_m_[index] - image_path_m_[index - 1] < params_.look_back_min_drive_m) {
+        return;
+    }
+    const std::string name = s.name;  // s may move when the next image is added
+    const int left_to_odometry = s.registration.degenerate_directions;
+    const Eigen::Vector2d from = robot_pose_from_scan(map_.scan(index - 1).T_map_scan, robot_).translation();
+    const Eigen::Vector2d here = pose().translation();
+    Outcome turned;
+    if (!turn_to(std::atan2(from.y() - here.y(), from.x() - here.x()), turned)) {
+        log("look back", "not taken after " + name + ": " + turned.failure);
+        return;
+    }
+    commanded_ = pose();
+    const Eigen::Isometry3d guess = pose().to_isometry(params_.grid.floor_z_m) * robot_.T_robot_scanner;
+    // The first image's bound: its registration measured nothing along the direction it left,
+    // so the position is as uncertain as before it (plus the turn's heading).
+    std::optional<CorrectionLimit> limit = s.limit;
+    if (limit) {
+        const double turn_rad = params_.correction_rad_per_rad * M_PI;
+        limit->rotation_rad += turn_rad;
+        limit->planar_covariance(2, 2) += turn_rad * turn_rad / 9.0;
+    }
+    double unreflected = 0.0;
+    const int back = take_image(unreflected, /*may_look_back=*/false, limit ? &*limit : nullptr);
+    commanded_ = pose();
+    const MappedScan& b = map_.scan(back);
+    std::ostringstream text;
+    text.setf(std::ios::fixed);
+    text.precision(1);
+    text << b.name << " facing back after " << name << ", which registered with "
+         << left_to_odometry << " direction(s) left to the odometry: ";
+    if (!b.registered || b.registration.degenerate_directions > 0) {
+        text << (b.registered ? "it left one too" : "it did not register") << "; " << name << " kept";
+        log("look back", text.str());
+        return;
+    }
+    Eigen::Vector3d shift = b.T_map_scan.translation() - guess.translation();
+    shift.z() = 0.0;
+    std::vector<Eigen::Isometry3d> poses = map_.poses();
+    poses[index].translation() += shift;
+    map_.set_poses(poses);
+    grid_.update(map_);
+    text << name << " moved with its correction, " << 100.0 * shift.norm() << " cm";
+    log("look back", text.str());
 }
 
 void Mission::register_skipped_images(int index) {
@@ -343,7 +398,8 @@ Outcome Mission::execute(const Proposal& proposal) {
                 break;
             }
             double unreflected = 0.0;
-            outcome.images.push_back(take_image(unreflected));
+            // A ring's images hold each other: no look back among them.
+            outcome.images.push_back(take_image(unreflected, proposal.scan_yaws_rad.size() == 1));
             outcome.unreflected_share.push_back(unreflected);
             commanded_ = pose();
         }

@@ -1,6 +1,7 @@
 #include "nbv/engine/registration/icp.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -132,13 +133,19 @@ Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
 }
 
 // Least-squares remission gradient of each surfel in its tangent plane, from its neighbours.
-// With min_f > 0, a gradient the neighbours' remission does not support against their own
-// scatter is shrunk towards zero: d * max(0, 1 - min_f / F), F the fit's F statistic (2 and
-// count - 3 degrees of freedom). On a surface of one material the sensor's remission noise
-// alone fits gradients whose information, summed over thousands of pairs, looks like texture.
+// With min_f > 0, a gradient its neighbours do not support against the level's remission noise
+// is shrunk towards zero: d * max(0, 1 - min_f / F), F = (the fit's explained sum of squares / 2)
+// / sigma^2. sigma^2 is the noise_quantile of all surfels' residual variances about their fits:
+// most neighbourhoods hold one material, so their scatter is the sensor's noise. On a surface of
+// one material that noise alone fits gradients whose information, summed over thousands of
+// pairs, looks like texture; an edge or a ridge (a grout line) stands far above it, even where a
+// plane fits it badly (its own residual then is large, which is why F is not taken against it).
 std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const VoxelHash& hash,
-                                                 double radius, double min_f, int threads) {
+                                                 double radius, double min_f, double noise_quantile,
+                                                 int threads) {
     std::vector<Eigen::Vector3f> gradients(cloud.size(), Eigen::Vector3f::Zero());
+    std::vector<float> explained(cloud.size(), 0.0f);
+    std::vector<float> variance(cloud.size(), -1.0f);  ///< about the fit; < 0: too few neighbours
     const float radius_sq = static_cast<float>(radius * radius);
     parallel_chunks(cloud.size(), kChunks, threads, [&](int, std::size_t begin, std::size_t end) {
     NearCellCache near(hash);  // the cloud is sorted by the hash's cells
@@ -165,19 +172,28 @@ std::vector<Eigen::Vector3f> remission_gradients(const SurfelCloud& cloud, const
         if (count < 3) continue;
         A += n * n.transpose() * A.trace() + Eigen::Matrix3f::Identity() * 1e-6f;
         const Eigen::Vector3f d = P * A.ldlt().solve(b);
-        if (min_f <= 0) {
-            gradients[j] = d;
-            continue;
-        }
-        if (count < 4) continue;
-        // The fit dr = d . o: its explained and residual sums of squares.
-        const float explained = std::max(0.0f, d.dot(b));
-        const float residual = std::max(sum_sq - explained, 1e-12f);
-        const float f = (explained / 2.0f) / (residual / static_cast<float>(count - 3));
-        const float shrink = f > 0 ? 1.0f - static_cast<float>(min_f) / f : 0.0f;
-        if (shrink > 0) gradients[j] = shrink * d;
+        gradients[j] = d;
+        if (min_f <= 0 || count < 4) continue;
+        // The fit dr = d . o: its explained sum of squares and residual variance.
+        explained[j] = std::max(0.0f, d.dot(b));
+        variance[j] = std::max(sum_sq - explained[j], 0.0f) / static_cast<float>(count - 3);
     }
     });
+    if (min_f <= 0) return gradients;
+    std::vector<float> fitted;
+    fitted.reserve(cloud.size());
+    for (float v : variance) {
+        if (v >= 0) fitted.push_back(v);
+    }
+    if (fitted.empty()) return std::vector<Eigen::Vector3f>(cloud.size(), Eigen::Vector3f::Zero());
+    const std::size_t k = std::min(fitted.size() - 1, static_cast<std::size_t>(noise_quantile * fitted.size()));
+    std::nth_element(fitted.begin(), fitted.begin() + static_cast<std::ptrdiff_t>(k), fitted.end());
+    const float noise = std::max(fitted[k], 1e-12f);
+    for (std::size_t j = 0; j < cloud.size(); ++j) {
+        const float f = variance[j] >= 0 ? (explained[j] / 2.0f) / noise : 0.0f;
+        const float shrink = f > 0 ? 1.0f - static_cast<float>(min_f) / f : 0.0f;
+        gradients[j] = shrink > 0 ? Eigen::Vector3f(shrink * gradients[j]) : Eigen::Vector3f::Zero();
+    }
     return gradients;
 }
 
@@ -267,6 +283,9 @@ void validate(const IcpParams& p) {
     if (!(p.remission_gradient_min_f >= 0)) {
         throw std::invalid_argument("icp: remission_gradient_min_f must be >= 0 (0: off)");
     }
+    if (!(p.remission_noise_quantile > 0 && p.remission_noise_quantile < 1)) {
+        throw std::invalid_argument("icp: remission_noise_quantile must lie in (0, 1)");
+    }
     if (!(p.search_radius_factor > 0) || !(p.refine_search_radius_factor > 0) ||
         p.max_iterations_per_level < 1) {
         throw std::invalid_argument("icp: search_radius_factor and iterations must be positive");
@@ -296,7 +315,8 @@ RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& par
         target.remission_gradients.push_back(
             params.remission_residual_weight > 0
                 ? remission_gradients(target.levels.back(), target.hashes.back(), 2.0 * voxel,
-                                      params.remission_gradient_min_f, params.threads)
+                                      params.remission_gradient_min_f, params.remission_noise_quantile,
+                                      params.threads)
                 : std::vector<Eigen::Vector3f>(target.levels.back().size(), Eigen::Vector3f::Zero()));
     }
     return target;

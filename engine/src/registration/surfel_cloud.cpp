@@ -42,12 +42,16 @@ SurfelCloud voxel_downsample(const SurfelCloud& cloud, double voxel_m) {
         Eigen::Vector3f p = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();
         Eigen::Vector3f c = Eigen::Vector3f::Zero();
         float r = 0, w = 0;
-        const Eigen::Vector3f n0 = cloud.normals[order[k]];
+        // Normals face the scanner; flip any that disagree with the first known one before
+        // averaging. Unknown (zero) normals add nothing: a voxel of only those is left out.
+        Eigen::Vector3f n0 = Eigen::Vector3f::Zero();
+        for (std::size_t j = k; j < order.size() && keys[order[j]] == keys[order[k]] && n0.isZero(); ++j) {
+            n0 = cloud.normals[order[j]];
+        }
         while (end < order.size() && keys[order[end]] == keys[order[k]]) {
             const std::uint32_t i = order[end++];
             const float wi = cloud.weight[i];
             p += wi * cloud.points[i], c += wi * cloud.color[i], r += wi * cloud.remission[i];
-            // Normals face the scanner; flip any that disagree with the first before averaging.
             n += wi * (cloud.normals[i].dot(n0) < 0 ? -cloud.normals[i] : cloud.normals[i]);
             w += wi;
         }

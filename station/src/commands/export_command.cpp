@@ -71,7 +71,8 @@ void register_export_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("session", args->session, "The session folder")->required();
     cmd->add_option("--format", args->format,
                     "glb, gltf (glTF 2, Y up), obj, dae (Y up), stl (binary, Z up): the images' triangles with "
-                    "vertex colors, through assimp; ply, pcd: all points with normals, colors and remission "
+                    "vertex colors, through assimp; ply, pcd: all points with normals (zero where unknown: a point in "
+                    "no triangle), colors and remission "
                     "(default ply)")
         ->check(CLI::IsMember({"glb", "gltf", "obj", "dae", "stl", "ply", "pcd"}));
     cmd->add_option("--out", args->out, "Output file, with the format's extension")->required();

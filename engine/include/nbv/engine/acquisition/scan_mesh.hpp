@@ -11,7 +11,7 @@ using Rgb8 = std::array<std::uint8_t, 3>;
 
 struct ScanMesh {
     std::vector<Eigen::Vector3f> vertices;  ///< scanner frame unless said otherwise
-    std::vector<Eigen::Vector3f> normals;   ///< unit, facing the scanner
+    std::vector<Eigen::Vector3f> normals;   ///< unit, facing the scanner; zero where unknown
     std::vector<float> remission;           ///< in [0, 1]
     std::vector<Rgb8> colors;               ///< camera color, or remission grey where unseen
     std::vector<std::uint8_t> has_camera_color;

@@ -24,7 +24,12 @@
 namespace nbv {
 
 struct MissionParams {
-    AcquisitionParams acquisition{};
+    /// Vertices in no triangle get no normal (TriangulationParams::unconnected_normal).
+    AcquisitionParams acquisition = [] {
+        AcquisitionParams p;
+        p.triangulation.unconnected_normal = UnconnectedNormal::Unknown;
+        return p;
+    }();
     /// Registration keeps the odometry guess along directions the pairs leave unconstrained
     /// (a corridor's axis) instead of failing: the base's odometry is good over one move. And
     /// it rejects results that the model's seen-through space refutes (after a door crossing
@@ -32,11 +37,14 @@ struct MissionParams {
     /// flat floor, so the scanner's height, roll and pitch are the mount's. Left free, the height
     /// drifted 7 cm down over Freiburg 52's 20 m corridor, the floor's points fell below the
     /// grid's floor band and the floor seen far through a door stayed full of unexplored holes
-    /// (no way through it).
+    /// (no way through it). Remission gradients count only where they stand above the
+    /// sensor's noise (IcpParams::remission_gradient_min_f), so that a corridor of one material
+    /// is seen to leave its axis unconstrained (and a look back follows, see below).
     ScanMapParams map = [] {
         ScanMapParams p;
         p.icp.keep_guess_in_degenerate_directions = true;
         p.icp.planar = true;
+        p.icp.remission_gradient_min_f = 4.0;
         p.check_free_space = true;
         return p;
     }();
@@ -99,13 +107,21 @@ struct MissionParams {
     /// centimetres on each side (Freiburg 52: 6.6 m after the last image, the estimate was 32 cm
     /// off at the approach and the jamb stopped the crossing). 0: no such image.
     double door_position_sigma_m = 0.05;
+    /// An image that registered with a direction left to the odometry (a plain corridor's axis:
+    /// nothing in it holds the image along the corridor) after a drive of at least
+    /// look_back_min_drive_m gets one more image from the same place, facing the image it drove
+    /// from: that one sees what the model holds the axis by (the corridor behind, its doors and
+    /// end). Where it registers in every direction, its correction of the position moves the
+    /// first image too (the turn in place between them adds no distance error). Off: none.
+    bool look_back_where_unconstrained = true;
+    double look_back_min_drive_m = 1.0;
 };
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
 struct LogEntry {
     double mission_time_s = 0.0;
     ExplorationMode mode = ExplorationMode::MakeFirstScan;
-    std::string event;  ///< "proposal", "outcome", "image", "operator", "loop", "relocalise", "bump", "back off", "finished", "stopped"
+    std::string event;  ///< "proposal", "outcome", "image", "operator", "loop", "relocalise", "look back", "bump", "back off", "finished", "stopped"
     std::string text;
     Pose2 goal{};
     ViewRating view{};
@@ -169,7 +185,13 @@ private:
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome,
                bool precise_last = false);
     bool turn_to(double yaw, Outcome& outcome);
-    int take_image(double& unreflected_share);
+    /// With may_look_back, an image left unconstrained in a direction is followed by a look back
+    /// (look_back_where_unconstrained).
+    /// limit_override replaces the bound from the odometry's uncertainty.
+    int take_image(double& unreflected_share, bool may_look_back = true,
+                   const CorrectionLimit* limit_override = nullptr);
+    /// The look back after image `index` (see look_back_where_unconstrained).
+    void look_back(int index);
     /// After image `index` registered, the images since the last registered one that failed
     /// (too little overlap then: a view mostly into the unknown) try again (ScanMap::retry_skipped),
     /// each from its guess moved by the share of the odometry error `index` measured that the

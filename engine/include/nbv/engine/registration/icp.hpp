@@ -50,19 +50,20 @@ struct IcpParams {
     /// corridor slide of the 100 simulated pairs converge and be accepted; 0.04 keeps it failing.
     double finest_remission_residual_weight = 0.04;
     /// With a value > 0, the target's remission gradients are shrunk towards zero where the
-    /// neighbours do not support them against their scatter: by max(0, 1 - min_f / F), F the
-    /// gradient fit's F statistic. Measured (corridor_axis_benchmarks, Freiburg 52's plain
-    /// corridor, one material): as fitted, the sensor's remission noise holds the corridor's
-    /// axis as if textured, and an image started at its true pose slides 1.78 m to a false
-    /// minimum that is accepted; at 4 the axis is left to the guess, as PCL GICP and our
-    /// geometry alone leave it (the printed stripes of the ablation's corridor still hold).
-    /// Off (0) by default: in whole Freiburg missions the odometry then carries the axis alone
-    /// (2% of the distance) and completeness fell, seeds 1-4: 67.7 / 75.8 / 21.8 / 48.1%
-    /// against 54.8 / 95.6 / 79.1 / 62.3% (docs/PERFORMANCE.md). With the missions' planar
-    /// registration, 4 again: Freiburg seeds 1-4 82.6 / 93.4 / 80.6 / 87.8% against 92.1 / 99.1
-    /// / 84.8 / 78.6%, and the built-in building fell to 88.9% (the corridor held by the odometry
-    /// alone, 7 cm off, where its floors' printed textures held it).
+    /// neighbours do not support them against the remission noise: by max(0, 1 - min_f / F), F
+    /// the gradient fit's explained variance (2 degrees of freedom) over the level's noise
+    /// variance (remission_noise_quantile). On a surface of one material the sensor's noise
+    /// alone fits gradients whose information, summed over thousands of pairs, holds a plain
+    /// corridor's axis as if textured, and pulls an image toward the model's overlap (Freiburg
+    /// 52: images slid 0.1-0.45 m back). Until session 13 F was taken against each surfel's own
+    /// residual scatter; a tile's grout line (a ridge no plane fits) then made its real
+    /// gradients look unsupported, and the built-in building's corridor lost its hold (88.7%
+    /// at min_f 1). Against the level's noise the grout lines stand out and the noise does not
+    /// (docs/PERFORMANCE.md, session 13). The mission sets 4; off (0) here.
     double remission_gradient_min_f = 0.0;
+    /// The level's remission noise variance for that test: this quantile of the surfels' residual
+    /// variances about their own gradient fits (most neighbourhoods hold one material).
+    double remission_noise_quantile = 0.5;
     /// Levels coarser than this are skipped (the guess is known closer than their voxels); the
     /// first level run uses refine_search_radius_factor when it is not level 0.
     int first_level = 0;

@@ -10,7 +10,7 @@ namespace nbv {
 
 struct SurfelCloud {
     std::vector<Eigen::Vector3f> points;
-    std::vector<Eigen::Vector3f> normals;  ///< unit
+    std::vector<Eigen::Vector3f> normals;  ///< unit, or zero where unknown (left out by voxel_downsample)
     std::vector<float> remission;          ///< [0, 1]
     std::vector<Eigen::Vector3f> color;    ///< [0, 1] per channel
     std::vector<float> weight;
