@@ -186,8 +186,8 @@ private:
                bool precise_last = false);
     bool turn_to(double yaw, Outcome& outcome);
     /// With may_look_back, an image left unconstrained in a direction is followed by a look back
-    /// (look_back_where_unconstrained).
-    /// limit_override replaces the bound from the odometry's uncertainty.
+    /// (look_back_where_unconstrained); limit_override, where given, replaces the correction
+    /// bound from the odometry's uncertainty.
     int take_image(double& unreflected_share, bool may_look_back = true,
                    const CorrectionLimit* limit_override = nullptr);
     /// The look back after image `index` (see look_back_where_unconstrained).
