@@ -316,7 +316,6 @@ void Mission::look_back(int index) {
         return;
     }
     commanded_ = pose();
-    const Eigen::Isometry3d guess = pose().to_isometry(params_.grid.floor_z_m) * robot_.T_robot_scanner;
     // The first image's bound: its registration measured nothing along the direction it left,
     // so the position is as uncertain as before it (plus the turn's heading).
     std::optional<CorrectionLimit> limit = s.limit;
@@ -339,7 +338,7 @@ void Mission::look_back(int index) {
         log("look back", text.str());
         return;
     }
-    Eigen::Vector3d shift = b.T_map_scan.translation() - guess.translation();
+    Eigen::Vector3d shift = b.T_map_scan.translation() - b.T_map_scan_guess.translation();
     shift.z() = 0.0;
     std::vector<Eigen::Isometry3d> poses = map_.poses();
     poses[index].translation() += shift;
