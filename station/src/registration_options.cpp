@@ -21,6 +21,12 @@ void add_registration_options(CLI::App& cmd, RegistrationArguments& args) {
                    "Error metric: point-to-plane (default; with the remission term) or "
                    "point-to-point (nearest points, as PCL's ICP)")
         ->check(CLI::IsMember({"point-to-plane", "point-to-point"}));
+    cmd.add_option("--weighting", args.weighting,
+                   "Weight of a pair at the finest level: point-count (default; the raw points "
+                   "its source surfel averages: the dense near field decides, as a real scanner "
+                   "whose images bend a little with range needs) or inverse-variance (of the "
+                   "difference of the two surfels' means: least error for pure range noise)")
+        ->check(CLI::IsMember({"point-count", "inverse-variance"}));
     cmd.add_option("--search-factor", args.search_factor,
                    "Pairs are searched within this many voxels of each level (default 2.5)");
     cmd.add_option("--kernel", args.kernel_voxels,
@@ -54,6 +60,8 @@ IcpParams icp_params_from(const RegistrationArguments& args) {
     if (!(args.inlier_distance_m >= 0)) throw InputError("--inlier-distance must be 0 or positive");
     p.inlier_distance_m = args.inlier_distance_m;
     p.metric = args.metric == "point-to-point" ? IcpMetric::PointToPoint : IcpMetric::PointToPlane;
+    p.finest_weighting = args.weighting == "inverse-variance" ? SurfelWeighting::InverseVariance
+                                                              : SurfelWeighting::PointCount;
     p.max_rms_m = args.max_rms_m;
     p.min_overlap = args.min_overlap;
     if (args.geometry_only) p.lambda_remission_m2 = 0, p.remission_residual_weight = 0;

@@ -18,6 +18,7 @@ struct RegistrationArguments {
     double min_overlap = 0.25;
     bool geometry_only = false;
     std::string metric = "point-to-plane";
+    std::string weighting = "point-count";
     double search_factor = 2.5;
     double kernel_voxels = 0.5;
     int max_iterations = 40;

@@ -101,6 +101,14 @@ using benchmarks::report_error;
 void BM_Ours_Icp(benchmark::State& state) { benchmarks::run_ours_icp(state); }
 BENCHMARK(BM_Ours_Icp)->Unit(benchmark::kMillisecond);
 
+// The same with the finest level's pairs weighted by their inverse variance.
+void BM_Ours_IcpInverseVariance(benchmark::State& state) {
+    IcpParams params;
+    params.finest_weighting = SurfelWeighting::InverseVariance;
+    benchmarks::run_ours_icp(state, params);
+}
+BENCHMARK(BM_Ours_IcpInverseVariance)->Unit(benchmark::kMillisecond);
+
 pcl::PointCloud<pcl::PointNormal>::Ptr pcl_cloud(const ScanMesh& mesh, double voxel_m) {
     auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointNormal>>();
     for (std::size_t v = 0; v < mesh.size(); ++v) {
@@ -169,11 +177,13 @@ void BM_Pcl_Gicp(benchmark::State& state) {
 BENCHMARK(BM_Pcl_Gicp)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The errors over eight noise seeds of the same places (time: all eight pairs).
-// Arg 1: ours as it is; arg 0: geometry only (no remission term), what the remission costs here.
+// Arg 1: ours as it is; arg 0: geometry only (no remission term), what the remission costs here;
+// args 3 and 2: the same with the finest level's pairs weighted by their inverse variance.
 void BM_ErrorOverSeeds_Ours(benchmark::State& state) {
     const auto& pairs = benchmarks::pairs_over_noise_seeds();
     IcpParams params;
-    if (state.range(0) == 0) {
+    if (state.range(0) >= 2) params.finest_weighting = SurfelWeighting::InverseVariance;
+    if (state.range(0) % 2 == 0) {
         params.lambda_remission_m2 = 0;
         params.remission_residual_weight = params.finest_remission_residual_weight = 0;
     }
@@ -188,7 +198,7 @@ void BM_ErrorOverSeeds_Ours(benchmark::State& state) {
     }
     benchmarks::report_errors_over_seeds(state, estimates);
 }
-BENCHMARK(BM_ErrorOverSeeds_Ours)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ErrorOverSeeds_Ours)->Arg(1)->Arg(0)->Arg(3)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_ErrorOverSeeds_PclGicp(benchmark::State& state) {
     const auto& pairs = benchmarks::pairs_over_noise_seeds();

@@ -76,12 +76,13 @@ inline void report_error(benchmark::State& state, const Eigen::Isometry3d& estim
 }
 
 /// Ours end to end from the triangulated images (normals come from the grid with the mesh).
-inline void run_ours_icp(benchmark::State& state) {
+inline void run_ours_icp(benchmark::State& state, const IcpParams& params = {}) {
     pair();  // simulate the pair before the clock runs
     Eigen::Isometry3d estimate;
     for (auto _ : state) {
         const IcpResult r = register_icp(surfels_from_mesh(pair().target),
-                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity());
+                                         surfels_from_mesh(pair().source), Eigen::Isometry3d::Identity(),
+                                         params);
         estimate = r.T_target_source;
     }
     report_error(state, estimate);

@@ -225,5 +225,46 @@ TEST_F(IcpSimulated, APlanarRegistrationSolvesYawAndFloorTranslationOnly) {
     EXPECT_LT(vertical_deg(free.T_target_source, truth), 0.1);
 }
 
+TEST_F(IcpSimulated, InverseVarianceWeightingLowersTheRotationErrorOfRoomPairs) {
+    // Two images in room A 0.3 m and 10 deg apart, with the range noise of six seeds. With pure
+    // range noise a far surfel of few points is as exact along its normal as the noise allows
+    // and carries the rotation's lever arm; weighing pairs by point counts lets the dense near
+    // field decide instead.
+    const Pose2 a{2.0, 3.3, 0.5}, b{2.3, 3.3, 0.5 + deg_to_rad(10)};
+    IcpParams by_variance;
+    by_variance.finest_weighting = SurfelWeighting::InverseVariance;
+    double count_deg = 0, variance_deg = 0, count_mm = 0, variance_mm = 0;
+    const int seeds = 6;
+    int smaller_rotation = 0;
+    for (int k = 0; k < seeds; ++k) {
+        const Scan target = scan_at(a, 201 + 2 * k), source = scan_at(b, 202 + 2 * k);
+        const Eigen::Isometry3d truth = target.T_world_scanner.inverse() * source.T_world_scanner;
+        const RegistrationTarget prepared = prepare_target(target.surfels);
+        const std::vector<SurfelCloud> pyramid = prepare_source(source.surfels);
+        const IcpResult by_count = register_icp(prepared, pyramid, Eigen::Isometry3d::Identity());
+        const IcpResult variance = register_icp(prepare_target(target.surfels, by_variance),
+                                                prepare_source(source.surfels, by_variance),
+                                                Eigen::Isometry3d::Identity(), by_variance);
+        ASSERT_TRUE(by_count.converged) << by_count.failure;
+        ASSERT_TRUE(variance.converged) << variance.failure;
+        const Eigen::Isometry3d e_count = truth.inverse() * by_count.T_target_source;
+        const Eigen::Isometry3d e_variance = truth.inverse() * variance.T_target_source;
+        std::printf("seed %d: point count %.3f mm %.4f deg, inverse variance %.3f mm %.4f deg\n", k,
+                    1000 * e_count.translation().norm(), rotation_deg(e_count),
+                    1000 * e_variance.translation().norm(), rotation_deg(e_variance));
+        smaller_rotation += rotation_deg(e_variance) < rotation_deg(e_count);
+        count_deg += rotation_deg(e_count) / seeds, variance_deg += rotation_deg(e_variance) / seeds;
+        count_mm += 1000 * e_count.translation().norm() / seeds;
+        variance_mm += 1000 * e_variance.translation().norm() / seeds;
+    }
+    std::printf("mean: point count %.3f mm %.4f deg, inverse variance %.3f mm %.4f deg\n", count_mm,
+                count_deg, variance_mm, variance_deg);
+    // Measured: smaller on all six seeds, 0.0059 against 0.0075 deg; translation about equal.
+    EXPECT_GE(smaller_rotation, 5);
+    EXPECT_LT(variance_deg, 0.9 * count_deg);
+    EXPECT_LT(variance_mm, 1.0);  // both far below the 1 cm range noise
+    EXPECT_LT(count_mm, 1.0);
+}
+
 }  // namespace
 }  // namespace nbv

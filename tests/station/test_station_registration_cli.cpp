@@ -43,6 +43,7 @@ TEST(StationRegister, BadFilesAndOptionsExitWith2) {
         {"register " + room + " " + (dir / "scan.xyz").string(), "unknown extension '.xyz'"},
         {"register " + room + " " + room + " --init 1,2,3", "--init: expected 6"},
         {"register " + room + " " + room + " --voxels 0.1,-1", "--voxels: sizes must be positive"},
+        {"register " + room + " " + room + " --weighting uniform", "--weighting"},
         {"register " + room + " " + (dir / "none.pcd").string(), "none.pcd"},
     };
     for (const Case& c : cases) {
@@ -103,7 +104,7 @@ TEST(StationRegister, HelpExplainsEveryOption) {
         const CliRun run = station(command + " --help");
         EXPECT_EQ(run.exit_code, 0);
         std::vector<std::string> options = {"--voxels", "--normal-radius", "--max-rms", "--min-overlap",
-                                            "--metric", "--search-factor", "--kernel",
+                                            "--metric", "--weighting", "--search-factor", "--kernel",
                                             "--max-iterations", "--inlier-distance", "--geometry-only"};
         if (command == "register") options.push_back("--init");
         else for (const char* o : {"--format", "--out", "--loop-closing", "--loop-distance",

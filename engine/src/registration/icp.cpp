@@ -29,14 +29,46 @@ struct LinearSystem {
 
 constexpr int kChunks = 8;  // fixed, so that sums do not depend on the thread count
 
+// What a level's pairing and linearisation use.
+struct LevelTerms {
+    std::size_t level = 0;
+    double radius_m = 0.0;        ///< pairs within
+    double kernel_scale_m = 0.0;  ///< Cauchy kernel width; 0: none
+    double remission_weight = 0.0;
+    SurfelWeighting weighting = SurfelWeighting::PointCount;
+};
+
+double search_factor(const IcpParams& p, std::size_t level) {
+    return level == 0 ? p.search_radius_factor : p.refine_search_radius_factor;
+}
+
+LevelTerms level_terms(const IcpParams& p, std::size_t level) {
+    const bool finest = level + 1 == p.voxel_sizes_m.size();
+    const double voxel = p.voxel_sizes_m[level];
+    return {level, voxel * search_factor(p, level), p.kernel_scale_voxels * voxel,
+            finest ? p.finest_remission_residual_weight : p.remission_residual_weight,
+            finest ? p.finest_weighting : SurfelWeighting::PointCount};
+}
+
+// A pair's weight before the robust kernel, from the raw point counts of its two surfels.
+double pair_weight(SurfelWeighting weighting, double source_count, double target_count) {
+    if (weighting == SurfelWeighting::PointCount) return source_count;
+    // The residual of two means of n_p and n_q points with the same noise has variance
+    // sigma^2 (1/n_p + 1/n_q); its inverse, sigma^2 dropped (it scales every pair alike).
+    return source_count * target_count / (source_count + target_count);
+}
+
 // Pairing and linearisation of the source surfels [begin, end) at a level. The target is sorted
 // by the hash's cells, so a cell's surfels are contiguous.
-LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
-                             const std::vector<Eigen::Vector3f>& gradients,
-                             const SurfelCloud& source, const Eigen::Isometry3d& T, double radius,
-                             double kernel_scale, const IcpParams& params,
-                             double remission_weight, bool evaluate, std::size_t begin,
+LinearSystem linearise_range(const RegistrationTarget& model, const SurfelCloud& source,
+                             const Eigen::Isometry3d& T, const LevelTerms& terms,
+                             const IcpParams& params, bool evaluate, std::size_t begin,
                              std::size_t end) {
+    const SurfelCloud& target = model.levels[terms.level];
+    const VoxelHash& hash = model.hashes[terms.level];
+    const std::vector<Eigen::Vector3f>& gradients = model.remission_gradients[terms.level];
+    const double radius = terms.radius_m, kernel_scale = terms.kernel_scale_m;
+    const double remission_weight = terms.remission_weight;
     LinearSystem sys;
     const Eigen::Isometry3f Tf = T.cast<float>();
     const float radius_sq = static_cast<float>(radius * radius);
@@ -64,6 +96,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
         if (best < 0) continue;
         const Eigen::Vector3d q = target.points[best].cast<double>();
         const Eigen::Vector3d pd = p.cast<double>();
+        const double pw = pair_weight(terms.weighting, source.weight[i], target.weight[best]);
         ++sys.pairs;
         if (!plane) {
             // Three residuals T p - q; d (T p) / d (rotation, translation) = [-[p]x, I].
@@ -73,7 +106,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
                 -pd.z(), 0, pd.x(), 0, 1, 0,   //
                 pd.y(), -pd.x(), 0, 0, 0, 1;
             const double u = kernel_scale > 0 ? r.norm() / kernel_scale : 0.0;
-            const double w = source.weight[i] / (1.0 + u * u);
+            const double w = pw / (1.0 + u * u);
             sys.H += w * J.transpose() * J;
             sys.g += w * J.transpose() * r;
             sys.unweighted_H += J.transpose() * J;
@@ -85,7 +118,7 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
         Eigen::Matrix<double, 6, 1> J;
         J << pd.cross(n), n;  // d r / d (rotation, translation), left perturbation
         const double u = kernel_scale > 0 ? r / kernel_scale : 0.0;
-        const double w = source.weight[i] / (1.0 + u * u);  // Cauchy
+        const double w = pw / (1.0 + u * u);  // Cauchy
         sys.H += w * J * J.transpose();
         sys.g += w * r * J;
         sys.unweighted_H += J * J.transpose();
@@ -97,9 +130,10 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
             Eigen::Matrix<double, 6, 1> Jc;
             Jc << d.cross(pd), -d;
             const double uc = e / 0.1;
-            const double wc = remission_weight * source.weight[i] / (1.0 + uc * uc);
+            const double wc = remission_weight * pw / (1.0 + uc * uc);
             sys.H += wc * Jc * Jc.transpose();
-            // At the nominal weight: the information the remission holds, for the check.
+            // At the nominal weight: the information the remission holds, for the check (by point
+            // counts whatever the weighting: min_information was measured so).
             sys.remission_H += params.remission_residual_weight * source.weight[i] * Jc * Jc.transpose();
             if (evaluate) sys.remission_sum_sq += e * e;
             sys.g += wc * e * Jc;
@@ -109,14 +143,12 @@ LinearSystem linearise_range(const SurfelCloud& target, const VoxelHash& hash,
 }
 
 // One pass of pairing and linearisation at a level, over all source surfels.
-LinearSystem linearise(const SurfelCloud& target, const VoxelHash& hash,
-                       const std::vector<Eigen::Vector3f>& gradients, const SurfelCloud& source,
-                       const Eigen::Isometry3d& T, double radius, double kernel_scale,
-                       const IcpParams& params, double remission_weight, bool evaluate = false) {
+LinearSystem linearise(const RegistrationTarget& model, const SurfelCloud& source,
+                       const Eigen::Isometry3d& T, const LevelTerms& terms, const IcpParams& params,
+                       bool evaluate = false) {
     LinearSystem parts[kChunks];
     parallel_chunks(source.size(), kChunks, params.threads, [&](int c, std::size_t b, std::size_t e) {
-        parts[c] = linearise_range(target, hash, gradients, source, T, radius, kernel_scale, params,
-                                   remission_weight, evaluate, b, e);
+        parts[c] = linearise_range(model, source, T, terms, params, evaluate, b, e);
     });
     LinearSystem sys;
     for (const LinearSystem& part : parts) sys.add(part);
@@ -268,10 +300,6 @@ Eigen::Matrix<double, 6, 1> constrained_step(const LinearSystem& sys, const Eige
     return B * Hr.ldlt().solve(-gr);
 }
 
-double search_factor(const IcpParams& p, std::size_t level) {
-    return level == 0 ? p.search_radius_factor : p.refine_search_radius_factor;
-}
-
 void validate(const IcpParams& p) {
     if (p.voxel_sizes_m.empty()) throw std::invalid_argument("icp: voxel_sizes_m is empty");
     for (double v : p.voxel_sizes_m) {
@@ -357,16 +385,10 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     const Eigen::MatrixXd motions = motion_basis(params);
     LinearSystem last;
     const auto run_level = [&](std::size_t level) {
-        const double voxel = params.voxel_sizes_m[level];
-        const double radius = voxel * search_factor(params, level);
+        const LevelTerms terms = level_terms(params, level);
         Eigen::MatrixXd directions;
         for (int it = 0; it < params.max_iterations_per_level; ++it) {
-            last = linearise(target.levels[level], target.hashes[level],
-                             target.remission_gradients[level], source[level],
-                             result.T_target_source, radius, params.kernel_scale_voxels * voxel,
-                             params, level + 1 < params.voxel_sizes_m.size()
-                                         ? params.remission_residual_weight
-                                         : params.finest_remission_residual_weight);
+            last = linearise(target, source[level], result.T_target_source, terms, params);
             ++result.iterations;
             if (last.pairs < 6) return false;
             Eigen::Matrix<double, 6, 1> delta;
@@ -399,12 +421,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         // constrain (a corridor's axis looks constrained in 0.4 m voxels): those parts of the
         // correction go back to the guess, and the finest level runs again from there.
         const std::size_t fine_level = params.voxel_sizes_m.size() - 1;
-        const double voxel = params.voxel_sizes_m[fine_level];
-        const LinearSystem at = linearise(target.levels[fine_level], target.hashes[fine_level],
-                                          target.remission_gradients[fine_level], source[fine_level],
-                                          result.T_target_source, voxel * search_factor(params, fine_level),
-                                          params.kernel_scale_voxels * voxel, params,
-                                          params.finest_remission_residual_weight);
+        const LinearSystem at = linearise(target, source[fine_level], result.T_target_source,
+                                          level_terms(params, fine_level), params);
         const Eigen::MatrixXd B = constrained_directions(at, source[fine_level], result.T_target_source,
                                                          params.degenerate_direction_information, motions);
         if (at.pairs >= 6 && B.cols() > 0 && B.cols() < motions.cols()) {
@@ -421,12 +439,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         }
     }
     // Evaluate the result at the finest level with pairs closer than two voxels.
-    const double fine = params.voxel_sizes_m.back();
-    const double inlier_m = params.inlier_distance_m > 0 ? params.inlier_distance_m : 2.0 * fine;
-    last = linearise(target.levels.back(), target.hashes.back(), target.remission_gradients.back(),
-                     source.back(),
-                     result.T_target_source, inlier_m, params.kernel_scale_voxels * fine, params,
-                     params.finest_remission_residual_weight, /*evaluate=*/true);
+    LevelTerms evaluation = level_terms(params, params.voxel_sizes_m.size() - 1);
+    evaluation.radius_m = params.inlier_distance_m > 0 ? params.inlier_distance_m : 2.0 * params.voxel_sizes_m.back();
+    last = linearise(target, source.back(), result.T_target_source, evaluation, params, /*evaluate=*/true);
     result.inliers = last.pairs;
     result.overlap = static_cast<double>(last.pairs) / source.back().size();
     result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;

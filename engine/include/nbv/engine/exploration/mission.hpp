@@ -39,12 +39,16 @@ struct MissionParams {
     /// grid's floor band and the floor seen far through a door stayed full of unexplored holes
     /// (no way through it). Remission gradients count only where they stand above the
     /// sensor's noise (IcpParams::remission_gradient_min_f), so that a corridor of one material
-    /// is seen to leave its axis unconstrained (and a look back follows, see below).
+    /// is seen to leave its axis unconstrained (and a look back follows, see below). The finest
+    /// level weighs pairs by their inverse variance (IcpParams::finest_weighting): with point
+    /// counts a corridor ring image of few surfels registered 1.6 deg off and every later image
+    /// followed (the frontier baseline 71.4% complete; 93.9% with it, docs/PERFORMANCE.md).
     ScanMapParams map = [] {
         ScanMapParams p;
         p.icp.keep_guess_in_degenerate_directions = true;
         p.icp.planar = true;
         p.icp.remission_gradient_min_f = 4.0;
+        p.icp.finest_weighting = SurfelWeighting::InverseVariance;
         p.check_free_space = true;
         return p;
     }();

@@ -30,6 +30,18 @@ enum class IcpMetric {
     PointToPoint,  ///< |T p - q|^2 to the nearest point (Besl and McKay; PCL's default ICP)
 };
 
+/// How much a pair counts (before the robust kernel), from the raw points its two surfels average.
+enum class SurfelWeighting {
+    /// As many raw points as the source surfel averages: every measured point counts once, so
+    /// the densely sampled near field decides. What a real scanner needs whose images bend a
+    /// little with range (the 3DTK corridor's floors: docs/REGISTRATION.md).
+    PointCount,
+    /// The inverse variance of the residual of two means of n_p and n_q points with the same
+    /// noise, n_p n_q / (n_p + n_q): the maximum-likelihood weight for independent range noise,
+    /// where a far surfel of few points carries the rotation's lever arm (docs/PERFORMANCE.md).
+    InverseVariance,
+};
+
 struct IcpParams {
     IcpMetric metric = IcpMetric::PointToPlane;
     /// Voxel sizes (m) of the pyramid, coarse to fine.
@@ -49,6 +61,9 @@ struct IcpParams {
     /// remission's noise adds on a room pair (0.25 -> 0.09 mm, as PCL GICP), but lets one
     /// corridor slide of the 100 simulated pairs converge and be accepted; 0.04 keeps it failing.
     double finest_remission_residual_weight = 0.04;
+    /// The pairs' weighting at the finest level; coarser levels weigh point counts (they find the
+    /// basin, where the dense structures are the reliable ones).
+    SurfelWeighting finest_weighting = SurfelWeighting::PointCount;
     /// With a value > 0, the target's remission gradients are shrunk towards zero where the
     /// neighbours do not support them against the remission noise: by max(0, 1 - min_f / F), F
     /// the gradient fit's explained variance (2 degrees of freedom) over the level's noise
