@@ -18,6 +18,7 @@ add_library(nbv_drivers
   src/io/scan_files.cpp
   src/io/recorded_scans.cpp
   src/io/read_3dtk.cpp
+  src/io/file_bytes.cpp
   src/io/read_pcd.cpp
   src/io/read_ply.cpp
   src/io/session_files.cpp

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "nbv/drivers/io/scan_files.hpp"
@@ -57,9 +58,27 @@ inline long integer(const std::string& token, const std::filesystem::path& path,
     return v;
 }
 
+/// A whole file's bytes, mapped read-only where the system allows it (no copy, no zero-filled
+/// buffer: for large binary scans those page faults cost more than the decoding), else read.
+/// Throws FileError if it cannot be read or is empty.
+class FileBytes {
+public:
+    explicit FileBytes(const std::filesystem::path& path);
+    ~FileBytes();
+    FileBytes(const FileBytes&) = delete;
+    FileBytes& operator=(const FileBytes&) = delete;
+    std::string_view view() const { return {data_, size_}; }
+
+private:
+    const char* data_ = nullptr;
+    std::size_t size_ = 0;
+    bool mapped_ = false;
+    std::string read_;  ///< where the file could not be mapped
+};
+
 /// Reads `text` line by line from byte `pos`; `line` is the number of the line last read.
 struct LineReader {
-    const std::string& text;
+    std::string_view text;
     std::size_t pos = 0;
     std::size_t line = 0;
 
@@ -67,8 +86,8 @@ struct LineReader {
     bool next(std::string& out) {
         if (pos >= text.size()) return false;
         std::size_t stop = text.find('\n', pos);
-        if (stop == std::string::npos) stop = text.size();
-        out.assign(text, pos, stop - pos);
+        if (stop == std::string_view::npos) stop = text.size();
+        out.assign(text.substr(pos, stop - pos));
         if (!out.empty() && out.back() == '\r') out.pop_back();
         pos = stop + 1;
         ++line;

@@ -1,6 +1,8 @@
 // PCD v0.7 (PCL's point cloud files): ascii, binary and binary_compressed (LZF) data.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "parse_support.hpp"
@@ -18,7 +20,7 @@ struct PcdHeader {
     Eigen::Isometry3d viewpoint = Eigen::Isometry3d::Identity();
 };
 
-PcdHeader parse_header(const std::string& text, const std::filesystem::path& path) {
+PcdHeader parse_header(std::string_view text, const std::filesystem::path& path) {
     PcdHeader h;
     std::vector<std::string> names, sizes, types, counts;
     parse::LineReader reader{text};
@@ -95,10 +97,11 @@ PcdHeader parse_header(const std::string& text, const std::filesystem::path& pat
     return h;
 }
 
-// LZF decompression (liblzf's format, as PCL writes it).
-std::string lzf_decompress(const unsigned char* in, std::size_t in_size, std::size_t out_size,
-                           const std::filesystem::path& path, std::size_t line) {
-    std::string out(out_size, '\0');
+// LZF decompression (liblzf's format, as PCL writes it). Every byte of the result is written
+// (or the data is refused), so it starts uninitialised.
+std::unique_ptr<char[]> lzf_decompress(const unsigned char* in, std::size_t in_size, std::size_t out_size,
+                                       const std::filesystem::path& path, std::size_t line) {
+    std::unique_ptr<char[]> out(new char[std::max<std::size_t>(out_size, 1)]);
     std::size_t ip = 0, op = 0;
     const auto corrupt = [&] { return parse::error_at(path, line, "corrupt compressed data"); };
     while (ip < in_size) {
@@ -118,7 +121,12 @@ std::string lzf_decompress(const unsigned char* in, std::size_t in_size, std::si
             const std::size_t back = ((ctrl & 0x1f) << 8) + in[ip++] + 1;
             len += 2;
             if (back > op || op + len > out_size) throw corrupt();
-            for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];
+            if (back >= len) {  // the source does not overlap what is written
+                std::memcpy(&out[op], &out[op - back], len);
+                op += len;
+            } else {  // a repeating run: byte by byte
+                for (std::size_t k = 0; k < len; ++k, ++op) out[op] = out[op - back];
+            }
         }
     }
     if (op != out_size) throw corrupt();
@@ -128,12 +136,14 @@ std::string lzf_decompress(const unsigned char* in, std::size_t in_size, std::si
 }  // namespace
 
 RecordedScan read_pcd(const std::filesystem::path& path) {
-    const std::string text = parse::read_all(path);
+    const parse::FileBytes file(path);
+    const std::string_view text = file.view();
     const PcdHeader h = parse_header(text, path);
     const std::size_t n = static_cast<std::size_t>(h.points);
     FieldTable table(h.fields, n, path, h.data_line);
     const std::size_t point_size = table.point_size();
     const bool organised = h.height > 1;
+    std::unique_ptr<char[]> decompressed;  // binary_compressed: the fields, read by to_scan
     if (h.data == "ascii") {
         parse::LineReader reader{text, h.data_offset, h.data_line};
         const std::size_t& line = reader.line;
@@ -174,10 +184,10 @@ RecordedScan read_pcd(const std::filesystem::path& path) {
         if (text.size() - h.data_offset - 8 < compressed) {
             throw parse::error_at(path, h.data_line, "truncated compressed data");
         }
-        const std::string raw = lzf_decompress(
+        decompressed = lzf_decompress(
             reinterpret_cast<const unsigned char*>(text.data() + h.data_offset + 8), compressed,
             uncompressed, path, h.data_line);
-        table.set_from_field_major(raw.data());
+        table.set_from_field_major(decompressed.get());
     }
     RecordedScan scan = table.to_scan(path.stem().string(), organised);
     if (!h.viewpoint.isApprox(Eigen::Isometry3d::Identity())) scan.T_map_scan = h.viewpoint;

@@ -55,7 +55,7 @@ void add_polygon(const std::vector<std::uint64_t>& corners, std::size_t vertices
     }
 }
 
-std::vector<Eigen::Vector3i> read_binary_faces(const std::string& text, std::size_t offset, const PlyElement& face,
+std::vector<Eigen::Vector3i> read_binary_faces(std::string_view text, std::size_t offset, const PlyElement& face,
                                                std::size_t vertices, const std::filesystem::path& path) {
     std::vector<Eigen::Vector3i> out;
     out.reserve(face.count);
@@ -79,7 +79,7 @@ std::vector<Eigen::Vector3i> read_binary_faces(const std::string& text, std::siz
     return out;
 }
 
-std::vector<Eigen::Vector3i> read_ascii_faces(const std::string& text, std::size_t data_offset, std::size_t header_lines,
+std::vector<Eigen::Vector3i> read_ascii_faces(std::string_view text, std::size_t data_offset, std::size_t header_lines,
                                               std::size_t skip_lines,
                                               const PlyElement& face, std::size_t vertices,
                                               const std::filesystem::path& path) {
@@ -114,7 +114,8 @@ std::vector<Eigen::Vector3i> read_ascii_faces(const std::string& text, std::size
 }  // namespace
 
 RecordedScan read_ply(const std::filesystem::path& path) {
-    const std::string text = parse::read_all(path);
+    const parse::FileBytes file(path);
+    const std::string_view text = file.view();
     std::vector<PlyElement> elements;
     std::string format;
     std::size_t data_offset = std::string::npos;

@@ -1,7 +1,9 @@
 #pragma once
 // The per-point fields of PCD and PLY files, decoded into columns, and turned into a
 // RecordedScan (x y z required; normals, remission and colors when present).
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -25,6 +27,10 @@ inline bool field_type_known(const Field& f) {
     return false;
 }
 
+// The fields' values, read where they lie: in the file's bytes (binary, interleaved or field
+// by field) or, for text, in a table of doubles filled line by line. No column is copied out
+// before the scan is built: for a large binary file those copies and their fresh pages were
+// most of the reading time.
 class FieldTable {
 public:
     FieldTable(std::vector<Field> fields, std::size_t points, std::filesystem::path path,
@@ -34,37 +40,47 @@ public:
             point_size_ += static_cast<std::size_t>(f.size) * f.count;
             values_ += f.count;
         }
-        columns_.assign(values_, std::vector<double>(n_));
     }
     std::size_t point_size() const { return point_size_; }
     std::size_t values_per_point() const { return values_; }
 
+    /// One point's values from a text line; the line is kept for errors about that point.
     void set_point_values(std::size_t row, const std::vector<double>& values, std::size_t line) {
-        for (std::size_t k = 0; k < values_; ++k) columns_[k][row] = values[k];
+        if (parsed_.empty()) {
+            parsed_.resize(n_ * values_);
+            columns_.clear();
+            for (std::size_t k = 0; k < values_; ++k) {
+                columns_.push_back({reinterpret_cast<const char*>(parsed_.data() + k),
+                                    values_ * sizeof(double), 'F', 8});
+            }
+        }
+        std::copy(values.begin(), values.end(), parsed_.begin() + static_cast<std::ptrdiff_t>(row * values_));
         if (!lines_.empty() || line > 0) {
             lines_.resize(n_, 0);
             lines_[row] = line;
         }
     }
-    /// Points one after another, each with all its fields (PCD binary, PLY binary).
+    /// Points one after another, each with all its fields (PCD binary, PLY binary). `data` must
+    /// outlive to_scan.
     void set_from_interleaved(const char* data) {
-        std::size_t column = 0;
+        columns_.clear();
         for (const Field& f : fields_) {
-            for (int c = 0; c < f.count; ++c, ++column) {
-                decode_column(f, data + f.offset + c * f.size, point_size_, columns_[column]);
+            for (int c = 0; c < f.count; ++c) {
+                columns_.push_back({data + f.offset + static_cast<std::size_t>(c) * f.size, point_size_, f.type, f.size});
             }
         }
     }
-    /// Each field for all points, one field after another (PCD binary_compressed).
+    /// Each field for all points, one field after another (PCD binary_compressed). `data` must
+    /// outlive to_scan.
     void set_from_field_major(const char* data) {
-        std::size_t column = 0, offset = 0;
+        columns_.clear();
+        std::size_t offset = 0;
         for (const Field& f : fields_) {
+            const std::size_t stride = static_cast<std::size_t>(f.count) * f.size;
             for (int c = 0; c < f.count; ++c) {
-                decode_column(f, data + offset + c * f.size, static_cast<std::size_t>(f.count) * f.size,
-                              columns_[column + c]);
+                columns_.push_back({data + offset + static_cast<std::size_t>(c) * f.size, stride, f.type, f.size});
             }
-            column += f.count;
-            offset += n_ * f.count * f.size;
+            offset += n_ * stride;
         }
     }
 
@@ -81,7 +97,10 @@ public:
         const bool has_colors = rgb >= 0 || (red >= 0 && green >= 0 && blue >= 0);
         double max_remission = 0.0;
         if (rem >= 0) {
-            for (double v : columns_[rem]) if (std::isfinite(v)) max_remission = std::max(max_remission, v);
+            for (std::size_t i = 0; i < n_; ++i) {
+                const double v = value(rem, i);
+                if (std::isfinite(v)) max_remission = std::max(max_remission, v);
+            }
         }
         const double remission_scale = max_remission > 1.0 ? 1.0 / max_remission : 1.0;
         RecordedScan scan;
@@ -91,7 +110,7 @@ public:
         if (rem >= 0) scan.remission.reserve(n_);
         if (has_colors) scan.colors.reserve(n_);
         for (std::size_t i = 0; i < n_; ++i) {
-            const Eigen::Vector3d p(columns_[x][i], columns_[y][i], columns_[z][i]);
+            const Eigen::Vector3d p(value(x, i), value(y, i), value(z, i));
             if (!p.allFinite()) {
                 if (nan_marks_missing) {
                     ++scan.dropped;
@@ -102,12 +121,11 @@ public:
             }
             scan.points.push_back(p.cast<float>());
             if (has_normals) {
-                scan.normals.push_back(Eigen::Vector3d(columns_[nx][i], columns_[ny][i], columns_[nz][i])
-                                           .cast<float>());
+                scan.normals.push_back(Eigen::Vector3d(value(nx, i), value(ny, i), value(nz, i)).cast<float>());
                 if (!scan.normals.back().allFinite()) scan.normals.back().setZero();
             }
             if (rem >= 0) {
-                const double r = columns_[rem][i] * remission_scale;
+                const double r = value(rem, i) * remission_scale;
                 scan.remission.push_back(std::isfinite(r) ? static_cast<float>(std::clamp(r, 0.0, 1.0)) : 0.0f);
             }
             if (has_colors) scan.colors.push_back(color_at(i, rgb, red, green, blue));
@@ -117,29 +135,34 @@ public:
     }
 
 private:
-    // Values of one field at `first`, `stride` bytes apart; the type is looked at once.
-    void decode_column(const Field& f, const char* first, std::size_t stride, std::vector<double>& out) const {
-        const auto run = [&](auto tag) {
-            using T = decltype(tag);
-            for (std::size_t i = 0; i < n_; ++i) {
-                T v;
-                std::memcpy(&v, first + i * stride, sizeof(T));
-                out[i] = static_cast<double>(v);
-            }
-        };
-        switch (f.type) {
-            case 'F': f.size == 4 ? run(float{}) : run(double{}); break;
+    struct Column {
+        const char* first = nullptr;  ///< the first point's value
+        std::size_t stride = 0;       ///< bytes from one point's value to the next
+        char type = 'F';
+        int size = 4;
+    };
+    template <class T>
+    static double load(const char* at) {
+        T v;
+        std::memcpy(&v, at, sizeof(T));
+        return static_cast<double>(v);
+    }
+    /// The value of column `k` of point `i` (the type's branch is the same for every point).
+    double value(int k, std::size_t i) const {
+        const Column& c = columns_[static_cast<std::size_t>(k)];
+        const char* at = c.first + i * c.stride;
+        switch (c.type) {
+            case 'F': return c.size == 4 ? load<float>(at) : load<double>(at);
             case 'I':
-                if (f.size == 1) run(std::int8_t{});
-                else if (f.size == 2) run(std::int16_t{});
-                else if (f.size == 4) run(std::int32_t{});
-                else run(std::int64_t{});
-                break;
+                if (c.size == 1) return load<std::int8_t>(at);
+                if (c.size == 2) return load<std::int16_t>(at);
+                if (c.size == 4) return load<std::int32_t>(at);
+                return load<std::int64_t>(at);
             default:
-                if (f.size == 1) run(std::uint8_t{});
-                else if (f.size == 2) run(std::uint16_t{});
-                else if (f.size == 4) run(std::uint32_t{});
-                else run(std::uint64_t{});
+                if (c.size == 1) return load<std::uint8_t>(at);
+                if (c.size == 2) return load<std::uint16_t>(at);
+                if (c.size == 4) return load<std::uint32_t>(at);
+                return load<std::uint64_t>(at);
         }
     }
     int column_of(std::initializer_list<const char*> names) const {
@@ -154,14 +177,14 @@ private:
     }
     Rgb8 color_at(std::size_t i, int rgb, int red, int green, int blue) const {
         if (rgb >= 0) {  // PCL packs 0x00RRGGBB into the bits of a float
-            const float packed = static_cast<float>(columns_[rgb][i]);
+            const float packed = static_cast<float>(value(rgb, i));
             std::uint32_t bits;
             std::memcpy(&bits, &packed, 4);
             return {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
                     static_cast<std::uint8_t>(bits)};
         }
         const auto channel = [&](int c) {
-            return static_cast<std::uint8_t>(std::clamp(columns_[c][i], 0.0, 255.0));
+            return static_cast<std::uint8_t>(std::clamp(value(c, i), 0.0, 255.0));
         };
         return {channel(red), channel(green), channel(blue)};
     }
@@ -172,7 +195,8 @@ private:
     std::size_t header_line_ = 0;
     std::size_t point_size_ = 0;
     std::size_t values_ = 0;
-    std::vector<std::vector<double>> columns_;
+    std::vector<Column> columns_;     ///< one per value of a point
+    std::vector<double> parsed_;      ///< text files' values, point by point
     std::vector<std::size_t> lines_;
 };
 
