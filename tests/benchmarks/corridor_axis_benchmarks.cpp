@@ -14,6 +14,7 @@
 #include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "pcl_gicp.hpp"
+#include "peer_ratios.hpp"
 
 namespace {
 
@@ -80,4 +81,11 @@ BENCHMARK(BM_CorridorAxis_PclGicp)->Arg(0)->Arg(20)->Arg(-20)->Unit(benchmark::k
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    std::vector<nbv::benchmarks::PeerComparison> comparisons;
+    for (const char* start : {"0", "20", "-20"}) {
+        comparisons.push_back({std::string("BM_CorridorAxis_Ours/") + start + "/iterations:1",
+                               {std::string("BM_CorridorAxis_PclGicp/") + start + "/"}});
+    }
+    return nbv::benchmarks::run_with_peer_ratios(argc, argv, std::move(comparisons));
+}

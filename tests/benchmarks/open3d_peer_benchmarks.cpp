@@ -5,6 +5,7 @@
 #include <open3d/Open3D.h>
 
 #include "nbv/engine/registration/icp.hpp"
+#include "peer_ratios.hpp"
 #include "registration_pair.hpp"
 
 namespace {
@@ -70,4 +71,7 @@ BENCHMARK(BM_Ours_IcpInverseVariance)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    return nbv::benchmarks::run_with_peer_ratios(
+        argc, argv, {{"BM_Ours_Icp", {"BM_Open3d"}}, {"BM_Ours_IcpInverseVariance", {"BM_Open3d"}}});
+}

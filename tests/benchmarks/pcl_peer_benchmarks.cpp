@@ -17,6 +17,7 @@
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/registration/icp.hpp"
+#include "peer_ratios.hpp"
 #include "registration_pair.hpp"
 #include "test_worlds.hpp"
 
@@ -214,4 +215,15 @@ BENCHMARK(BM_ErrorOverSeeds_PclGicp)->Arg(5)->Arg(0)->Unit(benchmark::kMilliseco
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    const std::vector<std::string> registration_peers = {"BM_Pcl_IcpPointToPlane", "BM_Pcl_Gicp"};
+    const std::vector<std::string> seed_peers = {"BM_ErrorOverSeeds_PclGicp"};
+    return nbv::benchmarks::run_with_peer_ratios(
+        argc, argv,
+        {{"BM_Ours_Triangulate", {"BM_Pcl_OrganizedFastMesh"}},
+         {"BM_Ours_MeanFilter", {"BM_Pcl_FastBilateralFilter"}},
+         {"BM_Ours_Icp", registration_peers},
+         {"BM_Ours_IcpInverseVariance", registration_peers},
+         {"BM_ErrorOverSeeds_Ours/1/iterations:1", seed_peers},
+         {"BM_ErrorOverSeeds_Ours/3/iterations:1", seed_peers}});
+}

@@ -22,6 +22,7 @@
 #include "nbv/engine/registration/icp.hpp"
 #include "nbv/engine/registration/point_normals.hpp"
 #include "pcl_gicp.hpp"
+#include "peer_ratios.hpp"
 #include "test_worlds.hpp"
 
 namespace {
@@ -284,4 +285,12 @@ BENCHMARK(BM_Normals_Pcl)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    return nbv::benchmarks::run_with_peer_ratios(
+        argc, argv,
+        {{"BM_Room_Ours/iterations:3", {"BM_Room_Pcl"}},
+         {"BM_Corridor_Ours/0/iterations:1", {"BM_Corridor_PclGicp/0/"}},
+         {"BM_Corridor_Ours/1/iterations:1", {"BM_Corridor_PclGicp/1/"}},
+         {"BM_ReadPcdCompressed_Ours", {"BM_ReadPcdCompressed_Pcl"}},
+         {"BM_Normals_Ours", {"BM_Normals_Pcl"}}});
+}
