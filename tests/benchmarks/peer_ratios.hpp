@@ -3,6 +3,7 @@
 // peer took than ours in the same run: the ratios docs/PERFORMANCE.md quotes (absolute times
 // drift on shared machines, ratios of one run much less).
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <iomanip>
 #include <map>
@@ -21,8 +22,10 @@ struct PeerComparison {
 
 class PeerRatioReporter : public benchmark::ConsoleReporter {
 public:
+    /// Colored only on a terminal (the library's own reporter follows --benchmark_color).
     explicit PeerRatioReporter(std::vector<PeerComparison> comparisons)
-        : comparisons_(std::move(comparisons)) {}
+        : ConsoleReporter(isatty(STDOUT_FILENO) ? OO_ColorTabular : OO_Tabular),
+          comparisons_(std::move(comparisons)) {}
 
     void ReportRuns(const std::vector<Run>& runs) override {
         ConsoleReporter::ReportRuns(runs);
