@@ -60,7 +60,8 @@ inline long integer(const std::string& token, const std::filesystem::path& path,
 
 /// A whole file's bytes, mapped read-only where the system allows it (no copy, no zero-filled
 /// buffer: for large binary scans those page faults cost more than the decoding), else read.
-/// Throws FileError if it cannot be read or is empty.
+/// Throws FileError if it cannot be read or is empty. A mapped file must not be truncated by
+/// another process while it is read (the reader would fault on the missing pages).
 class FileBytes {
 public:
     explicit FileBytes(const std::filesystem::path& path);

@@ -1,5 +1,5 @@
 #pragma once
-// The per-point fields of PCD and PLY files, decoded into columns, and turned into a
+// The per-point fields of PCD and PLY files, read where they lie and turned into a
 // RecordedScan (x y z required; normals, remission and colors when present).
 #include <algorithm>
 #include <cmath>
