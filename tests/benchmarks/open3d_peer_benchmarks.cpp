@@ -61,12 +61,8 @@ BENCHMARK(BM_Open3d_ColoredIcp)->Arg(5)->Arg(0)->Unit(benchmark::kMillisecond);
 void BM_Ours_Icp(benchmark::State& state) { benchmarks::run_ours_icp(state); }
 BENCHMARK(BM_Ours_Icp)->Unit(benchmark::kMillisecond);
 
-// ... and with the finest level's pairs weighted by their inverse variance (as missions do).
-void BM_Ours_IcpInverseVariance(benchmark::State& state) {
-    IcpParams params;
-    params.finest_weighting = SurfelWeighting::InverseVariance;
-    benchmarks::run_ours_icp(state, params);
-}
+// The same with the finest level's pairs weighted by their inverse variance.
+void BM_Ours_IcpInverseVariance(benchmark::State& state) { benchmarks::run_ours_icp_inverse_variance(state); }
 BENCHMARK(BM_Ours_IcpInverseVariance)->Unit(benchmark::kMillisecond);
 
 }  // namespace

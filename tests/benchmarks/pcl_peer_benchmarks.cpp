@@ -103,11 +103,7 @@ void BM_Ours_Icp(benchmark::State& state) { benchmarks::run_ours_icp(state); }
 BENCHMARK(BM_Ours_Icp)->Unit(benchmark::kMillisecond);
 
 // The same with the finest level's pairs weighted by their inverse variance.
-void BM_Ours_IcpInverseVariance(benchmark::State& state) {
-    IcpParams params;
-    params.finest_weighting = SurfelWeighting::InverseVariance;
-    benchmarks::run_ours_icp(state, params);
-}
+void BM_Ours_IcpInverseVariance(benchmark::State& state) { benchmarks::run_ours_icp_inverse_variance(state); }
 BENCHMARK(BM_Ours_IcpInverseVariance)->Unit(benchmark::kMillisecond);
 
 pcl::PointCloud<pcl::PointNormal>::Ptr pcl_cloud(const ScanMesh& mesh, double voxel_m) {

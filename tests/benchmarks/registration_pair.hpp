@@ -88,4 +88,11 @@ inline void run_ours_icp(benchmark::State& state, const IcpParams& params = {}) 
     report_error(state, estimate);
 }
 
+/// The same with the finest level's pairs weighted by their inverse variance (as missions do).
+inline void run_ours_icp_inverse_variance(benchmark::State& state) {
+    IcpParams params;
+    params.finest_weighting = SurfelWeighting::InverseVariance;
+    run_ours_icp(state, params);
+}
+
 }  // namespace nbv::benchmarks

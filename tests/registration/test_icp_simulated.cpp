@@ -239,12 +239,11 @@ TEST_F(IcpSimulated, InverseVarianceWeightingLowersTheRotationErrorOfRoomPairs) 
     for (int k = 0; k < seeds; ++k) {
         const Scan target = scan_at(a, 201 + 2 * k), source = scan_at(b, 202 + 2 * k);
         const Eigen::Isometry3d truth = target.T_world_scanner.inverse() * source.T_world_scanner;
+        // The weighting does not change what is prepared: both register the same pyramids.
         const RegistrationTarget prepared = prepare_target(target.surfels);
         const std::vector<SurfelCloud> pyramid = prepare_source(source.surfels);
         const IcpResult by_count = register_icp(prepared, pyramid, Eigen::Isometry3d::Identity());
-        const IcpResult variance = register_icp(prepare_target(target.surfels, by_variance),
-                                                prepare_source(source.surfels, by_variance),
-                                                Eigen::Isometry3d::Identity(), by_variance);
+        const IcpResult variance = register_icp(prepared, pyramid, Eigen::Isometry3d::Identity(), by_variance);
         ASSERT_TRUE(by_count.converged) << by_count.failure;
         ASSERT_TRUE(variance.converged) << variance.failure;
         const Eigen::Isometry3d e_count = truth.inverse() * by_count.T_target_source;
