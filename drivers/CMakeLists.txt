@@ -9,6 +9,7 @@ add_library(nbv_drivers
   src/world/world_mesh.cpp
   src/world/world_loader.cpp
   src/world/world_obj_writer.cpp
+  src/world/floor.cpp
   src/sim/ray_caster.cpp
   src/sim/obstacle_map.cpp
   src/sim/simulated_robot.cpp
@@ -24,6 +25,7 @@ add_library(nbv_drivers
   src/io/session_files.cpp
   src/io/grid_files.cpp
   src/sim/model_evaluation.cpp
+  src/sim/pose_errors.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

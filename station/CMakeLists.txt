@@ -47,6 +47,10 @@ add_library(nbv_station_cli STATIC
   src/commands/render_command.cpp
   src/commands/export_command.cpp
   src/commands/review_command.cpp
+  src/commands/suite_command.cpp
+  src/suite/child_process.cpp
+  src/suite/suite_table.cpp
+  src/suite/suite_report.cpp
   src/commands/command_files.cpp
   src/session_dir.cpp
   src/signal_watch.cpp
@@ -56,7 +60,7 @@ target_include_directories(nbv_station_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sr
 target_compile_definitions(nbv_station_cli PUBLIC
   NBV_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(nbv_station_cli PUBLIC nbv::drivers nbv_render nbv_web CLI11::CLI11 spdlog::spdlog
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json nbv_building_plan)
 
 add_executable(station src/main.cpp)
 target_link_libraries(station PRIVATE nbv_station_cli)

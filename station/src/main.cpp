@@ -9,6 +9,7 @@
 #include "cli_support.hpp"
 #include "commands/explore_command.hpp"
 #include "commands/register_command.hpp"
+#include "commands/suite_command.hpp"
 #include "commands/render_command.hpp"
 #include "commands/replay_command.hpp"
 #include "commands/review_command.hpp"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
     register_evaluate_command(app, run);
     register_render_command(app, run);
     register_review_command(app, run);
+    register_suite_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -14,11 +14,13 @@ struct WorldArguments {
     double scale = 1.0;
     bool add_floor = false;
     std::optional<double> ceiling_m;
+    std::optional<double> floor_z_m;         ///< --floor-z: the floor's height, not found
+    std::optional<Eigen::Vector2d> start_xy;  ///< set by the command: the floor is found under it
 };
 
 void add_world_options(CLI::App& command, WorldArguments& args);
 
-/// Loads the world (logging its bounding box); throws InputError naming the problem.
+/// Loads the world (logging its bounding box and its floor); throws InputError naming the problem.
 drivers::WorldMesh load_world_from(const WorldArguments& args);
 
 }  // namespace nbv::station

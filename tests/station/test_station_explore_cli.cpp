@@ -64,6 +64,24 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     EXPECT_GT(e["completeness"].get<double>(), 0.1);  // one room of four
     EXPECT_LT(e["completeness"].get<double>(), 0.6);
     EXPECT_LT(e["accuracy"]["share_beyond"].get<double>(), 0.01);
+    // Each image's pose against the simulator's truth: four images in one room stay within 5 cm.
+    ASSERT_EQ(e["pose_error"]["images"].size(), 4u);
+    EXPECT_EQ(e["pose_error"]["images"][0]["position_m"].get<double>(), 0.0);  // the start is the map frame
+    EXPECT_LT(e["pose_error"]["max_m"].get<double>(), 0.05);
+    EXPECT_LE(e["pose_error"]["median_m"].get<double>(), e["pose_error"]["max_m"].get<double>());
+    // A truth moved 0.3 m along x for the last image shows as that image's error.
+    nlohmann::json truth = read_json(session / "truth.json");
+    truth["images"][3]["x"] = truth["images"][3]["x"].get<double>() + 0.3;
+    std::ofstream(session / "truth.json") << truth.dump();
+    const auto moved = station("evaluate " + session.string() + " --rays 200", false);
+    ASSERT_EQ(moved.exit_code, 0) << moved.output;
+    const nlohmann::json m = nlohmann::json::parse(moved.output)["pose_error"];
+    EXPECT_EQ(m["worst"], "scan003");
+    EXPECT_NEAR(m["max_m"].get<double>(), 0.3, 0.05);
+    std::ofstream(session / "truth.json") << "{\"format\": \"nbv-simulator-truth\", \"images\": [{\"x\": 1}]}";
+    const auto broken = station("evaluate " + session.string() + " --rays 200");
+    EXPECT_EQ(broken.exit_code, 2);
+    EXPECT_NE(broken.output.find("truth.json"), std::string::npos) << broken.output;
 
     // Never overwritten without --force.
     const auto again = station("explore --max-scans 1 --out " + session.string());

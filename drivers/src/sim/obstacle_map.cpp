@@ -47,8 +47,8 @@ ObstacleMap::ObstacleMap(const WorldMesh& world, double height_m, const Obstacle
     const int cols = static_cast<int>(std::ceil(box.sizes().x() / cell_m_)) + 1;
     const int rows = static_cast<int>(std::ceil(box.sizes().y() / cell_m_)) + 1;
     occupied_ = cv::Mat::zeros(rows, cols, CV_8U);
-    const float z_lo = box.min().z() + static_cast<float>(params.step_height_m);
-    const float z_hi = box.min().z() + static_cast<float>(height_m);
+    const float z_lo = world.floor_z() + static_cast<float>(params.step_height_m);
+    const float z_hi = world.floor_z() + static_cast<float>(height_m);
     auto mark = [&](const Eigen::Vector2f& p) {
         const int c = static_cast<int>((p.x() - origin_.x()) / cell_m_);
         const int r = static_cast<int>((p.y() - origin_.y()) / cell_m_);

@@ -5,6 +5,7 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
 namespace nbv::drivers {
@@ -95,6 +96,16 @@ void append_mesh(const aiMesh& source, const WorldOptions& options, std::uint32_
     }
 }
 
+FloorEstimate set_floor(const WorldMesh& world, const WorldOptions& options) {
+    if (options.floor_z_m) return {static_cast<float>(*options.floor_z_m), FloorSource::Given};
+    const FloorEstimate found = find_floor(world, options.start_xy);
+    // A floor plan of walls only gets its added floor under the building.
+    if (options.add_floor && found.source != FloorSource::UnderStart) {
+        return {world.bounds().min().z(), FloorSource::LowestPoint};
+    }
+    return found;
+}
+
 }  // namespace
 
 void add_floor_and_ceiling(WorldMesh& mesh, const WorldOptions& options, float margin_m) {
@@ -102,7 +113,7 @@ void add_floor_and_ceiling(WorldMesh& mesh, const WorldOptions& options, float m
     const Eigen::AlignedBox3f box = mesh.bounds();
     const float x0 = box.min().x() - margin_m, x1 = box.max().x() + margin_m;
     const float y0 = box.min().y() - margin_m, y1 = box.max().y() + margin_m;
-    const float floor_z = box.min().z();
+    const float floor_z = mesh.floor_z();
     if (options.add_floor) {
         mesh.materials.push_back({"added_floor", {0.55f, 0.5f, 0.45f}, {}, std::nullopt});
         const auto m = static_cast<std::uint32_t>(mesh.materials.size() - 1);
@@ -117,7 +128,7 @@ void add_floor_and_ceiling(WorldMesh& mesh, const WorldOptions& options, float m
     }
 }
 
-WorldMesh load_world(const std::filesystem::path& path, const WorldOptions& options) {
+WorldMesh load_world(const std::filesystem::path& path, const WorldOptions& options, FloorEstimate* floor) {
     if (!(options.scale > 0.0)) throw WorldError("world scale must be positive");
     if (options.ceiling_m && !(*options.ceiling_m > 0.0)) {
         throw WorldError("ceiling height must be positive");
@@ -149,6 +160,10 @@ WorldMesh load_world(const std::filesystem::path& path, const WorldOptions& opti
     if (world.triangles.empty()) {
         throw WorldError("world file '" + path.string() + "' holds no triangles");
     }
+    if (options.floor_z_m && !std::isfinite(*options.floor_z_m)) throw WorldError("floor height must be finite");
+    const FloorEstimate found = set_floor(world, options);
+    world.floor_z_m = found.z_m;
+    if (floor != nullptr) *floor = found;
     add_floor_and_ceiling(world, options);
     return world;
 }

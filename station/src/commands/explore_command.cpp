@@ -98,9 +98,13 @@ int run_explore(const ExploreArguments& args) {
     }
     const std::filesystem::path out = args.out;
     const std::filesystem::path partial = begin_session(out, args.force);
-    const drivers::WorldMesh world = load_world_from(args.world);
+    std::optional<Pose2> given_start;
+    if (!args.start.empty()) given_start = parse_pose2(args.start, "--start");
+    WorldArguments world_args = args.world;
+    if (given_start) world_args.start_xy = given_start->translation();
+    const drivers::WorldMesh world = load_world_from(world_args);
     const RobotDescription robot;
-    const Pose2 start = args.start.empty() ? default_start(args.world, world, robot) : parse_pose2(args.start, "--start");
+    const Pose2 start = given_start ? *given_start : default_start(args.world, world, robot);
 
     drivers::SimulationConfig config;
     config.seed = args.seed;

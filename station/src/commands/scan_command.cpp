@@ -37,7 +37,9 @@ int run_scan(const ScanArguments& args) {
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
-    const drivers::WorldMesh world = load_world_from(args.world);
+    WorldArguments world_args = args.world;
+    world_args.start_xy = pose.translation();
+    const drivers::WorldMesh world = load_world_from(world_args);
 
     RobotDescription robot;
     drivers::SimulationConfig config;

@@ -11,6 +11,8 @@
 #include "cli_support.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "nbv/drivers/sim/model_evaluation.hpp"
+#include "nbv/drivers/sim/pose_errors.hpp"
+#include "nbv/engine/robot_description.hpp"
 #include "session_dir.hpp"
 #include "world_options.hpp"
 
@@ -40,6 +42,27 @@ Pose2 session_start(const std::filesystem::path& dir) {
     }
 }
 
+/// Each image's pose against the simulator's truth (truth.json), where the session has it.
+nlohmann::json pose_error_json(const std::filesystem::path& dir, const std::vector<drivers::SessionImage>& images) {
+    const std::filesystem::path file = dir / "truth.json";
+    if (!std::filesystem::exists(file)) return nullptr;
+    std::vector<drivers::TruthPose> truth;
+    try {
+        truth = drivers::read_truth_json(file);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    std::vector<drivers::SessionPose> poses;
+    for (const auto& image : images) poses.push_back(image.pose);
+    const drivers::PoseErrors e = drivers::pose_errors(poses, truth, RobotDescription{}.T_robot_scanner);
+    nlohmann::json each = nlohmann::json::array();
+    for (const auto& i : e.images) {
+        each.push_back({{"name", i.name}, {"position_m", i.position_m}, {"heading_deg", rad_to_deg(i.heading_rad)}});
+    }
+    return {{"max_m", e.max_position_m}, {"median_m", e.median_position_m},
+            {"max_heading_deg", rad_to_deg(e.max_heading_rad)}, {"worst", e.worst}, {"images", each}};
+}
+
 struct EvaluateArguments {
     std::string session;
     WorldArguments world;
@@ -50,7 +73,9 @@ int run_evaluate(const EvaluateArguments& args) {
     const auto begin = std::chrono::steady_clock::now();
     const auto images = load_session(args.session);
     const Pose2 start = session_start(args.session);
-    const drivers::WorldMesh world = load_world_from(args.world);
+    WorldArguments world_args = args.world;
+    world_args.start_xy = start.translation();
+    const drivers::WorldMesh world = load_world_from(world_args);
     const ScanMesh model = drivers::session_model_points(images);
     drivers::EvaluationParams params;
     params.rays_per_probe = args.rays;
@@ -71,6 +96,7 @@ int run_evaluate(const EvaluateArguments& args) {
         {"model_points", e.model_points},
         {"accuracy", {{"mean_m", e.mean_error_m}, {"median_m", e.median_error_m}, {"p95_m", e.p95_error_m},
                       {"share_beyond_m", params.outlier_distance_m}, {"share_beyond", e.share_beyond_outlier}}},
+        {"pose_error", pose_error_json(args.session, images)},
         {"time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()}};
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;

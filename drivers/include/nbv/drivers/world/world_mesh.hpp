@@ -38,8 +38,10 @@ struct WorldMesh {
     std::vector<Material> materials;
 
     Eigen::AlignedBox3f bounds() const;
-    /// The plane the robot drives on: the lowest point of the world.
-    float floor_z() const { return bounds().min().z(); }
+    /// The surface the robot stands on (world_loader finds it: floor.hpp); unset, the lowest
+    /// point of the world (meshes made in code with their floor at the bottom).
+    std::optional<float> floor_z_m;
+    float floor_z() const { return floor_z_m ? *floor_z_m : bounds().min().z(); }
     Eigen::Vector2f uv_at(std::uint32_t triangle, float u, float v) const;
 
     /// Appends a quad a-b-c-d (counter-clockwise seen from the front) with uv per metre.
