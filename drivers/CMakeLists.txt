@@ -24,6 +24,8 @@ add_library(nbv_drivers
   src/io/read_ply.cpp
   src/io/session_files.cpp
   src/io/grid_files.cpp
+  src/io/yaml_subset.cpp
+  src/io/robot_files.cpp
   src/sim/model_evaluation.cpp
   src/sim/pose_errors.cpp
 )

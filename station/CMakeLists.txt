@@ -39,6 +39,7 @@ target_link_libraries(nbv_web PUBLIC nbv_render nbv::drivers spdlog::spdlog nloh
 add_library(nbv_station_cli STATIC
   src/cli_support.cpp
   src/world_options.cpp
+  src/robot_options.cpp
   src/commands/scan_command.cpp
   src/commands/register_command.cpp
   src/commands/replay_command.cpp

@@ -35,6 +35,7 @@ nbv_test(drivers_tests
   drivers/test_simulated_base.cpp
   drivers/test_builtin_building.cpp
   drivers/test_random_buildings.cpp
+  drivers/test_robot_files.cpp
   drivers/test_camera_calibration.cpp)
 target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 

@@ -58,6 +58,7 @@ json exploration_summary(const Mission& mission, const RunFacts& facts) {
             {"world", facts.world},
             {"start", pose_json(facts.start)},
             {"seed", facts.seed},
+            {"robot", facts.robot},
             {"finished", finished},
             {"end_reason", mission.end_reason()},
             {"scans", mission.map().size()},

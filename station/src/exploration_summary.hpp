@@ -11,6 +11,7 @@ struct RunFacts {
     std::string world;
     Pose2 start{};
     std::uint64_t seed = 1;
+    std::string robot;  ///< the robot's name (its file is the session's robot.yaml)
     double compute_time_s = 0.0;
 };
 

@@ -26,7 +26,7 @@ struct CorridorDrive {
 // From a ring at the corridor's closed west end, one view 4 m east, facing east.
 CorridorDrive drive_into_the_corridor(bool look_back) {
     const drivers::WorldMesh world = testing::plain_corridor(16.0f);
-    const RobotDescription robot;
+    RobotDescription robot;
     drivers::SimulationConfig config;
     config.base.distance_noise_per_m = 0.03;
     config.seed = 5;
@@ -34,7 +34,7 @@ CorridorDrive drive_into_the_corridor(bool look_back) {
     NbvPlanner planner;
     MissionParams params;
     params.grid.floor_z_m = world.floor_z();
-    params.odometry.distance_sigma_per_m = config.base.distance_noise_per_m;
+    robot.odometry.distance_sigma_per_m = config.base.distance_noise_per_m;
     params.look_back_where_unconstrained = look_back;
     Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
     for (const ExplorationMode mode : {ExplorationMode::MakeFirstScan, ExplorationMode::FastRoomScan}) {

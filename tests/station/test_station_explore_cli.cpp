@@ -126,11 +126,33 @@ TEST(StationExplore, BadInputIsNamedWithExitCode2) {
     EXPECT_EQ(format.exit_code, 2);
 }
 
+// --robot: the session records the robot it used, and evaluate measures with it.
+TEST(StationExplore, TheRobotFileIsUsedAndRecordedInTheSession) {
+    const fs::path dir = testing::temp_dir("explore_cli_robot");
+    const fs::path robot = fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "research-0.55m.yaml";
+    const auto run = station("explore --max-scans 1 --robot " + robot.string() + " --out " + (dir / "s").string());
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_NE(run.output.find("robot 'research-0.55m'"), std::string::npos) << run.output;
+    EXPECT_EQ(read_json(dir / "s" / "summary.json")["robot"], "research-0.55m");
+    EXPECT_NE(testing::read_file(dir / "s" / "robot.yaml").find("footprint_radius_m: 0.275"), std::string::npos);
+    const auto evaluated = station("evaluate " + (dir / "s").string() + " --rays 200");
+    ASSERT_EQ(evaluated.exit_code, 0) << evaluated.output;
+
+    std::ofstream(dir / "bad.yaml") << "footprint_radius_m: 0.3\nheigth_m: 1.2\n";
+    const auto bad = station("explore --robot " + (dir / "bad.yaml").string() + " --out " + (dir / "t").string());
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("'heigth_m' is not a robot file key"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "t"));
+    const auto missing = station("scan --pose 3,1,0 --robot /no/such.yaml --out " + (dir / "scan.ply").string());
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_NE(missing.output.find("--robot"), std::string::npos) << missing.output;
+}
+
 TEST(StationExplore, HelpExplainsEveryOption) {
     const auto help = station("explore --help");
     EXPECT_EQ(help.exit_code, 0);
     for (const char* option : {"--world", "--start", "--planner", "--seed", "--max-scans", "--ring-images",
-                               "--loop-closing", "--out", "--force"}) {
+                               "--loop-closing", "--out", "--force", "--robot", "--floor-z"}) {
         EXPECT_NE(help.output.find(option), std::string::npos) << option;
     }
 }

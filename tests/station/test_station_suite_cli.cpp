@@ -66,7 +66,7 @@ TEST(StationSuite, BadOptionsAreNamedWithExitCode2) {
     const auto help = station("suite --help");
     EXPECT_EQ(help.exit_code, 0);
     for (const char* option : {"--worlds", "--first-world", "--seeds", "--out", "--jobs", "--oracle", "--explore-args",
-                               "--evaluate-args", "--rerun"}) {
+                               "--evaluate-args", "--rerun", "--robot"}) {
         EXPECT_NE(help.output.find(option), std::string::npos) << option;
     }
 }

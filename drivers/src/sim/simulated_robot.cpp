@@ -29,6 +29,18 @@ void validate(const SimulationConfig& c) {
 
 }  // namespace
 
+SimulationConfig simulation_for(const RobotDescription& robot, std::uint64_t seed) {
+    SimulationConfig c;
+    c.seed = seed;
+    c.base.max_speed_mps = robot.max_speed_mps;
+    c.base.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
+    c.base.distance_noise_per_m = robot.odometry.distance_sigma_per_m;
+    c.base.heading_drift_rad_per_m = robot.odometry.heading_sigma_rad_per_m;
+    c.base.turn_noise = robot.odometry.turn_sigma_per_rad;
+    c.scanner.image_duration_s = robot.image_time_s;
+    return c;
+}
+
 SimulatedRobot::State::State(const WorldMesh& w, const RobotDescription& r,
                              const SimulationConfig& c)
     : world(w), caster(w), obstacles(w, r.height_m), robot(r), config(c),

@@ -17,6 +17,14 @@ std::string image_name(std::size_t index) {
     return buffer;
 }
 
+/// The grid's robot fields are the robot's.
+MissionParams for_robot(MissionParams params, const RobotDescription& robot) {
+    params.grid.robot_radius_m = robot.footprint_radius_m;
+    params.grid.platform_height_m = robot.height_m;
+    params.grid.low_obstacle_min_m = robot.step_height_m;
+    return params;
+}
+
 }  // namespace
 
 Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot) {
@@ -32,13 +40,13 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
       base_(base),
       robot_(std::move(robot)),
       planner_(planner),
-      params_(std::move(params)),
+      params_(for_robot(std::move(params), robot_)),
       map_(params_.map),
       grid_(params_.grid, robot_.T_robot_scanner.inverse()),
       anchor_(base.odometry()),
       odometry_at_anchor_(base.odometry()),
       commanded_(base.odometry()),
-      uncertainty_(params_.odometry) {
+      uncertainty_(robot_.odometry) {
     if (params_.max_scans < 1 || params_.max_proposals < 1) {
         throw std::invalid_argument("MissionParams: need max_scans >= 1 and max_proposals >= 1");
     }
@@ -200,7 +208,7 @@ void Mission::record_drive(const Eigen::Vector2d& direction, double moved_m) {
 }
 
 double Mission::relocalise_reach_m() const {
-    const double bound = params_.relocalise_heading_sigma_rad, per_m = params_.odometry.heading_sigma_rad_per_m;
+    const double bound = params_.relocalise_heading_sigma_rad, per_m = robot_.odometry.heading_sigma_rad_per_m;
     if (!(bound > 0) || !(per_m > 0)) return std::numeric_limits<double>::infinity();
     const double sigma = uncertainty_.heading_sigma_rad();
     const double room = bound * bound - sigma * sigma;

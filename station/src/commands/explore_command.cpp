@@ -11,6 +11,7 @@
 #include "commands/command_files.hpp"
 #include "exploration_summary.hpp"
 #include "nbv/drivers/io/grid_files.hpp"
+#include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
@@ -21,6 +22,7 @@
 #include "web/live_views.hpp"
 #include "web/operator_loop.hpp"
 #include "web/web_server.hpp"
+#include "robot_options.hpp"
 #include "world_options.hpp"
 
 namespace nbv::station {
@@ -39,6 +41,7 @@ struct ExploreArguments {
     std::string web;            ///< HOST:PORT: supervised through the web station
     bool auto_approve = false;  ///< with --web: the station approves every proposal itself
     bool exit_when_done = false;
+    std::string robot;  ///< --robot: the robot file
 };
 
 /// Where the robot starts when --start is not given: room A of the built-in building, else the
@@ -97,17 +100,16 @@ int run_explore(const ExploreArguments& args) {
         signals = std::make_unique<SignalWatch>();
     }
     const std::filesystem::path out = args.out;
+    const RobotDescription robot = load_robot(args.robot);  // a bad file fails before the session is begun
     const std::filesystem::path partial = begin_session(out, args.force);
     std::optional<Pose2> given_start;
     if (!args.start.empty()) given_start = parse_pose2(args.start, "--start");
     WorldArguments world_args = args.world;
     if (given_start) world_args.start_xy = given_start->translation();
     const drivers::WorldMesh world = load_world_from(world_args);
-    const RobotDescription robot;
     const Pose2 start = given_start ? *given_start : default_start(args.world, world, robot);
 
-    drivers::SimulationConfig config;
-    config.seed = args.seed;
+    const drivers::SimulationConfig config = drivers::simulation_for(robot, args.seed);
     std::unique_ptr<drivers::SimulatedRobot> sim;
     try {
         sim = std::make_unique<drivers::SimulatedRobot>(world, start, robot, config);
@@ -168,6 +170,7 @@ int run_explore(const ExploreArguments& args) {
         poses.push_back({s.name, s.T_map_scan, s.registered || i == 0, s.failure});
     }
     drivers::write_poses_json(partial / "poses.json", poses);
+    drivers::write_file_atomically(partial / "robot.yaml", drivers::robot_file_text(robot));
     drivers::write_grid_map(partial, mission.grid());
     std::vector<unsigned char> png;
     cv::imencode(".png", drivers::grid_attribute_image(mission.grid(), 2), png);
@@ -176,6 +179,7 @@ int run_explore(const ExploreArguments& args) {
     facts.world = args.world.path.empty() ? "built-in building" : args.world.path;
     facts.start = start;
     facts.seed = args.seed;
+    facts.robot = robot.name;
     facts.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     const nlohmann::json summary = exploration_summary(mission, facts);
     drivers::write_file_atomically(partial / "summary.json", summary.dump(2) + "\n");
@@ -205,6 +209,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
         "explore", "Explore a simulated world autonomously to Finished and write the session: every "
                    "depth image with its estimated pose, grid.png + grid.yaml, summary.json");
     add_world_options(*cmd, args->world);
+    add_robot_option(*cmd, args->robot);
     cmd->add_option("--start", args->start,
                     "Start pose X,Y,YAW (m, m, deg); it becomes the map frame. Default: room A of the "
                     "built-in building, else the place with the most room around it");

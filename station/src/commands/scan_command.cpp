@@ -10,6 +10,7 @@
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
+#include "robot_options.hpp"
 #include "world_options.hpp"
 
 namespace nbv::station {
@@ -18,6 +19,7 @@ namespace {
 struct ScanArguments {
     WorldArguments world;
     std::string pose;
+    std::string robot;  ///< --robot: the robot file
     std::uint64_t seed = 1;
     int cone_deg = 180;
     std::string out;
@@ -41,9 +43,8 @@ int run_scan(const ScanArguments& args) {
     world_args.start_xy = pose.translation();
     const drivers::WorldMesh world = load_world_from(world_args);
 
-    RobotDescription robot;
-    drivers::SimulationConfig config;
-    config.seed = args.seed;
+    const RobotDescription robot = load_robot(args.robot);
+    drivers::SimulationConfig config = drivers::simulation_for(robot, args.seed);
     config.scanner.geometry.cone_rad = deg_to_rad(args.cone_deg);
     std::unique_ptr<drivers::SimulatedRobot> sim;
     try {
@@ -97,6 +98,7 @@ void register_scan_command(CLI::App& app, std::function<int()>& run) {
         "scan", "Take one RoSi depth image in a simulated world and write it, filtered, "
                 "triangulated and colored, as PLY (mesh) or PCD (points)");
     add_world_options(*cmd, args->world);
+    add_robot_option(*cmd, args->robot);
     cmd->add_option("--pose", args->pose,
                     "Robot pose X,Y,YAW on the floor: metres, metres, degrees (use --pose=-1,2,0 "
                     "for a negative X)")

@@ -14,6 +14,7 @@
 #include "nbv/drivers/sim/pose_errors.hpp"
 #include "nbv/engine/robot_description.hpp"
 #include "session_dir.hpp"
+#include "robot_options.hpp"
 #include "world_options.hpp"
 
 namespace nbv::station {
@@ -43,7 +44,8 @@ Pose2 session_start(const std::filesystem::path& dir) {
 }
 
 /// Each image's pose against the simulator's truth (truth.json), where the session has it.
-nlohmann::json pose_error_json(const std::filesystem::path& dir, const std::vector<drivers::SessionImage>& images) {
+nlohmann::json pose_error_json(const std::filesystem::path& dir, const std::vector<drivers::SessionImage>& images,
+                               const RobotDescription& robot) {
     const std::filesystem::path file = dir / "truth.json";
     if (!std::filesystem::exists(file)) return nullptr;
     std::vector<drivers::TruthPose> truth;
@@ -54,7 +56,7 @@ nlohmann::json pose_error_json(const std::filesystem::path& dir, const std::vect
     }
     std::vector<drivers::SessionPose> poses;
     for (const auto& image : images) poses.push_back(image.pose);
-    const drivers::PoseErrors e = drivers::pose_errors(poses, truth, RobotDescription{}.T_robot_scanner);
+    const drivers::PoseErrors e = drivers::pose_errors(poses, truth, robot.T_robot_scanner);
     nlohmann::json each = nlohmann::json::array();
     for (const auto& i : e.images) {
         each.push_back({{"name", i.name}, {"position_m", i.position_m}, {"heading_deg", rad_to_deg(i.heading_rad)}});
@@ -67,6 +69,7 @@ struct EvaluateArguments {
     std::string session;
     WorldArguments world;
     int rays = 6000;
+    std::string robot;  ///< --robot; default: the session's robot.yaml
 };
 
 int run_evaluate(const EvaluateArguments& args) {
@@ -77,8 +80,12 @@ int run_evaluate(const EvaluateArguments& args) {
     world_args.start_xy = start.translation();
     const drivers::WorldMesh world = load_world_from(world_args);
     const ScanMesh model = drivers::session_model_points(images);
+    const RobotDescription robot = session_robot(args.robot, args.session);
     drivers::EvaluationParams params;
     params.rays_per_probe = args.rays;
+    params.footprint_radius_m = robot.footprint_radius_m;
+    params.robot_height_m = robot.height_m;
+    params.sensor_height_m = robot.T_robot_scanner.translation().z();
     drivers::ModelEvaluation e;
     try {
         e = drivers::evaluate_model(world, model.vertices, start, params);
@@ -96,7 +103,7 @@ int run_evaluate(const EvaluateArguments& args) {
         {"model_points", e.model_points},
         {"accuracy", {{"mean_m", e.mean_error_m}, {"median_m", e.median_error_m}, {"p95_m", e.p95_error_m},
                       {"share_beyond_m", params.outlier_distance_m}, {"share_beyond", e.share_beyond_outlier}}},
-        {"pose_error", pose_error_json(args.session, images)},
+        {"pose_error", pose_error_json(args.session, images, robot)},
         {"time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()}};
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;
@@ -112,6 +119,8 @@ void register_evaluate_command(CLI::App& app, std::function<int()>& run) {
                     "and accuracy (model points' distances to the surface), as JSON");
     cmd->add_option("session", args->session, "The session folder")->required();
     add_world_options(*cmd, args->world);
+    cmd->add_option("--robot", args->robot,
+                    "Robot file (docs/ROBOT.md); default: the session's robot.yaml, else the built-in robot");
     cmd->add_option("--rays", args->rays, "Rays per probe position for the visible surface (default 6000)")
         ->check(CLI::Range(100, 200000));
     cmd->callback([&run, args] { run = [args] { return run_evaluate(*args); }; });

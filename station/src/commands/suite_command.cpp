@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "cli_support.hpp"
+#include "robot_options.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/world/world_obj_writer.hpp"
 #include "nbv/engine/robot_description.hpp"
@@ -34,6 +35,7 @@ struct SuiteArguments {
     std::string explore_args;   ///< more options for every `explore`, split at spaces
     std::string evaluate_args;  ///< ... and for every `evaluate`
     bool rerun = false;
+    std::string robot;  ///< --robot for every explore (evaluate reads it from the session)
 };
 
 std::string world_name(int w) {
@@ -46,6 +48,7 @@ struct Run {
     int world = 0;
     std::uint64_t seed = 0;
     fs::path world_dir, dir;
+    std::string cover;  ///< the oracle's file in world_dir (it depends on the robot)
 };
 
 /// The world's files, written once (the same seed gives the same bytes, so a kept one is right).
@@ -68,16 +71,16 @@ std::string start_of(const nlohmann::json& world) {
     return os.str();
 }
 
-void run_oracle(const SuiteArguments& args, const fs::path& world_dir) {
-    if (fs::exists(world_dir / "cover.json")) return;
+void run_oracle(const SuiteArguments& args, const fs::path& world_dir, const std::string& cover) {
+    if (fs::exists(world_dir / cover)) return;
     const nlohmann::json world = read_world(world_dir);
-    const RobotDescription robot;
+    const RobotDescription robot = load_robot(args.robot);
     const std::string start = std::to_string(world["start"]["x"].get<double>()) + "," +
                               std::to_string(world["start"]["y"].get<double>());
     const int code = run_child({args.oracle, (world_dir / "building.obj").string(), "--up", "y", "--start", start,
                                 "--floor-z", "0", "--robot-radius", std::to_string(robot.footprint_radius_m),
                                 "--robot-height", std::to_string(robot.height_m), "--cover-rays", "165000",
-                                "--cover-out", (world_dir / "cover.json").string(), "--stats",
+                                "--cover-out", (world_dir / cover).string(), "--stats",
                                 (world_dir / "oracle_stats.json").string(), "--out", (world_dir / "truth.xyz").string()},
                                world_dir / "oracle.out", world_dir / "oracle.log");
     if (code != 0) spdlog::warn("oracle on {}: exit {} (see oracle.log)", world_dir.string(), code);
@@ -96,6 +99,7 @@ void execute(const SuiteArguments& args, const Run& run) {
     fs::create_directories(run.dir);
     std::vector<std::string> explore = {self, "explore", "--world", obj, "--start", start_of(read_world(run.world_dir)),
                                         "--seed", std::to_string(run.seed), "--out", session.string(), "--force"};
+    if (!args.robot.empty()) explore.insert(explore.end(), {"--robot", fs::absolute(args.robot).string()});
     append_words(explore, args.explore_args);
     const int explored = run_child(explore, run.dir / "explore.out", run.dir / "explore.log");
     int evaluated = -1;
@@ -115,7 +119,7 @@ SuiteRow row_of(const Run& run) {
     if (in) exit_code = nlohmann::json::parse(in, nullptr, false).value("explore_exit", -1);
     return read_suite_row(run.world, run.seed, exit_code,
                           {run.world_dir / "world.json", run.dir / "session", run.dir / "evaluation.json",
-                           run.world_dir / "cover.json"});
+                           run.world_dir / run.cover});
 }
 
 void write_tables(const fs::path& out, const std::vector<Run>& runs) {
@@ -147,19 +151,21 @@ int run_suite(const SuiteArguments& args) {
     if (!args.oracle.empty() && !fs::is_regular_file(args.oracle)) {
         throw InputError("--oracle: '" + args.oracle + "' is not a file (build ../shared/tools/oracle first)");
     }
+    const RobotDescription robot = load_robot(args.robot);  // a bad robot file fails here, before any run
+    const std::string cover = args.robot.empty() ? "cover.json" : "cover-" + robot.name + ".json";
     std::vector<Run> runs;
     for (int w = args.first_world; w < args.first_world + args.worlds; ++w) {
         const fs::path world_dir = out / "worlds" / world_name(w);
         prepare_world(w, world_dir);
         for (int s = 1; s <= args.seeds; ++s) {
             runs.push_back({w, static_cast<std::uint64_t>(s), world_dir,
-                            out / "runs" / (world_name(w) + "-s" + std::to_string(s))});
+                            out / "runs" / (world_name(w) + "-s" + std::to_string(s)), cover});
         }
     }
     spdlog::info("suite: {} worlds x {} seeds in {} ({} jobs)", args.worlds, args.seeds, out.string(), args.jobs);
     if (!args.oracle.empty()) {
         in_parallel(args.worlds, args.jobs, [&](int i) {
-            run_oracle(args, runs[static_cast<std::size_t>(i) * args.seeds].world_dir);
+            run_oracle(args, runs[static_cast<std::size_t>(i) * args.seeds].world_dir, cover);
             spdlog::info("oracle: {} done", world_name(args.first_world + i));
         });
     }
@@ -200,6 +206,7 @@ void register_suite_command(CLI::App& app, std::function<int()>& run) {
                     "world for the stops / greedy column");
     cmd->add_option("--explore-args", args->explore_args, "More options for every explore, e.g. \"--max-scans 200\"");
     cmd->add_option("--evaluate-args", args->evaluate_args, "More options for every evaluate, e.g. \"--rays 2000\"");
+    add_robot_option(*cmd, args->robot);
     cmd->add_flag("--rerun", args->rerun, "Run again the runs that are kept in OUT/runs");
     cmd->callback([&run, args] { run = [args] { return run_suite(*args); }; });
 }

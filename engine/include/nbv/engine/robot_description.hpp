@@ -3,9 +3,11 @@
 // scanner sees. Robot frame: x forward, y left, z up, origin on the floor between the wheels.
 // Scanner frame (rosi_geometry.hpp): z along the rotation axis (forward), x up, y right.
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "nbv/engine/acquisition/camera_model.hpp"
+#include "nbv/engine/math/angles.hpp"
 
 namespace nbv {
 
@@ -23,7 +25,23 @@ Eigen::Matrix3d scanner_axes_in_robot();
 /// Camera (OpenCV axes) in the scanner frame: x_c = y_s (right), y_c = -x_s (down), z_c = z_s.
 Eigen::Matrix3d camera_axes_in_scanner();
 
+/// The base's odometry noise, 1 sigma: what the robot's file declares, what the mission's
+/// uncertainty model assumes and what the simulated base draws.
+struct OdometryNoise {
+    double distance_sigma_per_m = 0.02;                 ///< of the distance driven, per metre
+    double heading_sigma_rad_per_m = deg_to_rad(1.0);   ///< heading drift over one straight move, per metre
+    double turn_sigma_per_rad = 0.01;                   ///< of a turn, per radian turned
+};
+
+/// The robot: one struct for everything that simulates or plans (drivers/io/robot_files.hpp
+/// reads it from a robot file, docs/ROBOT.md). The defaults are the paper's platform as this
+/// project has modelled it (assets/robots/rosete.yaml).
 struct RobotDescription {
+    std::string name = "rosete-0.8m";
+    /// The footprint: a circle of footprint_radius_m about the robot origin. A polygon (robot
+    /// frame, counter-clockwise), where the file gives one, is planned as the circle around it
+    /// (footprint_radius_m is then its farthest corner).
+    std::vector<Eigen::Vector2d> footprint_polygon_m;
     /// The scanner 0.85 m above the floor, 0.15 m behind the axle centre, looking forward.
     Eigen::Isometry3d T_robot_scanner = default_scanner_mount();
     /// Boxes of the robot's body in the robot frame: the base and the mast under the scanner.
@@ -33,6 +51,12 @@ struct RobotDescription {
     };
     double footprint_radius_m = 0.40;  ///< circle around the robot origin that holds the base
     double height_m = 1.05;            ///< everything higher than this is a high obstacle
+    /// Lower points are floor: what the base rolls over (a threshold, a cable).
+    double step_height_m = 0.06;
+    double max_speed_mps = 1.5;
+    double max_turn_rate_rad_s = 1.0;
+    OdometryNoise odometry{};
+    double image_time_s = 10.0;        ///< one depth image (the RoSi turns half a revolution)
     PinholeCamera camera{};
     /// The camera 0.12 m above the scanner and 0.04 m to its right, looking forward.
     Eigen::Isometry3d T_scanner_camera = default_camera_mount();

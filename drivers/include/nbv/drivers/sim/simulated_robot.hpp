@@ -56,6 +56,10 @@ struct SimulationConfig {
     std::uint64_t seed = 1;
 };
 
+/// The simulation of `robot` as its file describes it: its speed limits, its declared odometry
+/// noise drawn by the base, its image time; the rest the defaults.
+SimulationConfig simulation_for(const RobotDescription& robot, std::uint64_t seed);
+
 class SimulatedRobot {
 public:
     /// Throws std::invalid_argument for a bad configuration or a start pose outside the world or

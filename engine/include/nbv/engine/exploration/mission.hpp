@@ -52,6 +52,8 @@ struct MissionParams {
         p.check_free_space = true;
         return p;
     }();
+    /// The grid; its robot_radius_m, platform_height_m and low_obstacle_min_m are the robot's
+    /// (footprint_radius_m, height_m, step_height_m), set by the mission.
     GridConfig grid{};
     LoopClosingMethod loop_closing = LoopClosingMethod::Slerp;  ///< the paper's, for rings
     int max_scans = 60;        ///< the mission stops after this many images
@@ -81,10 +83,10 @@ struct MissionParams {
     double correction_rad_per_m = 0.06;
     double correction_rad_per_rad = 0.04;
     /// ... or, where larger, the base part plus correction_sigmas of the odometry's propagated
-    /// uncertainty (odometry_uncertainty.hpp): after a long straight drive the heading's drift
-    /// puts the robot off sideways by a multiple the linear bound does not allow (Freiburg 52,
-    /// seed 4: 16 m to a door and 2 m through it, 1.63 m off, the right correction refused).
-    OdometryNoise odometry{};
+    /// uncertainty (odometry_uncertainty.hpp, with the robot's RobotDescription::odometry):
+    /// after a long straight drive the heading's drift puts the robot off sideways by a multiple
+    /// the linear bound does not allow (Freiburg 52, seed 4: 16 m to a door and 2 m through it,
+    /// 1.63 m off, the right correction refused).
     double correction_sigmas = 3.0;
     /// A correction may also measure at most this many sigma (Mahalanobis, planar) in the
     /// odometry's propagated covariance of the scanner, plus a base of a third of

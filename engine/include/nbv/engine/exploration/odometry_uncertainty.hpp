@@ -7,15 +7,9 @@
 #include <Eigen/Core>
 
 #include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/robot_description.hpp"  // OdometryNoise
 
 namespace nbv {
-
-/// The base's odometry noise, 1 sigma (defaults: the simulated base's, drivers/sim).
-struct OdometryNoise {
-    double distance_sigma_per_m = 0.02;                 ///< of the distance driven, per metre
-    double heading_sigma_rad_per_m = deg_to_rad(1.0);   ///< heading drift over one straight move, per metre
-    double turn_sigma_per_rad = 0.01;                   ///< of a turn, per radian turned
-};
 
 class OdometryUncertainty {
 public:
