@@ -213,11 +213,14 @@ RandomLayout make_random_layout(std::uint64_t seed, const RandomLayoutParams& pa
     d.shuffle(sides);
     bool hall_wanted = d.chance(params.hall_probability);
     for (const Side& side : sides) {
-        int owner = 0;  // the corridor rectangle the side belongs to (the one whose edge it is)
+        int owner = 0;  // the corridor rectangle whose edge the side is
         for (int i = 0; i < static_cast<int>(corridor.size()); ++i) {
-            const int axis = side.along_x ? 1 : 0;
+            const int axis = side.along_x ? 1 : 0, other = 1 - axis;
             const double edge = side.outward > 0 ? corridor[i].max()[axis] : corridor[i].min()[axis];
-            if (std::abs(edge - side.at) < 1e-9) owner = i;
+            if (std::abs(edge - side.at) < 1e-9 && corridor[i].min()[other] <= side.s0 + 1e-9 &&
+                corridor[i].max()[other] >= side.s1 - 1e-9) {
+                owner = i;
+            }
         }
         fill_side(side, owner, area_target, hall_wanted, layout, d);
     }

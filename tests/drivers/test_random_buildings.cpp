@@ -82,7 +82,13 @@ TEST(RandomBuildings, SpacesDoNotOverlapAndAllAreJoinedByDoors) {
                 }
             }
         }
-        for (const LayoutDoor& d : l.doors) next[d.space_a].insert(d.space_b), next[d.space_b].insert(d.space_a);
+        for (const LayoutDoor& d : l.doors) {
+            // The opening lies between the two spaces it names: it touches both.
+            const Eigen::AlignedBox2d touch(d.opening.min().array() - 0.01, d.opening.max().array() + 0.01);
+            EXPECT_TRUE(touch.intersects(l.spaces[d.space_a].box)) << l.spaces[d.space_a].name;
+            EXPECT_TRUE(touch.intersects(l.spaces[d.space_b].box)) << l.spaces[d.space_b].name;
+            next[d.space_a].insert(d.space_b), next[d.space_b].insert(d.space_a);
+        }
         std::set<int> reached{0};
         std::vector<int> todo{0};
         while (!todo.empty()) {
