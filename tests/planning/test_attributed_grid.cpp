@@ -57,6 +57,32 @@ TEST(AttributedGrid, DirectAndIndirectAttributes) {
     EXPECT_FALSE(grid.cell_of({100.0, 0.0}).has_value());
 }
 
+// The ceiling is the highest surface seen around a cell, not a fixed height: a low ceiling is no
+// lintel, and what hangs well below a high one is an obstacle.
+TEST(AttributedGrid, TheCeilingIsFoundWhereverItIs) {
+    const auto grid_under = [](float ceiling_z, float thing_z) {
+        std::vector<Eigen::Vector3f> points;
+        fill(points, 0.0f, 3.0f, 0.0f, 3.0f, 0.0f);                  // floor
+        fill(points, 0.0f, 3.0f, 0.0f, 3.0f, ceiling_z, 0.025f);     // ceiling
+        fill(points, 1.5f, 1.6f, 1.5f, 1.6f, thing_z, 0.01f);        // a lintel's underside or a lamp
+        AttributedGrid grid;
+        grid.add_points(points);
+        grid.update_indirect();
+        return grid;
+    };
+    for (const float ceiling : {2.3f, 2.4f, 2.6f, 3.5f}) {
+        const AttributedGrid grid = grid_under(ceiling, ceiling - 0.3f);
+        const Eigen::Vector2i room = *grid.cell_of({0.7, 0.7}), thing = *grid.cell_of({1.55, 1.55});
+        EXPECT_FALSE(grid.has_high_obstacle(room.x(), room.y())) << "ceiling at " << ceiling;
+        EXPECT_TRUE(grid.has_high_obstacle(thing.x(), thing.y())) << "0.3 m under a ceiling at " << ceiling;
+    }
+    // Within the band (noise, a tilt) it is ceiling still.
+    const AttributedGrid grid = grid_under(2.5f, 2.42f);
+    const Eigen::Vector2i thing = *grid.cell_of({1.55, 1.55});
+    EXPECT_FALSE(grid.has_high_obstacle(thing.x(), thing.y()));
+    EXPECT_THROW(AttributedGrid(GridConfig{.min_points = GridCell::kLowestHigh + 1}), std::invalid_argument);
+}
+
 TEST(AttributedGrid, TwoStrayPointsUnderALintelAreNoObstacle) {
     // Freiburg 52: a cell in a doorway's middle held 46 floor points, 187 of the lintel and 2
     // between 6 cm and 1.05 m (a mixed return behind a jamb's edge): with 2 points enough for an

@@ -23,6 +23,24 @@ TEST(Doors, ALintelBetweenWallsIsADoor) {
     EXPECT_FALSE(doors[0].used);
 }
 
+TEST(Doors, ADoorInAWallAtAnyAngle) {
+    // The two rooms turned about the door's centre: the door is found with its width, and is
+    // crossed across the turned wall.
+    for (const double turn_deg : {20.0, 30.0, 45.0, 70.0}) {
+        const Eigen::Vector3f centre(4.0f, 2.0f, 0.0f);
+        const Eigen::Matrix3f R = Eigen::AngleAxisf(static_cast<float>(turn_deg * M_PI / 180.0), Eigen::Vector3f::UnitZ()).matrix();
+        std::vector<Eigen::Vector3f> points = testing::rooms_with_opening_points(0.9f, true);
+        for (Eigen::Vector3f& p : points) p = centre + R * (p - centre);
+        const std::vector<Door> doors = find_doors(testing::grid_of(points));
+        ASSERT_EQ(doors.size(), 1u) << turn_deg << " deg";
+        EXPECT_LT((doors[0].center - Eigen::Vector2d(4.0, 2.0)).norm(), 0.1) << turn_deg << " deg";
+        EXPECT_NEAR(doors[0].width_m, 0.9, 0.1) << turn_deg << " deg";
+        // Along the turned x axis, either way, within half the 15 deg step.
+        EXPECT_GT(std::abs(std::cos(doors[0].crossing_yaw_rad - turn_deg * M_PI / 180.0)), std::cos(M_PI / 24) - 1e-9)
+            << turn_deg << " deg: crossed at " << doors[0].crossing_yaw_rad * 180.0 / M_PI;
+    }
+}
+
 TEST(Doors, NoLintelOrTooWideIsNoDoor) {
     EXPECT_TRUE(find_doors(rooms_with_opening(0.9f, false)).empty());
     EXPECT_TRUE(find_doors(rooms_with_opening(2.0f, true)).empty());

@@ -33,7 +33,7 @@ inline AttributedGrid grid_of(const std::vector<Eigen::Vector3f>& points) {
 
 /// Two rooms (x 0-4, 4-8, y 0-4) with an opening at y 1.55 to 1.55 + width in the wall x = 4,
 /// a lintel from 2.0 m over it when `lintel`; the grid's indirect attributes up to date.
-inline AttributedGrid rooms_with_opening(float width, bool lintel) {
+inline std::vector<Eigen::Vector3f> rooms_with_opening_points(float width, bool lintel) {
     std::vector<Eigen::Vector3f> points;
     add_floor(points, 0.0f, 8.0f, 0.0f, 4.0f);
     add_wall(points, 0.0f, 8.0f, 0.0f, 0.04f);
@@ -49,7 +49,11 @@ inline AttributedGrid rooms_with_opening(float width, bool lintel) {
             }
         }
     }
-    return grid_of(points);
+    return points;
+}
+
+inline AttributedGrid rooms_with_opening(float width, bool lintel) {
+    return grid_of(rooms_with_opening_points(width, lintel));
 }
 
 }  // namespace nbv::testing

@@ -9,16 +9,36 @@ namespace {
 
 constexpr double kGrowMargin_m = 4.0;  // grow by more than needed: fewer copies
 
+// Inserts h into the ascending list of the lowest heights, dropping the highest.
+void keep_lowest(std::array<float, GridCell::kLowestHigh>& lowest, float h) {
+    if (!(h < lowest.back())) return;
+    int k = GridCell::kLowestHigh - 1;
+    for (; k > 0 && lowest[k - 1] > h; --k) lowest[k] = lowest[k - 1];
+    lowest[k] = h;
+}
+
+// A running maximum over windows of 2 * half + 1 values along one line of `n` values starting at
+// `in` with stride `stride` (out of range counts as -inf). Windows are short (ceiling_reach_m /
+// cell_m, about 10): the direct way.
+void window_max(const float* in, float* out, int n, int stride, int half) {
+    for (int i = 0; i < n; ++i) {
+        float m = -kNoHeight;
+        for (int j = std::max(0, i - half); j <= std::min(n - 1, i + half); ++j) m = std::max(m, in[j * stride]);
+        out[i * stride] = m;
+    }
+}
+
 }  // namespace
 
 AttributedGrid::AttributedGrid(GridConfig config) : config_(config) {
     if (!(config_.cell_m > 0) || !(config_.platform_height_m > config_.low_obstacle_min_m) ||
-        !(config_.high_obstacle_max_m > config_.platform_height_m) || config_.min_points < 1 ||
+        !(config_.ceiling_band_m >= 0) || !(config_.ceiling_reach_m >= 0) || config_.min_points < 1 ||
+        config_.min_points > GridCell::kLowestHigh ||
         !(config_.robot_radius_m > 0) || !(config_.near_obstacle_margin_m >= 0) ||
         !(config_.driven_clear_margin_m >= 0)) {
         throw std::invalid_argument(
-            "grid: need cell_m > 0, low_obstacle_min_m < platform_height_m < high_obstacle_max_m, "
-            "min_points >= 1, robot_radius_m > 0, near_obstacle_margin_m >= 0 and "
+            "grid: need cell_m > 0, low_obstacle_min_m < platform_height_m, ceiling_band_m >= 0, "
+            "ceiling_reach_m >= 0, 1 <= min_points <= 4, robot_radius_m > 0, near_obstacle_margin_m >= 0 and "
             "driven_clear_margin_m >= 0");
     }
 }
@@ -51,7 +71,7 @@ bool AttributedGrid::has_low_obstacle(int col, int row) const {
 }
 
 bool AttributedGrid::has_high_obstacle(int col, int row) const {
-    return contains(col, row) && at(col, row).high_points >= config_.min_points;
+    return contains(col, row) && at(col, row).has_high_obstacle;
 }
 
 void AttributedGrid::grow_to_cover(const Eigen::Vector2d& min_xy, const Eigen::Vector2d& max_xy) {
@@ -112,8 +132,9 @@ void AttributedGrid::add_points(const std::vector<Eigen::Vector3f>& points) {
         if (cell.points < UINT16_MAX) ++cell.points;
         if (h >= config_.low_obstacle_min_m && h <= config_.platform_height_m) {
             if (cell.low_points < UINT16_MAX) ++cell.low_points;
-        } else if (h > config_.platform_height_m && h <= config_.high_obstacle_max_m) {
+        } else if (h > config_.platform_height_m) {
             if (cell.high_points < UINT16_MAX) ++cell.high_points;
+            keep_lowest(cell.lowest_high_m, h);
         }
     }
 }
@@ -184,12 +205,31 @@ void AttributedGrid::mark_driven_segment(const Eigen::Vector2d& a, const Eigen::
     for (int k = 0; k <= n; ++k) mark_driven(a + (b - a) * (n > 0 ? static_cast<double>(k) / n : 0.0), radius_m);
 }
 
+std::vector<float> AttributedGrid::local_ceiling() const {
+    std::vector<float> top(cells_.size(), -kNoHeight), rows_max(cells_.size());
+    for (std::size_t i = 0; i < cells_.size(); ++i) {
+        if (cells_[i].points >= config_.min_points) top[i] = cells_[i].max_height_m;
+    }
+    const int half = static_cast<int>(std::floor(config_.ceiling_reach_m / config_.cell_m + 1e-9));
+    for (int r = 0; r < rows_; ++r) {
+        const std::size_t o = static_cast<std::size_t>(r) * cols_;
+        window_max(&top[o], &rows_max[o], cols_, 1, half);
+    }
+    for (int c = 0; c < cols_; ++c) window_max(&rows_max[c], &top[c], rows_, cols_, half);
+    return top;
+}
+
 void AttributedGrid::update_indirect() {
+    const std::vector<float> ceiling = local_ceiling();
+    const float band = static_cast<float>(config_.ceiling_band_m);
     for (int r = 0; r < rows_; ++r) {
         for (int c = 0; c < cols_; ++c) {
-            GridCell& cell = cells_[static_cast<std::size_t>(r) * cols_ + c];
+            const std::size_t i = static_cast<std::size_t>(r) * cols_ + c;
+            GridCell& cell = cells_[i];
             const bool low = low_obstacle(cell);
-            const bool high = cell.high_points >= config_.min_points;
+            // The min_points-th lowest point above the platform lies below the ceiling's band.
+            const bool high = cell.lowest_high_m[config_.min_points - 1] < ceiling[i] - band;
+            cell.has_high_obstacle = high;
             cell.is_wall = low && high;
             cell.is_ground = cell.is_explored() && !low;
             cell.is_near_obstacle = false;

@@ -1,22 +1,56 @@
 #include "nbv/engine/planning/doors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace nbv {
 namespace {
 
-// Distance (cells) from (c, r) along (dc, dr) to the first wall cell, crossing only cells
-// without a low obstacle; -1 when none within `max_cells`.
-int cells_to_wall(const AttributedGrid& grid, int c, int r, int dc, int dr, int max_cells) {
-    for (int k = 1; k <= max_cells; ++k) {
-        const int cc = c + k * dc, rr = r + k * dr;
-        if (!grid.contains(cc, rr)) return -1;
-        if (grid.at(cc, rr).is_wall) return k;
-        if (grid.has_low_obstacle(cc, rr) || !grid.at(cc, rr).is_explored()) return -1;
+// Wall directions tried through each lintel cell: every 15 deg over a half turn (a door's width
+// read 3.5% long at worst); index 0 runs along x, kDirections / 2 along y.
+constexpr int kDirections = 12;
+
+// Distance from the centre of (c, r) along `dir` to where the first wall cell begins, crossing
+// only explored cells without a low obstacle, in steps of half a cell (along an axis: k - 0.5
+// cells to the k-th cell); -1 when no wall lies within `max_m`.
+double distance_to_wall(const AttributedGrid& grid, int c, int r, const Eigen::Vector2d& dir, double max_m) {
+    const double cell = grid.config().cell_m;
+    const Eigen::Vector2d from = grid.cell_center(c, r);
+    for (double t = 0.5 * cell; t <= max_m + 1e-9; t += 0.5 * cell) {
+        const auto at = grid.cell_of(from + t * dir);
+        if (!at) return -1;
+        if (*at == Eigen::Vector2i(c, r)) continue;
+        const GridCell& g = grid.at(at->x(), at->y());
+        if (g.is_wall) return t;
+        if (grid.has_low_obstacle(at->x(), at->y()) || !g.is_explored()) return -1;
     }
     return -1;
+}
+
+// The narrowest width between walls through lintel cell (c, r) within the bounds, and the index
+// of the walls' direction; nullopt where walls do not close it on both sides within them.
+std::optional<std::pair<double, int>> narrowest_walls(const AttributedGrid& grid, int c, int r, const DoorParams& params) {
+    std::optional<std::pair<double, int>> best;
+    for (int k = 0; k < kDirections; ++k) {
+        const double a = M_PI * k / kDirections;
+        const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+        const double plus = distance_to_wall(grid, c, r, dir, params.max_width_m);
+        if (plus < 0) continue;
+        const double minus = distance_to_wall(grid, c, r, -dir, params.max_width_m);
+        if (minus < 0) continue;
+        const double w = plus + minus;  // the free span between the walls
+        if (w < params.min_width_m - 1e-9 || w > params.max_width_m + 1e-9) continue;
+        if (!best || w < best->first - 1e-9) best = std::pair{w, k};
+    }
+    return best;
+}
+
+bool similar_directions(int a, int b) {
+    const int d = std::abs(a - b);
+    return std::min(d, kDirections - d) <= 1;
 }
 
 }  // namespace
@@ -26,28 +60,21 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
         throw std::invalid_argument("doors: need 0 < min_width_m < max_width_m and min_cells >= 1");
     }
     const double cell = grid.config().cell_m;
-    const int max_cells = static_cast<int>(std::ceil(params.max_width_m / cell));
     const int cols = grid.cols(), rows = grid.rows();
-    // Per lintel cell: the width between the walls and the axis they lie on (0: x, 1: y).
+    // Per lintel cell: the width between the walls and their direction's index (-1: none).
     std::vector<float> width(static_cast<std::size_t>(cols) * rows, 0.0f);
     std::vector<std::int8_t> axis(width.size(), -1);
     for (int r = 0; r < rows; ++r) {
         for (int c = 0; c < cols; ++c) {
-            const GridCell& g = grid.at(c, r);
-            if (!g.is_ground || !grid.has_high_obstacle(c, r)) continue;
-            for (int a = 0; a < 2; ++a) {
-                const int dc = a == 0 ? 1 : 0, dr = a == 0 ? 0 : 1;
-                const int plus = cells_to_wall(grid, c, r, dc, dr, max_cells);
-                const int minus = cells_to_wall(grid, c, r, -dc, -dr, max_cells);
-                if (plus < 0 || minus < 0) continue;
-                const double w = (plus + minus - 1) * cell;  // free cells between the walls
-                if (w < params.min_width_m || w > params.max_width_m) continue;
+            if (!grid.at(c, r).is_ground || !grid.has_high_obstacle(c, r)) continue;
+            if (const auto walls = narrowest_walls(grid, c, r, params)) {
                 const std::size_t i = static_cast<std::size_t>(r) * cols + c;
-                if (axis[i] < 0 || w < width[i]) width[i] = static_cast<float>(w), axis[i] = static_cast<std::int8_t>(a);
+                width[i] = static_cast<float>(walls->first);
+                axis[i] = static_cast<std::int8_t>(walls->second);
             }
         }
     }
-    // Connected lintel cells form one door.
+    // Connected lintel cells of similar wall directions form one door.
     std::vector<Door> doors;
     std::vector<std::uint8_t> seen(width.size(), 0);
     for (std::size_t start = 0; start < width.size(); ++start) {
@@ -59,24 +86,29 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
             stack.pop_back();
             members.push_back(i);
             const int c = static_cast<int>(i % cols), r = static_cast<int>(i / cols);
-            for (const auto& [dc, dr] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+            // 8-connected: a thin lintel in a turned wall is a staircase of cells.
+            for (const auto& [dc, dr] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}}) {
                 if (!grid.contains(c + dc, r + dr)) continue;
                 const std::size_t j = static_cast<std::size_t>(r + dr) * cols + (c + dc);
-                if (axis[j] == axis[start] && !seen[j]) seen[j] = 1, stack.push_back(j);
+                if (axis[j] >= 0 && similar_directions(axis[j], axis[i]) && !seen[j]) seen[j] = 1, stack.push_back(j);
             }
         }
         if (static_cast<int>(members.size()) < params.min_cells) continue;
         Door d;
         std::vector<float> widths;
+        std::array<int, kDirections> votes{};
         for (std::size_t i : members) {
             d.center += grid.cell_center(static_cast<int>(i % cols), static_cast<int>(i / cols));
             widths.push_back(width[i]);
+            ++votes[static_cast<std::size_t>(axis[i])];
         }
         d.center /= static_cast<double>(members.size());
         std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
         d.width_m = widths[widths.size() / 2];
-        // Walls along x: the passage runs along y, and the other way round.
-        d.crossing_yaw_rad = axis[start] == 0 ? M_PI / 2 : 0.0;
+        // The passage runs across the walls' direction (the members' most common one).
+        const int walls = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+        d.crossing_yaw_rad = M_PI * walls / kDirections + M_PI / 2;
+        if (d.crossing_yaw_rad > M_PI - 1e-9) d.crossing_yaw_rad -= M_PI;  // in [0, pi)
         // A door leads somewhere: on both sides, the way through holds no low obstacle (ground or
         // not yet seen), unlike a gap between furniture under a shelf.
         const Eigen::Vector2d through(std::cos(d.crossing_yaw_rad), std::sin(d.crossing_yaw_rad));
