@@ -14,6 +14,7 @@ namespace nbv::station {
 constexpr int kExitOk = 0;
 constexpr int kExitFailure = 1;    ///< the work itself failed
 constexpr int kExitBadInput = 2;   ///< bad options, files or poses
+constexpr int kExitLimit = 3;      ///< stopped by a limit (images, mission time, proposals)
 
 /// Bad input from the user: printed as one line, exit code 2.
 class InputError : public std::runtime_error {

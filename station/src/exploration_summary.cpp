@@ -60,6 +60,7 @@ json exploration_summary(const Mission& mission, const RunFacts& facts) {
             {"seed", facts.seed},
             {"robot", facts.robot},
             {"finished", finished},
+            {"end", to_string(mission.end())},
             {"end_reason", mission.end_reason()},
             {"scans", mission.map().size()},
             {"registered_scans", registered},

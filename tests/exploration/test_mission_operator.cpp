@@ -201,5 +201,31 @@ TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {
     EXPECT_LT(t.sim.true_pose().x_m, 5.0) << "the robot stayed in the first room";
 }
 
+
+// Limits end a mission and say which: none on images by default, the mission time as the
+// safety limit.
+TEST(MissionLimits, EachLimitEndsTheMissionAndIsNamed) {
+    EXPECT_EQ(MissionParams{}.max_scans, 0);  // no silent image cap
+    TwoRooms images([](MissionParams& p) { p.max_scans = 2; });
+    images.mission.run();
+    EXPECT_EQ(images.mission.end(), MissionEnd::ImageLimit);
+    EXPECT_EQ(images.mission.map().size(), 2u);
+    EXPECT_EQ(images.mission.end_reason(), "the image limit (2) is reached");
+
+    TwoRooms time([](MissionParams& p) { p.max_mission_time_s = 1.0; });
+    time.mission.run();
+    EXPECT_EQ(time.mission.end(), MissionEnd::TimeLimit);
+    EXPECT_EQ(std::string(to_string(time.mission.end())), "time_limit");
+    EXPECT_GE(time.mission.mission_time_s(), 1.0);
+    EXPECT_NE(time.mission.end_reason().find("mission time limit"), std::string::npos) << time.mission.end_reason();
+
+    TwoRooms stopped;
+    stopped.mission.stop("stopped by the operator");
+    EXPECT_EQ(stopped.mission.end(), MissionEnd::Stopped);
+    EXPECT_FALSE(stopped.mission.stop_at_limit());  // ended already
+    EXPECT_THROW(TwoRooms([](MissionParams& p) { p.max_scans = -1; }), std::invalid_argument);
+    EXPECT_THROW(TwoRooms([](MissionParams& p) { p.max_mission_time_s = 0.0; }), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace nbv

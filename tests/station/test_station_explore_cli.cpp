@@ -25,8 +25,8 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     const fs::path dir = testing::temp_dir("explore_cli");
     const fs::path session = dir / "session";
     const auto run = station("explore --max-scans 4 --out " + session.string());
-    // Stopped by the image limit: exit 1, a complete session all the same.
-    EXPECT_EQ(run.exit_code, 1) << run.output;
+    // Stopped by the image limit: exit 3, a complete session all the same.
+    EXPECT_EQ(run.exit_code, 3) << run.output;
     EXPECT_NE(run.output.find("the image limit (4) is reached"), std::string::npos) << run.output;
     for (const char* file : {"poses.json", "grid.png", "grid.yaml", "summary.json", "truth.json",
                              "images/scan000.ply", "images/scan003.ply"}) {
@@ -36,6 +36,7 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     const nlohmann::json summary = read_json(session / "summary.json");
     EXPECT_EQ(summary["scans"], 4);
     EXPECT_FALSE(summary["finished"].get<bool>());
+    EXPECT_EQ(summary["end"], "image_limit");
     for (const char* key : {"path_length_m", "mission_time_s", "compute_time_s", "rooms", "doors", "log"}) {
         EXPECT_TRUE(summary.contains(key)) << key;
     }
@@ -89,7 +90,7 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     EXPECT_NE(again.output.find("already holds a session; use --force"), std::string::npos) << again.output;
     EXPECT_EQ(read_json(session / "summary.json")["scans"], 4);
     const auto forced = station("explore --max-scans 1 --force --out " + session.string());
-    EXPECT_EQ(forced.exit_code, 1) << forced.output;
+    EXPECT_EQ(forced.exit_code, 3) << forced.output;
     EXPECT_EQ(read_json(session / "summary.json")["scans"], 1);
 }
 
@@ -131,7 +132,7 @@ TEST(StationExplore, TheRobotFileIsUsedAndRecordedInTheSession) {
     const fs::path dir = testing::temp_dir("explore_cli_robot");
     const fs::path robot = fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "research-0.55m.yaml";
     const auto run = station("explore --max-scans 1 --robot " + robot.string() + " --out " + (dir / "s").string());
-    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_EQ(run.exit_code, 3) << run.output;
     EXPECT_NE(run.output.find("robot 'research-0.55m'"), std::string::npos) << run.output;
     EXPECT_EQ(read_json(dir / "s" / "summary.json")["robot"], "research-0.55m");
     EXPECT_NE(testing::read_file(dir / "s" / "robot.yaml").find("footprint_radius_m: 0.275"), std::string::npos);
@@ -151,7 +152,7 @@ TEST(StationExplore, TheRobotFileIsUsedAndRecordedInTheSession) {
 TEST(StationExplore, HelpExplainsEveryOption) {
     const auto help = station("explore --help");
     EXPECT_EQ(help.exit_code, 0);
-    for (const char* option : {"--world", "--start", "--planner", "--seed", "--max-scans", "--ring-images",
+    for (const char* option : {"--world", "--start", "--planner", "--seed", "--max-scans", "--max-mission-time", "--ring-images",
                                "--loop-closing", "--out", "--force", "--robot", "--floor-z"}) {
         EXPECT_NE(help.output.find(option), std::string::npos) << option;
     }

@@ -34,13 +34,13 @@ TEST(StationSuite, ExploresEvaluatesAndTabulatesAGeneratedWorld) {
     }
     const auto csv = lines_of(dir / "suite.csv");
     ASSERT_EQ(csv.size(), 2u);
-    // world 24, seed 1, stopped by the image limit after 3 images (explore's exit 1), evaluated.
+    // world 24, seed 1, stopped by the image limit after 3 images (explore's exit 3), evaluated.
     EXPECT_EQ(csv[1].rfind("24,1,T,", 0), 0u) << csv[1];
     std::stringstream row(csv[1]);
     std::vector<std::string> cells;
     for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
     ASSERT_GE(cells.size(), 16u);
-    EXPECT_EQ(cells[5], "1");   // explore_exit
+    EXPECT_EQ(cells[5], "3");   // explore_exit
     EXPECT_EQ(cells[6], "0");   // finished
     EXPECT_EQ(cells[8], "3");   // images
     EXPECT_EQ(cells[9], "1");   // stops: one place

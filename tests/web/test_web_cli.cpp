@@ -128,9 +128,10 @@ TEST(WebCli, AutoApprovesAndExitsWhenDone) {
     StationProcess p({"explore", "--world", kWorld, "--start", "2,2,0", "--web", "127.0.0.1:0", "--auto",
                       "--exit-when-done", "--max-scans", "3", "--out", session.string()});
     ASSERT_TRUE(p.wait_until_serving()) << p.output();
-    EXPECT_EQ(p.wait_for_exit(), 1) << p.output();  // the image limit
+    EXPECT_EQ(p.wait_for_exit(), 3) << p.output();  // the image limit
     const json summary = read_json(session / "summary.json");
     EXPECT_EQ(summary["scans"], 3);
+    EXPECT_EQ(summary["end"], "image_limit");
     EXPECT_EQ(summary["end_reason"], "the image limit (3) is reached");
 }
 

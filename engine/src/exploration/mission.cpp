@@ -47,8 +47,9 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
       odometry_at_anchor_(base.odometry()),
       commanded_(base.odometry()),
       uncertainty_(robot_.odometry) {
-    if (params_.max_scans < 1 || params_.max_proposals < 1) {
-        throw std::invalid_argument("MissionParams: need max_scans >= 1 and max_proposals >= 1");
+    if (params_.max_scans < 0 || params_.max_proposals < 1 || !(params_.max_mission_time_s > 0)) {
+        throw std::invalid_argument(
+            "MissionParams: need max_scans >= 0 (0: no limit), max_proposals >= 1 and max_mission_time_s > 0");
     }
     if (!(params_.correction_sigmas >= 0)) {
         throw std::invalid_argument("MissionParams: correction_sigmas must be >= 0");
@@ -100,11 +101,50 @@ void Mission::log(std::string event, std::string text, const Proposal* proposal)
 
 void Mission::log_operator(const std::string& text) { log("operator", text); }
 
+const char* to_string(MissionEnd end) {
+    switch (end) {
+        case MissionEnd::Running: return "running";
+        case MissionEnd::Finished: return "finished";
+        case MissionEnd::ImageLimit: return "image_limit";
+        case MissionEnd::TimeLimit: return "time_limit";
+        case MissionEnd::ProposalLimit: return "proposal_limit";
+        case MissionEnd::Stopped: return "stopped";
+    }
+    return "?";
+}
+
 void Mission::stop(const std::string& reason) {
-    if (finished_) return;
-    finished_ = true;
+    if (finished()) return;
+    end_ = MissionEnd::Stopped;
     end_reason_ = reason;
     log("stopped", reason);
+}
+
+bool Mission::images_left() const {
+    return params_.max_scans == 0 || static_cast<int>(map_.size()) < params_.max_scans;
+}
+
+MissionEnd Mission::limit_reached() const {
+    if (!images_left()) return MissionEnd::ImageLimit;
+    if (mission_time_s() >= params_.max_mission_time_s) return MissionEnd::TimeLimit;
+    if (executed_ >= params_.max_proposals) return MissionEnd::ProposalLimit;
+    return MissionEnd::Running;
+}
+
+bool Mission::stop_at_limit() {
+    const MissionEnd limit = limit_reached();
+    if (finished() || limit == MissionEnd::Running) return false;
+    std::ostringstream why;
+    if (limit == MissionEnd::ImageLimit) {
+        why << "the image limit (" << params_.max_scans << ") is reached";
+    } else if (limit == MissionEnd::TimeLimit) {
+        why << "the mission time limit (" << params_.max_mission_time_s / 60.0 << " min) is reached";
+    } else {
+        why << "the proposal limit (" << params_.max_proposals << ") is reached";
+    }
+    stop(why.str());
+    end_ = limit;
+    return true;
 }
 
 Proposal Mission::propose() {
@@ -149,7 +189,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         if (!turn_to(std::atan2(delta.y(), delta.x()), outcome)) return false;
         if (door_image && k + 1 == waypoints.size() && params_.door_position_sigma_m > 0 &&
             uncertainty_.position_sigma_m() > params_.door_position_sigma_m &&
-            static_cast<int>(map_.size()) < params_.max_scans) {
+            images_left()) {
             // Facing the door: the image sees this side's wall and through it.
             door_image = false;
             std::ostringstream why;
@@ -178,7 +218,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
             return false;
         }
         if (step < distance) {
-            if (static_cast<int>(map_.size()) < params_.max_scans) {
+            if (images_left()) {
                 std::ostringstream why;
                 why.setf(std::ios::fixed);
                 why.precision(2);
@@ -310,7 +350,7 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
 void Mission::look_back(int index) {
     const MappedScan& s = map_.scan(index);
     if (!params_.look_back_where_unconstrained || index == 0 || !s.registered ||
-        s.registration.degenerate_directions == 0 || static_cast<int>(map_.size()) >= params_.max_scans ||
+        s.registration.degenerate_directions == 0 || !images_left() ||
         image_path_m_[index] - image_path_m_[index - 1] < params_.look_back_min_drive_m) {
         return;
     }
@@ -377,13 +417,13 @@ void Mission::register_skipped_images(int index) {
 
 Outcome Mission::execute(const Proposal& proposal) {
     Outcome outcome;
-    if (finished_) {
+    if (finished()) {
         outcome.failure = "the mission has ended: " + end_reason_;
         return outcome;
     }
     ++executed_;
     if (proposal.kind == Proposal::Kind::Finish) {
-        finished_ = true;
+        end_ = MissionEnd::Finished;
         end_reason_ = "Finished: " + proposal.reason;
         outcome.completed = true;
         outcome.pose = pose();
@@ -399,7 +439,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     } else if (drive(proposal.waypoints, first_yaw, outcome, proposal.kind == Proposal::Kind::CrossDoor)) {
         outcome.completed = true;
         for (std::size_t k = 0; k < proposal.scan_yaws_rad.size(); ++k) {
-            if (static_cast<int>(map_.size()) >= params_.max_scans) break;
+            if (!images_left()) break;
             if (k > 0 && !turn_to(proposal.scan_yaws_rad[k], outcome)) {
                 outcome.completed = false;
                 break;
@@ -456,7 +496,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     const bool image_here = map_.size() > 0 &&
         (robot_pose_from_scan(map_.scan(static_cast<int>(map_.size()) - 1).T_map_scan, robot_).translation() -
          pose().translation()).norm() < 0.3;
-    if (!outcome.completed && refused_motions_ > refusals_before && static_cast<int>(map_.size()) < params_.max_scans &&
+    if (!outcome.completed && refused_motions_ > refusals_before && images_left() &&
         params_.relocalise_after_refusal && !image_here) {
         double unreflected = 0.0;
         commanded_ = pose();
@@ -526,22 +566,9 @@ bool Mission::refuse_door(int door, std::string& why) {
     return true;
 }
 
-std::string Mission::limit_reached() const {
-    if (static_cast<int>(map_.size()) >= params_.max_scans) {
-        return "the image limit (" + std::to_string(params_.max_scans) + ") is reached";
-    }
-    if (executed_ >= params_.max_proposals) {
-        return "the proposal limit (" + std::to_string(params_.max_proposals) + ") is reached";
-    }
-    return {};
-}
-
 void Mission::run(const std::function<void(const Proposal&, const Outcome&)>& on_step) {
-    while (!finished_) {
-        if (const std::string limit = limit_reached(); !limit.empty()) {
-            stop(limit);
-            break;
-        }
+    while (!finished()) {
+        if (stop_at_limit()) break;
         const Proposal p = propose();
         const Outcome o = execute(p);
         if (on_step) on_step(p, o);

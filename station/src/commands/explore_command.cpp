@@ -33,7 +33,8 @@ struct ExploreArguments {
     std::string start;
     std::string planner = "nbv";
     std::uint64_t seed = 1;
-    int max_scans = 60;
+    int max_scans = 0;                 // no limit
+    double max_mission_time_min = 240.0;
     int ring_images = 3;
     std::string loop_closing = "slerp";
     std::string out;
@@ -129,6 +130,7 @@ int run_explore(const ExploreArguments& args) {
     }
     MissionParams params;
     params.max_scans = args.max_scans;
+    params.max_mission_time_s = 60.0 * args.max_mission_time_min;
     params.grid.floor_z_m = world.floor_z();  // the map frame is the world's: the start pose's
     params.loop_closing = args.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
     Mission mission(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
@@ -141,8 +143,10 @@ int run_explore(const ExploreArguments& args) {
         truth.push_back({{"name", image.name}, {"x", t.x_m}, {"y", t.y_m}, {"yaw_deg", rad_to_deg(t.yaw_rad)}});
         if (web_images) web_images(image);
     });
-    spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, at most {} images{}",
-                 planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed, args.max_scans,
+    spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, {}, at most {:.0f} min of mission time{}",
+                 planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed,
+                 args.max_scans > 0 ? "at most " + std::to_string(args.max_scans) + " images" : "no image limit",
+                 args.max_mission_time_min,
                  args.web.empty() ? "" : args.auto_approve ? ", watched on the web" : ", supervised on the web");
     const auto on_step = [&](const Proposal& p, const Outcome& o) {
         const Pose2 at = mission.pose();
@@ -198,7 +202,10 @@ int run_explore(const ExploreArguments& args) {
         std::fflush(stdout);
         signals->wait();
     }
-    return summary["finished"].get<bool>() ? kExitOk : kExitFailure;
+    if (summary["finished"].get<bool>()) return kExitOk;
+    const MissionEnd end = mission.end();
+    const bool limit = end == MissionEnd::ImageLimit || end == MissionEnd::TimeLimit || end == MissionEnd::ProposalLimit;
+    return limit ? kExitLimit : kExitFailure;
 }
 
 }  // namespace
@@ -218,8 +225,14 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                     "Yamauchi 1997, a full set of images at each goal)")
         ->check(CLI::IsMember({"nbv", "frontier"}));
     cmd->add_option("--seed", args->seed, "Seed of the sensor and odometry noise (default 1)");
-    cmd->add_option("--max-scans", args->max_scans, "Stop after this many depth images (default 60)")
-        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--max-scans", args->max_scans,
+                    "Stop after this many depth images (default 0: no limit); a stop for any limit "
+                    "is said in summary.json (\"end\") and by exit code 3")
+        ->check(CLI::Range(0, 100000));
+    cmd->add_option("--max-mission-time", args->max_mission_time_min,
+                    "Stop after this much mission time, in minutes of the base's clock (driving, turning, "
+                    "imaging; default 240): the safety limit")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--ring-images", args->ring_images,
                     "Images per full turn at one place (FastRoomScan's n, and the frontier baseline's "
                     "set; default 3: the 180 deg cone overlaps 60 deg)")

@@ -131,6 +131,7 @@ void OperatorLoop::publish() {
                 {"rooms", rooms},
                 {"finished", mission_.finished() && planner.mode() == ExplorationMode::Finished},
                 {"end_reason", mission_.end_reason()},
+                {"end", to_string(mission_.end())},
                 {"log", log},
                 {"log_size", entries.size()},
                 {"paths", paths_json(s->paths)},
@@ -235,10 +236,7 @@ void OperatorLoop::run(const std::function<void(const Proposal&, const Outcome&)
             mission_.stop("stopped by the operator");
             break;
         }
-        if (const std::string limit = mission_.limit_reached(); !limit.empty()) {
-            mission_.stop(limit);
-            break;
-        }
+        if (mission_.stop_at_limit()) break;
         if (pause_now) {
             set_phase(Phase::Paused);
             std::unique_lock lock(mutex_);

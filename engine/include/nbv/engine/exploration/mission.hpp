@@ -38,7 +38,9 @@ struct MissionParams {
     /// drifted 7 cm down over Freiburg 52's 20 m corridor, the floor's points fell below the
     /// grid's floor band and the floor seen far through a door stayed full of unexplored holes
     /// (no way through it). Remission gradients count only where they stand above the
-    /// sensor's noise (IcpParams::remission_gradient_min_f), so that a corridor of one material
+    /// sensor's noise (IcpParams::remission_gradient_min_f; the noise taken at the surfels'
+    /// upper quartile: at their median the test sat on an edge, and the Freiburg corridor test
+    /// image slid 1.4 m on one machine and held on another), so that a corridor of one material
     /// is seen to leave its axis unconstrained (and a look back follows, see below). The finest
     /// level weighs pairs by their inverse variance (IcpParams::finest_weighting): with point
     /// counts a corridor ring image of few surfels registered 1.6 deg off and every later image
@@ -48,6 +50,7 @@ struct MissionParams {
         p.icp.keep_guess_in_degenerate_directions = true;
         p.icp.planar = true;
         p.icp.remission_gradient_min_f = 4.0;
+        p.icp.remission_noise_quantile = 0.75;
         p.icp.finest_weighting = SurfelWeighting::InverseVariance;
         p.check_free_space = true;
         return p;
@@ -56,8 +59,14 @@ struct MissionParams {
     /// (footprint_radius_m, height_m, step_height_m), set by the mission.
     GridConfig grid{};
     LoopClosingMethod loop_closing = LoopClosingMethod::Slerp;  ///< the paper's, for rings
-    int max_scans = 60;        ///< the mission stops after this many images
-    int max_proposals = 200;   ///< and after this many executed proposals: never forever
+    /// Limits: the mission stops when one is reached and says which (Mission::end()). No image
+    /// limit by default (0): a building takes the images it takes (the random-building suite's
+    /// 645 m2 hall stopped at 60 images with a third of it seen). The mission time (the base's
+    /// clock: driving, turning, imaging) is the safety limit instead, and the proposal limit
+    /// stops a planner that proposes without ever moving.
+    int max_scans = 0;
+    double max_mission_time_s = 4.0 * 3600.0;
+    int max_proposals = 1000;
     /// After a refused motion, one image where the robot stopped, to register its pose again.
     bool relocalise_after_refusal = true;
     /// Where the base refused a translation for a collision, the point its footprint would have
@@ -123,6 +132,11 @@ struct MissionParams {
     double look_back_min_drive_m = 1.0;
 };
 
+/// How a mission ended; Running while it goes on.
+enum class MissionEnd { Running, Finished, ImageLimit, TimeLimit, ProposalLimit, Stopped };
+/// "running", "finished", "image_limit", "time_limit", "proposal_limit", "stopped".
+const char* to_string(MissionEnd end);
+
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
 struct LogEntry {
     double mission_time_s = 0.0;
@@ -161,19 +175,24 @@ public:
     /// Proposes and executes until Finished or a limit; `on_step` sees each outcome.
     void run(const std::function<void(const Proposal&, const Outcome&)>& on_step = {});
 
-    bool finished() const { return finished_; }
-    /// Why the mission ended ("" while it runs).
+    /// The mission has ended (Finished, a limit or a stop): nothing more is executed.
+    bool finished() const { return end_ != MissionEnd::Running; }
+    MissionEnd end() const { return end_; }
+    /// Why the mission ended, in words ("" while it runs).
     const std::string& end_reason() const { return end_reason_; }
+    /// Ends the mission (MissionEnd::Stopped) for `reason`, an operator's or the station's.
     void stop(const std::string& reason);
+    /// Ends the mission where a limit is reached (see limit_reached()); true if it did.
+    bool stop_at_limit();
     void log_operator(const std::string& text);
 
     const ScanMap& map() const { return map_; }
     const AttributedGrid& grid() const { return grid_.grid(); }
     const ExplorationPlanner& planner() const { return planner_; }
-    int max_scans() const { return params_.max_scans; }
+    int max_scans() const { return params_.max_scans; }  ///< 0: no image limit
     int max_proposals() const { return params_.max_proposals; }
-    /// Why the mission cannot go on ("" while it can): an end, or a limit reached.
-    std::string limit_reached() const;
+    /// The limit reached now (ImageLimit, TimeLimit or ProposalLimit), or Running for none.
+    MissionEnd limit_reached() const;
     const RobotDescription& robot() const { return robot_; }
     Pose2 pose() const;  ///< the robot's estimated pose now
     const std::vector<LogEntry>& log() const { return log_; }
@@ -186,6 +205,8 @@ public:
 
 private:
     void log(std::string event, std::string text, const Proposal* proposal = nullptr);
+    /// Another image is allowed (the image limit, if any, is not reached).
+    bool images_left() const;
     /// Drives along the waypoints; with `precise_last`, the last leg (through a door) starts
     /// from a registered image where the position has grown too uncertain.
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome,
@@ -238,7 +259,7 @@ private:
     std::vector<double> image_path_m_;  ///< path_length_m_ when each image was taken
     int refused_motions_ = 0;
     int executed_ = 0;
-    bool finished_ = false;
+    MissionEnd end_ = MissionEnd::Running;
     std::string end_reason_;
     std::function<void(const TakenImage&)> on_image_;
 };
