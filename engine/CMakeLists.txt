@@ -31,6 +31,8 @@ add_library(nbv_engine
   src/exploration/nbv_planner.cpp
   src/exploration/frontier_planner.cpp
   src/exploration/mission.cpp
+  src/exploration/mission_images.cpp
+  src/exploration/mission_motion.cpp
   src/exploration/odometry_uncertainty.cpp
   src/robot_description.cpp
   src/acquisition/camera_model.cpp

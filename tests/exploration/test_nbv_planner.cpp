@@ -78,6 +78,21 @@ TEST(NbvPlanner, CrossesTheDoorThroughItsMiddleAndFinishesWhenNoDoorIsLeft) {
     EXPECT_EQ(planner.spaces().size(), 2u);
 }
 
+TEST(NbvPlanner, ADoorNarrowerThanTheFootprintIsReportedTooNarrowWithItsWidth) {
+    // A 0.7 m door for the 0.8 m robot: Finished, and the reason says why the door was left.
+    const AttributedGrid grid = testing::rooms_with_opening(0.7f, true);
+    NbvPlanner planner;
+    const Pose2 start{2.0, 2.0, 0.0};
+    first_ring(planner, grid, start, 0.0);
+    const Proposal last = planner.propose(grid, start);
+    ASSERT_EQ(last.kind, Proposal::Kind::Finish) << last.reason;
+    const std::string said = "door 0: too narrow: ";
+    const std::size_t at = last.reason.find(said);
+    ASSERT_NE(at, std::string::npos) << last.reason;
+    EXPECT_NEAR(std::stod(last.reason.substr(at + said.size())), 0.7, 0.05) << last.reason;  // the measured width
+    EXPECT_NE(last.reason.find(" m between the jambs, the footprint is 0.80 m across"), std::string::npos) << last.reason;
+}
+
 TEST(NbvPlanner, AViewIntoTheUnknownIsWorthTakingAndReachable) {
     // Only the left room is known: views near the opening see into the unknown right one.
     std::vector<Eigen::Vector3f> points;

@@ -233,7 +233,12 @@ std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, co
             }
         }
         if (!std::isfinite(approach_cost)) {
-            problem(d, "no side can be reached");
+            // Where the footprint is wider than the door, that is why.
+            const double footprint_m = 2.0 * grid.config().robot_radius_m;
+            problem(d, door.width_m < footprint_m
+                           ? "too narrow: " + format(door.width_m) + " m between the jambs, the footprint is " +
+                                 format(footprint_m) + " m across"
+                           : "no side can be reached");
             continue;
         }
         // The far side: as far as the straight line stays passable, at least the robot's radius

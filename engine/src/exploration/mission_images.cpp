@@ -1,0 +1,150 @@
+// The mission's images: each taken, registered against the model within the odometry's
+// correction bound, added to the grid; a look back where a corridor left a direction to the
+// odometry; earlier unregistered images tried again after a correction.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "nbv/engine/exploration/mission.hpp"
+
+namespace nbv {
+namespace {
+
+std::string image_name(std::size_t index) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "scan%03zu", index);
+    return buffer;
+}
+
+}  // namespace
+
+int Mission::take_image(double& unreflected_share, bool may_look_back, const CorrectionLimit* limit_override) {
+    ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
+    unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
+    const Eigen::Isometry3d T_map_robot = pose().to_isometry(params_.grid.floor_z_m);
+    const Eigen::Isometry3d guess = T_map_robot * robot_.T_robot_scanner;
+    CorrectionLimit limit;
+    limit.translation_m = params_.correction_base_m + params_.correction_per_m * driven_since_anchor_m_;
+    limit.rotation_rad = params_.correction_base_rad + params_.correction_rad_per_m * driven_since_anchor_m_ +
+                         params_.correction_rad_per_rad * turned_since_anchor_rad_;
+    limit.translation_m = std::max(limit.translation_m, params_.correction_base_m +
+                                   params_.correction_sigmas * uncertainty_.position_sigma_m());
+    limit.rotation_rad = std::max(limit.rotation_rad, params_.correction_base_rad +
+                                  params_.correction_sigmas * uncertainty_.heading_sigma_rad());
+    limit.tilt_rad = params_.max_tilt_rad;
+    if (params_.correction_max_planar_sigmas > 0) {
+        // The robot's (x, y, heading) covariance moved to the scanner ahead of it: a heading
+        // error also moves the scanner sideways by the mount's lever arm.
+        const Eigen::Vector3d lever = T_map_robot.linear() * robot_.T_robot_scanner.translation();
+        Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+        J(0, 2) = -lever.y(), J(1, 2) = lever.x();
+        const double base_m = params_.correction_base_m / 3.0, base_rad = params_.correction_base_rad / 3.0;
+        limit.planar_covariance = J * uncertainty_.covariance() * J.transpose() +
+                                  Eigen::Vector3d(base_m * base_m, base_m * base_m, base_rad * base_rad).asDiagonal().toDenseMatrix();
+        limit.max_planar_sigmas = params_.correction_max_planar_sigmas;
+    }
+    if (limit_override) limit = *limit_override;
+    const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
+    image_path_m_.push_back(path_length_m_);
+    const MappedScan& s = map_.scan(index);
+    // A failed registration keeps the guess; the next image's bound still counts from the last
+    // registered one.
+    if (s.registered || index == 0) {
+        anchor_to(s.T_map_scan);
+    } else {
+        // Re-base the estimate on the current odometry without touching the accumulated bound.
+        const Pose2 p = pose();
+        odometry_at_anchor_ = base_.odometry();
+        anchor_ = p;
+    }
+    std::ostringstream text;
+    text << s.name << ": ";
+    if (index == 0) {
+        text << "defines the map frame";
+    } else if (s.registered) {
+        const Eigen::Isometry3d correction = guess.inverse() * s.T_map_scan;
+        text << "registered against " << s.model_images.size() << " images, rms "
+             << 100.0 * s.registration.rms_m << " cm, odometry corrected by "
+             << 100.0 * correction.translation().norm() << " cm";
+        if (s.free_space.checked > 0) text << ", " << 100.0 * s.free_space.share() << "% in seen-through space";
+    } else {
+        text << "registration failed (" << s.failure << "); the odometry pose is kept";
+    }
+    log("image", text.str());
+    if (s.registered && index > 0) register_skipped_images(index);
+    grid_.update(map_);
+    if (on_image_) on_image_({index, s.name, &scan});
+    if (may_look_back) look_back(index);
+    return index;
+}
+
+void Mission::look_back(int index) {
+    const MappedScan& s = map_.scan(index);
+    if (!params_.look_back_where_unconstrained || index == 0 || !s.registered ||
+        s.registration.degenerate_directions == 0 || !images_left() ||
+        image_path_m_[index] - image_path_m_[index - 1] < params_.look_back_min_drive_m) {
+        return;
+    }
+    const std::string name = s.name;  // s may move when the next image is added
+    const int left_to_odometry = s.registration.degenerate_directions;
+    const Eigen::Vector2d from = robot_pose_from_scan(map_.scan(index - 1).T_map_scan, robot_).translation();
+    const Eigen::Vector2d here = pose().translation();
+    Outcome turned;
+    if (!turn_to(std::atan2(from.y() - here.y(), from.x() - here.x()), turned)) {
+        log("look back", "not taken after " + name + ": " + turned.failure);
+        return;
+    }
+    commanded_ = pose();
+    // The first image's bound: its registration measured nothing along the direction it left,
+    // so the position is as uncertain as before it (plus the turn's heading).
+    std::optional<CorrectionLimit> limit = s.limit;
+    if (limit) {
+        const double turn_rad = params_.correction_rad_per_rad * M_PI;
+        limit->rotation_rad += turn_rad;
+        limit->planar_covariance(2, 2) += turn_rad * turn_rad / 9.0;
+    }
+    double unreflected = 0.0;
+    const int back = take_image(unreflected, /*may_look_back=*/false, limit ? &*limit : nullptr);
+    commanded_ = pose();
+    const MappedScan& b = map_.scan(back);
+    std::ostringstream text;
+    text.setf(std::ios::fixed);
+    text.precision(1);
+    text << b.name << " facing back after " << name << ", which registered with "
+         << left_to_odometry << " direction(s) left to the odometry: ";
+    if (!b.registered || b.registration.degenerate_directions > 0) {
+        text << (b.registered ? "it left one too" : "it did not register") << "; " << name << " kept";
+        log("look back", text.str());
+        return;
+    }
+    Eigen::Vector3d shift = b.T_map_scan.translation() - b.T_map_scan_guess.translation();
+    shift.z() = 0.0;
+    std::vector<Eigen::Isometry3d> poses = map_.poses();
+    poses[index].translation() += shift;
+    map_.set_poses(poses);
+    grid_.update(map_);
+    text << name << " moved with its correction, " << 100.0 * shift.norm() << " cm";
+    log("look back", text.str());
+}
+
+void Mission::register_skipped_images(int index) {
+    const int last = map_.last_registered_before(index);
+    const double span = image_path_m_[index] - image_path_m_[last];
+    const auto share = [&](int i) { return span > 1e-6 ? (image_path_m_[i] - image_path_m_[last]) / span : 1.0; };
+    for (const ScanMap::SecondTry& t : map_.retry_skipped(index, share)) {
+        const MappedScan& s = map_.scan(t.index);
+        std::ostringstream text;
+        text << s.name << ": ";
+        if (t.registered) {
+            text << "registered on a second try, after " << map_.scan(index).name << ", moved "
+                 << 100.0 * t.moved_m << " cm";
+        } else {
+            text << "not registered on a second try (" << s.failure << "); its guess moved "
+                 << 100.0 * t.moved_m << " cm with " << map_.scan(index).name << "'s correction";
+        }
+        log("image", text.str());
+    }
+}
+
+}  // namespace nbv
