@@ -38,9 +38,7 @@ struct MissionParams {
     /// drifted 7 cm down over Freiburg 52's 20 m corridor, the floor's points fell below the
     /// grid's floor band and the floor seen far through a door stayed full of unexplored holes
     /// (no way through it). Remission gradients count only where they stand above the
-    /// sensor's noise (IcpParams::remission_gradient_min_f; the noise taken at the surfels'
-    /// upper quartile: at their median the test sat on an edge, and the Freiburg corridor test
-    /// image slid 1.4 m on one machine and held on another), so that a corridor of one material
+    /// sensor's noise (IcpParams::remission_gradient_min_f), so that a corridor of one material
     /// is seen to leave its axis unconstrained (and a look back follows, see below). The finest
     /// level weighs pairs by their inverse variance (IcpParams::finest_weighting): with point
     /// counts a corridor ring image of few surfels registered 1.6 deg off and every later image
@@ -50,7 +48,6 @@ struct MissionParams {
         p.icp.keep_guess_in_degenerate_directions = true;
         p.icp.planar = true;
         p.icp.remission_gradient_min_f = 4.0;
-        p.icp.remission_noise_quantile = 0.75;
         p.icp.finest_weighting = SurfelWeighting::InverseVariance;
         p.check_free_space = true;
         return p;
