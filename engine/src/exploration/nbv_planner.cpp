@@ -88,6 +88,7 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
     const std::vector<float> costs = planner.costs_from(*start);
     const double min_gain = params_.min_gain_share * ratings.window_beams * rating.weight_unknown;
     const double min_walls = params_.min_overlap_share * ratings.window_beams;
+    const double view_clearance_m = grid.config().robot_radius_m + params_.view_clearance_margin_m;
     std::size_t best = ratings.rating.size();
     double best_quality = -1.0, best_gain_seen = 0.0;
     int reachable = 0, low_overlap = 0;
@@ -95,7 +96,7 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
         for (int c = 0; c < grid.cols(); ++c) {
             const std::size_t i = ratings.index(c, r);
             if (ratings.rating[i] < 0 || !std::isfinite(costs[i]) || !planner.passable(c, r)) continue;
-            if (planner.clearance_m(c, r) < params_.min_view_clearance_m) continue;
+            if (planner.clearance_m(c, r) < view_clearance_m) continue;
             const Eigen::Vector2d xy = grid.cell_center(c, r);
             if (blacklisted(xy)) continue;
             const bool near_earlier = std::any_of(view_positions_.begin(), view_positions_.end(), [&](const Eigen::Vector2d& v) {

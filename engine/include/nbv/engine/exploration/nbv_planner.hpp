@@ -26,8 +26,10 @@ struct NbvParams {
     double min_overlap_share = 0.3;
     double path_decay_m = 6.0;           ///< quality = G exp(-path cost / path_decay_m)
     double min_view_separation_m = 0.6;  ///< views keep this far from earlier image positions
-    /// Views keep this far from low obstacles and unexplored space (room to turn and leave).
-    double min_view_clearance_m = 0.6;
+    /// Views keep the robot's radius plus this from low obstacles and unexplored space (room to
+    /// turn and leave): 0.6 m for the 0.8 m robot, as when it was a fixed 0.6 m, which left a
+    /// 0.55 m robot no view in a corridor under 1.2 m wide.
+    double view_clearance_margin_m = 0.2;
     int max_views_per_space = 10;        ///< a space is done after this many views in any case
     DoorParams doors{};
     double door_approach_m = 0.9;        ///< the crossing starts this far before the door
