@@ -57,8 +57,9 @@ struct MissionParams {
     GridConfig grid{};
     LoopClosingMethod loop_closing = LoopClosingMethod::Slerp;  ///< the paper's, for rings
     /// Limits: the mission stops when one is reached and says which (Mission::end()). No image
-    /// limit by default (0): a building takes the images it takes (the random-building suite's
-    /// 645 m2 hall stopped at 60 images with a third of it seen). The mission time (the base's
+    /// limit by default (0): a building takes the images it takes (at the old default of 60, 8 of
+    /// the random-building suite's 30 seed-1 runs stopped there, and issue 22's 645 m2 floor plan
+    /// with a third of it seen). The mission time (the base's
     /// clock: driving, turning, imaging) is the safety limit instead, and the proposal limit
     /// stops a planner that proposes without ever moving.
     int max_scans = 0;
