@@ -107,10 +107,14 @@ const char* to_string(MissionEnd end) {
     return "?";
 }
 
+void Mission::end_with(MissionEnd end, std::string reason) {
+    end_ = end;
+    end_reason_ = std::move(reason);
+}
+
 void Mission::stop(const std::string& reason) {
     if (finished()) return;
-    end_ = MissionEnd::Stopped;
-    end_reason_ = reason;
+    end_with(MissionEnd::Stopped, reason);
     log("stopped", reason);
 }
 
@@ -136,8 +140,8 @@ bool Mission::stop_at_limit() {
     } else {
         why << "the proposal limit (" << params_.max_proposals << ") is reached";
     }
-    stop(why.str());
-    end_ = limit;
+    end_with(limit, why.str());
+    log("stopped", end_reason_);
     return true;
 }
 
@@ -155,8 +159,7 @@ Outcome Mission::execute(const Proposal& proposal) {
     }
     ++executed_;
     if (proposal.kind == Proposal::Kind::Finish) {
-        end_ = MissionEnd::Finished;
-        end_reason_ = "Finished: " + proposal.reason;
+        end_with(MissionEnd::Finished, "Finished: " + proposal.reason);
         outcome.completed = true;
         outcome.pose = pose();
         log("finished", proposal.reason, &proposal);

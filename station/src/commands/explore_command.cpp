@@ -203,9 +203,7 @@ int run_explore(const ExploreArguments& args) {
         signals->wait();
     }
     if (summary["finished"].get<bool>()) return kExitOk;
-    const MissionEnd end = mission.end();
-    const bool limit = end == MissionEnd::ImageLimit || end == MissionEnd::TimeLimit || end == MissionEnd::ProposalLimit;
-    return limit ? kExitLimit : kExitFailure;
+    return is_limit(mission.end()) ? kExitLimit : kExitFailure;
 }
 
 }  // namespace

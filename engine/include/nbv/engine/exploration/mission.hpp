@@ -134,6 +134,10 @@ struct MissionParams {
 enum class MissionEnd { Running, Finished, ImageLimit, TimeLimit, ProposalLimit, Stopped };
 /// "running", "finished", "image_limit", "time_limit", "proposal_limit", "stopped".
 const char* to_string(MissionEnd end);
+/// ImageLimit, TimeLimit or ProposalLimit.
+inline bool is_limit(MissionEnd end) {
+    return end == MissionEnd::ImageLimit || end == MissionEnd::TimeLimit || end == MissionEnd::ProposalLimit;
+}
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
 struct LogEntry {
@@ -205,6 +209,8 @@ private:
     void log(std::string event, std::string text, const Proposal* proposal = nullptr);
     /// Another image is allowed (the image limit, if any, is not reached).
     bool images_left() const;
+    /// Ends the mission as `end` for `reason` (nothing logged).
+    void end_with(MissionEnd end, std::string reason);
     /// Drives along the waypoints; with `precise_last`, the last leg (through a door) starts
     /// from a registered image where the position has grown too uncertain.
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome,
