@@ -30,6 +30,7 @@ add_library(nbv_engine
   src/exploration/proposal.cpp
   src/exploration/nbv_planner.cpp
   src/exploration/frontier_planner.cpp
+  src/exploration/remaining_unknown.cpp
   src/exploration/mission.cpp
   src/exploration/mission_images.cpp
   src/exploration/mission_motion.cpp

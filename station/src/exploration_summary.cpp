@@ -1,5 +1,6 @@
 #include "exploration_summary.hpp"
 
+#include "nbv/engine/exploration/remaining_unknown.hpp"
 #include "nbv/engine/math/angles.hpp"
 
 namespace nbv::station {
@@ -52,6 +53,11 @@ json exploration_summary(const Mission& mission, const RunFacts& facts) {
     json log = json::array();
     for (const LogEntry& e : mission.log()) log.push_back(to_json(e));
     const bool finished = planner.mode() == ExplorationMode::Finished && mission.finished();
+    const RemainingUnknown left = remaining_unknown(mission.grid(), mission.pose().translation());
+    const json remaining = {{"frontiers", left.frontiers},
+                            {"frontier_m", left.frontier_m},
+                            {"reachable_frontiers", left.reachable_frontiers},
+                            {"reachable_frontier_m", left.reachable_frontier_m}};
     return {{"format", "nbv-exploration-summary"},
             {"version", 1},
             {"planner", planner.name()},
@@ -62,6 +68,7 @@ json exploration_summary(const Mission& mission, const RunFacts& facts) {
             {"finished", finished},
             {"end", to_string(mission.end())},
             {"end_reason", mission.end_reason()},
+            {"remaining", remaining},
             {"scans", mission.map().size()},
             {"registered_scans", registered},
             {"path_length_m", mission.path_length_m()},

@@ -7,6 +7,7 @@
 
 #include "nbv/engine/exploration/frontier_planner.hpp"
 #include "nbv/engine/exploration/nbv_planner.hpp"
+#include "nbv/engine/exploration/remaining_unknown.hpp"
 #include "synthetic_grids.hpp"
 
 namespace nbv {
@@ -160,6 +161,35 @@ TEST(FrontierPlanner, FrontiersAreUnknownCellsBesideGroundLargeEnough) {
     const Proposal next = planner.propose(grid, {1.5, 1.0, 0.0});
     ASSERT_EQ(next.kind, Proposal::Kind::Scan) << next.reason;
     EXPECT_EQ(next.scan_yaws_rad.size(), 3u);
+}
+
+TEST(RemainingUnknown, FrontiersAreReachableWhereTheRobotCanDriveUpToThem) {
+    // Two rooms joined by a door, walls all round: nothing unknown borders their floor.
+    const RemainingUnknown closed = remaining_unknown(testing::rooms_with_opening(0.9f, true), {2.0, 2.0});
+    EXPECT_EQ(closed.frontiers, 0);
+    EXPECT_EQ(closed.reachable_frontiers, 0);
+    // A walled room (x 0-3) and, 3 m east across unknown space, a floor walled on three sides
+    // and open to the north: one frontier, which the robot in the room cannot reach ...
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 3.0f, 0.0f, 2.0f);
+    testing::add_wall(points, 0.0f, 3.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 3.0f, 1.96f, 2.0f);
+    testing::add_wall(points, 0.0f, 0.04f, 0.0f, 2.0f);
+    testing::add_wall(points, 2.96f, 3.0f, 0.0f, 2.0f);
+    testing::add_floor(points, 6.0f, 9.0f, 0.0f, 2.0f);
+    testing::add_wall(points, 6.0f, 9.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 6.0f, 6.04f, 0.0f, 2.0f);
+    testing::add_wall(points, 8.96f, 9.0f, 0.0f, 2.0f);
+    const AttributedGrid grid = testing::grid_of(points);
+    const RemainingUnknown from_room = remaining_unknown(grid, {1.5, 1.0});
+    EXPECT_EQ(from_room.frontiers, 1);
+    EXPECT_NEAR(from_room.frontier_m, 3.0, 0.3);  // along the open north side
+    EXPECT_EQ(from_room.reachable_frontiers, 0);
+    EXPECT_EQ(from_room.reachable_frontier_m, 0.0);
+    // ... and a robot on that floor can.
+    const RemainingUnknown on_floor = remaining_unknown(grid, {7.5, 1.0});
+    EXPECT_EQ(on_floor.reachable_frontiers, 1);
+    EXPECT_NEAR(on_floor.reachable_frontier_m, on_floor.frontier_m, 1e-9);
 }
 
 }  // namespace

@@ -196,6 +196,10 @@ int run_explore(const ExploreArguments& args) {
                 summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),
                 mission.path_length_m(), mission.mission_time_s() / 60.0, facts.compute_time_s,
                 mission.end_reason().c_str(), out.string().c_str());
+    const nlohmann::json& left = summary["remaining"];
+    std::printf("unknown space left: %d frontiers, %.1f m; within reach: %d, %.1f m\n",
+                left["frontiers"].get<int>(), left["frontier_m"].get<double>(),
+                left["reachable_frontiers"].get<int>(), left["reachable_frontier_m"].get<double>());
     std::fflush(stdout);
     if (web && !args.exit_when_done && !signals->fired()) {
         std::printf("the web station goes on showing the session at %s until Ctrl-C\n", web->server.url().c_str());
