@@ -1,4 +1,4 @@
-# The paper's platform as this project modelled it (the built-in default today): 0.8 m across,
+# The paper's platform as this project modelled it (an example; the default robot is research-0.55m.yaml): 0.8 m across,
 # the RoSi scanner 0.85 m above the floor. Metres; degrees where a key says _deg. See docs/ROBOT.md.
 name: "rosete-0.8m"
 footprint_radius_m: 0.40        # the circle about the robot origin that holds the base

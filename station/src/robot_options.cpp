@@ -12,7 +12,7 @@ void add_robot_option(CLI::App& command, std::string& path) {
     command.add_option("--robot", path,
                        "Robot file (YAML: footprint, height, step height, body, scanner and camera mounts, "
                        "speed limits, odometry noise, image time; docs/ROBOT.md). Default: the built-in "
-                       "robot, assets/robots/rosete-0.8m.yaml");
+                       "robot, assets/robots/research-0.55m.yaml (0.55 m across)");
 }
 
 RobotDescription load_robot(const std::string& path) {

@@ -40,17 +40,25 @@ void expect_same(const RobotDescription& a, const RobotDescription& b) {
     EXPECT_NEAR(a.image_time_s, b.image_time_s, 1e-9);
 }
 
-TEST(RobotFiles, TheShippedFileOfThePapersPlatformIsTheDefaultRobot) {
-    expect_same(read_robot_file(kRobots / "rosete-0.8m.yaml"), RobotDescription{});
-}
-
-TEST(RobotFiles, TheResearchPlatformIsSmallerAndItsBodyFitsItsFootprint) {
-    const RobotDescription r = read_robot_file(kRobots / "research-0.55m.yaml");
-    EXPECT_NEAR(2 * r.footprint_radius_m, 0.55, 1e-9);
+void expect_body_within_footprint(const RobotDescription& r) {
     for (const AxisBox& b : r.body_robot) {
         for (const double x : {b.min.x(), b.max.x()})
-            for (const double y : {b.min.y(), b.max.y()}) EXPECT_LE(std::hypot(x, y), r.footprint_radius_m);
+            for (const double y : {b.min.y(), b.max.y()}) EXPECT_LE(std::hypot(x, y), r.footprint_radius_m) << r.name;
     }
+}
+
+TEST(RobotFiles, TheShippedResearchPlatformIsTheDefaultRobot) {
+    const RobotDescription r = read_robot_file(kRobots / "research-0.55m.yaml");
+    expect_same(r, RobotDescription{});
+    EXPECT_NEAR(2 * r.footprint_radius_m, 0.55, 1e-9);
+    expect_body_within_footprint(r);
+}
+
+TEST(RobotFiles, ThePapersPlatformIsWiderAndItsBodyFitsItsFootprint) {
+    const RobotDescription r = read_robot_file(kRobots / "rosete-0.8m.yaml");
+    EXPECT_NEAR(2 * r.footprint_radius_m, 0.8, 1e-9);
+    EXPECT_NEAR(r.max_speed_mps, 1.5, 1e-9);
+    expect_body_within_footprint(r);
 }
 
 TEST(RobotFiles, ARobotWrittenAndReadBackIsTheSameRobot) {

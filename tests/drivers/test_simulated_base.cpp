@@ -14,7 +14,7 @@ TEST(SimulatedBase, DrivesAsCommandedAndKeepsTheClock) {
     SimulatedRobot sim(room, {1.5, 2.5, 0}, RobotDescription{});
     const MotionResult moved = sim.base().translate(1.5);
     ASSERT_TRUE(moved.completed) << moved.reason;
-    EXPECT_NEAR(moved.duration_s, 1.0, 1e-12);  // 1.5 m at 1.5 m/s
+    EXPECT_NEAR(moved.duration_s, 1.0, 1e-12);  // 1.5 m at SimulationConfig's 1.5 m/s
     EXPECT_NEAR(sim.true_pose().x_m, 3.0, 1e-12);
     const MotionResult turned = sim.base().rotate(deg_to_rad(90));
     EXPECT_TRUE(turned.completed);
@@ -23,9 +23,10 @@ TEST(SimulatedBase, DrivesAsCommandedAndKeepsTheClock) {
     EXPECT_NEAR(sim.true_pose().yaw_rad, std::numbers::pi / 2, 1e-12);
 }
 
+// These tests lay their geometry out around the paper's 0.8 m platform (rosete-0.8m.yaml).
 TEST(SimulatedBase, StopsAtContact) {
     const WorldMesh room = testing::box_room();
-    SimulatedRobot sim(room, {3, 2.5, 0}, RobotDescription{});
+    SimulatedRobot sim(room, {3, 2.5, 0}, testing::rosete_robot());
     const MotionResult result = sim.base().translate(3.0);  // the east wall is 3 m ahead
     EXPECT_FALSE(result.completed);
     EXPECT_NE(result.reason.find("obstacle"), std::string::npos) << result.reason;
@@ -42,7 +43,7 @@ TEST(SimulatedBase, StopsAtContact) {
     EXPECT_FALSE(sim.base().translate(1.0).completed);
     // Along the north wall (y = 5) at 0.45 m from it, turned 30 deg towards it: the contact is
     // to the left, a right angle off the wall's normal less the heading.
-    SimulatedRobot along(room, {1.0, 4.5, deg_to_rad(30)}, RobotDescription{});
+    SimulatedRobot along(room, {1.0, 4.5, deg_to_rad(30)}, testing::rosete_robot());
     const MotionResult grazing = along.base().translate(2.0);
     ASSERT_FALSE(grazing.completed);
     EXPECT_NEAR(grazing.contact_bearing_rad, deg_to_rad(60), deg_to_rad(10));
@@ -63,8 +64,9 @@ WorldMesh narrow_door() {
 // were blocked by an obstacle behind them, and a robot wedged there was refused the same step
 // 49 times.
 TEST(SimulatedBase, AStepIsBlockedOnlyByAnObstacleAhead) {
-    const ObstacleMap map(narrow_door(), RobotDescription{}.height_m);
-    const double radius = RobotDescription{}.footprint_radius_m, step = 0.01;
+    const RobotDescription robot = testing::rosete_robot();
+    const ObstacleMap map(narrow_door(), robot.height_m);
+    const double radius = robot.footprint_radius_m, step = 0.01;
     int blocked = 0, behind = 0;
     for (double x = 4.55; x < 5.95; x += 0.0093) {
         for (double y = 1.94; y < 2.06; y += 0.0047) {
@@ -88,7 +90,7 @@ TEST(SimulatedBase, AStepIsBlockedOnlyByAnObstacleAhead) {
 TEST(SimulatedBase, InANarrowDoorTheContactIsTheJambTouched) {
     const WorldMesh world = narrow_door();
     for (const double yaw_deg : {1.5, -1.5, 3.0, -3.0}) {
-        SimulatedRobot sim(world, {4.0, 2.0, deg_to_rad(yaw_deg)}, RobotDescription{});
+        SimulatedRobot sim(world, {4.0, 2.0, deg_to_rad(yaw_deg)}, testing::rosete_robot());
         const MotionResult result = sim.base().translate(3.0);
         ASSERT_FALSE(result.completed) << yaw_deg;
         // Heading a little to the left (north) touches the north jamb: a contact on the left.

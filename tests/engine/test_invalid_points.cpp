@@ -45,9 +45,11 @@ TEST(InvalidPoints, NoReturnCellsStayNoReturn) {
 TEST(InvalidPoints, PointsOnTheRobotAreFoundThroughTheMount) {
     const RobotDescription robot;
     const Eigen::Isometry3d T_scanner_robot = robot.T_robot_scanner.inverse();
-    // Aim one beam at the centre of the base's top, another over the robot's front.
-    const Eigen::Vector3d on_body = T_scanner_robot * Eigen::Vector3d(0.1, 0.0, 0.45);
-    const Eigen::Vector3d off_body = T_scanner_robot * Eigen::Vector3d(2.0, 0.0, 0.45);
+    // Aim one beam just under the top of the base, in front of the mast; another over the floor
+    // 2 m ahead at that height.
+    const double top_m = robot.body_robot.front().max.z() - 0.01;
+    const Eigen::Vector3d on_body = T_scanner_robot * Eigen::Vector3d(0.1, 0.0, top_m);
+    const Eigen::Vector3d off_body = T_scanner_robot * Eigen::Vector3d(2.0, 0.0, top_m);
     DepthImage image = synthetic_image([](const Eigen::Vector3d&) { return std::nullopt; });
     auto nearest_cell = [&](const Eigen::Vector3d& p) {
         int best = 0;

@@ -83,9 +83,9 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
     const auto is_bump = [](const LogEntry& e) { return e.event == "bump"; };
     EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(), is_bump), 1);
     const auto bump = std::find_if(t.mission.log().begin(), t.mission.log().end(), is_bump);
-    // The base stopped the centre 0.4 m (its radius) short of the wall; the bump lies half a
-    // cell short of the wall, within the estimate's few centimetres (the relocalising image,
-    // facing the wall from 0.4 m, may not register: then within the odometry's few degrees).
+    // The base stopped the centre its radius short of the wall; the bump lies half a cell short
+    // of the wall, within the estimate's few centimetres (the relocalising image, facing the wall
+    // from so close, may not register: then within the odometry's few degrees).
     bool bumped_near_wall = false;
     const AttributedGrid& g = t.mission.grid();
     for (double x = -0.05; x <= 0.15; x += 0.025) {
@@ -95,9 +95,9 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
         }
     }
     EXPECT_TRUE(bumped_near_wall) << bump->text;
-    // The base stopped where the footprint touched (0.4 m from the wall), then the mission
+    // The base stopped where the footprint touched (its radius from the wall), then the mission
     // backed off 5 cm, straight away from the contact.
-    EXPECT_NEAR(t.sim.true_pose().x_m, 0.45, 0.02) << "stops where the footprint touches, backs off";
+    EXPECT_NEAR(t.sim.true_pose().x_m, t.robot.footprint_radius_m + 0.05, 0.02) << "stops where the footprint touches, backs off";
     EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(),
                             [](const LogEntry& e) { return e.event == "back off"; }), 1);
 }

@@ -26,7 +26,7 @@ TEST(AttributedGrid, DirectAndIndirectAttributes) {
     for (float z = 0; z <= 2.6f; z += 0.05f) fill(points, 3.9f, 3.95f, 0.0f, 3.0f, z);  // a wall
     fill(points, 1.0f, 1.04f, 1.0f, 1.04f, 2.1f);                    // a lintel alone: high only
     fill(points, 2.0f, 2.04f, 2.0f, 2.04f, 0.7f);                    // a low box top
-    AttributedGrid grid;
+    AttributedGrid grid(testing::wide_footprint());
     grid.add_points(points);
     grid.update_indirect();
     const auto cell = [&](double x, double y) {
@@ -259,7 +259,7 @@ TEST(AttributedGrid, AJambAtTheFootprintsEdgeOutlivesTheEstimatedFootprint) {
 TEST(AttributedGrid, ABumpIsALowObstacleWhereverTheRobotStood) {
     std::vector<Eigen::Vector3f> points;
     testing::add_floor(points, 0.0f, 3.0f, 0.0f, 3.0f);
-    AttributedGrid grid;
+    AttributedGrid grid(testing::wide_footprint());
     grid.add_points(points);
     grid.mark_driven({1.5, 1.5}, 0.4);
     grid.mark_bump({1.6, 1.5});

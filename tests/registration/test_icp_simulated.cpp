@@ -28,8 +28,11 @@ protected:
     }
     static void TearDownTestSuite() { delete world_; }
 
+    // Images of the paper's 0.8 m platform: the figures these tests hold were measured on them
+    // (with the default 0.55 m robot's images one of the 100 large errors slides 1.0 m, and the
+    // weighting's rotation gain over six room pairs is 8%, not 10%: issue 23's registration).
     static Scan scan_at(const Pose2& pose, std::uint64_t seed) {
-        const RobotDescription robot;
+        const RobotDescription robot = testing::rosete_robot();
         drivers::SimulationConfig config;
         config.seed = seed;
         drivers::SimulatedRobot sim(*world_, pose, robot, config);

@@ -203,7 +203,9 @@ namespace {
 // model registers, it tries again from its guess moved by its share of the error found there.
 TEST(ScanMap, AFlaggedImageRegistersOnASecondTryOnceTheNextOneDid) {
     const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
-    const RobotDescription robot;
+    // The paper's 0.8 m platform, whose images these poses were chosen on (with the default
+    // robot's the next image does not converge either: issue 23's registration).
+    const RobotDescription robot = testing::rosete_robot();
     const auto image = [&](const Pose2& pose, std::uint64_t seed) {
         drivers::SimulationConfig config;
         config.seed = seed;

@@ -37,6 +37,10 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     EXPECT_EQ(summary["scans"], 4);
     EXPECT_FALSE(summary["finished"].get<bool>());
     EXPECT_EQ(summary["end"], "image_limit");
+    // Stopped early: unknown space is left, some of it within the robot's reach.
+    EXPECT_GT(summary["remaining"]["frontiers"].get<int>(), 0);
+    EXPECT_GT(summary["remaining"]["reachable_frontier_m"].get<double>(), 0.0);
+    EXPECT_NE(run.output.find("unknown space left: "), std::string::npos) << run.output;
     for (const char* key : {"path_length_m", "mission_time_s", "compute_time_s", "rooms", "doors", "log"}) {
         EXPECT_TRUE(summary.contains(key)) << key;
     }
@@ -130,12 +134,12 @@ TEST(StationExplore, BadInputIsNamedWithExitCode2) {
 // --robot: the session records the robot it used, and evaluate measures with it.
 TEST(StationExplore, TheRobotFileIsUsedAndRecordedInTheSession) {
     const fs::path dir = testing::temp_dir("explore_cli_robot");
-    const fs::path robot = fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "research-0.55m.yaml";
+    const fs::path robot = fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "rosete-0.8m.yaml";
     const auto run = station("explore --max-scans 1 --robot " + robot.string() + " --out " + (dir / "s").string());
     EXPECT_EQ(run.exit_code, 3) << run.output;
-    EXPECT_NE(run.output.find("robot 'research-0.55m'"), std::string::npos) << run.output;
-    EXPECT_EQ(read_json(dir / "s" / "summary.json")["robot"], "research-0.55m");
-    EXPECT_NE(testing::read_file(dir / "s" / "robot.yaml").find("footprint_radius_m: 0.275"), std::string::npos);
+    EXPECT_NE(run.output.find("robot 'rosete-0.8m'"), std::string::npos) << run.output;
+    EXPECT_EQ(read_json(dir / "s" / "summary.json")["robot"], "rosete-0.8m");
+    EXPECT_NE(testing::read_file(dir / "s" / "robot.yaml").find("footprint_radius_m: 0.4\n"), std::string::npos);
     const auto evaluated = station("evaluate " + (dir / "s").string() + " --rays 200");
     ASSERT_EQ(evaluated.exit_code, 0) << evaluated.output;
 

@@ -23,9 +23,17 @@ inline void add_wall(std::vector<Eigen::Vector3f>& points, float x0, float x1, f
     }
 }
 
+/// The grid these floor plans are laid out for: the paper's 0.8 m platform's footprint (radius
+/// 0.4 m, assets/robots/rosete-0.8m.yaml), with 0-5 cm to spare in their narrow openings.
+inline GridConfig wide_footprint() {
+    GridConfig config;
+    config.robot_radius_m = 0.40;
+    return config;
+}
+
 /// A grid of `points` with its indirect attributes up to date.
-inline AttributedGrid grid_of(const std::vector<Eigen::Vector3f>& points) {
-    AttributedGrid grid;
+inline AttributedGrid grid_of(const std::vector<Eigen::Vector3f>& points, const GridConfig& config = wide_footprint()) {
+    AttributedGrid grid(config);
     grid.add_points(points);
     grid.update_indirect();
     return grid;

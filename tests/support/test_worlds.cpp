@@ -7,6 +7,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/engine/math/random.hpp"
 
 namespace nbv::testing {
@@ -120,6 +121,10 @@ std::string read_file(const std::filesystem::path& path) {
 std::filesystem::path shared_data_dir() { return NBV_SHARED_DATA_DIR; }
 std::filesystem::path builtin_world() {
     return std::filesystem::path(NBV_ASSETS_DIR_FOR_TESTS) / "worlds" / "building.obj";
+}
+
+RobotDescription rosete_robot() {
+    return drivers::read_robot_file(std::filesystem::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "rosete-0.8m.yaml");
 }
 
 }  // namespace nbv::testing

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "nbv/drivers/world/world_mesh.hpp"
+#include "nbv/engine/robot_description.hpp"
 
 namespace nbv::testing {
 
@@ -36,5 +37,9 @@ std::string read_file(const std::filesystem::path& path);
 /// ../shared/data, the project's real test data.
 std::filesystem::path shared_data_dir();
 std::filesystem::path builtin_world();
+
+/// The paper's 0.8 m platform, from its shipped file (assets/robots/rosete-0.8m.yaml): for tests
+/// whose geometry is laid out around that footprint (2 cm to spare in a door).
+RobotDescription rosete_robot();
 
 }  // namespace nbv::testing

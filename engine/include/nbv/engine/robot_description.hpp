@@ -34,10 +34,11 @@ struct OdometryNoise {
 };
 
 /// The robot: one struct for everything that simulates or plans (drivers/io/robot_files.hpp
-/// reads it from a robot file, docs/ROBOT.md). The defaults are the paper's platform as this
-/// project has modelled it (assets/robots/rosete.yaml).
+/// reads it from a robot file, docs/ROBOT.md). The defaults are a common indoor research platform
+/// 0.55 m across (assets/robots/research-0.55m.yaml) carrying the paper's RoSi scanner and camera;
+/// the paper's own 0.8 m platform is assets/robots/rosete-0.8m.yaml.
 struct RobotDescription {
-    std::string name = "rosete-0.8m";
+    std::string name = "research-0.55m";
     /// The footprint: a circle of footprint_radius_m about the robot origin. A polygon (robot
     /// frame, counter-clockwise), where the file gives one, is planned as the circle around it
     /// (footprint_radius_m is then its farthest corner).
@@ -46,15 +47,15 @@ struct RobotDescription {
     Eigen::Isometry3d T_robot_scanner = default_scanner_mount();
     /// Boxes of the robot's body in the robot frame: the base and the mast under the scanner.
     std::vector<AxisBox> body_robot = {
-        {{-0.30, -0.25, 0.05}, {0.30, 0.25, 0.45}},
-        {{-0.20, -0.04, 0.45}, {-0.10, 0.04, 0.72}},
+        {{-0.19, -0.19, 0.05}, {0.19, 0.19, 0.40}},
+        {{-0.20, -0.04, 0.40}, {-0.10, 0.04, 0.72}},
     };
-    double footprint_radius_m = 0.40;  ///< circle around the robot origin that holds the base
+    double footprint_radius_m = 0.275; ///< circle around the robot origin that holds the base
     double height_m = 1.05;            ///< everything higher than this is a high obstacle
     /// Lower points are floor: what the base rolls over (a threshold, a cable).
     double step_height_m = 0.06;
-    double max_speed_mps = 1.5;
-    double max_turn_rate_rad_s = 1.0;
+    double max_speed_mps = 1.0;
+    double max_turn_rate_rad_s = deg_to_rad(90.0);
     OdometryNoise odometry{};
     double image_time_s = 10.0;        ///< one depth image (the RoSi turns half a revolution)
     PinholeCamera camera{};

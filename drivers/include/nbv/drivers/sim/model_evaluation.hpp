@@ -23,7 +23,7 @@ struct EvaluationParams {
     double probe_spacing_m = 0.5;
     double sensor_height_m = 0.85;        ///< above the floor
     double range_m = 8.0;
-    double footprint_radius_m = 0.40;     ///< probes only where the robot fits
+    double footprint_radius_m = 0.275;    ///< probes only where the robot fits (the default robot)
     double robot_height_m = 1.05;
     int rays_per_probe = 6000;
     double sample_spacing_m = 0.05;       ///< visible surface thinned to one point per cube

@@ -42,7 +42,7 @@ struct GridConfig {
     /// Points a cell needs for an obstacle (noise): 2 let a stray pair (mixed returns behind a
     /// jamb's edge) block a doorway's middle in Freiburg 52. At most GridCell::kLowestHigh.
     int min_points = 3;
-    double robot_radius_m = 0.40;         ///< the footprint's radius
+    double robot_radius_m = 0.275;        ///< the footprint's radius (the default robot's)
     double near_obstacle_margin_m = 0.10; ///< kept free beyond the radius
     /// Where the robot stood, low-obstacle points count as its own body or noise only this far
     /// inside its footprint: the pose it stood at is an estimate, and a door jamb that the true
