@@ -48,6 +48,10 @@ TEST(StationSuite, ExploresEvaluatesAndTabulatesAGeneratedWorld) {
     const std::string md = testing::read_file(dir / "suite.md");
     EXPECT_NE(md.find("| acceptance (issue 22) |"), std::string::npos) << md;
     EXPECT_NE(md.find("runs Finished >= 95% | 0.0% | no"), std::string::npos) << md;
+    // World 24 holds furniture beside a door and is turned: one run in each of those cases.
+    EXPECT_NE(md.find("| beside-door | 1 | "), std::string::npos) << md;
+    EXPECT_NE(md.find("| turned | 1 | "), std::string::npos) << md;
+    EXPECT_EQ(md.find("| slab | "), std::string::npos) << md;
 
     // Kept runs are not run again.
     const auto written = fs::last_write_time(dir / "runs/w024-s1/run.json");

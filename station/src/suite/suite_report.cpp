@@ -69,6 +69,29 @@ std::vector<Criterion> acceptance(const std::vector<SuiteRow>& rows) {
     return out;
 }
 
+/// Issue 22's hard cases: every run of a world that holds the case, with its completeness and
+/// doors (a case passes when each of its runs does).
+void by_case(std::ostream& os, const std::vector<SuiteRow>& rows) {
+    os << "\n| case | runs | completeness median / worst | doors true / found / false / used |\n"
+          "| --- | --- | --- | --- |\n";
+    for (const char* name : {"slab", "beside-door", "hall>8m", "corridor>30m", "slanted", "turned"}) {
+        std::vector<SuiteRow> in;
+        for (const SuiteRow& r : rows) {
+            std::istringstream tokens(r.cases);
+            for (std::string t; tokens >> t;) {
+                if (t == name) in.push_back(r);
+            }
+        }
+        if (in.empty()) continue;
+        const auto completeness = values(in, [](const SuiteRow& r) { return std::optional(r.completeness.value_or(0.0)); });
+        int doors[4] = {0, 0, 0, 0};
+        for (const SuiteRow& r : in) doors[0] += r.doors_true, doors[1] += r.doors_found, doors[2] += r.doors_false, doors[3] += r.doors_used;
+        os << "| " << name << " | " << in.size() << " | " << fixed(100 * median(completeness), 1) << " / "
+           << fixed(100 * completeness.front(), 1) << "% | " << doors[0] << " / " << doors[1] << " / " << doors[2] << " / "
+           << doors[3] << " |\n";
+    }
+}
+
 }  // namespace
 
 std::string suite_csv(const std::vector<SuiteRow>& rows) {
@@ -108,6 +131,7 @@ std::string suite_markdown(const std::vector<SuiteRow>& rows) {
     os << "\n| acceptance (issue 22) | today | met |\n| --- | --- | --- |\n";
     for (const Criterion& c : acceptance(rows)) os << "| " << c.what << " | " << c.value << " | " << (c.met ? "yes" : "no") << " |\n";
     const auto completeness = values(rows, [](const SuiteRow& r) { return r.completeness; });
+    by_case(os, rows);
     os << "\n" << rows.size() << " runs; completeness over the " << completeness.size() << " evaluated: median "
        << (completeness.empty() ? "-" : fixed(100 * median(completeness), 1) + "%") << ", worst "
        << (completeness.empty() ? "-" : fixed(100 * completeness.front(), 1) + "%") << ".\n";
