@@ -55,6 +55,29 @@ int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>&
     return count;
 }
 
+std::vector<int> grid_wave(const AttributedGrid& grid, int reach, std::deque<int> queue, std::vector<int>* carry) {
+    const int cols = grid.cols();
+    std::vector<int> steps(static_cast<std::size_t>(cols) * grid.rows(), std::numeric_limits<int>::max());
+    for (const int i : queue) steps[static_cast<std::size_t>(i)] = 0;
+    while (!queue.empty()) {
+        const int j = queue.front();
+        queue.pop_front();
+        if (steps[j] >= reach) continue;
+        for (int dr = -1; dr <= 1; ++dr) {
+            for (int dc = -1; dc <= 1; ++dc) {
+                const int nc = j % cols + dc, nr = j / cols + dr;
+                if (!grid.contains(nc, nr)) continue;
+                const std::size_t k = static_cast<std::size_t>(nr) * cols + nc;
+                if (steps[k] <= steps[j] + 1) continue;
+                steps[k] = steps[j] + 1;
+                if (carry) (*carry)[k] = (*carry)[j];
+                queue.push_back(static_cast<int>(k));
+            }
+        }
+    }
+    return steps;
+}
+
 FrontierPlanner::FrontierPlanner(FrontierParams params)
     : ExplorationPlanner(ExplorationMode::FastRoomScan, params.max_failures, params.blacklist_radius_m),
       params_(std::move(params)) {
@@ -103,27 +126,12 @@ Proposal FrontierPlanner::propose(const AttributedGrid& grid, const Pose2& robot
     // Cells within goal_reach_m of a frontier: a breadth-first wave from all frontier cells.
     const int cols = grid.cols();
     const int reach = static_cast<int>(std::ceil(params_.goal_reach_m / grid.config().cell_m));
-    std::vector<int> steps(labels.size(), std::numeric_limits<int>::max());
     std::vector<int> nearest_frontier(labels.size(), -1);
     std::deque<int> queue;
     for (std::size_t i = 0; i < labels.size(); ++i) {
-        if (labels[i] >= 0) steps[i] = 0, nearest_frontier[i] = labels[i], queue.push_back(static_cast<int>(i));
+        if (labels[i] >= 0) nearest_frontier[i] = labels[i], queue.push_back(static_cast<int>(i));
     }
-    while (!queue.empty()) {
-        const int j = queue.front();
-        queue.pop_front();
-        if (steps[j] >= reach) continue;
-        for (int dr = -1; dr <= 1; ++dr) {
-            for (int dc = -1; dc <= 1; ++dc) {
-                const int nc = j % cols + dc, nr = j / cols + dr;
-                if (!grid.contains(nc, nr)) continue;
-                const std::size_t k = static_cast<std::size_t>(nr) * cols + nc;
-                if (steps[k] <= steps[j] + 1) continue;
-                steps[k] = steps[j] + 1, nearest_frontier[k] = nearest_frontier[j];
-                queue.push_back(static_cast<int>(k));
-            }
-        }
-    }
+    grid_wave(grid, reach, queue, &nearest_frontier);
     std::size_t best = labels.size();
     float best_cost = std::numeric_limits<float>::infinity();
     if (start) {

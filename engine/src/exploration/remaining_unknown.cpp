@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <deque>
-#include <limits>
 #include <vector>
 
 #include "nbv/engine/exploration/frontier_planner.hpp"
@@ -15,34 +14,17 @@ RemainingUnknown remaining_unknown(const AttributedGrid& grid, const Eigen::Vect
     std::vector<int> labels;
     out.frontiers = label_frontiers(grid, params.min_frontier_cells, labels);
     if (out.frontiers == 0) return out;
-    const int cols = grid.cols(), rows = grid.rows();
     const double cell_m = grid.config().cell_m;
-    // Cells within reach of a reachable one: a breadth-first wave (8-connected, steps of one
-    // cell) from every cell the robot can drive to.
+    // Cells within reach of a reachable one: a wave from every cell the robot can drive to.
     const int reach = static_cast<int>(std::ceil(params.reach_m / cell_m));
-    std::vector<int> steps(labels.size(), std::numeric_limits<int>::max());
     std::deque<int> queue;
     if (const auto start = grid.cell_of(robot)) {
         const std::vector<float> costs = PathPlanner(grid, params.path).costs_from(*start);
         for (std::size_t i = 0; i < costs.size(); ++i) {
-            if (std::isfinite(costs[i])) steps[i] = 0, queue.push_back(static_cast<int>(i));
+            if (std::isfinite(costs[i])) queue.push_back(static_cast<int>(i));
         }
     }
-    while (!queue.empty()) {
-        const int i = queue.front();
-        queue.pop_front();
-        if (steps[i] >= reach) continue;
-        for (int dr = -1; dr <= 1; ++dr) {
-            for (int dc = -1; dc <= 1; ++dc) {
-                const int c = i % cols + dc, r = i / cols + dr;
-                if (c < 0 || r < 0 || c >= cols || r >= rows) continue;
-                const int k = r * cols + c;
-                if (steps[k] <= steps[i] + 1) continue;
-                steps[k] = steps[i] + 1;
-                queue.push_back(k);
-            }
-        }
-    }
+    const std::vector<int> steps = grid_wave(grid, reach, std::move(queue));
     std::vector<std::uint8_t> reachable(static_cast<std::size_t>(out.frontiers), 0);
     int cells = 0, reachable_cells = 0;
     for (std::size_t i = 0; i < labels.size(); ++i) {

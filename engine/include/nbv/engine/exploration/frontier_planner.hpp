@@ -4,6 +4,8 @@
 // frontier, kept when it has at least min_frontier_cells. The robot drives to the nearest
 // reachable place (by path) within goal_reach_m of a kept frontier and takes a full 360 deg set
 // of images there (ring_images, 360/n apart). Finished when no kept frontier can be reached.
+#include <deque>
+
 #include "nbv/engine/exploration/exploration_planner.hpp"
 #include "nbv/engine/planning/grid_path.hpp"
 
@@ -44,5 +46,12 @@ private:
 /// of frontiers. `excluded` (optional) has one byte per cell.
 int label_frontiers(const AttributedGrid& grid, int min_cells, std::vector<int>& labels,
                     const std::vector<std::uint8_t>& excluded = {});
+
+/// A breadth-first wave over the grid's cells (8-connected, one step per cell) from the cells in
+/// `queue` (indices row * cols + col), out to `reach` steps: the steps to each cell (INT_MAX
+/// where it did not reach). Where `carry` is given (one value per cell), each cell reached takes
+/// the value of the cell it was reached from.
+std::vector<int> grid_wave(const AttributedGrid& grid, int reach, std::deque<int> queue,
+                           std::vector<int>* carry = nullptr);
 
 }  // namespace nbv
