@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "station_runner.hpp"
 #include "test_worlds.hpp"
 
@@ -45,6 +47,13 @@ TEST(StationSuite, ExploresEvaluatesAndTabulatesAGeneratedWorld) {
     EXPECT_EQ(cells[8], "3");   // images
     EXPECT_EQ(cells[9], "1");   // stops: one place
     EXPECT_GT(std::stod(cells[15]), 0.02);  // completeness
+    // How completeness grew: one figure per image, never falling, the last the whole model's.
+    const auto evaluation = nlohmann::json::parse(testing::read_file(dir / "runs/w024-s1/evaluation.json"));
+    const auto& growth = evaluation.at("completeness_by_image");
+    ASSERT_EQ(growth.size(), 3u) << growth.dump();
+    for (std::size_t k = 1; k < growth.size(); ++k) EXPECT_GE(growth[k].get<double>(), growth[k - 1].get<double>());
+    EXPECT_NEAR(growth.back().get<double>(), evaluation.at("completeness").get<double>(), 1e-12);
+    EXPECT_EQ(csv[0].substr(csv[0].rfind(',') + 1), "stops_to_95");
     const std::string md = testing::read_file(dir / "suite.md");
     EXPECT_NE(md.find("| acceptance (issue 22) |"), std::string::npos) << md;
     EXPECT_NE(md.find("runs Finished >= 95% | 0.0% | no"), std::string::npos) << md;

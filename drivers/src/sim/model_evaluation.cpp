@@ -43,6 +43,21 @@ public:
                 }
         return best;
     }
+    /// The lowest index of the points within `distance` (< `cell`) of q; points.size() if none.
+    std::size_t first_within(const Eigen::Vector3f& q, double distance) const {
+        const CellKey k = key(q);
+        std::size_t first = points_.size();
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const auto it = cells_.find({k.x + dx, k.y + dy, k.z + dz});
+                    if (it == cells_.end()) continue;
+                    for (std::uint32_t i : it->second) {
+                        if (i < first && (points_[i] - q).norm() <= distance) first = i;
+                    }
+                }
+        return first;
+    }
 
 private:
     CellKey key(const Eigen::Vector3f& p) const {
@@ -82,8 +97,14 @@ std::vector<Eigen::Vector3f> sphere_directions(int n) {
 }  // namespace
 
 ModelEvaluation evaluate_model(const WorldMesh& world, const std::vector<Eigen::Vector3f>& model,
-                               const Pose2& start, const EvaluationParams& params) {
+                               const Pose2& start, const EvaluationParams& params,
+                               const std::vector<std::size_t>& image_points) {
     ModelEvaluation out;
+    std::vector<std::size_t> image_ends;  // one past each image's last point
+    for (const std::size_t n : image_points) image_ends.push_back((image_ends.empty() ? 0 : image_ends.back()) + n);
+    if (!image_points.empty() && image_ends.back() != model.size()) {
+        throw std::invalid_argument("evaluation: the images' point counts do not add up to the model's points");
+    }
     const ObstacleMap obstacles(world, params.robot_height_m);
     if (obstacles.clearance_m(start.translation()) < params.footprint_radius_m) {
         throw std::invalid_argument("evaluation: the start is in or too near an obstacle");
@@ -137,7 +158,17 @@ ModelEvaluation evaluate_model(const WorldMesh& world, const std::vector<Eigen::
     out.model_points = model.size();
     if (!model.empty()) {
         const PointIndex model_index(model, params.completeness_distance_m);
-        for (const auto& [key, p] : visible) out.covered_samples += model_index.nearest(p, 1) <= params.completeness_distance_m;
+        std::vector<std::size_t> first_covered(image_ends.size(), 0);  // samples first covered by image k
+        for (const auto& [key, p] : visible) {
+            const std::size_t first = model_index.first_within(p, params.completeness_distance_m);
+            if (first == model.size()) continue;
+            ++out.covered_samples;
+            if (!image_ends.empty()) {
+                ++first_covered[std::upper_bound(image_ends.begin(), image_ends.end(), first) - image_ends.begin()];
+            }
+        }
+        std::size_t sum = 0;
+        for (const std::size_t n : first_covered) out.covered_by_image.push_back(sum += n);
     }
     out.completeness = out.visible_samples ? static_cast<double>(out.covered_samples) / out.visible_samples : 0.0;
     // Accuracy against dense samples of the whole surface.

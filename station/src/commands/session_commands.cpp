@@ -65,6 +65,15 @@ nlohmann::json pose_error_json(const std::filesystem::path& dir, const std::vect
             {"max_heading_deg", rad_to_deg(e.max_heading_rad)}, {"worst", e.worst}, {"images", each}};
 }
 
+/// The completeness after each image, in the order they were taken.
+nlohmann::json completeness_by_image(const drivers::ModelEvaluation& e) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const std::size_t covered : e.covered_by_image) {
+        out.push_back(e.visible_samples ? static_cast<double>(covered) / e.visible_samples : 0.0);
+    }
+    return out;
+}
+
 struct EvaluateArguments {
     std::string session;
     WorldArguments world;
@@ -88,7 +97,9 @@ int run_evaluate(const EvaluateArguments& args) {
     params.sensor_height_m = robot.T_robot_scanner.translation().z();
     drivers::ModelEvaluation e;
     try {
-        e = drivers::evaluate_model(world, model.vertices, start, params);
+        std::vector<std::size_t> image_points;
+        for (const auto& image : images) image_points.push_back(image.scan.points.size());
+        e = drivers::evaluate_model(world, model.vertices, start, params, image_points);
     } catch (const std::invalid_argument& error) {
         throw InputError(std::string("session start: ") + error.what() + " (is --world the session's world?)");
     }
@@ -98,6 +109,7 @@ int run_evaluate(const EvaluateArguments& args) {
         {"completeness", e.completeness},
         {"visible_samples", e.visible_samples},
         {"covered_samples", e.covered_samples},
+        {"completeness_by_image", completeness_by_image(e)},
         {"completeness_distance_m", params.completeness_distance_m},
         {"probes", e.probes},
         {"model_points", e.model_points},

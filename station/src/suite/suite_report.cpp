@@ -26,6 +26,12 @@ std::optional<double> ratio(const SuiteRow& r) {
     if (!r.greedy_stops || *r.greedy_stops <= 0) return std::nullopt;
     return static_cast<double>(r.stops) / *r.greedy_stops;
 }
+/// The stops until 95% against the greedy bound for 95%: like against like.
+std::optional<double> ratio_to_95(const SuiteRow& r) {
+    if (!r.greedy_stops || *r.greedy_stops <= 0 || !r.stops_to_95) return std::nullopt;
+    return static_cast<double>(*r.stops_to_95) / *r.greedy_stops;
+}
+std::string opt_int(const std::optional<int>& v, const char* none = "") { return v ? std::to_string(*v) : none; }
 
 std::vector<double> values(const std::vector<SuiteRow>& rows, const std::function<std::optional<double>(const SuiteRow&)>& f) {
     std::vector<double> v;
@@ -98,7 +104,7 @@ std::string suite_csv(const std::vector<SuiteRow>& rows) {
     std::ostringstream os;
     os << "world,seed,shape,area_m2,cases,explore_exit,finished,end_reason,images,stops,greedy95,stops_over_greedy,"
           "path_m,mission_min,wall_s,completeness,outliers,max_pose_m,median_pose_m,doors_true,doors_found,"
-          "doors_used,doors_false,rooms,error\n";
+          "doors_used,doors_false,rooms,error,stops_to_95\n";
     for (const SuiteRow& r : rows) {
         os << r.world << ',' << r.seed << ',' << r.shape << ',' << fixed(r.area_m2, 1) << ',' << csv_text(r.cases) << ','
            << r.explore_exit << ',' << (r.finished ? 1 : 0) << ',' << csv_text(r.end_reason) << ',' << r.images << ','
@@ -106,14 +112,15 @@ std::string suite_csv(const std::vector<SuiteRow>& rows) {
            << fixed(r.path_m, 1) << ',' << fixed(r.mission_min, 1) << ',' << fixed(r.wall_s, 0) << ','
            << opt(r.completeness, 4) << ',' << opt(r.outliers, 5) << ',' << opt(r.max_pose_m, 3) << ','
            << opt(r.median_pose_m, 3) << ',' << r.doors_true << ',' << r.doors_found << ',' << r.doors_used << ','
-           << r.doors_false << ',' << csv_text(r.rooms) << ',' << csv_text(r.error) << '\n';
+           << r.doors_false << ',' << csv_text(r.rooms) << ',' << csv_text(r.error) << ',' << opt_int(r.stops_to_95)
+           << '\n';
     }
     return os.str();
 }
 
 std::string suite_markdown(const std::vector<SuiteRow>& rows) {
     std::ostringstream os;
-    os << "| world | seed | shape | m² | cases | Finished | images | stops (greedy) | path m | mission min | wall s "
+    os << "| world | seed | shape | m² | cases | Finished | images | stops (to 95%) / greedy | path m | mission min | wall s "
           "| complete % | > 10 cm % | pose max / median cm | doors true / found / used / false | spaces | end |\n"
           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const SuiteRow& r : rows) {
@@ -122,7 +129,7 @@ std::string suite_markdown(const std::vector<SuiteRow>& rows) {
         std::replace(end.begin(), end.end(), '|', '/');
         os << "| " << r.world << " | " << r.seed << " | " << r.shape << " | " << fixed(r.area_m2, 0) << " | " << r.cases
            << " | " << (r.finished ? "yes" : "no") << " | " << r.images << " | " << r.stops << " ("
-           << (r.greedy_stops ? std::to_string(*r.greedy_stops) : "-") << ") | " << fixed(r.path_m, 0) << " | "
+           << opt_int(r.stops_to_95, "-") << ") / " << opt_int(r.greedy_stops, "-") << " | " << fixed(r.path_m, 0) << " | "
            << fixed(r.mission_min, 1) << " | " << fixed(r.wall_s, 0) << " | " << opt(r.completeness, 1, 100) << " | "
            << opt(r.outliers, 2, 100) << " | " << opt(r.max_pose_m, 1, 100) << " / " << opt(r.median_pose_m, 1, 100)
            << " | " << r.doors_true << " / " << r.doors_found << " / " << r.doors_used << " / " << r.doors_false << " | "
@@ -130,6 +137,10 @@ std::string suite_markdown(const std::vector<SuiteRow>& rows) {
     }
     os << "\n| acceptance (issue 22) | today | met |\n| --- | --- | --- |\n";
     for (const Criterion& c : acceptance(rows)) os << "| " << c.what << " | " << c.value << " | " << (c.met ? "yes" : "no") << " |\n";
+    const auto to_95 = values(rows, ratio_to_95);
+    os << "\nStops until the model first held 95% of the visible surface, against the greedy bound for 95%: "
+       << (to_95.empty() ? "-" : "median " + fixed(median(to_95), 2) + ", worst " + fixed(to_95.back(), 2)) << " ("
+       << to_95.size() << " runs reached 95%).\n";
     const auto completeness = values(rows, [](const SuiteRow& r) { return r.completeness; });
     by_case(os, rows);
     os << "\n" << rows.size() << " runs; completeness over the " << completeness.size() << " evaluated: median "

@@ -35,16 +35,26 @@ std::string world_cases(const json& c) {
     return out.empty() ? "-" : out;
 }
 
-/// Distinct robot positions in the order the images were taken (truth.json).
-int count_stops(const json& truth) {
+/// Per image, in the order they were taken (truth.json), the distinct robot positions so far.
+std::vector<int> stops_by_image(const json& truth) {
+    std::vector<int> out;
     int stops = 0;
     double x = 1e9, y = 1e9;
     for (const auto& i : truth.at("images")) {
         const double nx = i.at("x").get<double>(), ny = i.at("y").get<double>();
         if (std::hypot(nx - x, ny - y) > 0.05) ++stops;
         x = nx, y = ny;
+        out.push_back(stops);
     }
-    return stops;
+    return out;
+}
+
+/// The stops until completeness first reached `share`; empty where it never did.
+std::optional<int> stops_to(const json& completeness_by_image, const std::vector<int>& stops, double share) {
+    for (std::size_t k = 0; k < completeness_by_image.size() && k < stops.size(); ++k) {
+        if (completeness_by_image[k].get<double>() >= share) return stops[k];
+    }
+    return std::nullopt;
 }
 
 /// True door centres in the world frame (the plan turned by the world's turn).
@@ -108,7 +118,9 @@ SuiteRow read_suite_row(int world, std::uint64_t seed, int explore_exit, const S
     }
     try {
         read_summary(*summary, *w, row);
-        if (const auto truth = read_json(files.session / "truth.json")) row.stops = count_stops(*truth);
+        std::vector<int> stops;
+        if (const auto truth = read_json(files.session / "truth.json")) stops = stops_by_image(*truth);
+        row.stops = stops.empty() ? 0 : stops.back();
         const auto e = read_json(files.evaluation_json);
         if (!e) {
             row.error = "no evaluation";
@@ -116,6 +128,7 @@ SuiteRow read_suite_row(int world, std::uint64_t seed, int explore_exit, const S
         }
         row.completeness = e->at("completeness").get<double>();
         row.outliers = e->at("accuracy").at("share_beyond").get<double>();
+        if (e->contains("completeness_by_image")) row.stops_to_95 = stops_to(e->at("completeness_by_image"), stops, 0.95);
         if (e->contains("pose_error") && !e->at("pose_error").is_null()) {
             row.max_pose_m = e->at("pose_error").at("max_m").get<double>();
             row.median_pose_m = e->at("pose_error").at("median_m").get<double>();

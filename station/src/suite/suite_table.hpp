@@ -19,6 +19,9 @@ struct SuiteRow {
     std::string end_reason;
     int images = 0, stops = 0;
     std::optional<int> greedy_stops;  ///< the oracle's greedy cover: positions for 95%
+    /// The stops taken until the model first held 95% of the visible surface (evaluation.json's
+    /// completeness_by_image): the like of the greedy bound; empty where it never did.
+    std::optional<int> stops_to_95;
     double path_m = 0.0, mission_min = 0.0, wall_s = 0.0;
     std::optional<double> completeness, outliers, max_pose_m, median_pose_m;
     int doors_true = 0, doors_found = 0, doors_used = 0, doors_false = 0;

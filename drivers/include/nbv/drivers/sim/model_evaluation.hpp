@@ -39,11 +39,17 @@ struct ModelEvaluation {
     std::size_t model_points = 0;
     double mean_error_m = 0.0, median_error_m = 0.0, p95_error_m = 0.0;
     double share_beyond_outlier = 0.0;  ///< model points farther than outlier_distance_m
+    /// With the model's points given image by image (image_points): the visible samples covered
+    /// by the first k + 1 images, for each k (how completeness grew over the mission).
+    std::vector<std::size_t> covered_by_image;
 };
 
 /// Compares `model_points` (world frame) with `world`; `start` is where the robot started (the
-/// free space it can reach begins there). Throws std::invalid_argument for a start in a wall.
+/// free space it can reach begins there). `image_points`, where given, says how many of the
+/// model's points each image gave, in the order they lie in model_points (their sum is its
+/// size). Throws std::invalid_argument for a start in a wall or counts that do not add up.
 ModelEvaluation evaluate_model(const WorldMesh& world, const std::vector<Eigen::Vector3f>& model_points,
-                               const Pose2& start, const EvaluationParams& params = {});
+                               const Pose2& start, const EvaluationParams& params = {},
+                               const std::vector<std::size_t>& image_points = {});
 
 }  // namespace nbv::drivers
