@@ -1,6 +1,7 @@
 // The paper's strategy step by step on synthetic floor plans: the first image and the ring, room
 // or floor from the unreflected share, the door crossed through its middle, Finished only when
-// no door is left, and goals given up after repeated failures.
+// no door is left, goals given up after repeated failures, and a stop's second image facing back
+// where that half gains too.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,6 +36,48 @@ void first_ring(NbvPlanner& planner, const AttributedGrid& grid, const Pose2& at
     EXPECT_NEAR(std::abs(wrap_angle(ring.scan_yaws_rad[0] - at.yaw_rad)), 2 * M_PI / 3, 1e-9);
     EXPECT_NEAR(std::abs(wrap_angle(ring.scan_yaws_rad[1] - at.yaw_rad)), 2 * M_PI / 3, 1e-9);
     planner.report(ring, done({1, 2}, unreflected, at));
+}
+
+/// A room x 0-6, y 0-4 whose east wall has a 1 m gap (y 1.5-2.5) to nothing: no image ever sees
+/// anything through it.
+std::vector<Eigen::Vector3f> room_with_gap_points() {
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 0.0f, 6.0f, 0.0f, 4.0f);
+    testing::add_wall(points, 0.0f, 6.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 6.0f, 3.96f, 4.0f);
+    testing::add_wall(points, 0.0f, 0.04f, 0.0f, 4.0f);
+    testing::add_wall(points, 5.96f, 6.0f, 0.0f, 1.5f);
+    testing::add_wall(points, 5.96f, 6.0f, 2.5f, 4.0f);
+    return points;
+}
+
+TEST(NbvPlanner, AStopTakesASecondImageFacingBackWhereThatHalfGainsToo) {
+    // A strip x 2-6 of a corridor x 0-8 (walls along y = 0 and y = 3 known end to end) is
+    // explored: unknown floor lies 2 m ahead and 2 m behind every view in it.
+    std::vector<Eigen::Vector3f> points;
+    testing::add_floor(points, 2.0f, 6.0f, 0.0f, 3.0f);
+    testing::add_wall(points, 0.0f, 8.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 8.0f, 2.96f, 3.0f);
+    const AttributedGrid grid = testing::grid_of(points, GridConfig{});
+    const NbvPlanner planner;
+    const PathPlanner paths(grid, planner.params().path);
+    std::string why;
+    const auto view = planner.best_view(grid, paths, {4.0, 1.5, 0.0}, planner.params().room_rating, why);
+    ASSERT_TRUE(view) << why;
+    ASSERT_EQ(view->scan_yaws_rad.size(), 2u) << view->reason;
+    EXPECT_NEAR(std::abs(wrap_angle(view->scan_yaws_rad[1] - view->scan_yaws_rad[0])), M_PI, 1e-6);
+    EXPECT_NE(view->reason.find("facing back"), std::string::npos) << view->reason;
+
+    // Where the unknown lies on one side (a gap in a closed room's east wall), one image facing
+    // it is all the stop needs.
+    const AttributedGrid gap_grid = testing::grid_of(room_with_gap_points(), GridConfig{});
+    const PathPlanner gap_paths(gap_grid, planner.params().path);
+    const auto one = planner.best_view(gap_grid, gap_paths, {3.0, 2.0, 0.0}, planner.params().room_rating, why);
+    ASSERT_TRUE(one) << why;
+    EXPECT_EQ(one->scan_yaws_rad.size(), 1u) << one->reason;
+    const Eigen::Vector2d to_gap = Eigen::Vector2d(6.0, 2.0) - one->goal.translation();
+    EXPECT_LT(std::abs(wrap_angle(one->scan_yaws_rad[0] - std::atan2(to_gap.y(), to_gap.x()))), M_PI / 2)
+        << "it should face the gap: " << one->reason;
 }
 
 TEST(NbvPlanner, TheRingDecidesRoomOrFloorByTheUnreflectedShare) {

@@ -85,10 +85,18 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
         return std::nullopt;
     }
     const ViewRatings ratings = rate_views(grid, rating);
+    // A second image facing the other way sees beams the first does not (RoSi's half-space).
+    const bool opposite_apart = 2 * ratings.window_beams <= rating.beams;
     const std::vector<float> costs = planner.costs_from(*start);
     const double min_gain = params_.min_gain_share * ratings.window_beams * rating.weight_unknown;
     const double min_walls = params_.min_overlap_share * ratings.window_beams;
     const double view_clearance_m = grid.config().robot_radius_m + params_.view_clearance_margin_m;
+    const auto second_image = [&](std::size_t i) {
+        return opposite_apart && ratings.opposite_gain[i] >= min_gain && ratings.opposite_wall_hits[i] >= min_walls;
+    };
+    const auto stop_rating = [&](std::size_t i) {
+        return ratings.rating[i] + (second_image(i) ? ratings.opposite_gain[i] : 0.0f);
+    };
     std::size_t best = ratings.rating.size();
     double best_quality = -1.0, best_gain_seen = 0.0;
     int reachable = 0, low_overlap = 0;
@@ -112,7 +120,7 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
                 ++low_overlap;
                 continue;
             }
-            const double quality = ratings.rating[i] * ratings.registrable_share(i, rating) *
+            const double quality = stop_rating(i) * ratings.registrable_share(i, rating) *
                                    std::exp(-costs[i] / params_.path_decay_m);
             if (quality > best_quality) best_quality = quality, best = i;
         }
@@ -141,6 +149,7 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
     const Eigen::Vector2d xy = grid.cell_center(col, row);
     p.goal = {xy.x(), xy.y(), wrap_angle(ratings.yaw_rad[best])};
     p.scan_yaws_rad = {p.goal.yaw_rad};
+    if (second_image(best)) p.scan_yaws_rad.push_back(wrap_angle(p.goal.yaw_rad + M_PI));
     p.waypoints = planner.waypoints(path);
     p.waypoints.front() = robot.translation();
     p.path_length_m = path.length_m;
@@ -151,7 +160,12 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
     out << "best view: G " << format(p.view.rating, 1) << " (t_h " << p.view.wall_hits << ", t_u "
         << p.view.unknown_hits << " of " << p.view.window_beams << " beams, gain "
         << format(p.view.gain, 1) << ", registrability " << format(p.view.registrability, 1)
-        << "), path " << format(path.length_m) << " m, quality "
+        << ")";
+    if (p.scan_yaws_rad.size() > 1) {
+        out << " and facing back (gain " << format(ratings.opposite_gain[best], 1) << ", t_h "
+            << ratings.opposite_wall_hits[best] << ")";
+    }
+    out << ", path " << format(path.length_m) << " m, quality "
         << format(best_quality, 1);
     p.reason = out.str();
     return p;

@@ -117,6 +117,8 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
     out.wall_hits.assign(n, 0);
     out.unknown_hits.assign(n, 0);
     out.gain.assign(n, 0.0f);
+    out.opposite_gain.assign(n, 0.0f);
+    out.opposite_wall_hits.assign(n, 0);
     out.window_wall_hits.assign(n, 0);
     out.window_unknown_hits.assign(n, 0);
     out.registrability.assign(n, 0.0f);
@@ -286,6 +288,16 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
         }
         out.registrability[i] = registrable ? std::max(0.0f, smallest_eigenvalue(best_xx, best_xy, best_yy)) : 0.0f;
         out.gain[i] = gain;
+        // The window facing the other way (bins / 2 on: pi, to the bin) for a second image.
+        float opposite = 0.0f;
+        int opposite_walls = 0;
+        const int opposite_start = best_start + bins / 2;
+        for (int k = 0; k < window; ++k) {
+            const std::size_t b = q * bins + (opposite_start + k) % bins;
+            for (const Sums& s : sums) opposite += s.unknown_bins[b], opposite_walls += s.wall_bins[b];
+        }
+        out.opposite_gain[i] = opposite;
+        out.opposite_wall_hits[i] = static_cast<std::uint16_t>(opposite_walls);
         out.window_wall_hits[i] = static_cast<std::uint16_t>(walls);
         out.window_unknown_hits[i] = static_cast<std::uint16_t>(unknowns);
     }

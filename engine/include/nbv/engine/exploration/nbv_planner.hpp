@@ -24,13 +24,16 @@ struct NbvParams {
     double min_gain_share = 0.1;
     /// The share of the window's beams that must end on known walls: overlap for registration.
     double min_overlap_share = 0.3;
-    double path_decay_m = 6.0;           ///< quality = G exp(-path cost / path_decay_m)
+    /// A stop's quality = (G of its first image + the gain of a second one facing the other way,
+    /// where that half also gains at least min_gain_share and sees min_overlap_share on known
+    /// walls) times the registrable share, times exp(-path cost / path_decay_m).
+    double path_decay_m = 6.0;
     double min_view_separation_m = 0.6;  ///< views keep this far from earlier image positions
     /// Views keep the robot's radius plus this from low obstacles and unexplored space (room to
     /// turn and leave): 0.6 m for the 0.8 m robot, as when it was a fixed 0.6 m, which left a
     /// 0.55 m robot no view in a corridor under 1.2 m wide.
     double view_clearance_margin_m = 0.2;
-    int max_views_per_space = 10;        ///< a space is done after this many views in any case
+    int max_views_per_space = 10;        ///< a space is done after this many images beyond its ring, in any case
     DoorParams doors{};
     double door_approach_m = 0.9;        ///< the crossing starts this far before the door
     double door_exit_m = 1.1;            ///< and ends this far behind it (less where unexplored)
@@ -53,7 +56,8 @@ public:
     const NbvParams& params() const { return params_; }
 
     /// The best view from `robot` (nullopt when none is worth taking; `why` says why), rated
-    /// with `rating`, among the cells `planner` may reach.
+    /// with `rating`, among the cells `planner` may reach; one image, or two facing opposite
+    /// ways where both gain.
     std::optional<Proposal> best_view(const AttributedGrid& grid, const PathPlanner& planner,
                                       const Pose2& robot, const RatingParams& rating,
                                       std::string& why) const;

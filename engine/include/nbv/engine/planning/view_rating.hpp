@@ -55,6 +55,10 @@ struct ViewRatings {
     /// The best orientation's parts: the unknown hits' share of G (what a view would add) and the
     /// hits t_h, t_u inside its window.
     std::vector<float> gain;
+    /// The same for the window facing the other way (centred at yaw_rad + pi): what a second
+    /// image at the same place would add, and the known walls it would see.
+    std::vector<float> opposite_gain;
+    std::vector<std::uint16_t> opposite_wall_hits;
     std::vector<std::uint16_t> window_wall_hits, window_unknown_hits;
     /// lambda_min(H) of the best orientation's window (0 where registrable_beams is 0).
     std::vector<float> registrability;
