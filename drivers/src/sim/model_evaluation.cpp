@@ -32,34 +32,32 @@ public:
     }
     /// Distance to the nearest point, searching `rings` cells around (inf when none there).
     double nearest(const Eigen::Vector3f& q, int rings) const {
-        const CellKey k = key(q);
         double best = std::numeric_limits<double>::infinity();
+        visit(q, rings, [&](std::uint32_t i) { best = std::min(best, static_cast<double>((points_[i] - q).norm())); });
+        return best;
+    }
+    /// The lowest index of the points within `distance` (< `cell`) of q; points.size() if none.
+    std::size_t first_within(const Eigen::Vector3f& q, double distance) const {
+        std::size_t first = points_.size();
+        visit(q, 1, [&](std::uint32_t i) {
+            if (i < first && (points_[i] - q).norm() <= distance) first = i;
+        });
+        return first;
+    }
+
+private:
+    /// Calls f(index) for every point in the cells within `rings` of q's.
+    template <typename F>
+    void visit(const Eigen::Vector3f& q, int rings, F&& f) const {
+        const CellKey k = key(q);
         for (int dz = -rings; dz <= rings; ++dz)
             for (int dy = -rings; dy <= rings; ++dy)
                 for (int dx = -rings; dx <= rings; ++dx) {
                     const auto it = cells_.find({k.x + dx, k.y + dy, k.z + dz});
                     if (it == cells_.end()) continue;
-                    for (std::uint32_t i : it->second) best = std::min(best, static_cast<double>((points_[i] - q).norm()));
+                    for (std::uint32_t i : it->second) f(i);
                 }
-        return best;
     }
-    /// The lowest index of the points within `distance` (< `cell`) of q; points.size() if none.
-    std::size_t first_within(const Eigen::Vector3f& q, double distance) const {
-        const CellKey k = key(q);
-        std::size_t first = points_.size();
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const auto it = cells_.find({k.x + dx, k.y + dy, k.z + dz});
-                    if (it == cells_.end()) continue;
-                    for (std::uint32_t i : it->second) {
-                        if (i < first && (points_[i] - q).norm() <= distance) first = i;
-                    }
-                }
-        return first;
-    }
-
-private:
     CellKey key(const Eigen::Vector3f& p) const {
         return {static_cast<std::int64_t>(std::floor(p.x() / cell_)), static_cast<std::int64_t>(std::floor(p.y() / cell_)),
                 static_cast<std::int64_t>(std::floor(p.z() / cell_))};

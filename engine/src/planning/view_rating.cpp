@@ -275,31 +275,30 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
         }
         out.rating[i] = best_g;
         out.yaw_rad[i] = static_cast<float>(wrap_angle(2.0 * M_PI * (best_start + 0.5 * window) / bins));
-        float gain = 0.0f;
-        int walls = 0, unknowns = 0;
+        // The unknown hits' part of G and the hits of the window of `window` bins from `first`.
+        struct WindowHits { float gain = 0.0f; int walls = 0, unknowns = 0; };
+        const auto window_hits = [&](int first) {
+            WindowHits h;
+            for (int k = 0; k < window; ++k) {
+                const std::size_t b = q * bins + (first + k) % bins;
+                for (const Sums& s : sums) h.gain += s.unknown_bins[b], h.walls += s.wall_bins[b], h.unknowns += s.unknown_count_bins[b];
+            }
+            return h;
+        };
+        const WindowHits hits = window_hits(best_start);
         float best_xx = 0.0f, best_xy = 0.0f, best_yy = 0.0f;
         for (int k = 0; k < window; ++k) {
             const int bin = (best_start + k) % bins;
-            const std::size_t b = q * bins + bin;
-            for (const Sums& s : sums) {
-                gain += s.unknown_bins[b], walls += s.wall_bins[b], unknowns += s.unknown_count_bins[b];
-            }
             best_xx += xx_bins[bin], best_xy += xy_bins[bin], best_yy += yy_bins[bin];
         }
         out.registrability[i] = registrable ? std::max(0.0f, smallest_eigenvalue(best_xx, best_xy, best_yy)) : 0.0f;
-        out.gain[i] = gain;
+        out.gain[i] = hits.gain;
         // The window facing the other way (bins / 2 on: pi, to the bin) for a second image.
-        float opposite = 0.0f;
-        int opposite_walls = 0;
-        const int opposite_start = best_start + bins / 2;
-        for (int k = 0; k < window; ++k) {
-            const std::size_t b = q * bins + (opposite_start + k) % bins;
-            for (const Sums& s : sums) opposite += s.unknown_bins[b], opposite_walls += s.wall_bins[b];
-        }
-        out.opposite_gain[i] = opposite;
-        out.opposite_wall_hits[i] = static_cast<std::uint16_t>(opposite_walls);
-        out.window_wall_hits[i] = static_cast<std::uint16_t>(walls);
-        out.window_unknown_hits[i] = static_cast<std::uint16_t>(unknowns);
+        const WindowHits opposite = window_hits(best_start + bins / 2);
+        out.opposite_gain[i] = opposite.gain;
+        out.opposite_wall_hits[i] = static_cast<std::uint16_t>(opposite.walls);
+        out.window_wall_hits[i] = static_cast<std::uint16_t>(hits.walls);
+        out.window_unknown_hits[i] = static_cast<std::uint16_t>(hits.unknowns);
     }
     return out;
 }
