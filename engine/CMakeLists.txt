@@ -19,6 +19,7 @@ add_library(nbv_engine
   src/registration/loop_closing.cpp
   src/registration/point_normals.cpp
   src/registration/scan_map.cpp
+  src/registration/scan_map_graph.cpp
   src/registration/free_space.cpp
   src/registration/pose_graph.cpp
   src/registration/map_loop_closing.cpp

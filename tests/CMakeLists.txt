@@ -60,6 +60,7 @@ nbv_test(exploration_tests
   exploration/test_exploration_builtin.cpp
   exploration/test_mission_operator.cpp
   exploration/test_mission_look_back.cpp
+  exploration/test_mission_graph.cpp
   exploration/test_odometry_uncertainty.cpp)
 target_link_libraries(exploration_tests PRIVATE nbv_building_plan)
 

@@ -3,6 +3,9 @@
 // acquisition, registration and planning), for both planners.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/exploration/frontier_planner.hpp"
@@ -86,7 +89,8 @@ void BM_PathCostsFromRoomA(benchmark::State& state) {
 BENCHMARK(BM_PathCostsFromRoomA)->Unit(benchmark::kMillisecond);
 
 // One whole exploration from room A to Finished, as `station explore` runs it (wall time; the
-// counters give images, path and mission time).
+// counters give images, path, mission time and the wall time per image). Argument 0: without
+// the map's pose graph (MapGraphParams::enabled), the cost of the graph per image.
 template <typename Planner>
 void BM_Exploration(benchmark::State& state) {
     const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
@@ -96,15 +100,19 @@ void BM_Exploration(benchmark::State& state) {
         Planner planner;
         MissionParams params;
         params.max_scans = 90;
+        params.map.graph.enabled = state.range(0) == 1;
         Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
+        const auto start = std::chrono::steady_clock::now();
         mission.run();
+        const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         state.counters["images"] = static_cast<double>(mission.map().size());
         state.counters["path_m"] = mission.path_length_m();
         state.counters["mission_min"] = mission.mission_time_s() / 60.0;
+        state.counters["s_per_image"] = wall_s / std::max<std::size_t>(1, mission.map().size());
     }
 }
-BENCHMARK_TEMPLATE(BM_Exploration, NbvPlanner)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_TEMPLATE(BM_Exploration, FrontierPlanner)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_TEMPLATE(BM_Exploration, NbvPlanner)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_TEMPLATE(BM_Exploration, FrontierPlanner)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "nbv/engine/math/angles.hpp"
 #include "nbv/engine/math/random.hpp"
 #include "nbv/engine/registration/loop_closing.hpp"
 #include "nbv/engine/registration/pose_graph.hpp"
+#include "nbv/engine/registration/scan_map.hpp"
 
 namespace nbv {
 namespace {
@@ -107,6 +110,80 @@ TEST(PoseGraph, ExactConstraintsGiveBackThePoses) {
     for (const auto& c : constraints) {
         EXPECT_LT(constraint_error(c, r.T_map_scan[c.a], r.T_map_scan[c.b]).norm(), 1e-6);
     }
+}
+
+// A chain of ten images held by odometry (2 cm, 1 deg) and pairwise registrations (1 cm,
+// 0.2 deg) to the two images before each; one registration 20 cm and 2 deg off is outvoted:
+// left out, and every pose within a centimetre of the truth. Without the outlier test it bends
+// the chain.
+TEST(PoseGraph, AWrongRegistrationIsLeftOutAndThePosesKept) {
+    Rng rng(9);
+    std::vector<Eigen::Isometry3d> truth;
+    for (int k = 0; k < 10; ++k) {
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.translation() = Eigen::Vector3d(1.5 * k, 0.3 * std::sin(k), 0.0);
+        T.linear() = Eigen::AngleAxisd(0.2 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        truth.push_back(T);
+    }
+    std::vector<PoseConstraint> c;
+    const auto measure = [&](int a, int b, PoseConstraint::Source source, double sigma_m, double sigma_rad) {
+        PoseConstraint e;
+        e.a = a, e.b = b, e.source = source;
+        e.T_a_b = random_pose(rng, 0.3 * sigma_m, 0.3 * sigma_rad) * (truth[a].inverse() * truth[b]);
+        e.information = isotropic_information(sigma_m, sigma_rad);
+        c.push_back(e);
+    };
+    for (int k = 1; k < 10; ++k) {
+        measure(k - 1, k, PoseConstraint::Source::Odometry, 0.02, deg_to_rad(1.0));
+        for (int j = std::max(0, k - 2); j < k; ++j) {
+            measure(j, k, PoseConstraint::Source::Registration, 0.01, deg_to_rad(0.2));
+        }
+    }
+    // Image 5's registration against image 4, 20 cm and 2 deg off.
+    const auto wrong = std::find_if(c.begin(), c.end(), [](const PoseConstraint& e) {
+        return e.a == 4 && e.b == 5 && e.source == PoseConstraint::Source::Registration;
+    });
+    Eigen::Isometry3d fault = Eigen::Isometry3d::Identity();
+    fault.linear() = Eigen::AngleAxisd(deg_to_rad(2.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    fault.translation() = Eigen::Vector3d(0.2, 0.0, 0.0);
+    wrong->T_a_b = wrong->T_a_b * fault;
+    const std::size_t wrong_index = static_cast<std::size_t>(wrong - c.begin());
+
+    const auto worst = [&](const std::vector<Eigen::Isometry3d>& poses) {
+        double m = 0.0;
+        for (int k = 0; k < 10; ++k) m = std::max(m, (truth[k].inverse() * poses[k]).translation().norm());
+        return m;
+    };
+    PoseGraphParams plain;
+    plain.information_floor = 0;
+    const PoseGraphResult bent = optimise_pose_graph(truth, c, plain);
+    ASSERT_TRUE(bent.converged) << bent.message;
+    PoseGraphParams robust = plain;
+    robust.outlier_chi2 = 16.3;
+    const PoseGraphResult r = optimise_pose_graph(truth, c, robust);
+    ASSERT_TRUE(r.converged) << r.message;
+    std::printf("worst pose error: %.4f m plain, %.4f m with the outlier test (chi-square of the wrong edge %.0f)\n",
+                worst(bent.T_map_scan), worst(r.T_map_scan), r.chi2[wrong_index]);
+    EXPECT_GT(worst(bent.T_map_scan), 0.02);
+    EXPECT_LT(worst(r.T_map_scan), 0.01);
+    ASSERT_EQ(r.rejected.size(), c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) EXPECT_EQ(r.rejected[k], k == wrong_index) << k;
+    EXPECT_GT(r.chi2[wrong_index], robust.outlier_chi2);
+    EXPECT_THROW(optimise_pose_graph(truth, c, [] { PoseGraphParams p; p.outlier_chi2 = -1; return p; }()),
+                 std::invalid_argument);
+}
+
+// The floor caps what a registration claims to measure and leaves what it did not measure alone.
+TEST(PoseGraph, AFlooredInformationIsNoMoreCertainThanTheFloor) {
+    Matrix6d info = Matrix6d::Zero();
+    info.diagonal() << 1e8, 1e8, 1e8, 1e9, 1e9, 0.0;  // nothing measured along z
+    const Matrix6d f = floored_information(info, 0.01, 3.0);
+    EXPECT_NEAR(f(3, 3), 1.0 / (1.0 / 1e9 + 1e-4), 1.0);       // sigma 1 cm
+    EXPECT_NEAR(f(0, 0), 1.0 / (1.0 / 1e8 + 1e-4 / 9.0), 10.0);  // 1 cm at 3 m: 1/300 rad
+    EXPECT_NEAR(f(5, 5), 0.0, 1e-9);
+    // A weak measurement stays as it was.
+    info.diagonal() << 1.0, 1.0, 1.0, 4.0, 4.0, 4.0;
+    EXPECT_TRUE(floored_information(info, 0.01, 3.0).isApprox(info, 1e-3));
 }
 
 TEST(PoseGraph, ALoopIsSharedByInformation) {

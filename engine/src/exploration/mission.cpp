@@ -40,7 +40,8 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
       anchor_(base.odometry()),
       odometry_at_anchor_(base.odometry()),
       commanded_(base.odometry()),
-      uncertainty_(robot_.odometry) {
+      uncertainty_(robot_.odometry),
+      since_image_(robot_.odometry) {
     if (params_.max_scans < 0 || params_.max_proposals < 1 || !(params_.max_mission_time_s > 0)) {
         throw std::invalid_argument(
             "MissionParams: need max_scans >= 0 (0: no limit), max_proposals >= 1 and max_mission_time_s > 0");
@@ -218,6 +219,10 @@ Outcome Mission::execute(const Proposal& proposal) {
                 text << "ring " << first << ".." << outcome.images.back() << " closed: error "
                      << 100.0 * loop.error_before.translation().norm() << " cm before, "
                      << 100.0 * loop.error_after.translation().norm() << " cm after";
+                if (params_.map.graph.enabled) {
+                    map_.optimise();
+                    log_graph();
+                }
                 anchor_to(map_.scan(outcome.images.back()).T_map_scan);
                 grid_.update(map_);
             } else {

@@ -19,6 +19,41 @@ std::string image_name(std::size_t index) {
 
 }  // namespace
 
+std::optional<OdometryMeasurement> Mission::odometry_since_image() const {
+    if (map_.size() == 0) return std::nullopt;
+    const double z = params_.grid.floor_z_m;
+    const Eigen::Isometry3d T_rs = robot_.T_robot_scanner;
+    OdometryMeasurement m;
+    m.from = static_cast<int>(map_.size()) - 1;
+    m.T_from_to = (odometry_at_image_.to_isometry(z) * T_rs).inverse() * (base_.odometry().to_isometry(z) * T_rs);
+    // The planar covariance (x, y, heading of the robot, map frame) as a left perturbation of the
+    // scanner's pose in the map: a heading error psi about the robot's position p moves it by
+    // (psi p.y, -psi p.x) about the map's origin. Below the odometry's noise, a floor: a
+    // millimetre and a hundredth of a degree. Height, roll and pitch are the flat floor's and
+    // the mount's (a third of max_tilt_rad, a centimetre): the planar registrations leave them
+    // to this chain.
+    const Eigen::Vector2d p = pose().translation();
+    const Eigen::Vector3d p_scan = (pose().to_isometry(z) * T_rs).translation();
+    Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
+    J(2, 2) = 1.0;
+    J(3, 0) = 1.0, J(3, 2) = p.y();
+    J(4, 1) = 1.0, J(4, 2) = -p.x();
+    const Eigen::Matrix3d planar = since_image_.covariance() +
+                                   Eigen::Vector3d(1e-6, 1e-6, std::pow(deg_to_rad(0.01), 2)).asDiagonal().toDenseMatrix();
+    Matrix6d covariance = J * planar * J.transpose();
+    const double tilt = params_.max_tilt_rad / 3.0;
+    for (int axis = 0; axis < 2; ++axis) {  // about the scanner: delta = (w, -w x p_scan)
+        Eigen::Matrix<double, 6, 1> d;
+        const Eigen::Vector3d w = Eigen::Vector3d::Unit(axis);
+        d << w, -w.cross(p_scan);
+        covariance += tilt * tilt * d * d.transpose();
+    }
+    covariance(5, 5) += 0.01 * 0.01;
+    const Eigen::Isometry3d T_map_from = map_.scan(m.from).T_map_scan;
+    m.information = information_in_frame(covariance.inverse(), T_map_from);
+    return m;
+}
+
 int Mission::take_image(double& unreflected_share, bool may_look_back, const CorrectionLimit* limit_override) {
     ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
@@ -45,7 +80,10 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
         limit.max_planar_sigmas = params_.correction_max_planar_sigmas;
     }
     if (limit_override) limit = *limit_override;
-    const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit);
+    const std::optional<OdometryMeasurement> odometry = odometry_since_image();
+    const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit, odometry);
+    odometry_at_image_ = base_.odometry();
+    since_image_.reset();
     image_path_m_.push_back(path_length_m_);
     const MappedScan& s = map_.scan(index);
     // A failed registration keeps the guess; the next image's bound still counts from the last
@@ -53,10 +91,10 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
     if (s.registered || index == 0) {
         anchor_to(s.T_map_scan);
     } else {
-        // Re-base the estimate on the current odometry without touching the accumulated bound.
-        const Pose2 p = pose();
+        // Re-base the estimate on the image's pose (the odometry's, or the graph's solution)
+        // without touching the accumulated bound.
         odometry_at_anchor_ = base_.odometry();
-        anchor_ = p;
+        anchor_ = robot_pose_from_scan(s.T_map_scan, robot_);
     }
     std::ostringstream text;
     text << s.name << ": ";
@@ -72,6 +110,7 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
         text << "registration failed (" << s.failure << "); the odometry pose is kept";
     }
     log("image", text.str());
+    log_graph();
     if (s.registered && index > 0) register_skipped_images(index);
     grid_.update(map_);
     if (on_image_) on_image_({index, s.name, &scan});
@@ -105,6 +144,7 @@ void Mission::look_back(int index) {
         limit->planar_covariance(2, 2) += turn_rad * turn_rad / 9.0;
     }
     double unreflected = 0.0;
+    const Eigen::Vector3d before = map_.scan(index).T_map_scan.translation();
     const int back = take_image(unreflected, /*may_look_back=*/false, limit ? &*limit : nullptr);
     commanded_ = pose();
     const MappedScan& b = map_.scan(back);
@@ -118,6 +158,13 @@ void Mission::look_back(int index) {
         log("look back", text.str());
         return;
     }
+    if (params_.map.graph.enabled) {
+        // The graph holds both images (the odometry's edge between them is a turn on the spot):
+        // solving it moved the first with the second's registration.
+        text << name << " moved by the graph, " << 100.0 * (map_.scan(index).T_map_scan.translation() - before).norm() << " cm";
+        log("look back", text.str());
+        return;
+    }
     Eigen::Vector3d shift = b.T_map_scan.translation() - b.T_map_scan_guess.translation();
     shift.z() = 0.0;
     std::vector<Eigen::Isometry3d> poses = map_.poses();
@@ -126,6 +173,21 @@ void Mission::look_back(int index) {
     grid_.update(map_);
     text << name << " moved with its correction, " << 100.0 * shift.norm() << " cm";
     log("look back", text.str());
+}
+
+void Mission::log_graph() {
+    if (!params_.map.graph.enabled) return;
+    const GraphReport& g = map_.last_graph();
+    for (const RejectedEdge& r : g.rejected) {
+        if (!logged_rejections_.insert({r.edge.a, r.edge.b, static_cast<int>(r.edge.source)}).second) continue;
+        std::ostringstream text;
+        text << "edge " << map_.scan(r.edge.a).name << " -> " << map_.scan(r.edge.b).name << " ("
+             << (r.edge.source == PoseConstraint::Source::LoopClosure ? "loop closure" : "registration")
+             << ") left out: chi-square " << r.chi2 << " > " << params_.map.graph.solver.outlier_chi2
+             << " at the graph's solution";
+        log("graph", text.str());
+    }
+    if (!g.solved && g.edges > 0) log("graph", "the pose graph did not converge; poses kept");
 }
 
 void Mission::register_skipped_images(int index) {

@@ -22,6 +22,7 @@ bool Mission::turn_to(double yaw, Outcome& outcome) {
     commanded_.yaw_rad = wrap_angle(yaw);
     turned_since_anchor_rad_ += std::abs(turn);
     uncertainty_.rotate(turn);
+    since_image_.rotate(turn);
     return true;
 }
 
@@ -98,6 +99,7 @@ void Mission::record_drive(const Eigen::Vector2d& direction, double moved_m) {
     path_length_m_ += moved_m;
     driven_since_anchor_m_ += moved_m;
     uncertainty_.translate(commanded_.yaw_rad, moved_m);
+    since_image_.translate(commanded_.yaw_rad, moved_m);
     // Where the robot believes it drove (its estimate may have drifted since the last image).
     const Pose2 now = pose();
     grid_.add_driven_segment(commanded_.translation(), now.translation());

@@ -14,12 +14,26 @@ Matrix6d isotropic_information(double sigma_m, double sigma_rad) {
     return info;
 }
 
+Matrix6d information_in_frame(const Matrix6d& information_b, const Eigen::Isometry3d& T_b_a) {
+    Matrix6d Ad = Matrix6d::Zero();
+    const Eigen::Vector3d t = T_b_a.translation();
+    Eigen::Matrix3d t_hat;
+    t_hat << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
+    Ad.topLeftCorner<3, 3>() = T_b_a.linear();
+    Ad.bottomRightCorner<3, 3>() = T_b_a.linear();
+    Ad.bottomLeftCorner<3, 3>() = t_hat * T_b_a.linear();
+    return Ad.transpose() * information_b * Ad;
+}
+
 ScanMap::ScanMap(ScanMapParams params) : params_(std::move(params)) {
     if (!(params_.overlap_distance_m > 0) || params_.max_model_images < 1 ||
         !(params_.model_voxel_m > 0) || !(params_.odometry_sigma_m > 0) ||
         !(params_.odometry_sigma_rad > 0) || !(params_.overlap_tie >= 0)) {
         throw std::invalid_argument(
             "scan map: distances, sigmas and max_model_images must be positive, overlap_tie >= 0");
+    }
+    if (params_.graph.enabled && (params_.graph.max_pair_edges < 0 || !(params_.graph.registration_sigma_m > 0))) {
+        throw std::invalid_argument("scan map: the graph needs max_pair_edges >= 0 and registration_sigma_m > 0");
     }
     if (params_.check_free_space &&
         (!(params_.free_space.max_violation_share >= 0) || params_.free_space.max_violation_share > 1 ||
@@ -209,6 +223,7 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     }
     const Attempt& chosen = best ? *best : *first;
     scan.registration = chosen.result;
+    if (params_.inject_fault && scan.registration.converged) params_.inject_fault(index, scan.registration);
     scan.free_space = chosen.free_space;
     scan.registered = scan.registration.converged;
     scan.failure = scan.registration.failure;
@@ -223,17 +238,8 @@ PoseConstraint ScanMap::constraint_to_model(const MappedScan& scan, int index) c
     c.a = anchor, c.b = index;
     c.T_a_b = scans_[anchor].T_map_scan.inverse() * scan.T_map_scan;
     if (scan.registered) {
-        // The information is of T_map_scan (left perturbation in the map); move it to the
-        // anchor's frame: delta_map = Ad(T_map_anchor) delta_anchor.
-        const Eigen::Isometry3d& T = scans_[anchor].T_map_scan;
-        Matrix6d Ad = Matrix6d::Zero();
-        const Eigen::Vector3d t = T.translation();
-        Eigen::Matrix3d t_hat;
-        t_hat << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-        Ad.topLeftCorner<3, 3>() = T.linear();
-        Ad.bottomRightCorner<3, 3>() = T.linear();
-        Ad.bottomLeftCorner<3, 3>() = t_hat * T.linear();
-        c.information = Ad.transpose() * scan.registration.information * Ad;
+        // The information is of T_map_scan (left perturbation in the map); in the anchor's frame.
+        c.information = information_in_frame(scan.registration.information, scans_[anchor].T_map_scan);
     } else {
         c.information = isotropic_information(params_.odometry_sigma_m, params_.odometry_sigma_rad);
         c.source = PoseConstraint::Source::Odometry;
@@ -242,7 +248,8 @@ PoseConstraint ScanMap::constraint_to_model(const MappedScan& scan, int index) c
 }
 
 int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& guess,
-                      const std::optional<CorrectionLimit>& limit) {
+                      const std::optional<CorrectionLimit>& limit,
+                      const std::optional<OdometryMeasurement>& odometry) {
     MappedScan scan;
     scan.name = std::move(name);
     scan.T_map_scan = scan.T_map_scan_guess = guess;
@@ -258,6 +265,20 @@ int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry
     }
     scans_.push_back(std::move(scan));
     ++revision_;
+    if (params_.graph.enabled && index > 0) {
+        if (odometry) {
+            if (odometry->from < 0 || odometry->from >= index) {
+                throw std::invalid_argument("scan map: the odometry's measurement starts at an unknown image");
+            }
+            PoseConstraint c;
+            c.a = odometry->from, c.b = index, c.T_a_b = odometry->T_from_to;
+            c.information = odometry->information;
+            c.source = PoseConstraint::Source::Odometry;
+            graph_edges_.push_back(c);
+        }
+        add_pair_edges(index);
+        optimise();
+    }
     return index;
 }
 

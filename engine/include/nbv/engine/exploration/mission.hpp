@@ -9,6 +9,8 @@
 // is never seen here.
 #include <functional>
 #include <optional>
+#include <set>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,8 @@ struct MissionParams {
     /// level weighs pairs by their inverse variance (IcpParams::finest_weighting): with point
     /// counts a corridor ring image of few surfels registered 1.6 deg off and every later image
     /// followed (the frontier baseline 71.4% complete; 93.9% with it, docs/PERFORMANCE.md).
+    /// The poses are the map's pose graph's (MapGraphParams): the odometry's edges between
+    /// consecutive images (odometry_since_image()), the registrations, wrong ones outvoted.
     ScanMapParams map = [] {
         ScanMapParams p;
         p.icp.keep_guess_in_degenerate_directions = true;
@@ -50,6 +54,7 @@ struct MissionParams {
         p.icp.remission_gradient_min_f = 4.0;
         p.icp.finest_weighting = SurfelWeighting::InverseVariance;
         p.check_free_space = true;
+        p.graph.enabled = true;
         return p;
     }();
     /// The grid; its robot_radius_m, platform_height_m and low_obstacle_min_m are the robot's
@@ -241,6 +246,10 @@ private:
     /// Turns away from the contact and drives back_off_m; a contact on the way is marked too.
     void back_off(const Contact& contact);
     void anchor_to(const Eigen::Isometry3d& T_map_scan);
+    /// What the odometry measured from the last image to the robot's pose now (the map's
+    /// graph edge), with the information of since_image_'s covariance.
+    std::optional<OdometryMeasurement> odometry_since_image() const;
+    void log_graph();  ///< the last graph solution's left-out edges, as "graph" events
 
     DepthScanner& scanner_;
     Camera& camera_;
@@ -258,6 +267,9 @@ private:
     double turned_since_anchor_rad_ = 0.0;
     std::optional<Contact> refused_contact_;  ///< of the current proposal's refused translation
     OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
+    OdometryUncertainty since_image_;  ///< of the odometry since the last image
+    Pose2 odometry_at_image_{};        ///< the base's odometry when the last image was taken
+    std::set<std::tuple<int, int, int>> logged_rejections_;  ///< graph edges (a, b, source) logged as left out
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;
     std::vector<double> image_path_m_;  ///< path_length_m_ when each image was taken

@@ -8,9 +8,19 @@
 #include <string>
 #include <vector>
 
-#include "nbv/engine/registration/scan_map.hpp"
+#include "nbv/engine/registration/icp.hpp"
 
 namespace nbv {
+
+/// A relative pose measured between two images: T_a_b with the information of (rotation [rad],
+/// translation [m]) as a left perturbation of T_a_b (see IcpResult::information).
+struct PoseConstraint {
+    int a = 0;
+    int b = 0;
+    Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();
+    Matrix6d information = Matrix6d::Identity();
+    enum class Source { Registration, Odometry, LoopClosure } source = Source::Registration;
+};
 
 struct PoseGraphParams {
     int max_iterations = 50;
@@ -18,6 +28,14 @@ struct PoseGraphParams {
     /// Added to every information's diagonal (1 / (rad^2 or m^2)): keeps constraints from
     /// degenerate geometry (a corridor) solvable.
     double information_floor = 1.0;
+    /// Outliers: with a value > 0, registration and loop-closure constraints are robust (a Cauchy
+    /// loss of this scale in chi-square units) and, after each solve, the one whose chi-square
+    /// (e^T information e at the solution) exceeds it most is left out and the graph solved again,
+    /// up to max_rejections times. Odometry constraints are never left out: they hold the chain
+    /// where registrations disagree. 16.3 is chi-square's 99.9% quantile for three degrees of
+    /// freedom, a planar registration's (yaw, x, y). 0: plain least squares over all.
+    double outlier_chi2 = 0.0;
+    int max_rejections = 5;
 };
 
 struct PoseGraphResult {
@@ -27,6 +45,10 @@ struct PoseGraphResult {
     double initial_cost = 0.0;
     double final_cost = 0.0;
     std::string message;   ///< the solver's termination message
+    /// Per constraint (in the order given): its chi-square at the solution, and whether it was
+    /// left out as an outlier (see PoseGraphParams::outlier_chi2).
+    std::vector<double> chi2;
+    std::vector<bool> rejected;
 };
 
 /// The constraint's weighted residual at the given poses (for tests and reports).

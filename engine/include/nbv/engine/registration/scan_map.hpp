@@ -16,18 +16,49 @@
 
 #include "nbv/engine/registration/free_space.hpp"
 #include "nbv/engine/registration/icp.hpp"
+#include "nbv/engine/registration/pose_graph.hpp"
 #include "nbv/engine/registration/surfel_cloud.hpp"
 
 namespace nbv {
 
-/// A relative pose measured between two images: T_a_b with the information of (rotation [rad],
-/// translation [m]) as a left perturbation of T_a_b (see IcpResult::information).
-struct PoseConstraint {
-    int a = 0;
-    int b = 0;
-    Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();
-    Matrix6d information = Matrix6d::Identity();
-    enum class Source { Registration, Odometry, LoopClosure } source = Source::Registration;
+/// The map's pose graph (pose_graph.hpp): each new image's registration against the model is an
+/// edge, and where it was accepted, so are its pairwise registrations against its nearest model
+/// images; with the odometry's edges between consecutive images and the rings' loop closures,
+/// the graph is solved after every image and the poses are its solution. An edge the others
+/// refute is left out (outvoted), also one accepted earlier. A flagged image stays flagged: the
+/// odometry places it.
+struct MapGraphParams {
+    bool enabled = false;  ///< off in a bare ScanMap; missions turn it on (MissionParams::map)
+    int max_pair_edges = 4;  ///< pairwise registrations per new image (its nearest model images)
+    /// A registration is no more certain than this, in every direction it measured (rotations as
+    /// displacements at the image's RMS range): the information of J^T J over thousands of pairs
+    /// ignores that neighbouring pairs' errors are not independent (a voxel's discretisation,
+    /// the remission's bias). The simulated registrations' errors: 0.2-1 cm.
+    double registration_sigma_m = 0.01;
+    PoseGraphParams solver = [] {
+        PoseGraphParams p;
+        p.outlier_chi2 = 16.3;
+        return p;
+    }();
+};
+
+/// A relative pose the base's odometry measured from an earlier image to a new one.
+struct OdometryMeasurement {
+    int from = 0;                                          ///< the earlier image
+    Eigen::Isometry3d T_from_to = Eigen::Isometry3d::Identity();  ///< between the scanner frames
+    Matrix6d information = Matrix6d::Identity();           ///< left perturbation in `from`'s frame
+};
+
+/// One edge the last graph solution left out.
+struct RejectedEdge {
+    PoseConstraint edge;
+    double chi2 = 0.0;  ///< at that solution (more than MapGraphParams::solver.outlier_chi2)
+};
+
+struct GraphReport {
+    bool solved = false;
+    int edges = 0;
+    std::vector<RejectedEdge> rejected;
 };
 
 struct ScanMapParams {
@@ -64,6 +95,10 @@ struct ScanMapParams {
     /// Measured in the built-in exploration: nbv poses within 0.6 cm (1.2 cm without), but the
     /// frontier baseline's ring in a doorway slid 0.29 m and three motions were refused; off.
     bool start_at_uncertainty_level = false;
+    MapGraphParams graph{};
+    /// Fault injection (tests, drills): called with each accepted registration of image `index`
+    /// against the model, before it is used; may change it (the pairwise ones are left alone).
+    std::function<void(int index, IcpResult& result)> inject_fault;
 };
 
 /// How far a registration may move an image from its guess before it is not believed: the
@@ -112,8 +147,16 @@ public:
     /// first image defines the map frame at its guess. Returns the new image's index.
     /// With a `limit`, a registration that moves the image farther from its guess fails (the
     /// model then probably holds too little of the image to match it right).
+    /// With MapGraphParams::enabled, the odometry's measurement from an earlier image becomes an
+    /// edge and the graph is solved (last_graph()).
     int add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& T_map_scan_guess,
-                 const std::optional<CorrectionLimit>& limit = std::nullopt);
+                 const std::optional<CorrectionLimit>& limit = std::nullopt,
+                 const std::optional<OdometryMeasurement>& odometry = std::nullopt);
+
+    /// Solves the pose graph over every edge and takes its poses (bumps revision()).
+    const GraphReport& optimise();
+    const GraphReport& last_graph() const { return graph_report_; }
+    const std::vector<PoseConstraint>& graph_edges() const { return graph_edges_; }
 
     /// Registers a flagged image (or with `refine` any image) again against the model as it is
     /// now (more images may overlap it), from its current pose; on success its pose and flag
@@ -161,14 +204,27 @@ public:
 private:
     void register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit);
     PoseConstraint constraint_to_model(const MappedScan& scan, int index) const;
+    void add_pair_edges(int index);
+    std::vector<PoseConstraint> graph_constraints() const;
 
     ScanMapParams params_;
     std::vector<MappedScan> scans_;
     std::vector<PoseConstraint> constraints_;
+    std::vector<PoseConstraint> graph_edges_;  ///< odometry and pairwise registrations
+    GraphReport graph_report_;
     std::uint64_t revision_ = 0;
     mutable std::uint64_t model_revision_ = ~std::uint64_t{0};
     mutable SurfelCloud model_;
 };
+
+/// The information of a left perturbation in frame b, moved to frame a (delta_b = Ad(T_b_a)
+/// delta_a): Ad^T information_b Ad.
+Matrix6d information_in_frame(const Matrix6d& information_b, const Eigen::Isometry3d& T_b_a);
+
+/// `information` (rotation, translation) no more certain than sigma_m in any direction, with
+/// rotations counted as displacements at radius_m: each eigenvalue l of the scaled information
+/// becomes l / (1 + l sigma_m^2). Directions without information keep none.
+Matrix6d floored_information(const Matrix6d& information, double sigma_m, double radius_m);
 
 /// Information of an isotropic (sigma_m, sigma_rad) measurement, in (rotation, translation) order.
 Matrix6d isotropic_information(double sigma_m, double sigma_rad);
