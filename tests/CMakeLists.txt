@@ -9,7 +9,12 @@ function(nbv_test name)
   target_compile_definitions(${name} PRIVATE
     NBV_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     NBV_ASSETS_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}/assets")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # A guard against hangs, never a timing check; NBV_TEST_TIMEOUT raises it for one executable.
+  set(timeout 600)
+  if(DEFINED NBV_TEST_TIMEOUT)
+    set(timeout ${NBV_TEST_TIMEOUT})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
 add_library(nbv_test_support STATIC support/test_worlds.cpp support/freiburg_corridor.cpp)
@@ -55,6 +60,9 @@ nbv_test(planning_tests
   planning/test_grid_path.cpp
   planning/test_doors.cpp)
 
+# Whole missions (ExplorationBuiltin.BeatsTheNearestFrontierBaseline runs two, 6-10 minutes on
+# 2 cores beside the other tests).
+set(NBV_TEST_TIMEOUT 1200)
 nbv_test(exploration_tests
   exploration/test_nbv_planner.cpp
   exploration/test_exploration_builtin.cpp
@@ -62,6 +70,7 @@ nbv_test(exploration_tests
   exploration/test_mission_look_back.cpp
   exploration/test_mission_graph.cpp
   exploration/test_odometry_uncertainty.cpp)
+unset(NBV_TEST_TIMEOUT)
 target_link_libraries(exploration_tests PRIVATE nbv_building_plan)
 
 # PCL reads our PCD files back: an independent oracle for the writer.
