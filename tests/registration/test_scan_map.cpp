@@ -267,6 +267,26 @@ TEST(ScanMap, BadParametersAndConstraintsAreRefused) {
     map.add_scan("only", SurfelCloud{}, Eigen::Isometry3d::Identity());
     EXPECT_THROW(map.add_constraint(PoseConstraint{0, 1}), std::invalid_argument);
     EXPECT_THROW(map.add_constraint(PoseConstraint{0, 0}), std::invalid_argument);
+
+    // The graph's parameters, and an odometry measurement from an image the map does not hold:
+    // refused before the image is added.
+    bad = {};
+    bad.graph.enabled = true;
+    bad.graph.registration_sigma_m = 0;
+    EXPECT_THROW(ScanMap{bad}, std::invalid_argument);
+    ScanMapParams with_graph;
+    with_graph.graph.enabled = true;
+    ScanMap graph_map(with_graph);
+    graph_map.add_scan("first", SurfelCloud{}, Eigen::Isometry3d::Identity());
+    OdometryMeasurement from_nowhere;
+    from_nowhere.from = 3;
+    try {
+        graph_map.add_scan("second", SurfelCloud{}, Eigen::Isometry3d::Identity(), std::nullopt, from_nowhere);
+        ADD_FAILURE() << "an odometry measurement from image 3 of 1 was accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("odometry"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(graph_map.size(), 1u);
 }
 
 }  // namespace

@@ -131,12 +131,14 @@ PoseGraphResult optimise_pose_graph(const std::vector<Eigen::Isometry3d>& initia
             sqrt_info[k] * constraint_error(c, pose_of(q[c.a], t[c.a]), pose_of(q[c.b], t[c.b]));
         return e.squaredNorm();
     };
+    bool first_solve = true;
     const auto solve = [&] {
         ceres::Solver::Summary summary;
         if (problem.NumResidualBlocks() > 0) ceres::Solve(options, &problem, &summary);
         result.converged = problem.NumResidualBlocks() == 0 || summary.termination_type == ceres::CONVERGENCE;
+        if (first_solve) result.initial_cost = summary.initial_cost;
+        first_solve = false;
         result.iterations += static_cast<int>(summary.iterations.size());
-        if (result.iterations == static_cast<int>(summary.iterations.size())) result.initial_cost = summary.initial_cost;
         result.final_cost = summary.final_cost;
         result.message = summary.message;
     };

@@ -250,13 +250,17 @@ PoseConstraint ScanMap::constraint_to_model(const MappedScan& scan, int index) c
 int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry3d& guess,
                       const std::optional<CorrectionLimit>& limit,
                       const std::optional<OdometryMeasurement>& odometry) {
+    const int index = static_cast<int>(scans_.size());
+    if (params_.graph.enabled && odometry && (odometry->from < 0 || odometry->from >= index)) {
+        throw std::invalid_argument("scan map: the odometry's measurement starts at an unknown image");
+    }
     MappedScan scan;
     scan.name = std::move(name);
     scan.T_map_scan = scan.T_map_scan_guess = guess;
     scan.limit = limit;
     scan.cloud = std::move(cloud);
     if (params_.check_free_space) scan.ranges = SphericalRangeImage(scan.cloud.points, params_.free_space.bin_rad);
-    const int index = static_cast<int>(scans_.size());
+    if (params_.graph.enabled) scan.rms_range_m = rms_range(scan.cloud);
     if (scans_.empty()) {
         scan.registered = true;
     } else {
@@ -267,9 +271,6 @@ int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry
     ++revision_;
     if (params_.graph.enabled && index > 0) {
         if (odometry) {
-            if (odometry->from < 0 || odometry->from >= index) {
-                throw std::invalid_argument("scan map: the odometry's measurement starts at an unknown image");
-            }
             PoseConstraint c;
             c.a = odometry->from, c.b = index, c.T_a_b = odometry->T_from_to;
             c.information = odometry->information;

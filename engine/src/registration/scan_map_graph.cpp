@@ -7,15 +7,12 @@
 #include "nbv/engine/registration/scan_map.hpp"
 
 namespace nbv {
-namespace {
 
-double rms_radius(const SurfelCloud& cloud) {
+double rms_range(const SurfelCloud& cloud) {
     double sum = 0.0;
     for (const Eigen::Vector3f& p : cloud.points) sum += p.cast<double>().squaredNorm();
     return cloud.points.empty() ? 1.0 : std::sqrt(sum / cloud.points.size());
 }
-
-}  // namespace
 
 Matrix6d floored_information(const Matrix6d& information, double sigma_m, double radius_m) {
     // Rotations as displacements at radius_m: delta_scaled = S delta, information_scaled = S^-1 I S^-1.
@@ -37,7 +34,6 @@ void ScanMap::add_pair_edges(int index) {
     // placing a flagged image 3 deg off had nothing in the graph to refute it (suite world 5).
     if (!scan.registered) return;
     const std::vector<SurfelCloud> source = prepare_source(scan.cloud, params_.icp);
-    const double radius = rms_radius(scan.cloud);
     // The images it overlaps now (its pose may have been corrected since its model was chosen).
     const std::vector<int> near = overlapping(scan.T_map_scan, index);
     const int count = std::min<int>(static_cast<int>(near.size()), params_.graph.max_pair_edges);
@@ -48,7 +44,7 @@ void ScanMap::add_pair_edges(int index) {
         if (!r.converged) continue;
         PoseConstraint c;
         c.a = near[k], c.b = index, c.T_a_b = r.T_target_source;
-        c.information = floored_information(r.information, params_.graph.registration_sigma_m, radius);
+        c.information = floored_information(r.information, params_.graph.registration_sigma_m, scan.rms_range_m);
         c.source = PoseConstraint::Source::Registration;
         graph_edges_.push_back(c);
     }
@@ -64,16 +60,17 @@ std::vector<PoseConstraint> ScanMap::graph_constraints() const {
         if (c.source == PoseConstraint::Source::Odometry) has_odometry[c.b] = true;
     }
     for (auto c = constraints_.rbegin(); c != constraints_.rend(); ++c) {  // the latest first
-        const bool loop = c->source == PoseConstraint::Source::LoopClosure;
-        const bool latest = !loop && !seen[c->b];
-        if (!loop) seen[c->b] = true;
-        const bool registration = c->source == PoseConstraint::Source::Registration;
-        if (!(loop || (latest && registration) || (latest && !registration && !has_odometry[c->b]))) continue;
         PoseConstraint f = *c;
-        if (c->source != PoseConstraint::Source::Odometry) {
-            f.information = floored_information(c->information, params_.graph.registration_sigma_m,
-                                                rms_radius(scans_[c->b].cloud));
+        if (c->source != PoseConstraint::Source::LoopClosure) {
+            if (seen[c->b]) continue;  // superseded by a later registration of the same image
+            seen[c->b] = true;
+            if (c->source == PoseConstraint::Source::Odometry) {
+                if (!has_odometry[c->b]) all.push_back(f);  // a failed registration's stand-in
+                continue;
+            }
         }
+        f.information = floored_information(c->information, params_.graph.registration_sigma_m,
+                                            scans_[c->b].rms_range_m);
         all.push_back(f);
     }
     return all;

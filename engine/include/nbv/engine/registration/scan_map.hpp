@@ -136,6 +136,7 @@ struct MappedScan {
     /// ScanMapParams::check_free_space).
     FreeSpaceViolation free_space;
     std::optional<CorrectionLimit> limit;  ///< the bound it was added with
+    double rms_range_m = 1.0;          ///< RMS distance of its points from the scanner (the graph's floor)
     SphericalRangeImage ranges;        ///< its own ranges, a reference for later images
 };
 
@@ -225,6 +226,9 @@ Matrix6d information_in_frame(const Matrix6d& information_b, const Eigen::Isomet
 /// rotations counted as displacements at radius_m: each eigenvalue l of the scaled information
 /// becomes l / (1 + l sigma_m^2). Directions without information keep none.
 Matrix6d floored_information(const Matrix6d& information, double sigma_m, double radius_m);
+
+/// The RMS distance of the cloud's points from its origin (1 for an empty cloud).
+double rms_range(const SurfelCloud& cloud);
 
 /// Information of an isotropic (sigma_m, sigma_rad) measurement, in (rotation, translation) order.
 Matrix6d isotropic_information(double sigma_m, double sigma_rad);
