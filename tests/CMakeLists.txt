@@ -52,7 +52,9 @@ nbv_test(registration_tests
   registration/test_scan_map.cpp
   registration/test_ablation.cpp
   registration/test_free_space.cpp
-  registration/test_corridor_axis.cpp)
+  registration/test_corridor_axis.cpp
+  registration/test_tiled_corridor.cpp)
+target_link_libraries(registration_tests PRIVATE nbv_building_plan)
 
 nbv_test(planning_tests
   planning/test_attributed_grid.cpp

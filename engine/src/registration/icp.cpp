@@ -20,10 +20,12 @@ struct LinearSystem {
     double remission_sum_sq = 0.0;              ///< of the remission residuals
     double sum_sq = 0.0;
     int pairs = 0;
+    std::vector<float> residuals;  ///< of each pair, when evaluating
 
     void add(const LinearSystem& o) {
         H += o.H, g += o.g, unweighted_H += o.unweighted_H, remission_H += o.remission_H;
         sum_sq += o.sum_sq, pairs += o.pairs, remission_sum_sq += o.remission_sum_sq;
+        residuals.insert(residuals.end(), o.residuals.begin(), o.residuals.end());
     }
 };
 
@@ -110,7 +112,7 @@ LinearSystem linearise_range(const RegistrationTarget& model, const SurfelCloud&
             sys.H += w * J.transpose() * J;
             sys.g += w * J.transpose() * r;
             sys.unweighted_H += J.transpose() * J;
-            if (evaluate) sys.sum_sq += r.squaredNorm();
+            if (evaluate) sys.sum_sq += r.squaredNorm(), sys.residuals.push_back(static_cast<float>(r.norm()));
             continue;
         }
         const Eigen::Vector3d n = target.normals[best].cast<double>();
@@ -122,7 +124,7 @@ LinearSystem linearise_range(const RegistrationTarget& model, const SurfelCloud&
         sys.H += w * J * J.transpose();
         sys.g += w * r * J;
         sys.unweighted_H += J * J.transpose();
-        if (evaluate) sys.sum_sq += r * r;
+        if (evaluate) sys.sum_sq += r * r, sys.residuals.push_back(static_cast<float>(std::abs(r)));
         if (remission_weight > 0) {
             // Remission predicted at p from the target's tangent-plane gradient.
             const Eigen::Vector3d d = gradients[best].cast<double>();
@@ -446,6 +448,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     result.overlap = static_cast<double>(last.pairs) / source.back().size();
     result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
     result.remission_rms = last.pairs ? std::sqrt(last.remission_sum_sq / last.pairs) : 0.0;
+    result.residuals_m = std::move(last.residuals);
     const double sigma_sq = std::max(result.rms_m * result.rms_m, 1e-8);
     result.information = last.unweighted_H / sigma_sq;
 

@@ -2,10 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace nbv {
+namespace {
+
+// A result supports a surfel whose residual lies within this many sigmas of the data's noise.
+constexpr double kSupportSigmas = 3.0;
+// The noise is no less than this (the simulator's noise-free images).
+constexpr double kMinNoiseM = 0.001;
+
+/// 1.4826 x the median absolute residual: the sigma of Gaussian noise, robust to the outliers.
+double robust_sigma(std::vector<float> residuals) {
+    if (residuals.empty()) return std::numeric_limits<double>::infinity();
+    const auto mid = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2);
+    std::nth_element(residuals.begin(), mid, residuals.end());
+    return 1.4826 * static_cast<double>(*mid);
+}
+
+}  // namespace
 
 Matrix6d isotropic_information(double sigma_m, double sigma_rad) {
     Matrix6d info = Matrix6d::Zero();
@@ -65,19 +82,6 @@ SurfelCloud ScanMap::merged(const std::vector<int>& images) const {
     return voxel_downsample(all, params_.model_voxel_m);
 }
 
-double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Isometry3d& registered,
-                                const Eigen::Matrix3d& covariance) {
-    const Eigen::Matrix3d turn = registered.linear() * guess.linear().transpose();
-    Eigen::Vector3d delta;
-    delta.head<2>() = (registered.translation() - guess.translation()).head<2>();
-    delta.z() = std::atan2(turn(1, 0), turn(0, 0));
-    const Eigen::LDLT<Eigen::Matrix3d> ldlt(covariance);
-    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
-        throw std::invalid_argument("planar_correction_sigmas: the covariance must be positive definite");
-    }
-    return std::sqrt(std::max(0.0, delta.dot(ldlt.solve(delta))));
-}
-
 void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit) {
     const Eigen::Isometry3d guess = scan.T_map_scan;
     scan.model_images = overlapping(guess, index);
@@ -101,44 +105,7 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     // One registration from `start`, judged by the limit and the model's seen-through space.
     const auto attempt = [&](const Eigen::Isometry3d& start, bool finer) {
         Attempt a{register_icp(target, source, start, finer ? finer_params : params_.icp), {}};
-        IcpResult& r = a.result;
-        if (r.converged && limit) {
-            const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
-            const double moved = correction.translation().norm();
-            const double turned = Eigen::AngleAxisd(correction.linear()).angle();
-            const double tilt = std::acos(std::clamp(
-                (r.T_target_source.linear() * guess.linear().transpose())(2, 2), -1.0, 1.0));
-            if (tilt > limit->tilt_rad) {
-                r.converged = false;
-                r.failure = "the registration tilted the image " + std::to_string(tilt * 180.0 / M_PI) +
-                            " deg from its guess's vertical, more than the floor allows (" +
-                            std::to_string(limit->tilt_rad * 180.0 / M_PI) + " deg)";
-            } else if (moved > limit->translation_m || turned > limit->rotation_rad) {
-                r.converged = false;
-                r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
-                            std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "
-                            "uncertainty allows (" + std::to_string(limit->translation_m) + " m, " +
-                            std::to_string(limit->rotation_rad * 180.0 / M_PI) + " deg)";
-            } else if (limit->max_planar_sigmas > 0) {
-                const double sigmas = planar_correction_sigmas(guess, r.T_target_source, limit->planar_covariance);
-                if (sigmas > limit->max_planar_sigmas) {
-                    r.converged = false;
-                    r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
-                                std::to_string(turned * 180.0 / M_PI) + " deg from its guess: " +
-                                std::to_string(sigmas) + " sigma of the odometry's uncertainty (at most " +
-                                std::to_string(limit->max_planar_sigmas) + ")";
-                }
-            }
-        }
-        if (r.converged && !references.empty()) {
-            a.free_space = free_space_violation(scan.cloud, r.T_target_source, references, params_.free_space);
-            if (a.free_space.share() > params_.free_space.max_violation_share) {
-                r.converged = false;
-                r.failure = "the registration puts " + std::to_string(100.0 * a.free_space.share()) +
-                            "% of the image's points where the model's images saw through (at most " +
-                            std::to_string(100.0 * params_.free_space.max_violation_share) + "%)";
-            }
-        }
+        judge(a.result, a.free_space, scan.cloud, guess, limit, references);
         return a;
     };
     std::optional<Attempt> first;
@@ -190,16 +157,30 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
             consider(attempt(start, false));
         }
     }
-    const Attempt* best = nullptr;
-    for (const Attempt& a : accepted) {
-        // Most overlap, then least rms.
-        const IcpResult& r = a.result;
-        if (!best || r.overlap > best->result.overlap + 1e-3 ||
-            (std::abs(r.overlap - best->result.overlap) <= 1e-3 && r.rms_m < best->result.rms_m)) {
-            best = &a;
+    // Support at the data's own noise: the share of the image's surfels whose residual lies
+    // within kSupportSigmas of the noise, the robust sigma of the best-fitting accepted result.
+    // Counted within the pairing radius (two voxels), a start 2.6 deg off in a corridor (rms 2.6
+    // cm) was as well supported as the true one (rms 0.4 cm) and was taken.
+    double noise_m = std::numeric_limits<double>::infinity();
+    for (const Attempt& a : accepted) noise_m = std::min(noise_m, robust_sigma(a.result.residuals_m));
+    noise_m = std::max(noise_m, kMinNoiseM);
+    const double source_size = static_cast<double>(std::max<std::size_t>(1, source.back().size()));
+    const auto support = [&](const IcpResult& r) {
+        const float within = static_cast<float>(kSupportSigmas * noise_m);
+        return static_cast<double>(std::count_if(r.residuals_m.begin(), r.residuals_m.end(),
+                                                 [&](float e) { return e <= within; })) / source_size;
+    };
+    std::vector<double> supports;
+    for (const Attempt& a : accepted) supports.push_back(support(a.result));
+    std::size_t best = accepted.size();
+    for (std::size_t k = 0; k < accepted.size(); ++k) {
+        // Most support, then least rms.
+        if (best == accepted.size() || supports[k] > supports[best] + 1e-3 ||
+            (std::abs(supports[k] - supports[best]) <= 1e-3 && accepted[k].result.rms_m < accepted[best].result.rms_m)) {
+            best = k;
         }
     }
-    if (best && limit && params_.overlap_tie > 0) {
+    if (best < accepted.size() && limit && params_.overlap_tie > 0) {
         // Results about as well supported as the best: the one that corrects the guess least,
         // measured against the limit, the guess's own uncertainty.
         const auto correction = [&](const IcpResult& r) {
@@ -208,20 +189,21 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
                    Eigen::AngleAxisd(c.linear()).angle() / std::max(limit->rotation_rad, 1e-9);
         };
         // Only among results turned alike: the bias is along the axis, and where results differ
-        // in rotation the overlap is what tells them apart.
-        const double floor = best->result.overlap - params_.overlap_tie;
-        const Eigen::Matrix3d best_rotation = best->result.T_target_source.linear();
-        const Attempt* nearest = best;
-        for (const Attempt& a : accepted) {
-            const double apart = Eigen::AngleAxisd(best_rotation.transpose() * a.result.T_target_source.linear()).angle();
-            if (a.result.overlap >= floor && apart <= params_.tie_rotation_rad &&
-                correction(a.result) < correction(nearest->result)) {
-                nearest = &a;
+        // in rotation the support is what tells them apart.
+        const double floor = supports[best] - params_.overlap_tie;
+        const Eigen::Matrix3d best_rotation = accepted[best].result.T_target_source.linear();
+        std::size_t nearest = best;
+        for (std::size_t k = 0; k < accepted.size(); ++k) {
+            const IcpResult& r = accepted[k].result;
+            const double apart = Eigen::AngleAxisd(best_rotation.transpose() * r.T_target_source.linear()).angle();
+            if (supports[k] >= floor && apart <= params_.tie_rotation_rad &&
+                correction(r) < correction(accepted[nearest].result)) {
+                nearest = k;
             }
         }
         best = nearest;
     }
-    const Attempt& chosen = best ? *best : *first;
+    const Attempt& chosen = best < accepted.size() ? accepted[best] : *first;
     scan.registration = chosen.result;
     if (params_.inject_fault && scan.registration.converged) params_.inject_fault(index, scan.registration);
     scan.free_space = chosen.free_space;

@@ -124,6 +124,10 @@ struct IcpResult {
     /// RMS of the remission residuals r_p - r_q - d_q . (T p - q) of those pairs (0 when the
     /// remission term is off).
     double remission_rms = 0.0;
+    /// The absolute residual of each of those pairs (point-to-plane distance, or the distance
+    /// between the points with PointToPoint), in the source's order: what the result's support
+    /// is judged by at the data's own noise (ScanMap's choice among starts).
+    std::vector<float> residuals_m;
     /// Information of (rotation [rad], translation [m]) at the solution: J^T J / rms^2 over the
     /// pairs, applied on the left (T = exp(delta) * T_target_source). Its inverse is a covariance.
     Matrix6d information = Matrix6d::Zero();

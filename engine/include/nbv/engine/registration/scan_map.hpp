@@ -81,12 +81,15 @@ struct ScanMapParams {
     bool check_free_space = false;
     FreeSpaceCheckParams free_space{};
     double translation_hypothesis_share = 0.3;
-    /// With a CorrectionLimit, accepted results whose overlap is within this of the best one's
-    /// count as equally supported, and the one that corrects the guess least (translation and
-    /// rotation, each over the limit's) is taken; the pyramid without its coarsest level also
-    /// runs once from the guess. Overlap is biased along a corridor: sliding an image back
-    /// towards the model raises it (Freiburg 52: 0.58 at 0.52 m along the axis from the true
-    /// pose, 0.50 at it, rms 0.97 against 1.00 cm). 0: most overlap, then least rms.
+    /// Among the accepted results from several starts, the one with the most support is taken:
+    /// the share of the image's surfels whose residual lies within 3 sigma of the data's noise
+    /// (the robust sigma of the best-fitting result's residuals). With a CorrectionLimit,
+    /// results whose support is within this of the best one's count as equally supported, and
+    /// the one that corrects the guess least (translation and rotation, each over the limit's)
+    /// is taken; the pyramid without its coarsest level also runs once from the guess. Support
+    /// is biased along a corridor: sliding an image back towards the model raises its overlap
+    /// (Freiburg 52: 0.58 at 0.52 m along the axis from the true pose, 0.50 at it, rms 0.97
+    /// against 1.00 cm). 0: most support, then least rms.
     double overlap_tie = 0.1;
     /// ... among results turned within this of the best one (a heading 8 deg off the odometry's
     /// is found by the overlap; a result near a wrong guess may overlap almost as much).
@@ -204,6 +207,13 @@ public:
 
 private:
     void register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit);
+    /// Refuses (converged false, failure set) a registration of `cloud` from `guess` (map
+    /// frame) that the limit or the references' seen-through space refutes (with
+    /// check_free_space); `free_space` receives the check's count.
+    void judge(IcpResult& result, FreeSpaceViolation& free_space, const SurfelCloud& cloud,
+               const Eigen::Isometry3d& guess, const std::optional<CorrectionLimit>& limit,
+               const std::vector<FreeSpaceReference>& references) const;
+
     PoseConstraint constraint_to_model(const MappedScan& scan, int index) const;
     void add_pair_edges(int index);
     std::vector<PoseConstraint> graph_constraints() const;

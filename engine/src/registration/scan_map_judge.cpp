@@ -1,0 +1,67 @@
+// What a registration must satisfy to be believed (ScanMap::judge): the bound of the guess's
+// uncertainty (CorrectionLimit) and the seen-through space of the images it is registered to.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "nbv/engine/registration/scan_map.hpp"
+
+namespace nbv {
+
+double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Isometry3d& registered,
+                                const Eigen::Matrix3d& covariance) {
+    const Eigen::Matrix3d turn = registered.linear() * guess.linear().transpose();
+    Eigen::Vector3d delta;
+    delta.head<2>() = (registered.translation() - guess.translation()).head<2>();
+    delta.z() = std::atan2(turn(1, 0), turn(0, 0));
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(covariance);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) {
+        throw std::invalid_argument("planar_correction_sigmas: the covariance must be positive definite");
+    }
+    return std::sqrt(std::max(0.0, delta.dot(ldlt.solve(delta))));
+}
+
+void ScanMap::judge(IcpResult& r, FreeSpaceViolation& free_space, const SurfelCloud& cloud,
+                    const Eigen::Isometry3d& guess, const std::optional<CorrectionLimit>& limit,
+                    const std::vector<FreeSpaceReference>& references) const {
+    if (r.converged && limit) {
+        const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
+        const double moved = correction.translation().norm();
+        const double turned = Eigen::AngleAxisd(correction.linear()).angle();
+        const double tilt = std::acos(std::clamp(
+            (r.T_target_source.linear() * guess.linear().transpose())(2, 2), -1.0, 1.0));
+        if (tilt > limit->tilt_rad) {
+            r.converged = false;
+            r.failure = "the registration tilted the image " + std::to_string(tilt * 180.0 / M_PI) +
+                        " deg from its guess's vertical, more than the floor allows (" +
+                        std::to_string(limit->tilt_rad * 180.0 / M_PI) + " deg)";
+        } else if (moved > limit->translation_m || turned > limit->rotation_rad) {
+            r.converged = false;
+            r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
+                        std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "
+                        "uncertainty allows (" + std::to_string(limit->translation_m) + " m, " +
+                        std::to_string(limit->rotation_rad * 180.0 / M_PI) + " deg)";
+        } else if (limit->max_planar_sigmas > 0) {
+            const double sigmas = planar_correction_sigmas(guess, r.T_target_source, limit->planar_covariance);
+            if (sigmas > limit->max_planar_sigmas) {
+                r.converged = false;
+                r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
+                            std::to_string(turned * 180.0 / M_PI) + " deg from its guess: " +
+                            std::to_string(sigmas) + " sigma of the odometry's uncertainty (at most " +
+                            std::to_string(limit->max_planar_sigmas) + ")";
+            }
+        }
+    }
+    if (r.converged && !references.empty()) {
+        free_space = free_space_violation(cloud, r.T_target_source, references, params_.free_space);
+        if (free_space.share() > params_.free_space.max_violation_share) {
+            r.converged = false;
+            r.failure = "the registration puts " + std::to_string(100.0 * free_space.share()) +
+                        "% of the image's points where the model's images saw through (at most " +
+                        std::to_string(100.0 * params_.free_space.max_violation_share) + "%)";
+        }
+    }
+}
+
+}  // namespace nbv
