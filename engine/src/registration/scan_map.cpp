@@ -205,6 +205,9 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     }
     const Attempt& chosen = best < accepted.size() ? accepted[best] : *first;
     scan.registration = chosen.result;
+    // The residuals served the choice; kept with every image they would add a tenth to the map's
+    // memory (a float per pair against about eleven per surfel).
+    scan.registration.residuals_m = {};
     if (params_.inject_fault && scan.registration.converged) params_.inject_fault(index, scan.registration);
     scan.free_space = chosen.free_space;
     scan.registered = scan.registration.converged;
