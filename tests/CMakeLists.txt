@@ -46,6 +46,7 @@ target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
 nbv_test(registration_tests
   registration/test_voxel_hash.cpp
+  registration/test_surface_noise.cpp
   registration/test_icp_simulated.cpp
   registration/test_loop_closing.cpp
   registration/test_real_data.cpp

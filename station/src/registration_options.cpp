@@ -13,8 +13,9 @@ void add_registration_options(CLI::App& cmd, RegistrationArguments& args) {
     cmd.add_option("--normal-radius", args.normal_radius_m,
                    "Neighbourhood radius in metres for normals of clouds without a depth-image "
                    "grid (default 0.15)");
-    cmd.add_option("--max-rms", args.max_rms_m,
-                   "Largest point-to-plane RMS in metres for an accepted result (default 0.03)");
+    cmd.add_option("--max-rms-noise", args.max_rms_noise,
+                   "Largest point-to-plane RMS for an accepted result, in units of the two "
+                   "clouds' noise about their local planes, measured in each cloud (default 12)");
     cmd.add_option("--min-overlap", args.min_overlap,
                    "Smallest share of source surfels paired at the finest level (default 0.25)");
     cmd.add_option("--metric", args.metric,
@@ -49,7 +50,7 @@ IcpParams icp_params_from(const RegistrationArguments& args) {
         p.voxel_sizes_m.push_back(v);
     }
     if (p.voxel_sizes_m.empty()) throw InputError("--voxels: give at least one size");
-    if (!(args.max_rms_m > 0)) throw InputError("--max-rms must be positive");
+    if (!(args.max_rms_noise > 0)) throw InputError("--max-rms-noise must be positive");
     if (!(args.min_overlap >= 0 && args.min_overlap <= 1)) throw InputError("--min-overlap must be in [0, 1]");
     if (!(args.search_factor > 0)) throw InputError("--search-factor must be positive");
     p.search_radius_factor = args.search_factor;
@@ -62,7 +63,7 @@ IcpParams icp_params_from(const RegistrationArguments& args) {
     p.metric = args.metric == "point-to-point" ? IcpMetric::PointToPoint : IcpMetric::PointToPlane;
     p.finest_weighting = args.weighting == "inverse-variance" ? SurfelWeighting::InverseVariance
                                                               : SurfelWeighting::PointCount;
-    p.max_rms_m = args.max_rms_m;
+    p.max_rms_noise_ratio = args.max_rms_noise;
     p.min_overlap = args.min_overlap;
     if (args.geometry_only) p.lambda_remission_m2 = 0, p.remission_residual_weight = 0;
     return p;
@@ -95,8 +96,8 @@ SurfelCloud load_surfels(const std::filesystem::path& path, drivers::RecordedFor
     for (const Rgb8& c : scan.colors) colors.emplace_back(Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f);
     const SurfelCloud cloud = surfels_from_points(scan.points, scan.normals, scan.remission, colors,
                                                   Eigen::Vector3f::Zero(), normals);
-    spdlog::info("{}: {} points ({} invalid dropped), {} surfels with normals", path.string(),
-                 scan.points.size(), scan.dropped, cloud.size());
+    spdlog::info("{}: {} points ({} invalid dropped), {} surfels with normals, noise {:.1f} mm",
+                 path.string(), scan.points.size(), scan.dropped, cloud.size(), cloud.noise_m * 1000.0);
     if (cloud.empty()) throw InputError(path.string() + ": no point has a normal (try a larger --normal-radius)");
     if (scan_out) *scan_out = std::move(scan);
     return cloud;

@@ -14,7 +14,7 @@ namespace nbv::station {
 struct RegistrationArguments {
     std::string voxels_m = "0.4,0.2,0.1,0.05";
     double normal_radius_m = 0.15;
-    double max_rms_m = 0.03;
+    double max_rms_noise = 12.0;
     double min_overlap = 0.25;
     bool geometry_only = false;
     std::string metric = "point-to-plane";

@@ -77,8 +77,9 @@ TEST(RealData, RoomScansAlignFromTheTutorialsGuess) {
 
 TEST(RealData, CorridorRegistersWithSmallCorrectionsAndNoDoubledWalls) {
     const auto dir = testing::shared_data_dir() / "3dtk_corridor";
-    ScanMapParams params;
-    params.icp.max_rms_m = 0.05;  // an older SICK scanner: about 3 cm RMS between real scans
+    // Default options: the old SICK scanner leaves about 3 cm RMS between real scans, which the
+    // acceptance weighs against the noise it measures in the scans themselves.
+    const ScanMapParams params;
     ScanMap map(params);
     std::vector<drivers::RecordedScan> scans;
     for (const char* name : {"scan000.3d", "scan001.3d", "scan002.3d"}) {

@@ -56,7 +56,7 @@ TEST(StationRegister, BadFilesAndOptionsExitWith2) {
 
 TEST(StationReplay, CorridorSessionWithCorrectedPosesAndModel) {
     const auto out = nbv::testing::temp_dir("cli_replay") / "session";
-    const std::string args = "replay " + kData + "/3dtk_corridor --format 3dtk --max-rms 0.05 --out " + out.string();
+    const std::string args = "replay " + kData + "/3dtk_corridor --format 3dtk --out " + out.string();
     const CliRun run = station(args);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     EXPECT_NE(run.output.find("registered 3 of 3 scans"), std::string::npos) << run.output;
@@ -103,7 +103,7 @@ TEST(StationRegister, HelpExplainsEveryOption) {
     for (const std::string command : {"register", "replay"}) {
         const CliRun run = station(command + " --help");
         EXPECT_EQ(run.exit_code, 0);
-        std::vector<std::string> options = {"--voxels", "--normal-radius", "--max-rms", "--min-overlap",
+        std::vector<std::string> options = {"--voxels", "--normal-radius", "--max-rms-noise", "--min-overlap",
                                             "--metric", "--weighting", "--search-factor", "--kernel",
                                             "--max-iterations", "--inlier-distance", "--geometry-only"};
         if (command == "register") options.push_back("--init");

@@ -302,7 +302,11 @@ Eigen::Matrix<double, 6, 1> constrained_step(const LinearSystem& sys, const Eige
     return B * Hr.ldlt().solve(-gr);
 }
 
+// The noise taken for a cloud whose noise is unknown: below any range sensor's.
+constexpr double kMinNoiseM = 1e-3;
+
 void validate(const IcpParams& p) {
+    if (!(p.max_rms_noise_ratio > 0)) throw std::invalid_argument("icp: max_rms_noise_ratio must be positive");
     if (p.voxel_sizes_m.empty()) throw std::invalid_argument("icp: voxel_sizes_m is empty");
     for (double v : p.voxel_sizes_m) {
         if (!(v > 0)) throw std::invalid_argument("icp: voxel sizes must be positive");
@@ -335,6 +339,7 @@ RegistrationTarget prepare_target(const SurfelCloud& cloud, const IcpParams& par
         // Sorted by the hash's cells, so that a cell's surfels lie together in memory.
         SurfelCloud sorted;
         sorted.reserve(averaged.size());
+        sorted.noise_m = averaged.noise_m;
         for (std::uint32_t i : unordered.order()) {
             sorted.push_back(averaged.points[i], averaged.normals[i], averaged.remission[i],
                              averaged.color[i], averaged.weight[i]);
@@ -449,6 +454,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
     result.remission_rms = last.pairs ? std::sqrt(last.remission_sum_sq / last.pairs) : 0.0;
     result.residuals_m = std::move(last.residuals);
+    const double noise_t = std::max(target.levels.back().noise_m, kMinNoiseM);
+    const double noise_s = std::max(source.back().noise_m, kMinNoiseM);
+    result.noise_m = std::hypot(noise_t, noise_s);
     const double sigma_sq = std::max(result.rms_m * result.rms_m, 1e-8);
     result.information = last.unweighted_H / sigma_sq;
 
@@ -461,8 +469,9 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
             << last_step_rad * 180.0 / M_PI << " deg)";
     } else if (result.overlap < params.min_overlap) {
         why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
-    } else if (result.rms_m > params.max_rms_m) {
-        why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_m << " m";
+    } else if (result.rms_m > params.max_rms_noise_ratio * result.noise_m) {
+        why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_noise_ratio
+            << " x the clouds' noise " << result.noise_m << " m";
     } else if (eig.eigenvalues().minCoeff() < params.min_information) {
         int degenerate = 0;
         const double floor = params.keep_guess_in_degenerate_directions ? params.degenerate_direction_information : params.min_information;

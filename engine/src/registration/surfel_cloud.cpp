@@ -1,5 +1,8 @@
 #include "nbv/engine/registration/surfel_cloud.hpp"
 
+#include <cmath>
+
+#include "nbv/engine/registration/point_normals.hpp"
 #include "nbv/engine/registration/voxel_hash.hpp"
 
 namespace nbv {
@@ -16,6 +19,11 @@ void SurfelCloud::push_back(const Eigen::Vector3f& p, const Eigen::Vector3f& n, 
 
 void SurfelCloud::append(const SurfelCloud& other, const Eigen::Isometry3d& T_this_other) {
     const Eigen::Isometry3f T = T_this_other.cast<float>();
+    const double n_this = static_cast<double>(size()), n_other = static_cast<double>(other.size());
+    if (n_this + n_other > 0) {
+        noise_m = std::sqrt((n_this * noise_m * noise_m + n_other * other.noise_m * other.noise_m) /
+                            (n_this + n_other));
+    }
     reserve(size() + other.size());
     for (std::size_t i = 0; i < other.size(); ++i) {
         push_back(T * other.points[i], T.linear() * other.normals[i], other.remission[i],
@@ -26,6 +34,7 @@ void SurfelCloud::append(const SurfelCloud& other, const Eigen::Isometry3d& T_th
 SurfelCloud surfels_from_mesh(const ScanMesh& mesh) {
     SurfelCloud cloud;
     cloud.reserve(mesh.size());
+    cloud.noise_m = surface_noise_m(mesh.vertices);
     for (std::size_t v = 0; v < mesh.size(); ++v) {
         const Eigen::Vector3f c(mesh.colors[v][0], mesh.colors[v][1], mesh.colors[v][2]);
         cloud.push_back(mesh.vertices[v], mesh.normals[v], mesh.remission[v], c / 255.0f, 1.0f);
@@ -37,6 +46,7 @@ SurfelCloud voxel_downsample(const SurfelCloud& cloud, double voxel_m) {
     std::vector<std::uint64_t> keys;
     const std::vector<std::uint32_t> order = order_by_voxel(cloud.points, voxel_m, keys);
     SurfelCloud out;
+    out.noise_m = cloud.noise_m;
     for (std::size_t k = 0; k < order.size();) {
         std::size_t end = k;
         Eigen::Vector3f p = Eigen::Vector3f::Zero(), n = Eigen::Vector3f::Zero();

@@ -90,7 +90,13 @@ struct IcpParams {
     /// Pairs closer than this count as inliers; 0: two voxels of the finest level.
     double inlier_distance_m = 0.0;
     double min_overlap = 0.25;       ///< share of source surfels with a close partner
-    double max_rms_m = 0.03;         ///< point-to-plane RMS of those pairs
+    /// The point-to-plane RMS of those pairs at most this many times the clouds' combined noise,
+    /// sqrt(noise_t^2 + noise_s^2) (SurfelCloud::noise_m, measured in the clouds themselves;
+    /// 1 mm where unknown). Measured at the truth: simulated image pairs 0.4 cm at 2.6 mm (1.5x),
+    /// the real 3DTK corridor 3.3 cm at 11.4 mm (2.9x, a warp inside the old scanner's images that
+    /// no rigid pose removes). 12 keeps the simulated images' limit where the absolute one was
+    /// set for them (3 cm), and carries it to noisier sensors.
+    double max_rms_noise_ratio = 12.0;
     /// Smallest eigenvalue of the information per pair (geometry plus the remission term),
     /// about the source's centroid, with rotations measured as displacements at the cloud's RMS
     /// radius (scale-free). Measured: a plain simulated corridor without remission 0.009-0.017,
@@ -121,6 +127,8 @@ struct IcpResult {
     int inliers = 0;               ///< pairs at the finest level
     double overlap = 0.0;          ///< inliers / source surfels at the finest level
     double rms_m = 0.0;
+    /// The clouds' combined noise the RMS was judged against (see max_rms_noise_ratio).
+    double noise_m = 0.0;
     /// RMS of the remission residuals r_p - r_q - d_q . (T p - q) of those pairs (0 when the
     /// remission term is off).
     double remission_rms = 0.0;

@@ -25,7 +25,14 @@ std::vector<Eigen::Vector3f> estimate_normals(const std::vector<Eigen::Vector3f>
                                               const Eigen::Vector3f& viewpoint,
                                               const NormalEstimationParams& params = {});
 
-/// Surfels from bare points. `normals`, `remission` and `colors` ([0, 1]) may be empty: normals
+/// The points' noise about their local planes: the median, over the neighbourhoods that give a
+/// normal as estimate_normals takes them (in a sample of some 16k of the points), of the RMS
+/// distance of their points from the fitted plane. Measured with the default radius: our
+/// simulated images 1.5-1.9 mm (after the mean filter), PCL's room scans 5.6-5.9 mm, the 3DTK
+/// corridor's SICK 7.9-8.1 mm. 0 where no neighbourhood gives a plane.
+double surface_noise_m(const std::vector<Eigen::Vector3f>& points, const NormalEstimationParams& params = {});
+
+/// Surfels from bare points, with their surface_noise_m. `normals`, `remission` and `colors` ([0, 1]) may be empty: normals
 /// are then estimated, remission set to 0.5 (which makes the remission terms of the ICP inert)
 /// and colors to the remission grey. Points without a normal are left out. Throws
 /// std::invalid_argument where the sizes disagree.
