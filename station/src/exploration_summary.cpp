@@ -15,8 +15,9 @@ json pose_json(const Pose2& p) { return {{"x", p.x_m}, {"y", p.y_m}, {"yaw_deg",
 }  // namespace
 
 json to_json(const LogEntry& e) {
-    json j = {{"t_s", e.mission_time_s}, {"mode", to_string(e.mode)}, {"event", e.event}, {"text", e.text}};
-    if (e.event == "proposal") {
+    json j = {{"t_s", e.mission_time_s}, {"mode", to_string(e.mode)}, {"event", to_string(e.event)}, {"text", e.text}};
+    if (e.event == MissionEvent::Outcome) j["completed"] = e.completed;
+    if (e.event == MissionEvent::Proposal) {
         j["goal"] = pose_json(e.goal);
         j["path_length_m"] = e.path_length_m;
         json waypoints = json::array();

@@ -44,7 +44,7 @@ void run_ours(benchmark::State& state, const IcpParams& params) {
     const CorridorScene& s = scene();
     IcpResult r;
     for (auto _ : state) r = register_icp(s.model, s.source, start_of(state), params);
-    state.counters["converged"] = r.converged;
+    state.counters["accepted"] = r.accepted();
     state.counters["degenerate_directions"] = r.degenerate_directions;
     report(state, r.T_target_source);
 }

@@ -41,7 +41,7 @@ void BM_Room_Ours(benchmark::State& state) {
         r = register_icp(t, s, p.guess);
     }
     ours_result() = r.T_target_source;
-    state.counters["converged"] = r.converged;
+    state.counters["accepted"] = r.accepted();
     report(state, r.T_target_source);
 }
 BENCHMARK(BM_Room_Ours)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -111,7 +111,7 @@ void BM_Corridor_Ours(benchmark::State& state) {
     }
     corridor_ours().resize(corridor().size());
     corridor_ours()[static_cast<std::size_t>(state.range(0))] = r.T_target_source;
-    state.counters["converged"] = r.converged;
+    state.counters["accepted"] = r.accepted();
     report_corridor(state, pair, r.T_target_source, nullptr);
 }
 BENCHMARK(BM_Corridor_Ours)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);

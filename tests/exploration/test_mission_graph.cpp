@@ -64,7 +64,7 @@ FaultyRun run_with_fault(bool graph) {
     }
     const std::string name = mission.map().scan(kFaulty).name;
     for (const LogEntry& e : mission.log()) {
-        if (e.event == "graph" && e.text.find("-> " + name) != std::string::npos) {
+        if (e.event == MissionEvent::Graph && e.text.find("-> " + name) != std::string::npos) {
             if (run.left_out_edges_of_faulty++ == 0) run.first_left_out = e.text;
         }
     }

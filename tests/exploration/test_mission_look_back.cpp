@@ -58,7 +58,7 @@ CorridorDrive drive_into_the_corridor(bool look_back) {
     d.odometry_error_m = sim.base().odometry().x_m - sim.true_pose().x_m;
     d.image_error_m = robot_pose_from_scan(s.T_map_scan, robot).x_m - sim.true_pose().x_m;
     d.looked_back = std::any_of(mission.log().begin(), mission.log().end(),
-                                [](const LogEntry& e) { return e.event == "look back"; });
+                                [](const LogEntry& e) { return e.event == MissionEvent::LookBack; });
     return d;
 }
 

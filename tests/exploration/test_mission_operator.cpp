@@ -80,7 +80,7 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
     EXPECT_NE(o.failure.find("would hit an obstacle"), std::string::npos) << o.failure;
     // Up to the contact, and the 5 cm backed off from it.
     EXPECT_NEAR(t.mission.path_length_m() - path_before, 2.0 - t.sim.true_pose().x_m + 2 * 0.05, 0.05);
-    const auto is_bump = [](const LogEntry& e) { return e.event == "bump"; };
+    const auto is_bump = [](const LogEntry& e) { return e.event == MissionEvent::Bump; };
     EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(), is_bump), 1);
     const auto bump = std::find_if(t.mission.log().begin(), t.mission.log().end(), is_bump);
     // The base stopped the centre its radius short of the wall; the bump lies half a cell short
@@ -99,7 +99,7 @@ TEST(MissionOperator, ARefusedMotionLeavesABumpInTheGrid) {
     // backed off 5 cm, straight away from the contact.
     EXPECT_NEAR(t.sim.true_pose().x_m, t.robot.footprint_radius_m + 0.05, 0.02) << "stops where the footprint touches, backs off";
     EXPECT_EQ(std::count_if(t.mission.log().begin(), t.mission.log().end(),
-                            [](const LogEntry& e) { return e.event == "back off"; }), 1);
+                            [](const LogEntry& e) { return e.event == MissionEvent::BackOff; }), 1);
 }
 
 TEST(MissionOperator, ALongDriveStopsForAnImageWhereTheHeadingWouldDriftTooFar) {
@@ -127,7 +127,7 @@ TEST(MissionOperator, ALongDriveStopsForAnImageWhereTheHeadingWouldDriftTooFar) 
     EXPECT_EQ(o.images.size(), 1u) << "the stop's image is the mission's, not the view's";
     ASSERT_EQ(mission.map().size(), images_before + 2);
     const auto stop = std::find_if(mission.log().begin(), mission.log().end(),
-                                   [](const LogEntry& e) { return e.event == "relocalise"; });
+                                   [](const LogEntry& e) { return e.event == MissionEvent::Relocalise; });
     ASSERT_NE(stop, mission.log().end());
     EXPECT_NE(stop->text.find("after 1.00 m of a 2.40 m drive"), std::string::npos) << stop->text;
     EXPECT_TRUE(mission.map().scan(static_cast<int>(images_before)).registered);
@@ -146,7 +146,7 @@ TEST(MissionOperator, ADoorIsCrossedFromAnImageWhereThePositionGrewUncertain) {
         const Outcome o = t.mission.execute(*door);
         EXPECT_TRUE(o.completed) << o.failure;
         const auto stop = std::find_if(t.mission.log().begin(), t.mission.log().end(), [](const LogEntry& e) {
-            return e.event == "relocalise" && e.text.find("before the door") != std::string::npos;
+            return e.event == MissionEvent::Relocalise && e.text.find("before the door") != std::string::npos;
         });
         if (bound > 0) {
             ASSERT_NE(stop, t.mission.log().end());
@@ -190,7 +190,7 @@ TEST(MissionOperator, ARefusedDoorIsNotProposedAgain) {
     EXPECT_NE(why.find("no door"), std::string::npos);
     ASSERT_TRUE(t.mission.refuse_door(door->door, why)) << why;
     EXPECT_TRUE(t.planner.doors().doors()[door->door].refused);
-    EXPECT_EQ(t.mission.log().back().event, "operator");
+    EXPECT_EQ(t.mission.log().back().event, MissionEvent::Operator);
     // The one door refused, the first room explored: nothing else is worth doing.
     for (int k = 0; k < 20 && !t.mission.finished(); ++k) {
         const Proposal p = t.mission.propose();

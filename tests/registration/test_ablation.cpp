@@ -74,7 +74,7 @@ std::vector<Outcome> run_ablation(const drivers::WorldMesh& world, double min_m,
             const double r_err = rad_to_deg(Eigen::AngleAxisd(e.linear()).angle());
             const bool good = t_err < 0.02 && r_err < 0.5;
             o.good += good;
-            o.accepted_wrong += r.converged && !good;
+            o.accepted_wrong += r.accepted() && !good;
             o.errors_m.push_back(t_err);
         }
     }
@@ -124,7 +124,7 @@ TEST(Ablation, KeepingTheGuessAlongAnUnconstrainedAxisSolvesTheRest) {
         error.linear() = Eigen::AngleAxisd(deg_to_rad(3.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
         const Eigen::Isometry3d guess = T_world_a.inverse() * error * T_world_a * truth;
         const IcpResult r = register_icp(scan_at(world, a, 300 + t), scan_at(world, b, 400 + t), guess, params);
-        ASSERT_TRUE(r.converged) << r.failure;
+        ASSERT_TRUE(r.accepted()) << r.failure;
         EXPECT_GE(r.degenerate_directions, 1);
         // In the world frame: across the corridor and in yaw as the truth, along it as the guess.
         const Eigen::Isometry3d world_result = T_world_a * r.T_target_source;
@@ -141,7 +141,7 @@ TEST(Ablation, KeepingTheGuessAlongAnUnconstrainedAxisSolvesTheRest) {
         // The default mode flags the same pair instead.
         IcpParams strict = params;
         strict.keep_guess_in_degenerate_directions = false;
-        EXPECT_FALSE(register_icp(scan_at(world, a, 300 + t), scan_at(world, b, 400 + t), guess, strict).converged);
+        EXPECT_FALSE(register_icp(scan_at(world, a, 300 + t), scan_at(world, b, 400 + t), guess, strict).accepted());
     }
 }
 

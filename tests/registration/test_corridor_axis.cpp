@@ -31,7 +31,7 @@ TEST(CorridorAxis, SignificantRemissionNeverAcceptsASlideAlongAPlainCorridor) {
         start.translation().x() += offset_m;
         const IcpResult r = register_icp(scene.model, scene.source, start, params);
         const Eigen::Vector3d e = r.T_target_source.translation() - scene.T_map_source.translation();
-        if (!r.converged) {
+        if (!r.accepted()) {
             EXPECT_FALSE(r.failure.empty());
             continue;  // refused: the mission keeps its odometry guess
         }

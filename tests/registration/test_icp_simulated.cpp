@@ -92,7 +92,7 @@ TEST_F(IcpSimulated, RecoversTheTruePoseFromLargeInitialErrors) {
             const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
             const double t_err = error.translation().norm(), r_err = rotation_deg(error);
             ++total;
-            accepted += r.converged;
+            accepted += r.accepted();
             if (t_err < 0.02 && r_err < 0.5) {
                 ++good;
                 worst_t = std::max(worst_t, t_err), worst_r = std::max(worst_r, r_err);
@@ -101,7 +101,7 @@ TEST_F(IcpSimulated, RecoversTheTruePoseFromLargeInitialErrors) {
                             r_err, r.failure.c_str());
             }
             // A result that is accepted is right.
-            if (r.converged) {
+            if (r.accepted()) {
                 EXPECT_TRUE(t_err < 0.05 && r_err < 1.0) << t_err << " m " << r_err;
             }
         }
@@ -137,12 +137,12 @@ TEST_F(IcpSimulated, FastRoomScanRingClosesWithOdometryDrift) {
     for (int k = 1; k < 6; ++k) {
         const Eigen::Isometry3d guess = odometry[k - 1].inverse() * odometry[k];
         const IcpResult r = register_icp(clouds[k - 1], clouds[k], guess);
-        ASSERT_TRUE(r.converged) << "image " << k << ": " << r.failure;
+        ASSERT_TRUE(r.accepted()) << "image " << k << ": " << r.failure;
         chained.push_back(chained.back() * r.T_target_source);
     }
     const IcpResult closing =
         register_icp(clouds.front(), clouds.back(), chained.front().inverse() * chained.back());
-    ASSERT_TRUE(closing.converged) << closing.failure;
+    ASSERT_TRUE(closing.accepted()) << closing.failure;
     const Eigen::Isometry3d before = loop_error(chained, closing.T_target_source);
     const auto closed = distribute_loop_error(chained, closing.T_target_source);
     const Eigen::Isometry3d after = loop_error(closed, closing.T_target_source);
@@ -173,7 +173,7 @@ TEST_F(IcpSimulated, AGuessCloserThanTheCoarsestVoxelMayStartOneLevelFiner) {
     finer.first_level = 1;
     for (const IcpParams& params : {IcpParams{}, finer}) {
         const IcpResult r = register_icp(target.surfels, source.surfels, guess, params);
-        ASSERT_TRUE(r.converged) << r.failure;
+        ASSERT_TRUE(r.accepted()) << r.failure;
         const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
         EXPECT_LT(error.translation().norm(), 0.01);
         EXPECT_LT(rotation_deg(error), 0.2);
@@ -208,7 +208,7 @@ TEST_F(IcpSimulated, APlanarRegistrationSolvesYawAndFloorTranslationOnly) {
     {
         const Eigen::Isometry3d guess = floor_error * truth;  // the true height and vertical
         const IcpResult r = register_icp(prepared, source, guess, planar);
-        ASSERT_TRUE(r.converged) << r.failure;
+        ASSERT_TRUE(r.accepted()) << r.failure;
         const Eigen::Isometry3d error = truth.inverse() * r.T_target_source;
         EXPECT_LT(error.translation().norm(), 0.01);
         EXPECT_LT(rotation_deg(error), 0.2);
@@ -217,13 +217,13 @@ TEST_F(IcpSimulated, APlanarRegistrationSolvesYawAndFloorTranslationOnly) {
     }
     const Eigen::Isometry3d guess = lift * floor_error * truth;
     const IcpResult r = register_icp(prepared, source, guess, planar);
-    ASSERT_TRUE(r.converged) << r.failure;
+    ASSERT_TRUE(r.accepted()) << r.failure;
     EXPECT_NEAR(r.T_target_source.translation().z(), guess.translation().z(), 1e-9);
     EXPECT_LT(vertical_deg(r.T_target_source, guess), 1e-6);
     const Eigen::Vector2d floor_miss = (r.T_target_source.translation() - truth.translation()).head<2>();
     EXPECT_LT(floor_miss.norm(), 0.03);
     const IcpResult free = register_icp(prepared, source, guess, IcpParams{});
-    ASSERT_TRUE(free.converged) << free.failure;
+    ASSERT_TRUE(free.accepted()) << free.failure;
     EXPECT_LT(std::abs(free.T_target_source.translation().z() - truth.translation().z()), 0.01);
     EXPECT_LT(vertical_deg(free.T_target_source, truth), 0.1);
 }
@@ -247,8 +247,8 @@ TEST_F(IcpSimulated, InverseVarianceWeightingLowersTheRotationErrorOfRoomPairs) 
         const std::vector<SurfelCloud> pyramid = prepare_source(source.surfels);
         const IcpResult by_count = register_icp(prepared, pyramid, Eigen::Isometry3d::Identity());
         const IcpResult variance = register_icp(prepared, pyramid, Eigen::Isometry3d::Identity(), by_variance);
-        ASSERT_TRUE(by_count.converged) << by_count.failure;
-        ASSERT_TRUE(variance.converged) << variance.failure;
+        ASSERT_TRUE(by_count.accepted()) << by_count.failure;
+        ASSERT_TRUE(variance.accepted()) << variance.failure;
         const Eigen::Isometry3d e_count = truth.inverse() * by_count.T_target_source;
         const Eigen::Isometry3d e_variance = truth.inverse() * variance.T_target_source;
         std::printf("seed %d: point count %.3f mm %.4f deg, inverse variance %.3f mm %.4f deg\n", k,

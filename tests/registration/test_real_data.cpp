@@ -40,7 +40,7 @@ TEST(RealData, BunnyPairMatchesPclsExpectedTransform) {
     p.converged_translation_m = 1e-7, p.converged_rotation_rad = 1e-7;
     p.inlier_distance_m = 0.01;
     const IcpResult r = register_icp(target, source, Eigen::Isometry3d::Identity(), p);
-    ASSERT_TRUE(r.converged) << r.failure;
+    ASSERT_TRUE(r.accepted()) << r.failure;
     Eigen::Matrix4d expected;
     expected << 0.8806, 0.03648, -0.4724, 0.03453,  //
         -0.02354, 0.9992, 0.03326, -0.001519,       //
@@ -63,7 +63,7 @@ TEST(RealData, RoomScansAlignFromTheTutorialsGuess) {
     guess.linear() = Eigen::AngleAxisd(0.6931, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     guess.translation() = Eigen::Vector3d(1.79387, 0.720047, 0);
     const IcpResult r = register_icp(target, source, guess, IcpParams{});
-    ASSERT_TRUE(r.converged) << r.failure;
+    ASSERT_TRUE(r.accepted()) << r.failure;
     const auto before = testing::share_near_surface(target, source, guess, 0.05, 0.5);
     const auto after = testing::share_near_surface(target, source, r.T_target_source, 0.05, 0.5);
     std::printf("room: share of overlapping source points within 5 cm of the target surface: "

@@ -107,6 +107,7 @@ TEST(ScanMap, ARegistrationThatTiltsTheImageBeyondTheLimitFails) {
     EXPECT_LT(rotation_deg(r.truth[1].inverse() * map.scan(free_tilt).T_map_scan), 0.2);
     const int bounded = map.add_scan("bounded", r.clouds[1], tilted, level);
     EXPECT_FALSE(map.scan(bounded).registered);
+    EXPECT_EQ(map.scan(bounded).registration.rejection, Rejection::Tilted);
     EXPECT_NE(map.scan(bounded).failure.find("tilted the image 2"), std::string::npos) << map.scan(bounded).failure;
 }
 
@@ -134,6 +135,7 @@ TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
     EXPECT_LT((map.scan(believed).T_map_scan.translation() - r.truth[1].translation()).norm(), 0.01);
     const int refused = map.add_scan("certain along x", r.clouds[1], off, across_x);
     EXPECT_FALSE(map.scan(refused).registered);
+    EXPECT_EQ(map.scan(refused).registration.rejection, Rejection::CorrectionImprobable);
     EXPECT_NE(map.scan(refused).failure.find("sigma of the odometry's uncertainty"), std::string::npos)
         << map.scan(refused).failure;
     EXPECT_TRUE(map.scan(refused).T_map_scan.isApprox(off)) << "the guess is kept";

@@ -72,7 +72,7 @@ TEST(IcpAcceptance, TheResidualIsJudgedAgainstTheNoiseMeasuredInTheClouds) {
     params.lambda_remission_m2 = 0, params.remission_residual_weight = 0;
     params.max_rms_noise_ratio = 2.0;
     const IcpResult measured = register_icp(target, source, Eigen::Isometry3d::Identity(), params);
-    EXPECT_TRUE(measured.converged) << measured.failure;
+    EXPECT_TRUE(measured.accepted()) << measured.failure;
     EXPECT_NEAR(measured.noise_m, std::hypot(target.noise_m, source.noise_m), 1e-9);
     EXPECT_NEAR(measured.noise_m, 0.008 * std::sqrt(2.0), 0.0015);
     EXPECT_LT(measured.T_target_source.translation().norm(), 0.005);
@@ -80,7 +80,7 @@ TEST(IcpAcceptance, TheResidualIsJudgedAgainstTheNoiseMeasuredInTheClouds) {
     SurfelCloud quiet_target = target;
     quiet_target.noise_m = source.noise_m = 0.001;
     const IcpResult claimed = register_icp(quiet_target, source, Eigen::Isometry3d::Identity(), params);
-    EXPECT_FALSE(claimed.converged);
+    EXPECT_EQ(claimed.rejection, Rejection::ResidualTooLarge);
     EXPECT_NE(claimed.failure.find("residual too large"), std::string::npos) << claimed.failure;
     EXPECT_NEAR(claimed.rms_m, measured.rms_m, 1e-9);
 }

@@ -20,13 +20,24 @@ TEST(StationRegister, PrintsTheResultAsJson) {
                                false);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json result = nlohmann::json::parse(run.output);
-    EXPECT_TRUE(result["converged"].get<bool>());
+    EXPECT_TRUE(result["accepted"].get<bool>());
+    EXPECT_EQ(result["rejection"], "none");
     ASSERT_EQ(result["T_target_source"].size(), 16u);
     // About 0.69 rad about +Z (entry (0,0) = cos), as PCL ICP finds too (see PERFORMANCE.md).
     EXPECT_NEAR(result["T_target_source"][0].get<double>(), std::cos(0.69), 0.03);
     EXPECT_GT(result["iterations"].get<int>(), 0);
     EXPECT_GT(result["rms_m"].get<double>(), 0.0);
     EXPECT_GT(result["time_s"].get<double>(), 0.0);
+}
+
+TEST(StationRegister, ARejectedResultExitsWith1AndSaysWhyInTypedForm) {
+    // The bunny (15 cm) in the default pyramid's 0.4 m voxels: nothing to converge on.
+    const CliRun run = station("register " + kData + "/pcl_bunny/bun4.pcd " + kData + "/pcl_bunny/bun0.pcd", false);
+    ASSERT_EQ(run.exit_code, 1) << run.output;
+    const nlohmann::json result = nlohmann::json::parse(run.output);
+    EXPECT_FALSE(result["accepted"].get<bool>());
+    EXPECT_EQ(result["rejection"], "not_converged");
+    EXPECT_NE(result["failure"].get<std::string>().find("did not converge"), std::string::npos);
 }
 
 TEST(StationRegister, BadFilesAndOptionsExitWith2) {

@@ -83,18 +83,37 @@ void Mission::anchor_to(const Eigen::Isometry3d& T_map_scan) {
     uncertainty_.reset();
 }
 
-void Mission::log(std::string event, std::string text, const Proposal* proposal) {
+LogEntry& Mission::log(MissionEvent event, std::string text, const Proposal* proposal) {
     LogEntry e;
     e.mission_time_s = base_.time_s();
     e.mode = proposal ? proposal->mode : planner_.mode();
-    e.event = std::move(event);
+    e.event = event;
     e.text = std::move(text);
     if (proposal) e.goal = proposal->goal, e.view = proposal->view, e.path_length_m = proposal->path_length_m;
-    if (proposal && e.event == "proposal") e.waypoints = proposal->waypoints;
+    if (proposal && e.event == MissionEvent::Proposal) e.waypoints = proposal->waypoints;
     log_.push_back(std::move(e));
+    return log_.back();
 }
 
-void Mission::log_operator(const std::string& text) { log("operator", text); }
+const char* to_string(MissionEvent event) {
+    switch (event) {
+        case MissionEvent::Proposal: return "proposal";
+        case MissionEvent::Outcome: return "outcome";
+        case MissionEvent::Image: return "image";
+        case MissionEvent::Operator: return "operator";
+        case MissionEvent::Loop: return "loop";
+        case MissionEvent::Relocalise: return "relocalise";
+        case MissionEvent::LookBack: return "look back";
+        case MissionEvent::Graph: return "graph";
+        case MissionEvent::Bump: return "bump";
+        case MissionEvent::BackOff: return "back off";
+        case MissionEvent::Finished: return "finished";
+        case MissionEvent::Stopped: return "stopped";
+    }
+    return "unknown";
+}
+
+void Mission::log_operator(const std::string& text) { log(MissionEvent::Operator, text); }
 
 const char* to_string(MissionEnd end) {
     switch (end) {
@@ -116,7 +135,7 @@ void Mission::end_with(MissionEnd end, std::string reason) {
 void Mission::stop(const std::string& reason) {
     if (finished()) return;
     end_with(MissionEnd::Stopped, reason);
-    log("stopped", reason);
+    log(MissionEvent::Stopped, reason);
 }
 
 bool Mission::images_left() const {
@@ -142,13 +161,13 @@ bool Mission::stop_at_limit() {
         why << "the proposal limit (" << params_.max_proposals << ") is reached";
     }
     end_with(limit, why.str());
-    log("stopped", end_reason_);
+    log(MissionEvent::Stopped, end_reason_);
     return true;
 }
 
 Proposal Mission::propose() {
     Proposal p = planner_.propose(grid_.grid(), pose());
-    log("proposal", p.reason, &p);
+    log(MissionEvent::Proposal, p.reason, &p);
     return p;
 }
 
@@ -163,7 +182,7 @@ Outcome Mission::execute(const Proposal& proposal) {
         end_with(MissionEnd::Finished, "Finished: " + proposal.reason);
         outcome.completed = true;
         outcome.pose = pose();
-        log("finished", proposal.reason, &proposal);
+        log(MissionEvent::Finished, proposal.reason, &proposal);
         planner_.report(proposal, outcome);
         return outcome;
     }
@@ -208,7 +227,7 @@ Outcome Mission::execute(const Proposal& proposal) {
                      << (ok ? (was ? "registered again against the whole ring, moved " : "registered on a second try, against the whole ring, moved ")
                             : "not registered against the whole ring (" + map_.scan(i).failure + ")");
                 if (ok) text << 100.0 * moved.translation().norm() << " cm";
-                log("image", text.str());
+                log(MissionEvent::Image, text.str());
             }
             grid_.update(map_);
         }
@@ -228,7 +247,7 @@ Outcome Mission::execute(const Proposal& proposal) {
             } else {
                 text << "ring " << first << ".." << outcome.images.back() << " not closed: " << loop.failure;
             }
-            log("loop", text.str(), &proposal);
+            log(MissionEvent::Loop, text.str(), &proposal);
         }
     }
     // A refused motion means the map and the world disagree where the robot is, most likely its
@@ -241,7 +260,7 @@ Outcome Mission::execute(const Proposal& proposal) {
         double unreflected = 0.0;
         commanded_ = pose();
         const int index = take_image(unreflected);
-        log("relocalise", "after the refused motion: " + map_.scan(index).name + " from where the robot stopped", &proposal);
+        log(MissionEvent::Relocalise, "after the refused motion: " + map_.scan(index).name + " from where the robot stopped", &proposal);
         outcome.images.push_back(index);
         outcome.unreflected_share.push_back(unreflected);
     }
@@ -250,8 +269,9 @@ Outcome Mission::execute(const Proposal& proposal) {
     if (params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);
     if (params_.back_off_m > 0 && refused_contact_) back_off(*refused_contact_);
     outcome.pose = pose();
-    log("outcome", outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
-                                     : "failed: " + outcome.failure, &proposal);
+    log(MissionEvent::Outcome, outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
+                                                 : "failed: " + outcome.failure, &proposal)
+        .completed = outcome.completed;
     planner_.report(proposal, outcome);
     return outcome;
 }
@@ -302,7 +322,7 @@ bool Mission::refuse_door(int door, std::string& why) {
               " known)";
         return false;
     }
-    log("operator", "door " + std::to_string(door) + " refused: it will not be crossed");
+    log(MissionEvent::Operator, "door " + std::to_string(door) + " refused: it will not be crossed");
     return true;
 }
 

@@ -109,7 +109,7 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
     } else {
         text << "registration failed (" << s.failure << "); the odometry pose is kept";
     }
-    log("image", text.str());
+    log(MissionEvent::Image, text.str());
     log_graph();
     if (s.registered && index > 0) register_skipped_images(index);
     grid_.update(map_);
@@ -131,7 +131,7 @@ void Mission::look_back(int index) {
     const Eigen::Vector2d here = pose().translation();
     Outcome turned;
     if (!turn_to(std::atan2(from.y() - here.y(), from.x() - here.x()), turned)) {
-        log("look back", "not taken after " + name + ": " + turned.failure);
+        log(MissionEvent::LookBack, "not taken after " + name + ": " + turned.failure);
         return;
     }
     commanded_ = pose();
@@ -155,14 +155,14 @@ void Mission::look_back(int index) {
          << left_to_odometry << " direction(s) left to the odometry: ";
     if (!b.registered || b.registration.degenerate_directions > 0) {
         text << (b.registered ? "it left one too" : "it did not register") << "; " << name << " kept";
-        log("look back", text.str());
+        log(MissionEvent::LookBack, text.str());
         return;
     }
     if (params_.map.graph.enabled) {
         // The graph holds both images (the odometry's edge between them is a turn on the spot):
         // solving it moved the first with the second's registration.
         text << name << " moved by the graph, " << 100.0 * (map_.scan(index).T_map_scan.translation() - before).norm() << " cm";
-        log("look back", text.str());
+        log(MissionEvent::LookBack, text.str());
         return;
     }
     Eigen::Vector3d shift = b.T_map_scan.translation() - b.T_map_scan_guess.translation();
@@ -172,7 +172,7 @@ void Mission::look_back(int index) {
     map_.set_poses(poses);
     grid_.update(map_);
     text << name << " moved with its correction, " << 100.0 * shift.norm() << " cm";
-    log("look back", text.str());
+    log(MissionEvent::LookBack, text.str());
 }
 
 void Mission::log_graph() {
@@ -185,9 +185,9 @@ void Mission::log_graph() {
              << (r.edge.source == PoseConstraint::Source::LoopClosure ? "loop closure" : "registration")
              << ") left out: chi-square " << r.chi2 << " > " << params_.map.graph.solver.outlier_chi2
              << " at the graph's solution";
-        log("graph", text.str());
+        log(MissionEvent::Graph, text.str());
     }
-    if (!g.solved && g.edges > 0) log("graph", "the pose graph did not converge; poses kept");
+    if (!g.solved && g.edges > 0) log(MissionEvent::Graph, "the pose graph did not converge; poses kept");
 }
 
 void Mission::register_skipped_images(int index) {
@@ -205,7 +205,7 @@ void Mission::register_skipped_images(int index) {
             text << "not registered on a second try (" << s.failure << "); its guess moved "
                  << 100.0 * t.moved_m << " cm with " << map_.scan(index).name << "'s correction";
         }
-        log("image", text.str());
+        log(MissionEvent::Image, text.str());
     }
 }
 

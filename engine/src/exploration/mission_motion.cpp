@@ -36,7 +36,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         double unreflected = 0.0;
         const int index = take_image(unreflected);
         const bool registered = map_.scan(index).registered;
-        log("relocalise", why + map_.scan(index).name + (registered ? "" : if_unregistered));
+        log(MissionEvent::Relocalise, why + map_.scan(index).name + (registered ? "" : if_unregistered));
         commanded_ = pose();
         return registered;
     };
@@ -128,7 +128,7 @@ void Mission::mark_refusal(const Contact& sensed) {
     grid_.add_bump(touched);
     std::ostringstream text;
     text << "the base sensed an obstacle at (" << touched.x() << ", " << touched.y() << "); marked in the grid";
-    log("bump", text.str());
+    log(MissionEvent::Bump, text.str());
 }
 
 void Mission::back_off(const Contact& contact) {
@@ -141,7 +141,7 @@ void Mission::back_off(const Contact& contact) {
     std::ostringstream text;
     text << "backed off " << 100.0 * params_.back_off_m << " cm from the contact"
          << (done ? "" : " (" + moved.failure + ")");
-    log("back off", text.str());
+    log(MissionEvent::BackOff, text.str());
     if (!done && params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);
     refused_contact_.reset();
 }

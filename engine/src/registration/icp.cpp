@@ -384,6 +384,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     IcpResult result;
     result.T_target_source = guess;
     if (target.levels.back().empty() || source.back().empty()) {
+        result.rejection = Rejection::EmptyCloud;
         result.failure = "empty cloud";
         return result;
     }
@@ -463,13 +464,17 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
     std::ostringstream why;
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
         reduced_information(last, source.back(), result.T_target_source, motions).info);
+    result.rejection = Rejection::None;
     if (!finest_converged) {
+        result.rejection = Rejection::NotConverged;
         why << "did not converge in " << params.max_iterations_per_level
             << " iterations at the finest level (last step " << last_step_m * 1000.0 << " mm, "
             << last_step_rad * 180.0 / M_PI << " deg)";
     } else if (result.overlap < params.min_overlap) {
+        result.rejection = Rejection::TooLittleOverlap;
         why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
     } else if (result.rms_m > params.max_rms_noise_ratio * result.noise_m) {
+        result.rejection = Rejection::ResidualTooLarge;
         why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_noise_ratio
             << " x the clouds' noise " << result.noise_m << " m";
     } else if (eig.eigenvalues().minCoeff() < params.min_information) {
@@ -478,6 +483,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         for (int k = 0; k < eig.eigenvalues().size(); ++k) degenerate += eig.eigenvalues()[k] < floor;
         result.degenerate_directions = degenerate;
         if (!params.keep_guess_in_degenerate_directions || degenerate > params.max_degenerate_directions) {
+            result.rejection = Rejection::Degenerate;
             why << "degenerate geometry: smallest normalised information " << eig.eigenvalues().minCoeff();
             if (params.keep_guess_in_degenerate_directions) why << " in " << degenerate << " directions";
         }
@@ -485,8 +491,23 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         result.degenerate_directions = 0;
     }
     result.failure = why.str();
-    result.converged = result.failure.empty();
     return result;
+}
+
+const char* to_string(Rejection rejection) {
+    switch (rejection) {
+        case Rejection::None: return "none";
+        case Rejection::EmptyCloud: return "empty_cloud";
+        case Rejection::NotConverged: return "not_converged";
+        case Rejection::TooLittleOverlap: return "too_little_overlap";
+        case Rejection::ResidualTooLarge: return "residual_too_large";
+        case Rejection::Degenerate: return "degenerate";
+        case Rejection::Tilted: return "tilted";
+        case Rejection::CorrectionTooLarge: return "correction_too_large";
+        case Rejection::CorrectionImprobable: return "correction_improbable";
+        case Rejection::SeenThrough: return "seen_through";
+    }
+    return "unknown";
 }
 
 IcpResult register_icp(const SurfelCloud& target, const SurfelCloud& source,

@@ -19,7 +19,7 @@ LoopClosure close_loop(ScanMap& map, int first, int last, LoopClosingMethod meth
     const Eigen::Isometry3d guess = poses[first].inverse() * poses[last];
     loop.registration =
         register_icp(map.scan(first).cloud, map.scan(last).cloud, guess, map.params().icp);
-    if (!loop.registration.converged) {
+    if (!loop.registration.accepted()) {
         loop.failure = "the closing registration failed: " + loop.registration.failure;
         return loop;
     }

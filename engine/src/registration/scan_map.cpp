@@ -112,9 +112,9 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     std::vector<Attempt> accepted;
     bool rejected_by_free_space = false;
     const auto consider = [&](Attempt a) {
-        rejected_by_free_space |= !a.result.converged && a.free_space.checked > 0;
+        rejected_by_free_space |= !a.result.accepted() && a.free_space.checked > 0;
         if (!first) first = a;
-        if (a.result.converged) accepted.push_back(std::move(a));
+        if (a.result.accepted()) accepted.push_back(std::move(a));
     };
 
     // Where the guess's heading is uncertain by more than a hypothesis step, the registration
@@ -208,9 +208,9 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     // The residuals served the choice; kept with every image they would add a tenth to the map's
     // memory (a float per pair against about eleven per surfel).
     scan.registration.residuals_m = {};
-    if (params_.inject_fault && scan.registration.converged) params_.inject_fault(index, scan.registration);
+    if (params_.inject_fault && scan.registration.accepted()) params_.inject_fault(index, scan.registration);
     scan.free_space = chosen.free_space;
-    scan.registered = scan.registration.converged;
+    scan.registered = scan.registration.accepted();
     scan.failure = scan.registration.failure;
     if (scan.registered) scan.T_map_scan = scan.registration.T_target_source;
 }
@@ -274,7 +274,10 @@ bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>
     MappedScan attempt = scan;
     register_scan(attempt, index, limit);
     if (!attempt.registered) {
-        if (!scan.registered) scan.failure = attempt.failure;  // why it failed this time
+        if (!scan.registered) {  // why it failed this time
+            scan.failure = attempt.failure;
+            scan.registration.rejection = attempt.registration.rejection;
+        }
         return false;
     }
     scan = std::move(attempt);

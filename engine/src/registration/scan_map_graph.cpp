@@ -41,7 +41,7 @@ void ScanMap::add_pair_edges(int index) {
         const MappedScan& other = scans_[near[k]];
         IcpResult r = register_icp(prepare_target(other.cloud, params_.icp), source,
                                    other.T_map_scan.inverse() * scan.T_map_scan, params_.icp);
-        if (!r.converged) continue;
+        if (!r.accepted()) continue;
         PoseConstraint c;
         c.a = near[k], c.b = index, c.T_a_b = r.T_target_source;
         c.information = floored_information(r.information, params_.graph.registration_sigma_m, scan.rms_range_m);

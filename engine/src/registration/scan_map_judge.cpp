@@ -25,19 +25,19 @@ double planar_correction_sigmas(const Eigen::Isometry3d& guess, const Eigen::Iso
 void ScanMap::judge(IcpResult& r, FreeSpaceViolation& free_space, const SurfelCloud& cloud,
                     const Eigen::Isometry3d& guess, const std::optional<CorrectionLimit>& limit,
                     const std::vector<FreeSpaceReference>& references) const {
-    if (r.converged && limit) {
+    if (r.accepted() && limit) {
         const Eigen::Isometry3d correction = guess.inverse() * r.T_target_source;
         const double moved = correction.translation().norm();
         const double turned = Eigen::AngleAxisd(correction.linear()).angle();
         const double tilt = std::acos(std::clamp(
             (r.T_target_source.linear() * guess.linear().transpose())(2, 2), -1.0, 1.0));
         if (tilt > limit->tilt_rad) {
-            r.converged = false;
+            r.rejection = Rejection::Tilted;
             r.failure = "the registration tilted the image " + std::to_string(tilt * 180.0 / M_PI) +
                         " deg from its guess's vertical, more than the floor allows (" +
                         std::to_string(limit->tilt_rad * 180.0 / M_PI) + " deg)";
         } else if (moved > limit->translation_m || turned > limit->rotation_rad) {
-            r.converged = false;
+            r.rejection = Rejection::CorrectionTooLarge;
             r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
                         std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "
                         "uncertainty allows (" + std::to_string(limit->translation_m) + " m, " +
@@ -45,7 +45,7 @@ void ScanMap::judge(IcpResult& r, FreeSpaceViolation& free_space, const SurfelCl
         } else if (limit->max_planar_sigmas > 0) {
             const double sigmas = planar_correction_sigmas(guess, r.T_target_source, limit->planar_covariance);
             if (sigmas > limit->max_planar_sigmas) {
-                r.converged = false;
+                r.rejection = Rejection::CorrectionImprobable;
                 r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
                             std::to_string(turned * 180.0 / M_PI) + " deg from its guess: " +
                             std::to_string(sigmas) + " sigma of the odometry's uncertainty (at most " +
@@ -53,10 +53,10 @@ void ScanMap::judge(IcpResult& r, FreeSpaceViolation& free_space, const SurfelCl
             }
         }
     }
-    if (r.converged && !references.empty()) {
+    if (r.accepted() && !references.empty()) {
         free_space = free_space_violation(cloud, r.T_target_source, references, params_.free_space);
         if (free_space.share() > params_.free_space.max_violation_share) {
-            r.converged = false;
+            r.rejection = Rejection::SeenThrough;
             r.failure = "the registration puts " + std::to_string(100.0 * free_space.share()) +
                         "% of the image's points where the model's images saw through (at most " +
                         std::to_string(100.0 * params_.free_space.max_violation_share) + "%)";

@@ -49,17 +49,19 @@ int run_register(const RegisterArguments& args) {
     const nlohmann::json out = {{"target", args.target},
                                 {"source", args.source},
                                 {"T_target_source", matrix},
-                                {"converged", r.converged},
+                                {"accepted", r.accepted()},
+                                {"rejection", to_string(r.rejection)},
                                 {"failure", r.failure},
                                 {"iterations", r.iterations},
                                 {"inliers", r.inliers},
                                 {"overlap", r.overlap},
                                 {"rms_m", r.rms_m},
+                                {"noise_m", r.noise_m},
                                 {"remission_rms", r.remission_rms},
                                 {"time_s", seconds}};
     std::printf("%s\n", out.dump(2).c_str());
-    if (!r.converged) spdlog::warn("registration failed: {}", r.failure);
-    return r.converged ? kExitOk : kExitFailure;
+    if (!r.accepted()) spdlog::warn("registration failed: {}", r.failure);
+    return r.accepted() ? kExitOk : kExitFailure;
 }
 
 }  // namespace
@@ -69,8 +71,9 @@ void register_register_command(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd = app.add_subcommand(
         "register",
         "Register SOURCE to TARGET (recorded scans: .3d, .pcd or .ply) and print JSON: "
-        "T_target_source (row-major 4x4, metres), converged, iterations, rms_m, time_s. "
-        "Exit 0 when the result is accepted, 1 when it failed (the reason is in 'failure')");
+        "T_target_source (row-major 4x4, metres), accepted, rejection, iterations, rms_m, noise_m, "
+        "time_s. Exit 0 when the result is accepted, 1 when it is not (the reason in 'rejection', "
+        "with its figures in 'failure')");
     cmd->add_option("TARGET", args->target, "The fixed scan")->required()->check(CLI::ExistingFile);
     cmd->add_option("SOURCE", args->source, "The scan that is moved")->required()->check(CLI::ExistingFile);
     cmd->add_option("--init", args->init,

@@ -28,7 +28,10 @@ void read_summary(const std::filesystem::path& file, SessionContents& s) {
             // Its outcome is the next "outcome" entry.
             for (std::size_t n = k + 1; n < log.size(); ++n) {
                 if (log[n].value("event", std::string()) != "outcome") continue;
-                path.completed = log[n].value("text", std::string()).rfind("done", 0) == 0;
+                // Sessions written before outcomes carried "completed" say it in their text.
+                path.completed = log[n].contains("completed")
+                                     ? log[n].at("completed").get<bool>()
+                                     : log[n].value("text", std::string()).rfind("done", 0) == 0;
                 break;
             }
             if (path.waypoints.size() >= 2) s.paths.push_back(std::move(path));

@@ -43,13 +43,13 @@ std::shared_ptr<drivers::RecordedScan> as_recorded(const std::string& name, cons
 std::vector<DrivenPath> driven_paths(const std::vector<LogEntry>& log) {
     std::vector<DrivenPath> paths;
     for (std::size_t k = 0; k < log.size(); ++k) {
-        if (log[k].event != "proposal" || log[k].waypoints.size() < 2) continue;
+        if (log[k].event != MissionEvent::Proposal || log[k].waypoints.size() < 2) continue;
         DrivenPath path{log[k].waypoints, false};
         bool executed = false;
-        for (std::size_t n = k + 1; n < log.size() && log[n].event != "proposal"; ++n) {
-            if (log[n].event != "outcome") continue;
+        for (std::size_t n = k + 1; n < log.size() && log[n].event != MissionEvent::Proposal; ++n) {
+            if (log[n].event != MissionEvent::Outcome) continue;
             executed = true;
-            path.completed = log[n].text.rfind("done", 0) == 0;
+            path.completed = log[n].completed;
             break;
         }
         if (executed) paths.push_back(std::move(path));

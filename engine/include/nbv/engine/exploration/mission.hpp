@@ -144,12 +144,32 @@ inline bool is_limit(MissionEnd end) {
     return end == MissionEnd::ImageLimit || end == MissionEnd::TimeLimit || end == MissionEnd::ProposalLimit;
 }
 
+/// What a line of the mission's log reports.
+enum class MissionEvent {
+    Proposal,    ///< the next view or door the planner proposes (with its goal and path)
+    Outcome,     ///< how the proposal's motion and images went (LogEntry::completed)
+    Image,       ///< an image taken and registered, or not
+    Operator,    ///< an operator's action
+    Loop,        ///< a ring's loop closed
+    Relocalise,  ///< an image taken to correct the pose estimate
+    LookBack,    ///< an image facing back along an unconstrained direction
+    Graph,       ///< the pose graph left out an edge
+    Bump,        ///< a refused motion marked on the grid
+    BackOff,     ///< the robot backed off after a refused motion
+    Finished,    ///< the planner found nothing more to do
+    Stopped,     ///< the mission was stopped (a limit or an operator)
+};
+/// "proposal", "outcome", "image", "operator", "loop", "relocalise", "look back", "graph",
+/// "bump", "back off", "finished", "stopped".
+const char* to_string(MissionEvent event);
+
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
 struct LogEntry {
     double mission_time_s = 0.0;
     ExplorationMode mode = ExplorationMode::MakeFirstScan;
-    std::string event;  ///< "proposal", "outcome", "image", "operator", "loop", "relocalise", "look back", "bump", "back off", "finished", "stopped"
-    std::string text;
+    MissionEvent event = MissionEvent::Image;
+    std::string text;   ///< for people: what happened, with its figures
+    bool completed = false;  ///< of an Outcome: the motion reached its goal
     Pose2 goal{};
     ViewRating view{};
     double path_length_m = 0.0;
@@ -211,7 +231,7 @@ public:
     void on_image(std::function<void(const TakenImage&)> callback) { on_image_ = std::move(callback); }
 
 private:
-    void log(std::string event, std::string text, const Proposal* proposal = nullptr);
+    LogEntry& log(MissionEvent event, std::string text, const Proposal* proposal = nullptr);
     /// Another image is allowed (the image limit, if any, is not reached).
     bool images_left() const;
     /// Ends the mission as `end` for `reason` (nothing logged).

@@ -119,10 +119,30 @@ struct IcpParams {
     double degenerate_direction_information = 0.03;
 };
 
+/// Why a registration's result is not believed; None where it is. The first five are the ICP's
+/// own checks (IcpParams), the others ScanMap's against what the robot knows of its motion and
+/// of the space the model's images saw through.
+enum class Rejection {
+    None,
+    EmptyCloud,            ///< the target or the source has no surfel
+    NotConverged,          ///< no convergence at the finest level within the iterations
+    TooLittleOverlap,      ///< fewer paired source surfels than min_overlap
+    ResidualTooLarge,      ///< RMS beyond max_rms_noise_ratio times the clouds' noise
+    Degenerate,            ///< too little information in too many directions
+    Tilted,                ///< tilted beyond what the floor allows
+    CorrectionTooLarge,    ///< moved beyond the correction limit of the pose's uncertainty
+    CorrectionImprobable,  ///< moved beyond the odometry covariance's planar sigmas
+    SeenThrough,           ///< points where the model's images saw through
+};
+/// "none", "empty_cloud", "not_converged", "too_little_overlap", "residual_too_large",
+/// "degenerate", "tilted", "correction_too_large", "correction_improbable", "seen_through".
+const char* to_string(Rejection rejection);
+
 struct IcpResult {
     Eigen::Isometry3d T_target_source = Eigen::Isometry3d::Identity();
-    bool converged = false;        ///< converged and accepted (see failure otherwise)
-    std::string failure;           ///< why the result is not accepted; empty when it is
+    Rejection rejection = Rejection::NotConverged;
+    std::string failure;           ///< for people: the rejection with its figures; empty when accepted
+    bool accepted() const { return rejection == Rejection::None; }
     int iterations = 0;            ///< over all levels
     int inliers = 0;               ///< pairs at the finest level
     double overlap = 0.0;          ///< inliers / source surfels at the finest level

@@ -131,8 +131,8 @@ struct MappedScan {
     SurfelCloud cloud;                 ///< the image's frame
     Eigen::Isometry3d T_map_scan;      ///< current (registered, maybe loop-corrected) pose
     Eigen::Isometry3d T_map_scan_guess;///< the pose it was added with
-    bool registered = false;           ///< false: the guess is kept (see failure)
-    std::string failure;
+    bool registered = false;           ///< false: the guess is kept (see registration.rejection)
+    std::string failure;               ///< the rejection for people, with its figures
     IcpResult registration;            ///< against its model (empty for the first image)
     std::vector<int> model_images;     ///< the images it was registered against
     /// Of the accepted registration against the model images' seen-through space (with
