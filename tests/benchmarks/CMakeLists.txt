@@ -28,6 +28,19 @@ else()
   message(STATUS "Open3D not found: open3d_peer_benchmarks is not built (apt install libopen3d-dev)")
 endif()
 
+# small_gicp is an optional peer: benchmark-only, built where it is installed out of tree
+# (../shared/peers/README.md) and NBV_SMALL_GICP_DIR names its install prefix.
+set(NBV_SMALL_GICP_DIR "" CACHE PATH "small_gicp's install prefix, for small_gicp_peer_benchmarks")
+if(NBV_SMALL_GICP_DIR)
+  find_package(small_gicp QUIET PATHS ${NBV_SMALL_GICP_DIR} NO_DEFAULT_PATH)
+endif()
+if(small_gicp_FOUND)
+  add_executable(small_gicp_peer_benchmarks small_gicp_peer_benchmarks.cpp)
+  target_link_libraries(small_gicp_peer_benchmarks PRIVATE benchmark::benchmark nbv_test_support small_gicp::small_gicp)
+else()
+  message(STATUS "small_gicp not found: small_gicp_peer_benchmarks is not built (set NBV_SMALL_GICP_DIR)")
+endif()
+
 add_executable(planning_benchmarks planning_benchmarks.cpp)
 target_link_libraries(planning_benchmarks PRIVATE benchmark::benchmark nbv_test_support)
 

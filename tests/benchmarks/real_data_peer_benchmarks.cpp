@@ -32,18 +32,7 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const std::vector<Eigen::Vector3f>& p
 }
 
 // End to end from the points: normals, pyramid and registration.
-void BM_Room_Ours(benchmark::State& state) {
-    const RoomPair& p = room();
-    IcpResult r;
-    for (auto _ : state) {
-        const SurfelCloud t = surfels_from_points(p.target.points, {}, {}, {}, Eigen::Vector3f::Zero());
-        const SurfelCloud s = surfels_from_points(p.source.points, {}, {}, {}, Eigen::Vector3f::Zero());
-        r = register_icp(t, s, p.guess);
-    }
-    ours_result() = r.T_target_source;
-    state.counters["accepted"] = r.accepted();
-    report(state, r.T_target_source);
-}
+void BM_Room_Ours(benchmark::State& state) { run_ours_on_room(state); }
 BENCHMARK(BM_Room_Ours)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The NDT tutorial: source filtered by a 0.2 m approximate voxel grid, resolution 1 m, step 0.1,
@@ -101,19 +90,7 @@ void BM_Corridor_Recorded(benchmark::State& state) {
 }
 BENCHMARK(BM_Corridor_Recorded)->Arg(0)->Arg(1)->Iterations(1);
 
-void BM_Corridor_Ours(benchmark::State& state) {
-    const CorridorPair& pair = corridor().at(static_cast<std::size_t>(state.range(0)));
-    const IcpParams params;
-    IcpResult r;
-    for (auto _ : state) {
-        r = register_icp(corridor_surfels(pair.target.points), corridor_surfels(pair.source.points),
-                         pair.recorded, params);
-    }
-    corridor_ours().resize(corridor().size());
-    corridor_ours()[static_cast<std::size_t>(state.range(0))] = r.T_target_source;
-    state.counters["accepted"] = r.accepted();
-    report_corridor(state, pair, r.T_target_source, nullptr);
-}
+void BM_Corridor_Ours(benchmark::State& state) { run_ours_on_corridor(state); }
 BENCHMARK(BM_Corridor_Ours)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_Corridor_PclGicp(benchmark::State& state) {

@@ -12,6 +12,7 @@
 #include "cloud_metrics.hpp"
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/registration/icp.hpp"
 #include "nbv/engine/registration/point_normals.hpp"
 #include "test_worlds.hpp"
 
@@ -125,6 +126,36 @@ inline void report_corridor(benchmark::State& state, const CorridorPair& pair, c
         state.counters["vs_ours_cm"] = 100 * d.translation().norm();
         state.counters["vs_ours_deg"] = angle_deg(d);
     }
+}
+
+// Ours on the room pair, end to end from the points (normals, pyramid, registration), from the
+// tutorial's guess; the result is kept for the peers' distance to ours.
+inline void run_ours_on_room(benchmark::State& state, const IcpParams& params = {}) {
+    const RoomPair& p = room();
+    IcpResult r;
+    for (auto _ : state) {
+        const SurfelCloud t = surfels_from_points(p.target.points, {}, {}, {}, Eigen::Vector3f::Zero());
+        const SurfelCloud s = surfels_from_points(p.source.points, {}, {}, {}, Eigen::Vector3f::Zero());
+        r = register_icp(t, s, p.guess, params);
+    }
+    ours_result() = r.T_target_source;
+    state.counters["accepted"] = r.accepted();
+    report(state, r.T_target_source);
+}
+
+// Ours on the corridor's pair state.range(0), end to end, from the recorded pose; kept likewise.
+inline void run_ours_on_corridor(benchmark::State& state, const IcpParams& params = {}) {
+    const auto index = static_cast<std::size_t>(state.range(0));
+    const CorridorPair& pair = corridor().at(index);
+    IcpResult r;
+    for (auto _ : state) {
+        r = register_icp(corridor_surfels(pair.target.points), corridor_surfels(pair.source.points),
+                         pair.recorded, params);
+    }
+    corridor_ours().resize(corridor().size());
+    corridor_ours()[index] = r.T_target_source;
+    state.counters["accepted"] = r.accepted();
+    report_corridor(state, pair, r.T_target_source, nullptr);
 }
 
 }  // namespace nbv::benchmarks
