@@ -54,6 +54,16 @@ TEST(RobotFiles, TheShippedResearchPlatformIsTheDefaultRobot) {
     expect_body_within_footprint(r);
 }
 
+TEST(RobotFiles, TheSuitesNoisyOdometryRobotIsTheDefaultWithTwiceItsOdometryNoise) {
+    const RobotDescription noisy = read_robot_file(kRobots / "research-0.55m-2x-odometry.yaml");
+    RobotDescription expected;
+    expected.name = "research-0.55m-2x-odometry";
+    expected.odometry.distance_sigma_per_m *= 2;
+    expected.odometry.heading_sigma_rad_per_m *= 2;
+    expected.odometry.turn_sigma_per_rad *= 2;
+    expect_same(noisy, expected);
+}
+
 TEST(RobotFiles, ThePapersPlatformIsWiderAndItsBodyFitsItsFootprint) {
     const RobotDescription r = read_robot_file(kRobots / "rosete-0.8m.yaml");
     EXPECT_NEAR(2 * r.footprint_radius_m, 0.8, 1e-9);
