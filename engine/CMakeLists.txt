@@ -16,6 +16,7 @@ add_library(nbv_engine
   src/registration/surfel_cloud.cpp
   src/registration/voxel_hash.cpp
   src/registration/icp.cpp
+  src/registration/remission_gradients.cpp
   src/registration/loop_closing.cpp
   src/registration/point_normals.cpp
   src/registration/scan_map.cpp
