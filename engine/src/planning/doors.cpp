@@ -6,6 +6,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "nbv/engine/math/median.hpp"
+
 namespace nbv {
 namespace {
 
@@ -103,8 +105,7 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
             ++votes[static_cast<std::size_t>(axis[i])];
         }
         d.center /= static_cast<double>(members.size());
-        std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
-        d.width_m = widths[widths.size() / 2];
+        d.width_m = upper_median(std::move(widths));
         // The passage runs across the walls' direction (the members' most common one).
         const int walls = static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
         d.crossing_yaw_rad = M_PI * walls / kDirections + M_PI / 2;

@@ -167,7 +167,6 @@ Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
     return D;
 }
 
-// Least-squares remission gradient of each surfel in its tangent plane, from its neighbours.
 // The scale-free coordinates of a motion: about the source's centroid c (in the target frame),
 // with rotations scaled to displacements at the RMS radius L around it, so that information
 // eigenvalues compare between a bunny and a building. delta = M delta_scale_free.

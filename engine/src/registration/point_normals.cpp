@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "nbv/engine/math/median.hpp"
 #include "nbv/engine/registration/voxel_hash.hpp"
 
 namespace nbv {
@@ -118,10 +119,7 @@ double surface_noise_m(const std::vector<Eigen::Vector3f>& points, const NormalE
         const std::optional<LocalPlane> plane = neighbourhoods.plane(sample[i]);
         if (plane) variances.push_back(std::max(plane->eigenvalues(0), 0.0));
     }
-    if (variances.empty()) return 0.0;
-    const auto middle = variances.begin() + static_cast<std::ptrdiff_t>(variances.size() / 2);
-    std::nth_element(variances.begin(), middle, variances.end());
-    return std::sqrt(*middle);
+    return variances.empty() ? 0.0 : std::sqrt(upper_median(std::move(variances)));
 }
 
 SurfelCloud surfels_from_points(const std::vector<Eigen::Vector3f>& points,

@@ -9,6 +9,7 @@
 
 namespace nbv {
 
+// Least-squares remission gradient of each surfel in its tangent plane, from its neighbours.
 // With min_f > 0, a gradient its neighbours do not support against the level's remission noise
 // is shrunk towards zero: d * max(0, 1 - min_f / F), F = (the fit's explained sum of squares / 2)
 // / sigma^2. sigma^2 is the noise_quantile of all surfels' residual variances about their fits:

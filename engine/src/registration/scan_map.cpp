@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "nbv/engine/math/median.hpp"
+
 namespace nbv {
 namespace {
 
@@ -15,11 +17,9 @@ constexpr double kSupportSigmas = 3.0;
 constexpr double kMinNoiseM = 0.001;
 
 /// 1.4826 x the median absolute residual: the sigma of Gaussian noise, robust to the outliers.
-double robust_sigma(std::vector<float> residuals) {
+double robust_sigma(const std::vector<float>& residuals) {
     if (residuals.empty()) return std::numeric_limits<double>::infinity();
-    const auto mid = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2);
-    std::nth_element(residuals.begin(), mid, residuals.end());
-    return 1.4826 * static_cast<double>(*mid);
+    return 1.4826 * static_cast<double>(upper_median(residuals));
 }
 
 }  // namespace

@@ -153,7 +153,7 @@ enum class MissionEvent {
     Loop,        ///< a ring's loop closed
     Relocalise,  ///< an image taken to correct the pose estimate
     LookBack,    ///< an image facing back along an unconstrained direction
-    Graph,       ///< the pose graph left out an edge
+    Graph,       ///< the pose graph left out an edge, or did not converge
     Bump,        ///< a refused motion marked on the grid
     BackOff,     ///< the robot backed off after a refused motion
     Finished,    ///< the planner found nothing more to do

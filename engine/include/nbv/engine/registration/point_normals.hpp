@@ -32,10 +32,10 @@ std::vector<Eigen::Vector3f> estimate_normals(const std::vector<Eigen::Vector3f>
 /// corridor's SICK 7.9-8.1 mm. 0 where no neighbourhood gives a plane.
 double surface_noise_m(const std::vector<Eigen::Vector3f>& points, const NormalEstimationParams& params = {});
 
-/// Surfels from bare points, with their surface_noise_m. `normals`, `remission` and `colors` ([0, 1]) may be empty: normals
-/// are then estimated, remission set to 0.5 (which makes the remission terms of the ICP inert)
-/// and colors to the remission grey. Points without a normal are left out. Throws
-/// std::invalid_argument where the sizes disagree.
+/// Surfels from bare points, with their surface_noise_m. `normals`, `remission` and `colors`
+/// ([0, 1]) may be empty: normals are then estimated, remission set to 0.5 (which makes the
+/// remission terms of the ICP inert) and colors to the remission grey. Points without a normal
+/// are left out. Throws std::invalid_argument where the sizes disagree.
 SurfelCloud surfels_from_points(const std::vector<Eigen::Vector3f>& points,
                                 const std::vector<Eigen::Vector3f>& normals,
                                 const std::vector<float>& remission,

@@ -207,7 +207,7 @@ public:
 
 private:
     void register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit);
-    /// Refuses (converged false, failure set) a registration of `cloud` from `guess` (map
+    /// Refuses (rejection and failure set) a registration of `cloud` from `guess` (map
     /// frame) that the limit or the references' seen-through space refutes (with
     /// check_free_space); `free_space` receives the check's count.
     void judge(IcpResult& result, FreeSpaceViolation& free_space, const SurfelCloud& cloud,
