@@ -54,6 +54,7 @@ TEST(StationRegister, BadFilesAndOptionsExitWith2) {
         {"register " + room + " " + (dir / "scan.xyz").string(), "unknown extension '.xyz'"},
         {"register " + room + " " + room + " --init 1,2,3", "--init: expected 6"},
         {"register " + room + " " + room + " --voxels 0.1,-1", "--voxels: sizes must be positive"},
+        {"register " + room + " " + room + " --max-rms-noise 0", "--max-rms-noise must be positive"},
         {"register " + room + " " + room + " --weighting uniform", "--weighting"},
         {"register " + room + " " + (dir / "none.pcd").string(), "none.pcd"},
     };
