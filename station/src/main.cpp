@@ -15,6 +15,7 @@
 #include "commands/review_command.hpp"
 #include "commands/scan_command.hpp"
 #include "commands/session_commands.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
 
 int main(int argc, char** argv) {
     using namespace nbv::station;
@@ -50,6 +51,9 @@ int main(int argc, char** argv) {
     try {
         return run();
     } catch (const InputError& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const nbv::drivers::FileError& e) {  // a file read that a command did not wrap
         std::fprintf(stderr, "error: %s\n", e.what());
         return kExitBadInput;
     } catch (const std::exception& e) {

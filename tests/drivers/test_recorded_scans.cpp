@@ -4,6 +4,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
 
 #include "nbv/drivers/io/recorded_scans.hpp"
@@ -220,6 +222,84 @@ TEST(RecordedScans, CorruptCompressedDataIsAnError) {
     write_text(dir / "corrupt.pcd", bytes);
     EXPECT_NE(error_of([&] { read_pcd(dir / "corrupt.pcd"); }).find("corrupt compressed data"),
               std::string::npos);
+}
+
+// Headers whose counts the file cannot hold are refused before anything is allocated or read
+// for them: 2^60 points of 16 bytes wrap to 0 bytes (read past the mapped file), 2^32 - 1 faces
+// (std::bad_alloc). Text grows with the lines read: 10^8 ascii points declared over one line
+// zero-filled 3.2 GB before the file was found truncated (14 s); now no more than the line.
+TEST(RecordedScans, CountsTheFileCannotHoldAreRefusedFirst) {
+    const auto dir = testing::temp_dir("recorded_counts");
+    const std::string huge = "1152921504606846976";  // 2^60
+    const std::string xyzi = "FIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\n";
+    const std::string ply_xyz = "property float x\nproperty float y\nproperty float z\n";
+    struct Case {
+        const char* file;
+        std::string content;
+        const char* expected;
+    };
+    const std::vector<Case> cases = {
+        {"wrap.pcd", xyzi + "WIDTH " + huge + "\nDATA binary\n",
+         "wrap.pcd:5: truncated binary data: 0 bytes, 1152921504606846976 points of 16 bytes expected"},
+        {"wrap_lzf.pcd", xyzi + "WIDTH " + huge + "\nDATA binary_compressed\n" + std::string(8, '\0'),
+         "wrap_lzf.pcd:5: declares 1152921504606846976 points of 16 bytes: more than compressed data can hold"},
+        {"expands.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nDATA binary_compressed\n" +
+                            std::string("\x10\x00\x00\x00\x00\x8c\x86\x47", 8) + std::string(16, '\0'),
+         "expands.pcd:5: corrupt compressed data: 16 bytes cannot hold 1200000000"},
+        {"product.pcd", xyzi + "WIDTH 4294967296\nHEIGHT 4294967296\nDATA binary\n",
+         "product.pcd:6: WIDTH x HEIGHT overflows"},
+        {"ascii.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000\nPOINTS 100000000\nDATA ascii\n1 2 3\n",
+         "ascii.pcd:7: truncated: 1 of 100000000 points"},
+        {"wrap.ply", "ply\nformat binary_little_endian 1.0\nelement vertex " + huge + "\n" + ply_xyz +
+                         "property float intensity\nend_header\n",
+         "wrap.ply:3: declares 1152921504606846976 vertices"},
+        {"ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1099511627776\n" + ply_xyz + "end_header\n1 2 3\n",
+         "ascii.ply:8: truncated: 1 of 1099511627776 vertices"},
+        {"faces.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\n" + ply_xyz +
+                          "element face 4294967295\nproperty list uchar int vertex_indices\nend_header\n" +
+                          std::string(12, '\0'),
+         "faces.ply:7: declares 4294967295 faces"},
+        {"skipped.ply", "ply\nformat binary_little_endian 1.0\nelement camera " + huge +
+                            "\nproperty float a\nelement vertex 1\n" + ply_xyz + "end_header\n" + std::string(12, '\0'),
+         "skipped.ply:3: declares 1152921504606846976 camera records"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        write_text(dir / c.file, c.content);
+        const std::filesystem::path path = dir / c.file;
+        const std::string message =
+            error_of([&] { path.extension() == ".pcd" ? read_pcd(path) : read_ply(path); });
+        EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    }
+}
+
+// Only regular files are read: a FIFO blocked the reader forever, a directory or a loop of
+// symbolic links named as a scan or a pose ended in std::bad_alloc or a filesystem_error. A
+// folder's listing keeps such a name, so that reading it says what it is.
+TEST(RecordedScans, OnlyRegularFilesAreRead) {
+    const auto dir = testing::temp_dir("recorded_special");
+    std::filesystem::create_directory(dir / "folder.ply");
+    ASSERT_EQ(::mkfifo((dir / "fifo.pcd").c_str(), 0600), 0);
+    std::filesystem::create_symlink("loop.pcd", dir / "loop.pcd");
+    EXPECT_NE(error_of([&] { read_ply(dir / "folder.ply"); }).find("folder.ply: a directory, not a file"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { read_pcd(dir / "fifo.pcd"); }).find("fifo.pcd: not a regular file (a FIFO"),
+              std::string::npos);
+    EXPECT_NE(error_of([&] { read_pcd(dir / "loop.pcd"); }).find("loop.pcd: cannot open the file: a loop of symbolic links"),
+              std::string::npos);
+    // A 3DTK scan whose pose is a FIFO, then a loop.
+    write_text(dir / "scan000.3d", "100 0 0\n0 0 100\n");
+    ASSERT_EQ(::mkfifo((dir / "scan000.pose").c_str(), 0600), 0);
+    EXPECT_NE(error_of([&] { read_3dtk_scan(dir / "scan000.3d"); }).find("scan000.pose: not a regular file"),
+              std::string::npos);
+    std::filesystem::remove(dir / "scan000.pose");
+    std::filesystem::create_symlink("scan000.pose", dir / "scan000.pose");
+    EXPECT_NE(error_of([&] { read_3dtk_scan(dir / "scan000.3d"); }).find("scan000.pose: cannot open the file: a loop"),
+              std::string::npos);
+    const std::vector<std::filesystem::path> listed = list_recorded_scans(dir, RecordedFormat::Pcd);
+    ASSERT_EQ(listed.size(), 2u);
+    EXPECT_EQ(listed[0].filename(), "fifo.pcd");
+    EXPECT_EQ(listed[1].filename(), "loop.pcd");
 }
 
 }  // namespace

@@ -3,12 +3,14 @@
 // the vertex colors. Bad formats and extensions exit 2.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 
 #include <cstdio>
+#include <functional>
 #include <opencv2/imgcodecs.hpp>
 
 #include "render/mesh_export.hpp"
@@ -109,6 +111,51 @@ TEST(Export, GlbAndGltfPassTheKhronosValidator) {
             << report << "(needs node and tests/js/node_modules: scripts/setup.sh test installs them)";
         EXPECT_NE(report.find("\"errors\":0"), std::string::npos) << report;
         std::printf("%s: %s", name, report.c_str());
+    }
+}
+
+// A session whose image is a directory, a FIFO or a loop of symbolic links: review, render and
+// export exit 2 naming it (before: std::bad_alloc, a filesystem_error, or a wait for ever); so
+// does a summary.json that is a FIFO.
+TEST(Export, ASessionFileThatIsNoFileExitsWith2NamingIt) {
+    const auto dir = testing::temp_dir("export_special");
+    struct Case {
+        const char* kind;
+        std::function<void(const std::filesystem::path&)> make;
+        const char* expected;
+    };
+    const std::vector<Case> cases = {
+        {"directory", [](const std::filesystem::path& p) { std::filesystem::create_directory(p); }, "a directory, not a file"},
+        {"fifo", [](const std::filesystem::path& p) { ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0); }, "not a regular file"},
+        {"loop", [](const std::filesystem::path& p) { std::filesystem::create_symlink(p.filename(), p); },
+         "cannot open the file: a loop of symbolic links"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.kind);
+        const auto session = dir / c.kind;
+        std::filesystem::copy(kSession, session, std::filesystem::copy_options::recursive);
+        const auto image = session / "images" / "scan001.ply";
+        std::filesystem::remove(image);
+        c.make(image);
+        for (const std::string command : {"review " + session.string() + " --out " + (dir / "r.png").string(),
+                                          "render " + session.string() + " --out " + (dir / "v.png").string(),
+                                          "export " + session.string() + " --format ply --out " + (dir / "m.ply").string()}) {
+            SCOPED_TRACE(command);
+            const auto run = testing::station(command);
+            EXPECT_EQ(run.exit_code, 2) << run.output;
+            EXPECT_NE(run.output.find("scan001.ply: " + std::string(c.expected)), std::string::npos) << run.output;
+        }
+    }
+    const auto session = dir / "summary_fifo";
+    std::filesystem::copy(kSession, session, std::filesystem::copy_options::recursive);
+    std::filesystem::remove(session / "summary.json");
+    ASSERT_EQ(::mkfifo((session / "summary.json").c_str(), 0600), 0);
+    for (const std::string command : {"review " + session.string() + " --out " + (dir / "r.png").string(),
+                                      "render " + session.string() + " --out " + (dir / "v.png").string()}) {
+        SCOPED_TRACE(command);
+        const auto run = testing::station(command);
+        EXPECT_EQ(run.exit_code, 2) << run.output;
+        EXPECT_NE(run.output.find("summary.json: not a regular file"), std::string::npos) << run.output;
     }
 }
 

@@ -1,6 +1,8 @@
 // `station register` and `station replay` on the real data, as a user runs them.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -87,6 +89,23 @@ TEST(StationReplay, CorridorSessionWithCorrectedPosesAndModel) {
     EXPECT_EQ(again.exit_code, 2);
     EXPECT_NE(again.output.find("already holds a session"), std::string::npos) << again.output;
     EXPECT_EQ(nbv::testing::read_file(out / "poses.json"), saved);
+}
+
+// A scan or pose in the folder that is no regular file: exit 2 naming it (before: a filesystem_error
+// for a loop of symbolic links, exit 1; a FIFO as a pose waited for ever).
+TEST(StationReplay, AScanOrPoseThatIsNoFileExitsWith2NamingIt) {
+    const auto dir = nbv::testing::temp_dir("cli_replay_special");
+    std::filesystem::copy(kData + "/3dtk_corridor", dir / "loop");
+    std::filesystem::create_symlink("scan009.3d", dir / "loop" / "scan009.3d");
+    CliRun run = station("replay " + (dir / "loop").string() + " --format 3dtk --out " + (dir / "s1").string());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("scan009.3d: cannot open the file: a loop of symbolic links"), std::string::npos) << run.output;
+    std::filesystem::copy(kData + "/3dtk_corridor", dir / "fifo");
+    std::filesystem::remove(dir / "fifo" / "scan001.pose");
+    ASSERT_EQ(::mkfifo((dir / "fifo" / "scan001.pose").c_str(), 0600), 0);
+    run = station("replay " + (dir / "fifo").string() + " --format 3dtk --out " + (dir / "s2").string());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("scan001.pose: not a regular file"), std::string::npos) << run.output;
 }
 
 TEST(StationReplay, UsesPosesJsonInTheFolderAndRejectsAWrongFormat) {

@@ -1,25 +1,76 @@
-// parse::FileBytes: a file mapped read-only (POSIX mmap), or read where it cannot be mapped.
+// parse::FileBytes: a file mapped read-only (POSIX mmap), or read where it cannot be mapped;
+// parse::read_all. Only regular files are read: a FIFO would block the reader forever, a
+// directory or a device is no scan.
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include "parse_support.hpp"
 
 namespace nbv::drivers::parse {
+namespace {
+
+// An open descriptor of a regular file and its size; throws FileError naming what it is not.
+// Opened without blocking, so that a FIFO is refused instead of waiting for a writer.
+struct RegularFile {
+    int fd = -1;
+    std::size_t size = 0;
+    explicit RegularFile(const std::filesystem::path& path) {
+        fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+        if (fd < 0) {
+            const int e = errno;
+            throw error_at(path, 0, e == ELOOP ? "cannot open the file: a loop of symbolic links"
+                                               : std::string("cannot open the file: ") + std::strerror(e));
+        }
+        struct stat st {};
+        if (::fstat(fd, &st) != 0) {
+            ::close(fd);
+            throw error_at(path, 0, "cannot read the file's status");
+        }
+        if (!S_ISREG(st.st_mode)) {
+            ::close(fd);
+            throw error_at(path, 0, S_ISDIR(st.st_mode) ? "a directory, not a file"
+                                                        : "not a regular file (a FIFO, socket or device)");
+        }
+        if (st.st_size <= 0) {
+            ::close(fd);
+            throw error_at(path, 0, "the file is empty");
+        }
+        size = static_cast<std::size_t>(st.st_size);
+    }
+    ~RegularFile() { ::close(fd); }
+    RegularFile(const RegularFile&) = delete;
+    RegularFile& operator=(const RegularFile&) = delete;
+
+    std::string read_all(const std::filesystem::path& path) const {
+        std::string content(size, '\0');
+        std::size_t done = 0;
+        while (done < size) {
+            const ssize_t n = ::pread(fd, content.data() + done, size - done, static_cast<off_t>(done));
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) throw error_at(path, 0, "cannot read the file");
+            done += static_cast<std::size_t>(n);
+        }
+        return content;
+    }
+};
+
+}  // namespace
+
+std::string read_all(const std::filesystem::path& path) { return RegularFile(path).read_all(path); }
 
 FileBytes::FileBytes(const std::filesystem::path& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw error_at(path, 0, "cannot open the file");
-    struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-        size_ = static_cast<std::size_t>(st.st_size);
-        void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-        if (p != MAP_FAILED) data_ = static_cast<const char*>(p), mapped_ = true;
-    }
-    ::close(fd);
-    if (!mapped_) {  // a pipe, a device, or a system that refuses: one read
-        read_ = read_all(path);
+    const RegularFile file(path);
+    size_ = file.size;
+    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, file.fd, 0);
+    if (p != MAP_FAILED) {
+        data_ = static_cast<const char*>(p), mapped_ = true;
+    } else {  // a system that refuses: one read
+        read_ = file.read_all(path);
         data_ = read_.data(), size_ = read_.size();
     }
 }

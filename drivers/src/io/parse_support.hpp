@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers of the file readers: errors that name the file and line, strict numbers.
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,16 +22,20 @@ inline FileError error_at(const std::filesystem::path& path, std::size_t line, c
     return FileError(os.str());
 }
 
-/// The whole file; throws FileError if it cannot be read or is empty.
-inline std::string read_all(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary | std::ios::ate);
-    if (!in) throw error_at(path, 0, "cannot open the file");
-    const std::streamoff size = in.tellg();
-    if (size <= 0) throw error_at(path, 0, "the file is empty");
-    std::string content(static_cast<std::size_t>(size), '\0');  // one read, no stream copies
-    in.seekg(0);
-    if (!in.read(content.data(), size)) throw error_at(path, 0, "cannot read the file");
-    return content;
+/// The whole file; throws FileError if it cannot be read, is empty or is not a regular file.
+std::string read_all(const std::filesystem::path& path);
+
+/// `count` records of at least `bytes_each` bytes each (what `what` names: "points", "faces")
+/// in `available` bytes; throws FileError naming the file and line where they cannot fit (a
+/// corrupt or hostile header), before anything is allocated or read for them.
+inline void check_count(std::uint64_t count, std::uint64_t bytes_each, std::uint64_t available,
+                        const std::filesystem::path& path, std::size_t line, const std::string& what) {
+    if (bytes_each > 0 && count > available / bytes_each) {
+        throw error_at(path, line, "declares " + std::to_string(count) + " " + what + " of at least " +
+                                       std::to_string(bytes_each) + " bytes each, but the " +
+                                       std::to_string(available) + " bytes that follow hold at most " +
+                                       std::to_string(available / bytes_each));
+    }
 }
 
 inline std::vector<std::string> split_words(const std::string& line) {
@@ -60,7 +65,7 @@ inline long integer(const std::string& token, const std::filesystem::path& path,
 
 /// A whole file's bytes, mapped read-only where the system allows it (no copy, no zero-filled
 /// buffer: for large binary scans those page faults cost more than the decoding), else read.
-/// Throws FileError if it cannot be read or is empty. A mapped file must not be truncated by
+/// Throws FileError if it cannot be read, is empty or is not a regular file. A mapped file must not be truncated by
 /// another process while it is read (the reader would fault on the missing pages).
 class FileBytes {
 public:

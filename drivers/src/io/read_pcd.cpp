@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 #include "nbv/drivers/io/recorded_scans.hpp"
@@ -76,8 +77,12 @@ PcdHeader parse_header(std::string_view text, const std::filesystem::path& path)
         throw parse::error_at(path, h.data_line, "FIELDS, SIZE, TYPE and COUNT disagree");
     }
     if (h.width < 0 || h.height < 1) throw parse::error_at(path, h.data_line, "bad WIDTH or HEIGHT");
-    if (h.points < 0) h.points = h.width * h.height;
-    if (h.points != h.width * h.height) {
+    long product = 0;
+    if (__builtin_mul_overflow(h.width, h.height, &product)) {
+        throw parse::error_at(path, h.data_line, "WIDTH x HEIGHT overflows");
+    }
+    if (h.points < 0) h.points = product;
+    if (h.points != product) {
         throw parse::error_at(path, h.data_line, "POINTS is not WIDTH x HEIGHT");
     }
     std::size_t offset = 0;
@@ -142,6 +147,13 @@ RecordedScan read_pcd(const std::filesystem::path& path) {
     const std::size_t n = static_cast<std::size_t>(h.points);
     FieldTable table(h.fields, n, path, h.data_line);
     const std::size_t point_size = table.point_size();
+    // Compressed data says its uncompressed size in 32 bits (and must match it, below); binary
+    // data is checked against the file's size, text grows with the lines read.
+    if (h.data == "binary_compressed" && n > std::numeric_limits<std::uint32_t>::max() / point_size) {
+        throw parse::error_at(path, h.data_line, "declares " + std::to_string(n) + " points of " +
+                                                     std::to_string(point_size) + " bytes: more than compressed "
+                                                     "data can hold (4 GiB)");
+    }
     const bool organised = h.height > 1;
     std::unique_ptr<char[]> decompressed;  // binary_compressed: the fields, read by to_scan
     if (h.data == "ascii") {
@@ -164,11 +176,11 @@ RecordedScan read_pcd(const std::filesystem::path& path) {
                                                   std::to_string(n) + " points");
         }
     } else if (h.data == "binary") {
-        if (text.size() - h.data_offset < n * point_size) {
-            throw parse::error_at(path, h.data_line, "truncated binary data: " +
-                                                         std::to_string(text.size() - h.data_offset) +
-                                                         " bytes, " + std::to_string(n * point_size) +
-                                                         " expected");
+        const std::size_t available = text.size() - h.data_offset;
+        if (n > available / point_size) {  // (n * point_size may not fit in 64 bits)
+            throw parse::error_at(path, h.data_line, "truncated binary data: " + std::to_string(available) +
+                                                         " bytes, " + std::to_string(n) + " points of " +
+                                                         std::to_string(point_size) + " bytes expected");
         }
         table.set_from_interleaved(text.data() + h.data_offset);
     } else {
@@ -183,6 +195,12 @@ RecordedScan read_pcd(const std::filesystem::path& path) {
         }
         if (text.size() - h.data_offset - 8 < compressed) {
             throw parse::error_at(path, h.data_line, "truncated compressed data");
+        }
+        // LZF expands at most 88 times (a 3-byte reference copies 264 bytes): a larger claim is
+        // refused before its buffer is allocated.
+        if (uncompressed / 88 > compressed) {
+            throw parse::error_at(path, h.data_line, "corrupt compressed data: " + std::to_string(compressed) +
+                                                         " bytes cannot hold " + std::to_string(uncompressed));
         }
         decompressed = lzf_decompress(
             reinterpret_cast<const unsigned char*>(text.data() + h.data_offset + 8), compressed,

@@ -1,5 +1,6 @@
 // PLY point clouds and meshes: the vertex element and the faces after it (ascii or binary
 // little endian).
+#include <algorithm>
 #include <cstring>
 
 #include "nbv/drivers/io/recorded_scans.hpp"
@@ -57,6 +58,9 @@ void add_polygon(const std::vector<std::uint64_t>& corners, std::size_t vertices
 
 std::vector<Eigen::Vector3i> read_binary_faces(std::string_view text, std::size_t offset, const PlyElement& face,
                                                std::size_t vertices, const std::filesystem::path& path) {
+    // Each face holds its count at least.
+    parse::check_count(face.count, face.list_count.size, text.size() - std::min(offset, text.size()), path, face.line,
+                       "faces");
     std::vector<Eigen::Vector3i> out;
     out.reserve(face.count);
     std::vector<std::uint64_t> corners;
@@ -184,11 +188,19 @@ RecordedScan read_ply(const std::filesystem::path& path) {
         }
         std::size_t record = 0;
         for (const Field& f : e.properties) record += f.size;
-        skip_bytes += record * e.count, skip_lines += e.count;
+        if (format != "ascii") {  // (text is skipped line by line)
+            parse::check_count(e.count, record, text.size() - data_offset - skip_bytes, path, e.line, e.name + " records");
+            skip_bytes += record * e.count;
+        }
+        skip_lines += e.count;
     }
     if (!vertex) throw parse::error_at(path, header_lines, "no vertex element");
     if (vertex->has_list) throw parse::error_at(path, vertex->line, "vertex element with a list property");
     FieldTable table(vertex->properties, vertex->count, path, vertex->line);
+    if (format != "ascii") {  // (text grows with the lines read)
+        parse::check_count(vertex->count, table.point_size(), text.size() - data_offset - skip_bytes, path,
+                           vertex->line, "vertices");
+    }
     if (format == "ascii") {
         std::size_t row = 0, skipped = 0;
         parse::LineReader data{text, data_offset, header_lines};

@@ -44,20 +44,22 @@ public:
     std::size_t point_size() const { return point_size_; }
     std::size_t values_per_point() const { return values_; }
 
-    /// One point's values from a text line; the line is kept for errors about that point.
+    /// One point's values from a text line; the line is kept for errors about that point. The
+    /// table grows with the rows read, never ahead of them to the count a header declares (10^8
+    /// points declared over one line zero-filled 3.2 GB before the file was found truncated).
     void set_point_values(std::size_t row, const std::vector<double>& values, std::size_t line) {
-        if (parsed_.empty()) {
-            parsed_.resize(n_ * values_);
+        const double* before = parsed_.data();
+        if (parsed_.size() < (row + 1) * values_) parsed_.resize((row + 1) * values_);
+        std::copy(values.begin(), values.end(), parsed_.begin() + static_cast<std::ptrdiff_t>(row * values_));
+        if (line > 0) {
+            if (lines_.size() <= row) lines_.resize(row + 1, 0);
+            lines_[row] = line;
+        }
+        if (columns_.empty() || parsed_.data() != before) {  // the columns follow the table's memory
             columns_.clear();
             for (std::size_t k = 0; k < values_; ++k) {
-                columns_.push_back({reinterpret_cast<const char*>(parsed_.data() + k),
-                                    values_ * sizeof(double), 'F', 8});
+                columns_.push_back({reinterpret_cast<const char*>(parsed_.data() + k), values_ * sizeof(double), 'F', 8});
             }
-        }
-        std::copy(values.begin(), values.end(), parsed_.begin() + static_cast<std::ptrdiff_t>(row * values_));
-        if (!lines_.empty() || line > 0) {
-            lines_.resize(n_, 0);
-            lines_[row] = line;
         }
     }
     /// Points one after another, each with all its fields (PCD binary, PLY binary). `data` must

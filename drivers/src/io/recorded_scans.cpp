@@ -52,12 +52,17 @@ RecordedScan read_recorded_scan(const std::filesystem::path& path, RecordedForma
 
 std::vector<std::filesystem::path> list_recorded_scans(const std::filesystem::path& dir,
                                                        RecordedFormat format) {
-    if (!std::filesystem::is_directory(dir)) throw FileError(dir.string() + ": not a directory");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw FileError(dir.string() + ": not a directory");
     std::vector<std::filesystem::path> files;
-    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-        if (entry.is_regular_file() && entry.path().extension() == extension_of(format)) {
-            files.push_back(entry.path());
-        }
+    std::filesystem::directory_iterator it(dir, ec), end;
+    if (ec) throw FileError(dir.string() + ": cannot list the directory: " + ec.message());
+    for (; it != end; it.increment(ec)) {
+        if (ec) throw FileError(dir.string() + ": cannot list the directory: " + ec.message());
+        if (it->path().extension() != extension_of(format)) continue;
+        // A scan's name that is no regular file (a loop of symbolic links, a directory, a FIFO)
+        // is refused by the reader, naming it, rather than left out unseen.
+        files.push_back(it->path());
     }
     std::sort(files.begin(), files.end());
     if (files.empty()) {

@@ -1,5 +1,7 @@
 #include "nbv/drivers/io/scan_files.hpp"
 
+#include "parse_support.hpp"
+
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -101,6 +103,12 @@ void write_scan(const std::filesystem::path& path, const ScanMesh& mesh,
     const Eigen::Isometry3f T = T_frame_scanner.cast<float>();
     write_file_atomically(path, format == ScanFileFormat::Ply ? ply_content(mesh, T)
                                                               : pcd_content(mesh, T));
+}
+
+std::optional<std::string> read_optional_file(const std::filesystem::path& path) {
+    std::error_code ec;  // (not following links: a loop of them is something there, unreadably)
+    if (std::filesystem::symlink_status(path, ec).type() == std::filesystem::file_type::not_found) return std::nullopt;
+    return parse::read_all(path);  // or why it cannot be read
 }
 
 }  // namespace nbv::drivers

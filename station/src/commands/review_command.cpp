@@ -3,9 +3,11 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
 #include "commands/command_files.hpp"
 #include "render/session_views.hpp"
 #include "session_dir.hpp"
@@ -25,14 +27,19 @@ struct ReviewArguments {
 
 // What summary.json says (a partial session has none).
 void print_summary(const std::filesystem::path& file) {
-    std::ifstream in(file);
-    if (!in) {
+    std::optional<std::string> text;
+    try {
+        text = drivers::read_optional_file(file);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    if (!text) {
         std::printf("summary: none (a partial session: no summary.json)\n");
         return;
     }
     nlohmann::json j;
     try {
-        j = nlohmann::json::parse(in);
+        j = nlohmann::json::parse(*text);
     } catch (const std::exception& e) {
         throw InputError(file.string() + ": not JSON (" + e.what() + ")");
     }

@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "nbv/drivers/sim/model_evaluation.hpp"
 #include "nbv/drivers/sim/pose_errors.hpp"
@@ -32,10 +34,15 @@ std::vector<drivers::SessionImage> load_session(const std::filesystem::path& dir
 /// The start pose a session's summary.json records.
 Pose2 session_start(const std::filesystem::path& dir) {
     const std::filesystem::path file = dir / "summary.json";
-    std::ifstream in(file);
-    if (!in) throw InputError(file.string() + ": missing; evaluate needs an exploration session");
+    std::optional<std::string> text;
     try {
-        const nlohmann::json j = nlohmann::json::parse(in);
+        text = drivers::read_optional_file(file);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    if (!text) throw InputError(file.string() + ": missing; evaluate needs an exploration session");
+    try {
+        const nlohmann::json j = nlohmann::json::parse(*text);
         const auto& s = j.at("start");
         return {s.at("x").get<double>(), s.at("y").get<double>(), deg_to_rad(s.at("yaw_deg").get<double>())};
     } catch (const std::exception& e) {

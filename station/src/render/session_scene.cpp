@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -16,10 +17,10 @@ namespace {
 
 // The doors and the driven paths summary.json records.
 void read_summary(const std::filesystem::path& file, SessionContents& s) {
-    std::ifstream in(file);
-    if (!in) return;
+    const std::optional<std::string> text = drivers::read_optional_file(file);
+    if (!text) return;
     try {
-        const nlohmann::json j = nlohmann::json::parse(in);
+        const nlohmann::json j = nlohmann::json::parse(*text);
         const nlohmann::json log = j.value("log", nlohmann::json::array());
         for (std::size_t k = 0; k < log.size(); ++k) {
             if (log[k].value("event", std::string()) != "proposal" || !log[k].contains("waypoints")) continue;
@@ -55,8 +56,9 @@ void read_summary(const std::filesystem::path& file, SessionContents& s) {
 GridPicture read_grid(const std::filesystem::path& dir) {
     GridPicture g;
     const std::filesystem::path yaml = dir / "grid.yaml", picture = dir / "grid_attributes.png", map = dir / "grid.png";
-    std::ifstream in(yaml);
-    if (!in || !std::filesystem::exists(picture)) return g;
+    const std::optional<std::string> text = drivers::read_optional_file(yaml);
+    if (!text || !std::filesystem::exists(picture)) return g;
+    std::istringstream in(*text);
     double resolution = 0.0;
     Eigen::Vector2d origin = Eigen::Vector2d::Zero();
     bool have_resolution = false, have_origin = false;

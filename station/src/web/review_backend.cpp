@@ -1,6 +1,9 @@
 #include "web/review_backend.hpp"
 
 #include <fstream>
+#include <optional>
+
+#include "nbv/drivers/io/scan_files.hpp"
 
 #include "nbv/engine/math/angles.hpp"
 #include "render/session_ratings.hpp"
@@ -24,9 +27,9 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
     }
     json summary = json::object();
     const std::filesystem::path file = session / "summary.json";
-    if (std::ifstream in(file); in) {
+    if (const std::optional<std::string> text = drivers::read_optional_file(file)) {
         try {
-            summary = json::parse(in);
+            summary = json::parse(*text);
         } catch (const std::exception& e) {
             throw drivers::FileError(file.string() + ": not JSON (" + e.what() + ")");
         }

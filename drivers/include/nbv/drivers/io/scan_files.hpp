@@ -4,6 +4,7 @@
 // renamed when complete, so a failed write never leaves a half-written file.
 #include <Eigen/Geometry>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "nbv/engine/acquisition/scan_mesh.hpp"
@@ -26,5 +27,10 @@ void write_scan(const std::filesystem::path& path, const ScanMesh& mesh,
 
 /// Writes `content` to `path` through a temporary file and a rename.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+/// A small file a session may hold (summary.json, grid.yaml): its content, or nullopt where
+/// nothing is at `path`. Throws FileError naming it where something is there that is no
+/// regular file (a directory, a FIFO, a loop of symbolic links), empty, or unreadable.
+std::optional<std::string> read_optional_file(const std::filesystem::path& path);
 
 }  // namespace nbv::drivers
