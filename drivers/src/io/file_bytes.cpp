@@ -26,20 +26,15 @@ struct RegularFile {
             throw error_at(path, 0, e == ELOOP ? "cannot open the file: a loop of symbolic links"
                                                : std::string("cannot open the file: ") + std::strerror(e));
         }
+        const auto refuse = [&](const char* why) {  // (no destructor runs for a throwing constructor)
+            ::close(fd);
+            return error_at(path, 0, why);
+        };
         struct stat st {};
-        if (::fstat(fd, &st) != 0) {
-            ::close(fd);
-            throw error_at(path, 0, "cannot read the file's status");
-        }
-        if (!S_ISREG(st.st_mode)) {
-            ::close(fd);
-            throw error_at(path, 0, S_ISDIR(st.st_mode) ? "a directory, not a file"
-                                                        : "not a regular file (a FIFO, socket or device)");
-        }
-        if (st.st_size <= 0) {
-            ::close(fd);
-            throw error_at(path, 0, "the file is empty");
-        }
+        if (::fstat(fd, &st) != 0) throw refuse("cannot read the file's status");
+        if (S_ISDIR(st.st_mode)) throw refuse("a directory, not a file");
+        if (!S_ISREG(st.st_mode)) throw refuse("not a regular file (a FIFO, socket or device)");
+        if (st.st_size <= 0) throw refuse("the file is empty");
         size = static_cast<std::size_t>(st.st_size);
     }
     ~RegularFile() { ::close(fd); }

@@ -25,6 +25,13 @@ inline FileError error_at(const std::filesystem::path& path, std::size_t line, c
 /// The whole file; throws FileError if it cannot be read, is empty or is not a regular file.
 std::string read_all(const std::filesystem::path& path);
 
+/// Whether something is at `path`, also where its status cannot be read (a loop of symbolic
+/// links: reading it then says why, naming it).
+inline bool something_at(const std::filesystem::path& path) {
+    std::error_code ec;
+    return std::filesystem::exists(path, ec) || ec;
+}
+
 /// `count` records of at least `bytes_each` bytes each (what `what` names: "points", "faces")
 /// in `available` bytes; throws FileError naming the file and line where they cannot fit (a
 /// corrupt or hostile header), before anything is allocated or read for them.

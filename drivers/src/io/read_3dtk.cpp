@@ -98,8 +98,7 @@ RecordedScan read_3dtk_scan(const std::filesystem::path& path) {
     if (scan.points.empty()) throw parse::error_at(path, line_no, "no valid points");
     std::filesystem::path pose = path;
     pose.replace_extension(".pose");
-    std::error_code ec;  // (a loop of symbolic links exists, unreadably: the reader says so)
-    if (std::filesystem::exists(pose, ec) || ec) scan.T_map_scan = read_pose_file(pose);
+    if (parse::something_at(pose)) scan.T_map_scan = read_pose_file(pose);
     return scan;
 }
 

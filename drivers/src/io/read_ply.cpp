@@ -197,11 +197,7 @@ RecordedScan read_ply(const std::filesystem::path& path) {
     if (!vertex) throw parse::error_at(path, header_lines, "no vertex element");
     if (vertex->has_list) throw parse::error_at(path, vertex->line, "vertex element with a list property");
     FieldTable table(vertex->properties, vertex->count, path, vertex->line);
-    if (format != "ascii") {  // (text grows with the lines read)
-        parse::check_count(vertex->count, table.point_size(), text.size() - data_offset - skip_bytes, path,
-                           vertex->line, "vertices");
-    }
-    if (format == "ascii") {
+    if (format == "ascii") {  // (the table grows with the lines read)
         std::size_t row = 0, skipped = 0;
         parse::LineReader data{text, data_offset, header_lines};
         line = header_lines;
@@ -226,13 +222,8 @@ RecordedScan read_ply(const std::filesystem::path& path) {
                                                   std::to_string(vertex->count) + " vertices");
         }
     } else {
-        const std::size_t need = skip_bytes + vertex->count * table.point_size();
-        if (text.size() - data_offset < need) {
-            throw parse::error_at(path, vertex->line, "truncated binary data: " +
-                                                          std::to_string(text.size() - data_offset) +
-                                                          " bytes, at least " + std::to_string(need) +
-                                                          " expected");
-        }
+        parse::check_count(vertex->count, table.point_size(), text.size() - data_offset - skip_bytes, path,
+                           vertex->line, "vertices");
         table.set_from_interleaved(text.data() + data_offset + skip_bytes);
     }
     RecordedScan scan = table.to_scan(path.stem().string(), false);

@@ -79,12 +79,11 @@ std::vector<SessionPose> read_poses_json(const std::filesystem::path& path) {
 
 std::vector<SessionImage> read_session_images(const std::filesystem::path& session) {
     const std::filesystem::path poses_file = session / "poses.json";
-    std::error_code ec;  // (a loop of symbolic links exists, unreadably: the reader says so)
-    if (!std::filesystem::exists(poses_file, ec) && !ec) throw FileError(poses_file.string() + ": missing (not a session?)");
+    if (!parse::something_at(poses_file)) throw FileError(poses_file.string() + ": missing (not a session?)");
     std::vector<SessionImage> out;
     for (SessionPose& pose : read_poses_json(poses_file)) {
         const std::filesystem::path image = session / "images" / (pose.name + ".ply");
-        if (!std::filesystem::exists(image, ec) && !ec) throw FileError(image.string() + ": missing; poses.json names it");
+        if (!parse::something_at(image)) throw FileError(image.string() + ": missing; poses.json names it");
         out.push_back({std::move(pose), read_ply(image)});
     }
     return out;
