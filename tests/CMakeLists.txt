@@ -103,7 +103,7 @@ add_dependencies(render_tests station)
 
 # The web station: its HTTP API on a loopback port against a live exploration of a small world,
 # and (with node and chromium) the page end to end in headless Chromium.
-nbv_test(web_tests web/test_web_api.cpp web/test_web_cli.cpp)
+nbv_test(web_tests web/test_web_api.cpp web/test_web_cli.cpp web/test_web_hostile.cpp)
 target_include_directories(web_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/web)
 target_link_libraries(web_tests PRIVATE nbv_web nbv::engine)
 target_compile_definitions(web_tests PRIVATE

@@ -2,7 +2,8 @@
 // auto-approved supervised exploration to Finished, with 0 or 10 MJPEG viewers of one view, or
 // of ten different views; the two-room test world, or the built-in building with
 // NBV_BENCH_WORLD=builtin), and the time from an operator's approval (POST /api/approve on
-// loopback) to the start of the robot's move.
+// loopback) to the start of the robot's move; and what the front door adds to a request (GET
+// /api/state on a new connection, through the door or straight to the server behind it).
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -118,6 +119,22 @@ void BM_ApprovalToMove(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_ApprovalToMove)->Iterations(12)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+void BM_StateRequest(benchmark::State& state) {
+    const bool through_door = state.range(0) != 0;
+    LiveStation station;
+    ApiClient api(station.server().port(), station.token());
+    if (!api.wait_for_pending()) return state.SkipWithError("no proposal");
+    const int port = through_door ? station.server().port() : station.server().server_port();
+    for (auto _ : state) {
+        httplib::Client client("127.0.0.1", port);  // a new connection each time, as the door makes them
+        const auto r = client.Get("/api/state");
+        if (!r || r->status != 200) return state.SkipWithError("no state");
+        benchmark::DoNotOptimize(r->body.size());
+    }
+    state.SetLabel(through_door ? "through the front door" : "straight to the server");
+}
+BENCHMARK(BM_StateRequest)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 }  // namespace nbv::testing

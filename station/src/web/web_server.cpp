@@ -10,80 +10,12 @@
 #include <sstream>
 
 #include "nbv/engine/math/angles.hpp"
+#include "web/http_answers.hpp"
+#include "web/request_checks.hpp"
 
 namespace nbv::station {
 using nlohmann::json;
 namespace {
-
-void answer_json(httplib::Response& res, int status, const json& body) {
-    res.status = status;
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(body.dump() + "\n", "application/json");
-}
-
-void answer_error(httplib::Response& res, int status, const std::string& message) {
-    answer_json(res, status, {{"ok", false}, {"error", message}});
-}
-
-void answer_action(httplib::Response& res, const ActionResult& r) {
-    if (r.ok()) {
-        answer_json(res, 200, {{"ok", true}, {"outcome", r.message}});
-    } else {
-        answer_error(res, r.status, r.message);
-    }
-}
-
-bool equal_in_constant_time(const std::string& a, const std::string& b) {
-    if (a.size() != b.size()) return false;
-    unsigned char diff = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
-    return diff == 0;
-}
-
-// The token a request carries: "Authorization: Bearer T" or the cookie nbv_token=T.
-std::optional<std::string> carried_token(const httplib::Request& req) {
-    const std::string auth = req.get_header_value("Authorization");
-    if (auth.rfind("Bearer ", 0) == 0) return auth.substr(7);
-    const std::string cookies = req.get_header_value("Cookie");
-    for (std::size_t from = 0; from < cookies.size();) {
-        std::size_t end = cookies.find(';', from);
-        if (end == std::string::npos) end = cookies.size();
-        std::string item = cookies.substr(from, end - from);
-        item.erase(0, item.find_first_not_of(' '));
-        if (item.rfind("nbv_token=", 0) == 0) return item.substr(10);
-        from = end + 1;
-    }
-    return std::nullopt;
-}
-
-// A number from a JSON body, checked: present, finite, within [lo, hi].
-double number_field(const json& body, const char* name, double lo, double hi, const char* unit) {
-    if (!body.contains(name)) throw std::invalid_argument(std::string("missing \"") + name + "\"");
-    const json& v = body.at(name);
-    if (!v.is_number()) throw std::invalid_argument(std::string("\"") + name + "\" must be a number (" + unit + ")");
-    const double x = v.get<double>();
-    if (!std::isfinite(x) || x < lo || x > hi) {
-        std::ostringstream out;
-        out << "\"" << name << "\" = " << x << " is out of range [" << lo << ", " << hi << "] " << unit;
-        throw std::invalid_argument(out.str());
-    }
-    return x;
-}
-
-json parse_body(const httplib::Request& req) {
-    const std::string type = req.get_header_value("Content-Type");
-    if (type.rfind("application/json", 0) != 0) {
-        throw std::invalid_argument("the body must be JSON (Content-Type: application/json), not '" + type + "'");
-    }
-    json body;
-    try {
-        body = json::parse(req.body);
-    } catch (const json::parse_error& e) {
-        throw std::invalid_argument(std::string("malformed JSON: ") + e.what());
-    }
-    if (!body.is_object()) throw std::invalid_argument("the body must be a JSON object");
-    return body;
-}
 
 // The 3D view's query: ?yaw=DEG&pitch=DEG&zoom=F&w=PX&h=PX, each checked.
 LiveCamera camera_from_query(const httplib::Request& req) {
@@ -170,27 +102,30 @@ WebServer::WebServer(StationBackend& backend, LiveViews& views, WebServerOptions
     if (!std::filesystem::exists(options_.static_dir / "index.html")) {
         throw std::runtime_error("the web page is missing: no index.html in '" + options_.static_dir.string() + "'");
     }
+    const int watching = options_.threads - options_.operator_connections;
+    if (options_.operator_connections < 1 || options_.max_streams < 1 || options_.max_streams >= watching) {
+        throw std::invalid_argument(
+            "the web station needs operator_connections >= 1 and 1 <= max_streams < threads - operator_connections");
+    }
     const int threads = options_.threads;
     server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
-    // SO_REUSEADDR (a restart binds at once) but not httplib's default SO_REUSEPORT, with which a
-    // second station would share the port with the first and get half its requests.
+    // SO_REUSEADDR (a restart binds at once) but not httplib's default SO_REUSEPORT.
     server_->set_socket_options([](int sock) {
         int yes = 1;
         setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     });
     server_->set_payload_max_length(options_.max_body_bytes);
-    server_->set_keep_alive_max_count(100);
     add_routes();
-    if (options_.port == 0) {
-        port_ = server_->bind_to_any_port(options_.host);
-        if (port_ < 0) port_ = 0;
-    } else if (server_->bind_to_port(options_.host, options_.port)) {
-        port_ = options_.port;
-    }
-    if (port_ <= 0) {
-        throw std::runtime_error("cannot serve on " + options_.host + ":" + std::to_string(options_.port) +
-                                 " (the address is in use or not this machine's)");
-    }
+    // The HTTP server on loopback, behind the front door on the public address.
+    const int server_port = server_port_ = server_->bind_to_any_port("127.0.0.1");
+    if (server_port <= 0) throw std::runtime_error("the web station's server cannot bind a loopback port");
+    FrontDoorOptions door;
+    door.host = options_.host, door.port = options_.port, door.server_port = server_port, door.token = options_.token;
+    door.max_watching = watching, door.max_operator = options_.operator_connections;
+    door.max_head_bytes = options_.max_head_bytes;
+    front_ = std::make_unique<FrontDoor>(door);  // throws naming the address when it cannot be bound
+    port_ = front_->port();
+    names_.emplace(options_.host, port_);
     if (options_.host != "127.0.0.1" && options_.host != "localhost" && options_.host != "::1") {
         spdlog::warn("the web station listens on {} beyond this machine: anyone who can reach it can watch", options_.host);
     }
@@ -203,11 +138,31 @@ std::string WebServer::url() const { return "http://" + options_.host + ":" + st
 
 void WebServer::stop() {
     if (stopping_.exchange(true)) return;
+    if (front_) front_->stop();
     server_->stop();
     if (listener_.joinable()) listener_.join();
 }
 
+std::shared_ptr<void> WebServer::take_stream_slot() {
+    if (streams_.fetch_add(1) >= options_.max_streams) {
+        --streams_;
+        return nullptr;
+    }
+    return std::shared_ptr<void>(static_cast<void*>(this), [this](void*) { --streams_; });  // nothing deleted
+}
+
 void WebServer::add_routes() {
+    add_checks();
+    add_views();
+    add_commands();
+}
+
+bool WebServer::operator_token(const httplib::Request& req) const {
+    const std::optional<std::string> token = carried_token(req);
+    return token && equal_in_constant_time(*token, options_.token);
+}
+
+void WebServer::add_checks() {
     httplib::Server& s = *server_;
     s.set_logger([](const httplib::Request& req, const httplib::Response& res) {
         spdlog::debug("web: {} {} -> {}", req.method, req.path, res.status);
@@ -228,12 +183,45 @@ void WebServer::add_routes() {
         const std::string what = res.status == 404   ? "no such page or API: " + req.path
                                  : res.status == 413 ? "the request body is too large"
                                  : res.status == 405 ? "method not allowed"
-                                 : req.method == "POST" && !req.has_header("Content-Length")
-                                     ? "a POST needs a Content-Length (an empty body for commands without one: curl -d '')"
-                                     : "bad request";
+                                                     : "bad request";
         answer_error(res, res.status, what);
     });
 
+    // Before a route is chosen and before any body is read: the host name, and for commands
+    // their origin, the token and a length.
+    s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+        using Outcome = httplib::Server::HandlerResponse;
+        const std::string host = req.get_header_value("Host");
+        if (!names_->host_allowed(host)) {
+            answer_error(res, 421, "this station does not answer to the host name '" + host +
+                                       "' (only to its own names and to IP addresses)");
+            return Outcome::Handled;
+        }
+        if (req.method != "POST") return Outcome::Unhandled;
+        const std::string origin = req.get_header_value("Origin");
+        if (!names_->origin_allowed(origin)) {
+            answer_error(res, 403, "commands come from the station's own page, not from '" + origin + "'");
+            return Outcome::Handled;
+        }
+        const std::optional<std::string> token = carried_token(req);
+        if (!token) {
+            answer_error(res, 401, "commands need the operator token (Authorization: Bearer TOKEN, printed at start)");
+            return Outcome::Handled;
+        }
+        if (!equal_in_constant_time(*token, options_.token)) {
+            answer_error(res, 403, "wrong operator token");
+            return Outcome::Handled;
+        }
+        if (!req.has_header("Content-Length") && req.get_header_value("Transfer-Encoding") != "chunked") {
+            answer_error(res, 411, "a POST needs a Content-Length (an empty body for commands without one: curl -d '')");
+            return Outcome::Handled;
+        }
+        return Outcome::Unhandled;
+    });
+}
+
+void WebServer::add_views() {
+    httplib::Server& s = *server_;
     // The page's files: exactly those in the static folder at start (no path leaves it).
     std::map<std::string, std::filesystem::path> files;
     for (const auto& entry : std::filesystem::directory_iterator(options_.static_dir)) {
@@ -252,23 +240,9 @@ void WebServer::add_routes() {
         });
     }
 
-    const auto authorized = [this](const httplib::Request& req, httplib::Response& res) {
-        const std::optional<std::string> token = carried_token(req);
-        if (!token) {
-            answer_error(res, 401, "commands need the operator token (Authorization: Bearer TOKEN, printed at start)");
-            return false;
-        }
-        if (!equal_in_constant_time(*token, options_.token)) {
-            answer_error(res, 403, "wrong operator token");
-            return false;
-        }
-        return true;
-    };
-
-    s.Get("/api/state", [this, authorized](const httplib::Request& req, httplib::Response& res) {
+    s.Get("/api/state", [this](const httplib::Request& req, httplib::Response& res) {
         json state = backend_.state();
-        const std::optional<std::string> token = carried_token(req);
-        state["operator"] = token && equal_in_constant_time(*token, options_.token);
+        state["operator"] = operator_token(req);
         state["commandable"] = backend_.commandable();
         answer_json(res, 200, state);
     });
@@ -306,13 +280,19 @@ void WebServer::add_routes() {
         res.set_header("Cache-Control", "no-store");
         res.set_content(frame->jpeg, "image/jpeg");
     });
-    s.Get("/stream.mjpg", [this, first_frame](const httplib::Request& req, httplib::Response& res) {
+    const auto no_slot = [this](httplib::Response& res) {
+        res.set_header("Retry-After", "10");
+        answer_error(res, 503, std::to_string(options_.max_streams) + " streams are being watched: no more at once");
+    };
+    s.Get("/stream.mjpg", [this, first_frame, no_slot](const httplib::Request& req, httplib::Response& res) {
+        auto slot = take_stream_slot();
+        if (!slot) return no_slot(res);
         LiveCamera camera;
         const auto first = first_frame(req, res, camera);
         if (!first) return;
         res.set_header("Cache-Control", "no-store");
         res.set_content_provider("multipart/x-mixed-replace; boundary=nbvframe",
-                                 [this, camera, frame = first](std::size_t, httplib::DataSink& sink) mutable {
+                                 [this, camera, frame = first, slot](std::size_t, httplib::DataSink& sink) mutable {
             auto last_sent = std::chrono::steady_clock::time_point{};
             std::uint64_t sent = 0;
             // Each part ends with the next boundary: a browser shows a part when it sees the
@@ -336,10 +316,12 @@ void WebServer::add_routes() {
             return false;
         });
     });
-    s.Get("/events", [this](const httplib::Request&, httplib::Response& res) {
+    s.Get("/events", [this, no_slot](const httplib::Request&, httplib::Response& res) {
+        auto slot = take_stream_slot();
+        if (!slot) return no_slot(res);
         res.set_header("Cache-Control", "no-store");
         res.set_header("X-Accel-Buffering", "no");
-        res.set_chunked_content_provider("text/event-stream", [this](std::size_t, httplib::DataSink& sink) {
+        res.set_chunked_content_provider("text/event-stream", [this, slot](std::size_t, httplib::DataSink& sink) {
             std::uint64_t seen = 0;
             auto last_write = std::chrono::steady_clock::now();
             const std::string hello = "retry: 2000\n\n";
@@ -367,51 +349,6 @@ void WebServer::add_routes() {
         });
     });
 
-    // Commands.
-    const auto command = [this, authorized, &s](const std::string& path, std::function<ActionResult(const httplib::Request&)> act) {
-        s.Post(path, [this, authorized, act, path](const httplib::Request& req, httplib::Response& res) {
-            if (!authorized(req, res)) return;
-            if (!backend_.commandable()) return answer_action(res, backend_.approve());
-            ActionResult r;
-            try {
-                r = act(req);
-            } catch (const std::invalid_argument& e) {
-                return answer_error(res, 400, e.what());
-            }
-            spdlog::info("operator: {} -> {} {}", path, r.status, r.message);
-            answer_action(res, r);
-        });
-    };
-    command("/api/approve", [this](const httplib::Request&) { return backend_.approve(); });
-    command("/api/pause", [this](const httplib::Request&) { return backend_.pause(); });
-    command("/api/resume", [this](const httplib::Request&) { return backend_.resume(); });
-    command("/api/stop", [this](const httplib::Request&) { return backend_.stop(); });
-    command("/api/override", [this](const httplib::Request& req) {
-        const json body = parse_body(req);
-        const double x = number_field(body, "x", -1e4, 1e4, "m");
-        const double y = number_field(body, "y", -1e4, 1e4, "m");
-        const double yaw = number_field(body, "yaw", -360, 360, "deg");
-        const AttributedGrid& grid = backend_.snapshot()->grid;
-        const Eigen::Vector2d lo = grid.origin(), hi = lo + grid.config().cell_m * Eigen::Vector2d(grid.cols(), grid.rows());
-        if (x < lo.x() || y < lo.y() || x >= hi.x() || y >= hi.y()) {
-            std::ostringstream out;
-            out << "(" << x << ", " << y << ") is outside the grid (x " << lo.x() << " to " << hi.x() << ", y " << lo.y()
-                << " to " << hi.y() << " m)";
-            throw std::invalid_argument(out.str());
-        }
-        return backend_.override_view({x, y, deg_to_rad(yaw)});
-    });
-    command("/api/door", [this](const httplib::Request& req) {
-        const json body = parse_body(req);
-        if (!body.contains("id") || !body.at("id").is_number_integer()) throw std::invalid_argument("\"id\" must be a door's number");
-        if (!body.contains("approve") || !body.at("approve").is_boolean()) throw std::invalid_argument("\"approve\" must be true or false");
-        const long long id = body.at("id").get<long long>();
-        const std::size_t doors = backend_.snapshot()->doors.size();
-        if (id < 0 || static_cast<std::size_t>(id) >= doors) {
-            throw std::invalid_argument("there is no door " + std::to_string(id) + " (" + std::to_string(doors) + " known)");
-        }
-        return backend_.decide_door(static_cast<int>(id), body.at("approve").get<bool>());
-    });
 }
 
 }  // namespace nbv::station
