@@ -3,20 +3,26 @@
 // the vertex colors. Bad formats and extensions exit 2.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 
+#include <chrono>
 #include <cstdio>
 #include <functional>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 
 #include "render/mesh_export.hpp"
 #include "render/session_scene.hpp"
 #include "station_runner.hpp"
 #include "test_worlds.hpp"
+
+extern char** environ;
 
 namespace nbv::station {
 namespace {
@@ -114,6 +120,69 @@ TEST(Export, GlbAndGltfPassTheKhronosValidator) {
     }
 }
 
+// The triangles in an exported model, or -1 when assimp cannot read it (missing, truncated).
+long long triangles_in(const std::filesystem::path& path) {
+    Assimp::Importer importer;
+    const aiScene* s = importer.ReadFile(path.string(), 0);
+    if (!s) return -1;
+    long long faces = 0;
+    for (unsigned int k = 0; k < s->mNumMeshes; ++k) faces += s->mMeshes[k]->mNumFaces;
+    return faces;
+}
+
+// Whether a run has begun to write `path` (or its scratch folder beside it) since `before`.
+bool writing_began(const std::filesystem::path& path, std::filesystem::file_time_type before) {
+    std::error_code ec;
+    std::string hidden = path.filename().string();
+    hidden.insert(0, 1, '.').append(".partial");
+    const auto scratch = path.parent_path() / hidden;
+    const auto now = std::filesystem::last_write_time(path, ec);
+    return std::filesystem::exists(scratch, ec) || ec || now != before;
+}
+
+// `station export` killed (SIGKILL) while it writes, 0 to 80 ms after it began, over an earlier
+// export: after each kill the target is the earlier export or the new one, whole; what a killed
+// run leaves beside it is only its .NAME.partial, and the next run removes that.
+TEST(Export, AKilledExportLeavesTheEarlierOneWholeAndTheNextRunTidies) {
+    const auto dir = testing::temp_dir("export_killed");
+    for (const char* name : {"glb", "gltf", "obj"}) {
+        SCOPED_TRACE(name);
+        const auto path = dir / (std::string("model.") + name);
+        const std::string args = "export " + kSession.string() + " --format " + name + " --out " + path.string();
+        ASSERT_EQ(testing::station(args).exit_code, 0);
+        const long long later = triangles_in(path);
+        std::vector<std::string> argv = {NBV_STATION_EXE, "export", kSession.string(), "--format", name, "--out", path.string()};
+        std::vector<char*> raw;
+        for (std::string& a : argv) raw.push_back(a.data());
+        raw.push_back(nullptr);
+        for (const int after_ms : {0, 1, 5, 20, 80}) {
+            ASSERT_EQ(testing::station(args + " --merge 0.08").exit_code, 0);  // the earlier export
+            const long long earlier = triangles_in(path);
+            ASSERT_GT(earlier, 0);
+            ASSERT_NE(earlier, later);
+            const auto before = std::filesystem::last_write_time(path);
+            pid_t pid = 0;  // the run to kill writes the later export
+            ASSERT_EQ(posix_spawn(&pid, NBV_STATION_EXE, nullptr, nullptr, raw.data(), environ), 0);
+            int status = 0;
+            bool ended = false;
+            while (!(ended = waitpid(pid, &status, WNOHANG) == pid) && !writing_began(path, before)) {
+                std::this_thread::sleep_for(std::chrono::microseconds(200));
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(after_ms));
+            kill(pid, SIGKILL);
+            if (!ended) waitpid(pid, &status, 0);
+            const long long now = triangles_in(path);
+            EXPECT_TRUE(now == earlier || now == later) << "killed " << after_ms << " ms into writing: " << now << " triangles";
+            for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+                const std::string f = entry.path().filename().string();
+                EXPECT_TRUE(f.rfind("model.", 0) == 0 || f == ".model." + std::string(name) + ".partial") << f;
+            }
+        }
+        ASSERT_EQ(testing::station(args).exit_code, 0);
+        EXPECT_FALSE(std::filesystem::exists(dir / (".model." + std::string(name) + ".partial")));
+    }
+}
+
 // A session whose image is a directory, a FIFO or a loop of symbolic links: review, render and
 // export exit 2 naming it (before: std::bad_alloc, a filesystem_error, or a wait for ever); so
 // does a summary.json that is a FIFO.
@@ -137,7 +206,7 @@ TEST(Export, ASessionFileThatIsNoFileExitsWith2NamingIt) {
         const auto image = session / "images" / "scan001.ply";
         std::filesystem::remove(image);
         c.make(image);
-        for (const std::string command : {"review " + session.string() + " --out " + (dir / "r.png").string(),
+        for (const std::string& command : {"review " + session.string() + " --out " + (dir / "r.png").string(),
                                           "render " + session.string() + " --out " + (dir / "v.png").string(),
                                           "export " + session.string() + " --format ply --out " + (dir / "m.ply").string()}) {
             SCOPED_TRACE(command);
@@ -150,7 +219,7 @@ TEST(Export, ASessionFileThatIsNoFileExitsWith2NamingIt) {
     std::filesystem::copy(kSession, session, std::filesystem::copy_options::recursive);
     std::filesystem::remove(session / "summary.json");
     ASSERT_EQ(::mkfifo((session / "summary.json").c_str(), 0600), 0);
-    for (const std::string command : {"review " + session.string() + " --out " + (dir / "r.png").string(),
+    for (const std::string& command : {"review " + session.string() + " --out " + (dir / "r.png").string(),
                                       "render " + session.string() + " --out " + (dir / "v.png").string()}) {
         SCOPED_TRACE(command);
         const auto run = testing::station(command);

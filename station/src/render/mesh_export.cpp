@@ -9,6 +9,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <vector>
 
 #include "nbv/drivers/io/scan_files.hpp"
 
@@ -100,10 +101,39 @@ void write_textured_obj(const ColoredMesh& mesh, const std::filesystem::path& pa
 
 }  // namespace
 
+void export_atomically(const std::filesystem::path& path, const std::function<void(const std::filesystem::path&)>& write) {
+    namespace fs = std::filesystem;
+    const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    std::string hidden = path.filename().string();
+    hidden.insert(0, 1, '.').append(".partial");
+    const fs::path scratch = dir / hidden;
+    std::error_code ec;
+    fs::remove_all(scratch, ec);  // what a killed run left
+    if (!fs::create_directory(scratch, ec)) {
+        throw drivers::FileError("cannot write '" + path.string() + "': cannot make '" + scratch.string() + "': " +
+                                 (ec ? ec.message() : "it exists"));
+    }
+    try {
+        write(scratch / path.filename());
+        // The files beside the main one first (a glTF's .bin): the main file names them.
+        std::vector<fs::path> written;
+        for (const auto& entry : fs::directory_iterator(scratch)) written.push_back(entry.path());
+        std::stable_partition(written.begin(), written.end(), [&](const fs::path& f) { return f.filename() != path.filename(); });
+        for (const fs::path& f : written) {
+            fs::rename(f, dir / f.filename(), ec);
+            if (ec) throw drivers::FileError("cannot write '" + (dir / f.filename()).string() + "': " + ec.message());
+        }
+    } catch (...) {
+        fs::remove_all(scratch, ec);
+        throw;
+    }
+    fs::remove_all(scratch, ec);
+}
+
 void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesystem::path& path) {
     if (mesh.indices.empty()) throw std::runtime_error(path.string() + ": nothing to export (no triangles)");
     if (format == MeshFormat::Obj) {
-        write_textured_obj(mesh, path);
+        export_atomically(path, [&](const std::filesystem::path& to) { write_textured_obj(mesh, to); });
         return;
     }
     // The scene owns what it points to: aiScene's destructor frees meshes, materials and nodes.
@@ -139,10 +169,12 @@ void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesyst
         m->mFaces[f].mNumIndices = 3;
         m->mFaces[f].mIndices = new unsigned int[3]{mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
     }
-    Assimp::Exporter exporter;
-    if (exporter.Export(scene.get(), assimp_format_id(format), path.string()) != aiReturn_SUCCESS) {
-        throw std::runtime_error(path.string() + ": assimp could not write it: " + exporter.GetErrorString());
-    }
+    export_atomically(path, [&](const std::filesystem::path& to) {
+        Assimp::Exporter exporter;
+        if (exporter.Export(scene.get(), assimp_format_id(format), to.string()) != aiReturn_SUCCESS) {
+            throw std::runtime_error(path.string() + ": assimp could not write it: " + exporter.GetErrorString());
+        }
+    });
 }
 
 }  // namespace nbv::station

@@ -6,6 +6,7 @@
 // (x, z, -y) there; STL keeps Z up. Colors: vertex colors (glTF COLOR_0, COLLADA), the texture
 // (OBJ: one texel per triangle); STL has none.
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +22,14 @@ const char* mesh_format_extension(MeshFormat format);
 /// Whether the format stores Y up (our Z becomes its Y).
 bool mesh_format_is_y_up(MeshFormat format);
 
-/// Writes `mesh`; throws std::runtime_error with assimp's message when it cannot.
+/// Writes `mesh`; throws std::runtime_error with assimp's message when it cannot. Atomic as
+/// export_atomically is.
 void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesystem::path& path);
+
+/// Calls `write` with a path in a folder beside `path` (.NAME.partial), then renames what it
+/// wrote there over the targets, the main file last (a glTF's .bin before the .gltf that names
+/// it), and removes the folder. A run killed at any moment leaves the earlier export whole; the
+/// folder it leaves is removed by the next run. Throws drivers::FileError when it cannot.
+void export_atomically(const std::filesystem::path& path, const std::function<void(const std::filesystem::path&)>& write);
 
 }  // namespace nbv::station
