@@ -3,7 +3,8 @@
 #   scripts/setup.sh run    a supervised exploration of the built-in building on the web station
 #                           (prints the address and the operator token; out/session), evaluated
 #   scripts/setup.sh test   runs the whole test suite with CTest (also installs node and the
-#                           glTF validator for it: tests/js, from npm)
+#                           glTF validator for it: tests/js, from npm), then the readers' fuzz
+#                           targets for 10 s each (clang, libFuzzer, ASan + UBSan: tests/fuzz)
 # Idempotent: packages already installed are not touched, an existing build is reused.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,6 +42,8 @@ if [ "$mode" = test ]; then
   install_missing chromium chromium-driver
   command -v npm >/dev/null 2>&1 || install_missing nodejs npm
   [ -d tests/js/node_modules/playwright-core ] || (cd tests/js && npm ci --no-audit --no-fund)
+  # clang with libFuzzer for the readers' fuzz targets (tests/fuzz, a project of its own).
+  install_missing clang libclang-rt-14-dev
 fi
 
 jobs="$(nproc)"
@@ -59,4 +62,9 @@ if [ "$mode" = run ]; then
   exit "$status"
 else
   ctest --test-dir build --output-on-failure -j"$jobs"
+  # The readers under libFuzzer with ASan and UBSan: each target for 10 s from its corpus
+  # (tests/fuzz/corpus, with every input that once failed); a finding fails the run.
+  CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  cmake --build build-fuzz -j"$jobs"
+  tests/fuzz/run.sh build-fuzz 10
 fi

@@ -1,6 +1,8 @@
 // Readers of recorded scans (3DTK, PCD, PLY) on the real data in ../shared/data, with PCL's own
 // readers as the oracle, and their errors on bad files.
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
@@ -262,6 +264,14 @@ TEST(RecordedScans, CountsTheFileCannotHoldAreRefusedFirst) {
         {"skipped.ply", "ply\nformat binary_little_endian 1.0\nelement camera " + huge +
                             "\nproperty float a\nelement vertex 1\n" + ply_xyz + "end_header\n" + std::string(12, '\0'),
          "skipped.ply:3: declares 1152921504606846976 camera records"},
+        // Found by the fuzzer (tests/fuzz): a COUNT that sized a 2.4 GB vector before any line
+        // was read, and one that the cast to int turned into another count.
+        {"count.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 11111111111111111 1 1\nWIDTH 1\nDATA ascii\n1 2 3\n",
+         "count.pcd:6: field 'x': SIZE 4 or COUNT 11111111111111111 out of range"},
+        {"count_int.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 4294967297 1 1\nWIDTH 1\nDATA ascii\n1 2 3\n",
+         "count_int.pcd:6: field 'x': SIZE 4 or COUNT 4294967297 out of range"},
+        {"count_line.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 100000000 1 1\nWIDTH 1\nDATA ascii\n1 2 3\n",
+         "count_line.pcd:7: expected 100000002 values, found 3"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.file);
@@ -271,6 +281,26 @@ TEST(RecordedScans, CountsTheFileCannotHoldAreRefusedFirst) {
             error_of([&] { path.extension() == ".pcd" ? read_pcd(path) : read_ply(path); });
         EXPECT_NE(message.find(c.expected), std::string::npos) << message;
     }
+}
+
+// Found by the fuzzer (tests/fuzz): a color channel stored as a float NaN was cast to a byte
+// (undefined behaviour). A color that is no number is black, as a remission that is none is 0;
+// PCL's packed rgb is taken from its bits whatever its type says.
+TEST(RecordedScans, AColorThatIsNoNumberIsBlack) {
+    const auto dir = testing::temp_dir("recorded_nan_color");
+    const float nan = std::numeric_limits<float>::quiet_NaN(), xyz[3] = {1, 2, 3}, rgb[3] = {nan, 200.0f, 1e30f};
+    std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                      "property float z\nproperty float red\nproperty float green\nproperty float blue\nend_header\n";
+    ply.append(reinterpret_cast<const char*>(xyz), 12).append(reinterpret_cast<const char*>(rgb), 12);
+    write_text(dir / "nan.ply", ply);
+    const RecordedScan scan = read_ply(dir / "nan.ply");
+    ASSERT_EQ(scan.colors.size(), 1u);
+    EXPECT_EQ(scan.colors[0], (Rgb8{0, 200, 255}));
+    const double packed = 1e300;  // an rgb field 8 bytes wide: its value, where it is a 32-bit one
+    std::string pcd = "FIELDS x y z rgb\nSIZE 4 4 4 8\nTYPE F F F F\nWIDTH 1\nDATA binary\n";
+    pcd.append(reinterpret_cast<const char*>(xyz), 12).append(reinterpret_cast<const char*>(&packed), 8);
+    write_text(dir / "wide.pcd", pcd);
+    EXPECT_EQ(read_pcd(dir / "wide.pcd").colors.at(0), (Rgb8{0, 0, 0}));
 }
 
 // Only regular files are read: a FIFO blocked the reader forever, a directory or a loop of

@@ -89,8 +89,14 @@ PcdHeader parse_header(std::string_view text, const std::filesystem::path& path)
     for (std::size_t i = 0; i < names.size(); ++i) {
         Field f;
         f.name = names[i];
-        f.size = static_cast<int>(parse::integer(sizes[i], path, h.data_line));
-        f.count = counts.empty() ? 1 : static_cast<int>(parse::integer(counts[i], path, h.data_line));
+        const long size = parse::integer(sizes[i], path, h.data_line);
+        const long count = counts.empty() ? 1 : parse::integer(counts[i], path, h.data_line);
+        if (size < 1 || size > 8 || count < 1 || count > std::numeric_limits<int>::max()) {
+            throw parse::error_at(path, h.data_line, "field '" + names[i] + "': SIZE " + sizes[i] + " or COUNT " +
+                                                         (counts.empty() ? "1" : counts[i]) + " out of range");
+        }
+        f.size = static_cast<int>(size);
+        f.count = static_cast<int>(count);
         f.type = types[i].empty() ? '?' : types[i][0];
         f.offset = offset;
         if (!field_type_known(f) || f.count < 1) {
@@ -160,14 +166,15 @@ RecordedScan read_pcd(const std::filesystem::path& path) {
         parse::LineReader reader{text, h.data_offset, h.data_line};
         const std::size_t& line = reader.line;
         std::size_t row = 0;
-        std::vector<double> values(table.values_per_point());
+        std::vector<double> values;  // (sized by a line that has them: COUNT alone sizes nothing)
         for (std::string l; row < n && reader.next(l);) {
             const auto words = parse::split_words(l);
             if (words.empty()) continue;
-            if (words.size() != values.size()) {
-                throw parse::error_at(path, line, "expected " + std::to_string(values.size()) +
+            if (words.size() != table.values_per_point()) {
+                throw parse::error_at(path, line, "expected " + std::to_string(table.values_per_point()) +
                                                       " values, found " + std::to_string(words.size()));
             }
+            values.resize(words.size());
             for (std::size_t k = 0; k < words.size(); ++k) values[k] = parse::number(words[k], path, line);
             table.set_point_values(row++, values, line);
         }

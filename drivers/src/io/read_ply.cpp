@@ -201,7 +201,7 @@ RecordedScan read_ply(const std::filesystem::path& path) {
         std::size_t row = 0, skipped = 0;
         parse::LineReader data{text, data_offset, header_lines};
         line = header_lines;
-        std::vector<double> values(table.values_per_point());
+        std::vector<double> values;  // (sized by a line that has them)
         for (std::string l; row < vertex->count && data.next(l);) {
             line = data.line;
             const auto w = parse::split_words(l);
@@ -210,10 +210,11 @@ RecordedScan read_ply(const std::filesystem::path& path) {
                 ++skipped;
                 continue;
             }
-            if (w.size() != values.size()) {
-                throw parse::error_at(path, line, "expected " + std::to_string(values.size()) +
+            if (w.size() != table.values_per_point()) {
+                throw parse::error_at(path, line, "expected " + std::to_string(table.values_per_point()) +
                                                       " vertex values, found " + std::to_string(w.size()));
             }
+            values.resize(w.size());
             for (std::size_t k = 0; k < w.size(); ++k) values[k] = parse::number(w[k], path, line);
             table.set_point_values(row++, values, line);
         }

@@ -178,15 +178,21 @@ private:
         return -1;
     }
     Rgb8 color_at(std::size_t i, int rgb, int red, int green, int blue) const {
-        if (rgb >= 0) {  // PCL packs 0x00RRGGBB into the bits of a float
-            const float packed = static_cast<float>(value(rgb, i));
-            std::uint32_t bits;
-            std::memcpy(&bits, &packed, 4);
+        if (rgb >= 0) {  // PCL packs 0x00RRGGBB into the bits of a float (or a 32-bit unsigned)
+            const Column& c = columns_[static_cast<std::size_t>(rgb)];
+            std::uint32_t bits = 0;
+            if (c.size == 4) {
+                std::memcpy(&bits, c.first + i * c.stride, 4);
+            } else {  // another width: the value itself, where it is one
+                const double v = value(rgb, i);
+                bits = std::isfinite(v) && v >= 0 && v < 4294967296.0 ? static_cast<std::uint32_t>(v) : 0;
+            }
             return {static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 8),
                     static_cast<std::uint8_t>(bits)};
         }
-        const auto channel = [&](int c) {
-            return static_cast<std::uint8_t>(std::clamp(value(c, i), 0.0, 255.0));
+        const auto channel = [&](int c) {  // (a NaN is black, as a NaN remission is 0)
+            const double v = value(c, i);
+            return std::isfinite(v) ? static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0)) : std::uint8_t{0};
         };
         return {channel(red), channel(green), channel(blue)};
     }

@@ -1,0 +1,7 @@
+// libFuzzer: a robot file (YAML subset) on any bytes (corpus: tests/fuzz/corpus/robot_yaml).
+#include "fuzz_support.hpp"
+#include "nbv/drivers/io/robot_files.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    return nbv::fuzz::read_input("robot.yaml", data, size, [](const std::filesystem::path& f) { nbv::drivers::read_robot_file(f); });
+}

@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Writes the fuzz targets' seed corpora (tests/fuzz/corpus/TARGET/) from the real files in
+../shared/data and the project's own: small files of every encoding each reader knows, so that
+libFuzzer starts from inputs that reach deep into the parsers.  python3 tests/fuzz/make_corpus.py"""
+import os, struct, sys
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.normpath(os.path.join(here, '..', '..'))
+shared = os.path.normpath(os.path.join(root, '..', 'shared', 'data'))
+out = os.path.join(here, 'corpus')
+
+def put(target, name, data):
+    os.makedirs(os.path.join(out, target), exist_ok=True)
+    with open(os.path.join(out, target, name), 'wb') as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+def pcd_header(fields, sizes, types, width, height, data, viewpoint='0 0 0 1 0 0 0'):
+    return ('# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS %s\nSIZE %s\nTYPE %s\nCOUNT %s\n'
+            'WIDTH %d\nHEIGHT %d\nVIEWPOINT %s\nPOINTS %d\nDATA %s\n' % (
+                ' '.join(fields), ' '.join(map(str, sizes)), ' '.join(types), ' '.join('1' * len(fields)),
+                width, height, viewpoint, width * height, data)).encode()
+
+def lzf_literals(raw):
+    """LZF as literal runs only (control bytes 0..31: that many plus one bytes follow): valid LZF."""
+    out = bytearray()
+    for i in range(0, len(raw), 32):
+        chunk = raw[i:i + 32]
+        out.append(len(chunk) - 1)
+        out += chunk
+    return bytes(out)
+
+def pcd_seeds():
+    pts = [(0.1 * i, -0.05 * i, 1.0 + 0.01 * i, 0.2 + 0.1 * i) for i in range(6)]
+    fields, sizes, types = ['x', 'y', 'z', 'intensity'], [4] * 4, ['F'] * 4
+    put('pcd', 'ascii.pcd', pcd_header(fields, sizes, types, 6, 1, 'ascii') +
+        ''.join('%g %g %g %g\n' % p for p in pts).encode())
+    put('pcd', 'binary.pcd', pcd_header(fields, sizes, types, 6, 1, 'binary') +
+        b''.join(struct.pack('<4f', *p) for p in pts))
+    planar = b''.join(struct.pack('<6f', *[p[k] for p in pts]) for k in range(4))
+    packed = lzf_literals(planar)
+    put('pcd', 'binary_compressed.pcd', pcd_header(fields, sizes, types, 6, 1, 'binary_compressed') +
+        struct.pack('<II', len(packed), len(planar)) + packed)
+    nan = float('nan')
+    organised = [(0.1, 0.2, 1.0), (nan, nan, nan), (0.3, 0.1, 1.2), (0.2, 0.2, 0.9)]
+    put('pcd', 'organised.pcd', pcd_header(['x', 'y', 'z'], [4] * 3, ['F'] * 3, 2, 2, 'binary', '1 2 3 1 0 0 0') +
+        b''.join(struct.pack('<3f', *p) for p in organised))
+    rgb = pcd_header(['x', 'y', 'z', 'rgb', 'normal_x', 'normal_y', 'normal_z'], [4] * 7, ['F', 'F', 'F', 'U', 'F', 'F', 'F'], 2, 1, 'ascii')
+    put('pcd', 'rgb_normals.pcd', rgb + b'0 0 1 16711680 0 0 1\n1 0 1 65280 0 1 0\n')
+    for name in ('bun0.pcd', 'bun4.pcd'):  # real headers, the first points
+        lines = open(os.path.join(shared, 'pcl_bunny', name), 'rb').read().split(b'\n')
+        head = [l for l in lines[:12] if not l.startswith(b'WIDTH') and not l.startswith(b'POINTS')]
+        data_at = next(i for i, l in enumerate(head) if l.startswith(b'DATA'))
+        body = lines[12:20] if len(lines) > 20 else []
+        head = head[:data_at] + [b'WIDTH %d' % len(body), b'POINTS %d' % len(body)] + head[data_at:]
+        put('pcd', name, b'\n'.join(head + body) + b'\n')
+
+def ply_seeds():
+    verts = [(0, 0, 0, 0.5), (1, 0, 0, 0.6), (0, 1, 0, 0.7), (1, 1, 0.1, 0.8)]
+    head = ('ply\nformat %s 1.0\ncomment seed\nelement vertex 4\nproperty float x\nproperty float y\n'
+            'property float z\nproperty float intensity\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n')
+    put('ply', 'ascii.ply', (head % 'ascii') + ''.join('%g %g %g %g\n' % v for v in verts) + '3 0 1 2\n4 1 3 2 0\n')
+    body = b''.join(struct.pack('<4f', *v) for v in verts) + struct.pack('<B3i', 3, 0, 1, 2) + struct.pack('<B4i', 4, 1, 3, 2, 0)
+    put('ply', 'binary.ply', (head % 'binary_little_endian').encode() + body)
+    rich = ('ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n'
+            'property float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n'
+            'element camera 1\nproperty double k\nend_header\n').encode()
+    put('ply', 'normals_colors.ply', rich + struct.pack('<6f3B', 0, 0, 1, 0, 0, 1, 255, 0, 0) +
+        struct.pack('<6f3B', 1, 0, 1, 0, 1, 0, 0, 255, 0) + struct.pack('<d', 1.5))
+
+def threedtk_seeds():
+    lines = open(os.path.join(shared, '3dtk_corridor', 'scan000.3d')).read().split('\n')
+    put('threedtk', 'scan000.3d', '\n'.join(lines[:12]) + '\n')
+    put('threedtk', 'remission.3d', '100 20 300 0.5\n-50 10 250 0.25\n0 0 0 0\n')
+    for k in range(3):
+        name = 'scan%03d.pose' % k
+        put('pose', name, open(os.path.join(shared, '3dtk_corridor', name), 'rb').read())
+
+def file_seeds():
+    put('poses_json', 'room_a.json', open(os.path.join(root, 'tests', 'data', 'sessions', 'room_a', 'poses.json'), 'rb').read())
+    robots = os.path.join(root, 'assets', 'robots')
+    for name in sorted(os.listdir(robots)):
+        put('robot_yaml', name, open(os.path.join(robots, name), 'rb').read())
+
+if __name__ == '__main__':
+    if not os.path.isdir(shared):
+        sys.exit('make_corpus.py: no ../shared/data beside the checkout (' + shared + ')')
+    pcd_seeds(); ply_seeds(); threedtk_seeds(); file_seeds()
+    for target in sorted(os.listdir(out)):
+        print(target, len(os.listdir(os.path.join(out, target))), 'files')
