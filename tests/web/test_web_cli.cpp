@@ -106,6 +106,24 @@ TEST(WebCli, ReviewServesASessionUntilSigterm) {
     EXPECT_EQ(p.stop_with(SIGTERM), 0) << p.output();
 }
 
+// The station answers to the names it is given with --web-name, besides its own and IP
+// addresses; any other Host gets 421 (DNS rebinding). A malformed name exits 2.
+TEST(WebCli, TheStationAnswersToTheNamesItIsGiven) {
+    StationProcess p({"review", NBV_TEST_SESSION_DIR, "--web", "127.0.0.1:0", "--web-name", "robot.lab.example"});
+    ASSERT_TRUE(p.wait_until_serving()) << p.output();
+    httplib::Client client("127.0.0.1", p.port());
+    const auto named = client.Get("/api/state", httplib::Headers{{"Host", "robot.lab.example:" + std::to_string(p.port())}});
+    ASSERT_TRUE(named);
+    EXPECT_EQ(named->status, 200);
+    const auto other = client.Get("/api/state", httplib::Headers{{"Host", "other.lab.example"}});
+    ASSERT_TRUE(other);
+    EXPECT_EQ(other->status, 421);
+    EXPECT_EQ(p.stop_with(SIGTERM), 0) << p.output();
+    const auto bad = station("review " + std::string(NBV_TEST_SESSION_DIR) + " --web 127.0.0.1:0 --web-name http://robot");
+    EXPECT_EQ(bad.exit_code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("--web-name 'http://robot'"), std::string::npos) << bad.output;
+}
+
 TEST(WebCli, CtrlCEndsASupervisedExplorationAndTheSessionIsWritten) {
     const fs::path session = temp_dir("web_cli_sigint") / "session";
     StationProcess p({"explore", "--world", kWorld, "--start", "2,2,0", "--web", "127.0.0.1:0", "--out", session.string()});

@@ -28,15 +28,28 @@ void write_png(const std::filesystem::path& path, const cv::Mat& picture) {
     }
 }
 
-WebServerOptions web_options(const std::string& address) {
+WebServerOptions web_options(const std::string& address, const std::vector<std::string>& names) {
     WebServerOptions o;
     try {
         parse_web_address(address, o);
     } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--web ") + e.what());
     }
+    for (const std::string& name : names) {
+        if (name.empty() || name.find_first_of(":/ \t[]@") != std::string::npos) {
+            throw InputError("--web-name '" + name + "': expected a host name (no port, no scheme), e.g. robot.lab.example");
+        }
+    }
+    o.host_names = names;
     o.static_dir = assets_dir() / "web";
     return o;
+}
+
+void add_web_name_option(CLI::App& cmd, std::vector<std::string>& names) {
+    cmd.add_option("--web-name", names,
+                   "With --web: another host name the station answers to, e.g. a DNS name of the robot "
+                   "(IP addresses, localhost and this machine's own name always work; any other Host gets "
+                   "421, so that a page of another site cannot read the station); repeatable");
 }
 
 }  // namespace nbv::station

@@ -40,6 +40,7 @@ struct ExploreArguments {
     std::string out;
     bool force = false;
     std::string web;            ///< HOST:PORT: supervised through the web station
+    std::vector<std::string> web_names;  ///< more host names it answers to
     bool auto_approve = false;  ///< with --web: the station approves every proposal itself
     bool exit_when_done = false;
     std::string robot;  ///< --robot: the robot file
@@ -71,7 +72,7 @@ struct WebStation {
         : signals(signals),
           loop(mission, OperatorLoopOptions{args.auto_approve}),
           views(loop),
-          server(loop, views, web_options(args.web)) {
+          server(loop, views, web_options(args.web, args.web_names)) {
         signals.on_signal([this] { loop.shut_down(); });
         std::printf("web station: %s\ntoken: %s\nto command, open %s#token=%s\n%s\n", server.url().c_str(),
                     server.token().c_str(), server.url().c_str(), server.token().c_str(),
@@ -96,7 +97,7 @@ int run_explore(const ExploreArguments& args) {
     // starts (the world's ray tracer makes some), so that none of them dies of it.
     std::unique_ptr<SignalWatch> signals;
     if (!args.web.empty()) {
-        web_options(args.web);  // a malformed address fails here, before anything is made
+        web_options(args.web, args.web_names);  // a malformed address fails here, before anything is made
         use_one_renderer_thread();
         signals = std::make_unique<SignalWatch>();
     }
@@ -247,6 +248,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                     "Serve the web station on HOST:PORT (e.g. 127.0.0.1:8080; port 0 picks a free one) and "
                     "wait for the operator's approval before each move; prints the address and the operator "
                     "token (a line 'token: TOKEN')");
+    add_web_name_option(*cmd, args->web_names);
     cmd->add_flag("--auto", args->auto_approve, "With --web: approve every proposal without waiting (watch only)");
     cmd->add_flag("--exit-when-done", args->exit_when_done,
                   "With --web: exit once the session is written instead of serving it until Ctrl-C");

@@ -23,6 +23,7 @@ struct ReviewArguments {
     std::string session, out, size = "1280x720", views = "top,iso,grid,ratings";
     bool force = false;
     std::string web;  ///< HOST:PORT: serve the session on the web station instead
+    std::vector<std::string> web_names;  ///< more host names it answers to
 };
 
 // What summary.json says (a partial session has none).
@@ -65,7 +66,7 @@ void print_summary(const std::filesystem::path& file) {
 
 // The session on the web station until Ctrl-C.
 int serve_review(const ReviewArguments& args) {
-    const WebServerOptions options = web_options(args.web);
+    const WebServerOptions options = web_options(args.web, args.web_names);
     use_one_renderer_thread();
     SignalWatch signals;
     require_session(args.session, "SESSION");
@@ -167,6 +168,7 @@ void register_review_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--web", args->web,
                     "Serve the session on the web station at HOST:PORT (e.g. 127.0.0.1:8080) until Ctrl-C, "
                     "instead of writing pictures");
+    add_web_name_option(*cmd, args->web_names);
     cmd->add_option("--size", args->size, "Picture size WxH (default 1280x720)");
     cmd->add_option("--views", args->views,
                     "Comma-separated views to write, each as NAME.png: top, iso, grid, scan:N (as scan_N.png), "

@@ -125,7 +125,7 @@ WebServer::WebServer(StationBackend& backend, LiveViews& views, WebServerOptions
     door.max_head_bytes = options_.max_head_bytes;
     front_ = std::make_unique<FrontDoor>(door);  // throws naming the address when it cannot be bound
     port_ = front_->port();
-    names_.emplace(options_.host, port_);
+    names_.emplace(options_.host, port_, options_.host_names);
     if (options_.host != "127.0.0.1" && options_.host != "localhost" && options_.host != "::1") {
         spdlog::warn("the web station listens on {} beyond this machine: anyone who can reach it can watch", options_.host);
     }

@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "web/front_door.hpp"
 #include "web/live_views.hpp"
@@ -49,6 +50,9 @@ struct WebServerOptions {
     int operator_connections = 8;          ///< of those, kept for requests with the token
     int max_streams = 24;                  ///< MJPEG and event streams at once (more get 503)
     std::size_t max_head_bytes = 16 * 1024;///< a longer request head gets 431
+    /// Host names it answers to beyond IP addresses, localhost, `host` and this machine's name
+    /// (a DNS name of the robot, for example); any other Host gets 421.
+    std::vector<std::string> host_names;
 };
 
 /// "HOST:PORT" (PORT 0 to 65535) into the options; throws std::invalid_argument naming what is wrong.
