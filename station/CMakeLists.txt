@@ -29,6 +29,7 @@ add_library(nbv_web STATIC
   src/web/operator_loop.cpp
   src/web/review_backend.cpp
   src/web/live_views.cpp
+  src/web/command_bodies.cpp
   src/web/front_door.cpp
   src/web/request_checks.cpp
   src/web/web_commands.cpp

@@ -1,6 +1,6 @@
 # libFuzzer targets for every reader of outside bytes: recorded scans (PCD in its three
-# encodings, PLY ascii and binary with faces, 3DTK .3d and .pose), a session's poses.json and a
-# robot file. A project of its own, built with clang (Debian's clang 14 carries libFuzzer):
+# encodings, PLY ascii and binary with faces, 3DTK .3d and .pose), a session's poses.json, a
+# robot file, and the web station's command bodies. A project of its own, built with clang (Debian's clang 14 carries libFuzzer):
 #
 #   CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo
 #   cmake --build build-fuzz -j2
@@ -37,9 +37,15 @@ target_include_directories(nbv_fuzz_readers PUBLIC ${NBV_ROOT}/drivers/include $
 target_link_libraries(nbv_fuzz_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(nbv_fuzz_readers PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
 
-foreach(target pcd ply threedtk pose poses_json robot_yaml)
+# The web station's command bodies: pure functions of the bytes (station/src/web/command_bodies).
+add_library(nbv_fuzz_web STATIC ${NBV_ROOT}/station/src/web/command_bodies.cpp)
+target_include_directories(nbv_fuzz_web PUBLIC ${NBV_ROOT}/station/src)
+target_link_libraries(nbv_fuzz_web PUBLIC nlohmann_json::nlohmann_json)
+target_compile_options(nbv_fuzz_web PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
+
+foreach(target pcd ply threedtk pose poses_json robot_yaml command_body)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE nbv_fuzz_readers)
+  target_link_libraries(fuzz_${target} PRIVATE nbv_fuzz_readers nbv_fuzz_web)
   target_compile_options(fuzz_${target} PRIVATE ${NBV_SANITIZE} -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE ${NBV_SANITIZE} -fsanitize=fuzzer)
 endforeach()

@@ -77,6 +77,9 @@ def threedtk_seeds():
 
 def file_seeds():
     put('poses_json', 'room_a.json', open(os.path.join(root, 'tests', 'data', 'sessions', 'room_a', 'poses.json'), 'rb').read())
+    put('command_body', 'override.json', '\x00{"x": 6.5, "y": 3.0, "yaw": 90}')
+    put('command_body', 'door.json', '\x01{"id": 2, "approve": true}')
+    put('command_body', 'bad.json', '\x00{"x": 1e309, "y": "\xff", "yaw": [1, {"a": null}]}')
     robots = os.path.join(root, 'assets', 'robots')
     for name in sorted(os.listdir(robots)):
         put('robot_yaml', name, open(os.path.join(robots, name), 'rb').read())
