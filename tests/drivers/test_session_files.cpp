@@ -41,6 +41,13 @@ TEST(SessionFiles, MalformedPosesAreRefusedWithTheReason) {
          "not a rotation"},
         {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1,0,0,\"x\", 0,1,0,0, 0,0,1,0, 0,0,0,1]}]}",
          "entry 3 is not a finite number"},
+        // Found by the fuzzer (tests/fuzz): nlohmann's out_of_range and type_error escaped as
+        // other exceptions than FileError.
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1e837]}]}", "poses.json: not valid JSON: [json.exception.out_of_range.406]"},
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], \"registered\": 5}]}",
+         "scans[0]: \"registered\" must be true or false"},
+        {"{\"scans\": [{\"name\": \"a\", \"T_map_scan\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], \"failure\": []}]}",
+         "scans[0]: \"failure\" must be a string"},
     };
     for (const auto& [content, expected] : cases) {
         SCOPED_TRACE(content);

@@ -37,6 +37,8 @@ std::vector<SessionPose> read_poses_json(const std::filesystem::path& path) {
         const std::size_t at = std::min<std::size_t>(e.byte, text.size());
         const std::size_t line = 1 + std::count(text.begin(), text.begin() + at, '\n');
         throw parse::error_at(path, line, "not valid JSON");
+    } catch (const nlohmann::json::exception& e) {  // a number beyond a double's range
+        throw parse::error_at(path, 0, std::string("not valid JSON: ") + e.what());
     }
     const auto fail = [&](const std::string& what) { return parse::error_at(path, 0, what); };
     if (!doc.is_object() || !doc.contains("scans") || !doc["scans"].is_array()) {
@@ -67,6 +69,8 @@ std::vector<SessionPose> read_poses_json(const std::filesystem::path& path) {
         if (!(R * R.transpose()).isApprox(Eigen::Matrix3d::Identity(), 1e-5) || R.determinant() < 0) {
             throw fail(where + ": the rotation of \"T_map_scan\" is not a rotation");
         }
+        if (s.contains("registered") && !s["registered"].is_boolean()) throw fail(where + ": \"registered\" must be true or false");
+        if (s.contains("failure") && !s["failure"].is_string()) throw fail(where + ": \"failure\" must be a string");
         SessionPose p;
         p.name = s["name"].get<std::string>();
         p.T_map_scan.matrix() = M;
