@@ -24,10 +24,6 @@ bool is_ipv6(const std::string& s) {
     return inet_pton(AF_INET6, s.c_str(), &a) == 1;
 }
 
-bool ends_with(const std::string& s, const std::string& tail) {
-    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
 struct Authority {
     std::string name;  ///< without brackets
     bool bracketed = false;
@@ -100,7 +96,7 @@ bool StationNames::name_allowed(std::string name) const {
     name = lower(std::move(name));
     if (!name.empty() && name.back() == '.') name.pop_back();  // "localhost." is localhost
     if (is_ipv4(name) || is_ipv6(name)) return true;
-    if (name == "localhost" || ends_with(name, ".localhost")) return true;
+    if (name == "localhost" || name.ends_with(".localhost")) return true;
     return std::find(names_.begin(), names_.end(), name) != names_.end();
 }
 

@@ -59,12 +59,11 @@ void WebServer::add_commands() {
     });
     command("/api/door", [this](const httplib::Request& req, const std::string& text) {
         const DoorBody body = parse_door_body(req.get_header_value("Content-Type"), text);
-        const long long id = body.id;
         const std::size_t doors = backend_.snapshot()->doors.size();
-        if (id < 0 || static_cast<std::size_t>(id) >= doors) {
-            throw std::invalid_argument("there is no door " + std::to_string(id) + " (" + std::to_string(doors) + " known)");
+        if (body.id < 0 || static_cast<std::size_t>(body.id) >= doors) {
+            throw std::invalid_argument("there is no door " + std::to_string(body.id) + " (" + std::to_string(doors) + " known)");
         }
-        return backend_.decide_door(static_cast<int>(id), body.approve);
+        return backend_.decide_door(static_cast<int>(body.id), body.approve);
     });
 }
 
