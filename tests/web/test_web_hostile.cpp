@@ -201,6 +201,23 @@ TEST(WebHostile, StreamsBeyondTheirSlotsGet503AndTheOperatorIsStillServed) {
 }
 
 
+// The front door's own answers: a head longer than 16 KiB gets 431 at once, one that is not
+// whole within 10 s gets 408, each with a JSON message, and the connection is closed.
+TEST(WebHostile, HeadsTooLongOrTooSlowAreAnsweredAndClosed) {
+    LiveStation station;
+    const int port = station.server().port();
+    RawConnection long_head(port);
+    ASSERT_TRUE(long_head.send_text("GET /api/state HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Pad: " + std::string(17 * 1024, 'a')));
+    const std::string too_long = long_head.read_until("}", 10s);
+    EXPECT_EQ(status_of(too_long), 431) << too_long.substr(0, 80);
+    EXPECT_NE(too_long.find("16384 bytes"), std::string::npos) << too_long;
+    RawConnection slow(port);
+    ASSERT_TRUE(slow.send_text("GET /api/state HTTP/1.1\r\nHo"));
+    const std::string late = slow.read_until("}", 20s);
+    EXPECT_EQ(status_of(late), 408) << late.substr(0, 80);
+    EXPECT_NE(late.find("did not arrive in time"), std::string::npos) << late;
+}
+
 TEST(WebHostile, AFloodOfSlowClientsAndViewersLeavesTheOperatorServedWithin1s) {
     LiveStation station;
     const int port = station.server().port();
