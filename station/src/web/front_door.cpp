@@ -140,12 +140,12 @@ bool move_out(const pollfd& p, std::string& buffer, Clock::time_point& progress)
 }
 
 // Copies both ways until the server has answered and closed, either side fails, a side with
-// bytes waiting for it takes none for `stall`, or the door closes.
-void pump(int client, int server, std::string to_server, std::chrono::milliseconds stall, const std::atomic<bool>& stopping) {
+// bytes waiting for it takes none for `stall`, or the door shuts its sockets down.
+void pump(int client, int server, std::string to_server, std::chrono::milliseconds stall) {
     std::string to_client;
     bool client_ended = false, server_ended = false, server_told = false;
     auto progress = Clock::now();
-    while (!stopping) {
+    for (;;) {  // (on stop, FrontDoor::stop shuts the sockets down once answers under way are done)
         pollfd fds[2] = {{client, 0, 0}, {server, 0, 0}};
         if (!client_ended && to_server.empty()) fds[0].events |= POLLIN;
         if (!to_client.empty()) fds[0].events |= POLLOUT;
@@ -194,6 +194,9 @@ void FrontDoor::stop() {
     [[maybe_unused]] const ssize_t w = write(wake_[1], "x", 1);
     if (door_.joinable()) door_.join();
     std::unique_lock<std::mutex> lock(mutex_);
+    // Answers under way (the one to a stop command, say) finish first: the server is still up,
+    // and its streams end on their own once the station stops. Then the rest are cut.
+    relays_done_.wait_for(lock, std::chrono::seconds(3), [this] { return counts_.watching + counts_.operating == 0; });
     for (const int fd : relay_fds_) shutdown(fd, SHUT_RDWR);
     relays_done_.wait(lock, [this] { return counts_.watching + counts_.operating == 0; });
     lock.unlock();
@@ -312,7 +315,7 @@ void FrontDoor::relay(int client, std::string data, bool operator_lane) {
             std::lock_guard<std::mutex> lock(mutex_);
             relay_fds_.push_back(client), relay_fds_.push_back(server);
         }
-        pump(client, server, std::move(data), options_.stall_timeout, stopping_);
+        pump(client, server, std::move(data), options_.stall_timeout);
         std::lock_guard<std::mutex> lock(mutex_);
         relay_fds_.erase(std::remove_if(relay_fds_.begin(), relay_fds_.end(), [&](int fd) { return fd == client || fd == server; }),
                          relay_fds_.end());
