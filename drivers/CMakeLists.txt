@@ -23,6 +23,7 @@ add_library(nbv_drivers
   src/io/read_pcd.cpp
   src/io/read_ply.cpp
   src/io/session_files.cpp
+  src/io/journal_files.cpp
   src/io/grid_files.cpp
   src/io/yaml_subset.cpp
   src/io/robot_files.cpp

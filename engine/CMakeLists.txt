@@ -36,6 +36,7 @@ add_library(nbv_engine
   src/exploration/remaining_unknown.cpp
   src/exploration/mission.cpp
   src/exploration/mission_images.cpp
+  src/exploration/mission_checkpoint.cpp
   src/exploration/mission_motion.cpp
   src/exploration/odometry_uncertainty.cpp
   src/robot_description.cpp

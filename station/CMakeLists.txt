@@ -35,6 +35,8 @@ add_library(nbv_web STATIC
   src/web/web_commands.cpp
   src/web/web_server.cpp
   src/exploration_summary.cpp
+  src/live_session.cpp
+  src/checkpoint_json.cpp
 )
 target_include_directories(nbv_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_web PUBLIC nbv_render nbv::drivers spdlog::spdlog nlohmann_json::nlohmann_json
@@ -48,6 +50,7 @@ add_library(nbv_station_cli STATIC
   src/commands/register_command.cpp
   src/commands/replay_command.cpp
   src/commands/explore_command.cpp
+  src/commands/explore_resume.cpp
   src/commands/session_commands.cpp
   src/commands/render_command.cpp
   src/commands/export_command.cpp

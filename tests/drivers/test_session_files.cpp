@@ -3,6 +3,7 @@
 
 #include <fstream>
 
+#include "nbv/drivers/io/journal_files.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "test_worlds.hpp"
 
@@ -59,6 +60,29 @@ TEST(SessionFiles, MalformedPosesAreRefusedWithTheReason) {
             EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
         }
     }
+}
+
+// The journal keeps every record appended, across writers, and leaves out a torn last line (a
+// process killed within its write).
+TEST(Journal, KeepsWholeRecordsAndLeavesOutATornLastLine) {
+    const auto dir = testing::temp_dir("journal_lines");
+    const auto path = dir / "journal.jsonl";
+    {
+        JournalWriter journal(path);
+        journal.append("{\"a\": 1}");
+        journal.append("{\"b\": 2}");
+        EXPECT_THROW(journal.append("two\nlines"), FileError);
+    }
+    JournalWriter(path).append("{\"c\": 3}");  // a later run appends
+    JournalLines read = read_journal(path);
+    EXPECT_EQ(read.records, (std::vector<std::string>{"{\"a\": 1}", "{\"b\": 2}", "{\"c\": 3}"}));
+    EXPECT_FALSE(read.torn_tail);
+    std::ofstream(path, std::ios::app) << "{\"d\": ";  // killed while writing
+    read = read_journal(path);
+    EXPECT_EQ(read.records.size(), 3u);
+    EXPECT_TRUE(read.torn_tail);
+    EXPECT_THROW(read_journal(dir / "missing.jsonl"), FileError);
+    EXPECT_THROW(read_journal(dir), FileError);  // a folder
 }
 
 }  // namespace

@@ -1,10 +1,16 @@
 #pragma once
 // Runs the station program as a user does (NBV_STATION_EXE), capturing output and exit code.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <string>
+#include <vector>
+
+extern char** environ;
 
 namespace nbv::testing {
 
@@ -25,5 +31,25 @@ inline CliRun station(const std::string& args, bool with_stderr = true, const st
     run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return run;
 }
+
+/// Starts `station ARGS...` in the background, its output thrown away; returns its pid (-1 where
+/// it could not start).
+inline pid_t spawn_station(std::vector<std::string> args) {
+    args.insert(args.begin(), NBV_STATION_EXE);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
+    pid_t pid = -1;
+    if (posix_spawn(&pid, NBV_STATION_EXE, &files, nullptr, argv.data(), environ) != 0) pid = -1;
+    posix_spawn_file_actions_destroy(&files);
+    return pid;
+}
+
+/// Whether the spawned `pid` has ended (reaped); its exit status in `status`.
+inline bool station_ended(pid_t pid, int& status) { return waitpid(pid, &status, WNOHANG) == pid; }
 
 }  // namespace nbv::testing

@@ -2,6 +2,10 @@
 
 #include "parse_support.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -78,21 +82,36 @@ ScanFileFormat scan_format_from_extension(const std::filesystem::path& path) {
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
     std::filesystem::path tmp = path;
     tmp += ".partial";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw FileError("cannot write '" + path.string() + "': " + std::strerror(errno));
-        out.write(content.data(), static_cast<std::streamsize>(content.size()));
-        out.flush();
-        if (!out) {
-            out.close();
-            std::filesystem::remove(tmp);
-            throw FileError("writing '" + path.string() + "' failed: " + std::strerror(errno));
+    const auto fail = [&](const std::string& what, int err) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        return FileError(what + " '" + path.string() + "': " + std::strerror(err));
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw fail("cannot write", errno);
+    std::size_t done = 0;
+    while (done < content.size()) {
+        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = n < 0 ? errno : EIO;
+            ::close(fd);
+            throw fail("writing", err);
         }
+        done += static_cast<std::size_t>(n);
     }
+    // On the disk before the rename: a power cut after it finds the whole new file, never an
+    // empty one under the old name.
+    if (::fsync(fd) != 0) {
+        const int err = errno;
+        ::close(fd);
+        throw fail("flushing", err);
+    }
+    ::close(fd);
     std::error_code ec;
     std::filesystem::rename(tmp, path, ec);
     if (ec) {
-        std::filesystem::remove(tmp);
+        std::filesystem::remove(tmp, ec);
         throw FileError("cannot write '" + path.string() + "': " + ec.message());
     }
 }

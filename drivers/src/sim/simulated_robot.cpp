@@ -1,5 +1,6 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 
+#include <cmath>
 #include <sstream>
 
 #include "sim_state.hpp"
@@ -15,6 +16,9 @@ void validate(const SimulationConfig& c) {
     }
     if (!(g.max_range_m > g.min_range_m && g.min_range_m >= 0)) {
         throw std::invalid_argument("scanner: need 0 <= min_range_m < max_range_m");
+    }
+    if (!(c.counters.clock_s >= 0 && std::isfinite(c.counters.clock_s))) {
+        throw std::invalid_argument("simulation: the clock must start at a finite time >= 0");
     }
     if (c.scanner.range_noise_sigma_m < 0 || c.scanner.remission_noise_sigma < 0) {
         throw std::invalid_argument("scanner: noise must not be negative");
@@ -70,6 +74,10 @@ SimulatedRobot::SimulatedRobot(const WorldMesh& world, const Pose2& start,
     if (!problem.empty()) throw std::invalid_argument(problem);
     state_->true_pose = start;
     state_->odometry = start;
+    state_->clock_s = config.counters.clock_s;
+    state_->images_taken = config.counters.images;
+    state_->frames_taken = config.counters.frames;
+    state_->motions = config.counters.motions;
     state_->scanner = std::make_unique<SimulatedScanner>(*state_);
     state_->camera = std::make_unique<SimulatedCamera>(*state_);
     state_->base = std::make_unique<SimulatedBase>(*state_);
@@ -81,6 +89,9 @@ DepthScanner& SimulatedRobot::scanner() { return *state_->scanner; }
 Camera& SimulatedRobot::camera() { return *state_->camera; }
 MobileBase& SimulatedRobot::base() { return *state_->base; }
 Pose2 SimulatedRobot::true_pose() const { return state_->true_pose; }
+SimulationCounters SimulatedRobot::counters() const {
+    return {state_->clock_s, state_->images_taken, state_->frames_taken, state_->motions};
+}
 const std::vector<std::uint8_t>& SimulatedRobot::last_mixed_truth() const {
     return state_->last_mixed;
 }

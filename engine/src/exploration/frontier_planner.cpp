@@ -188,4 +188,19 @@ void FrontierPlanner::report(const Proposal& proposal, const Outcome& outcome) {
     note_failure(xy, "the goal", outcome.failure);
 }
 
+PlannerCheckpoint FrontierPlanner::checkpoint() const {
+    PlannerCheckpoint c = ExplorationPlanner::checkpoint();
+    c.goals = goals_;
+    c.given_up = given_up_;
+    c.give_up_pending = give_up_pending_;
+    return c;
+}
+
+void FrontierPlanner::restore(const PlannerCheckpoint& c) {
+    ExplorationPlanner::restore(c);
+    goals_ = c.goals;
+    given_up_ = c.given_up;
+    give_up_pending_ = c.give_up_pending;
+}
+
 }  // namespace nbv

@@ -109,6 +109,7 @@ const char* to_string(MissionEvent event) {
         case MissionEvent::BackOff: return "back off";
         case MissionEvent::Finished: return "finished";
         case MissionEvent::Stopped: return "stopped";
+        case MissionEvent::Resumed: return "resumed";
     }
     return "unknown";
 }

@@ -422,4 +422,25 @@ void NbvPlanner::report(const Proposal& proposal, const Outcome& outcome) {
     }
 }
 
+PlannerCheckpoint NbvPlanner::checkpoint() const {
+    PlannerCheckpoint c = ExplorationPlanner::checkpoint();
+    c.door_failures = door_failures_;
+    c.view_positions = view_positions_;
+    c.first_ring_images = first_ring_images_;
+    c.current_space = current_space_;
+    c.ring_images = ring_images_;
+    c.ring_unreflected = ring_unreflected_;
+    return c;
+}
+
+void NbvPlanner::restore(const PlannerCheckpoint& c) {
+    ExplorationPlanner::restore(c);
+    door_failures_ = c.door_failures;
+    view_positions_ = c.view_positions;
+    first_ring_images_ = c.first_ring_images;
+    current_space_ = c.current_space < static_cast<int>(spaces_.size()) ? c.current_space : -1;
+    ring_images_ = c.ring_images;
+    ring_unreflected_ = c.ring_unreflected;
+}
+
 }  // namespace nbv

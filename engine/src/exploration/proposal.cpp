@@ -30,6 +30,24 @@ bool ExplorationPlanner::refuse_door(int index) {
     return true;
 }
 
+PlannerCheckpoint ExplorationPlanner::checkpoint() const {
+    PlannerCheckpoint c;
+    c.mode = mode_;
+    c.spaces = spaces_;
+    c.doors = doors_.doors();
+    c.blacklist = blacklist_;
+    c.failures = failures_;
+    return c;
+}
+
+void ExplorationPlanner::restore(const PlannerCheckpoint& c) {
+    mode_ = c.mode;
+    spaces_ = c.spaces;
+    doors_ = DoorSet(c.doors);
+    blacklist_ = c.blacklist;
+    failures_ = c.failures;
+}
+
 void ExplorationPlanner::note_failure(const Eigen::Vector2d& xy, const std::string& what, const std::string& failure) {
     for (auto& [where, tries] : failures_) {
         if ((where - xy).norm() < blacklist_radius_m_) {

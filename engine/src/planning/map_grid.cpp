@@ -23,13 +23,21 @@ MapGrid::Update MapGrid::update(const ScanMap& map) {
         const Eigen::Vector3d robot = (s.T_map_scan * T_scan_robot_).translation();
         grid_.mark_driven(robot.head<2>(), grid_.config().robot_radius_m);
     }
-    if (moved) {
+    if (first == 0) {
         for (const auto& [a, b] : driven_) grid_.mark_driven_segment(a, b, grid_.config().robot_radius_m);
         for (const Eigen::Vector2d& xy : bumps_) grid_.mark_bump(xy);
     }
     grid_.update_indirect();
     revision_ = map.revision();
     return moved ? Update::Rebuilt : Update::Incremental;
+}
+
+void MapGrid::restore(std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> driven, std::vector<Eigen::Vector2d> bumps) {
+    driven_ = std::move(driven);
+    bumps_ = std::move(bumps);
+    grid_.clear();
+    poses_.clear();
+    revision_ = ~std::uint64_t{0};
 }
 
 void MapGrid::add_driven_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {

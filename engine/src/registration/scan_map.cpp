@@ -268,6 +268,47 @@ int ScanMap::add_scan(std::string name, SurfelCloud cloud, const Eigen::Isometry
     return index;
 }
 
+std::vector<MappedScanRecord> ScanMap::records() const {
+    std::vector<MappedScanRecord> out;
+    for (const MappedScan& s : scans_) {
+        out.push_back({s.name, s.T_map_scan, s.T_map_scan_guess, s.registered, s.failure, s.limit, s.model_images});
+    }
+    return out;
+}
+
+void ScanMap::restore(const std::vector<MappedScanRecord>& records, std::vector<SurfelCloud> clouds,
+                      std::vector<PoseConstraint> constraints, std::vector<PoseConstraint> graph_edges) {
+    if (records.size() != clouds.size()) throw std::invalid_argument("scan map: one cloud per image record is needed");
+    const int n = static_cast<int>(records.size());
+    for (const std::vector<PoseConstraint>* edges : {&constraints, &graph_edges}) {
+        for (const PoseConstraint& c : *edges) {
+            if (c.a < 0 || c.a >= n || c.b < 0 || c.b >= n) {
+                throw std::invalid_argument("scan map: a restored constraint names an image it does not have");
+            }
+        }
+    }
+    scans_.clear();
+    for (int i = 0; i < n; ++i) {
+        const MappedScanRecord& r = records[i];
+        MappedScan scan;
+        scan.name = r.name;
+        scan.T_map_scan = r.T_map_scan;
+        scan.T_map_scan_guess = r.T_map_scan_guess;
+        scan.registered = r.registered;
+        scan.failure = r.failure;
+        scan.limit = r.limit;
+        scan.model_images = r.model_images;
+        scan.cloud = std::move(clouds[i]);
+        if (params_.check_free_space) scan.ranges = SphericalRangeImage(scan.cloud.points, params_.free_space.bin_rad);
+        if (params_.graph.enabled) scan.rms_range_m = rms_range(scan.cloud);
+        scans_.push_back(std::move(scan));
+    }
+    constraints_ = std::move(constraints);
+    graph_edges_ = std::move(graph_edges);
+    graph_report_ = {};
+    ++revision_;
+}
+
 bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>& limit, bool refine) {
     MappedScan& scan = scans_.at(index);
     if (scan.registered && !refine) return true;

@@ -9,10 +9,11 @@
 
 namespace nbv::station {
 
-SessionContents open_session(const std::string& dir, const std::string& what) {
-    require_session(dir, what);
+SessionContents open_session(const std::string& dir, const std::string& what, std::filesystem::path* folder) {
+    const std::filesystem::path resolved = require_session(dir, what);
+    if (folder) *folder = resolved;
     try {
-        return load_session_contents(dir);
+        return load_session_contents(resolved);
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }

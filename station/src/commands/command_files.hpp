@@ -13,8 +13,10 @@
 
 namespace nbv::station {
 
-/// The session in `dir` (must be a session folder; `what` names the argument), loaded.
-SessionContents open_session(const std::string& dir, const std::string& what);
+/// The session `dir` names (require_session: the folder, or an unfinished DIR.partial; `what`
+/// names the argument), loaded; `folder`, where given, receives the folder read.
+SessionContents open_session(const std::string& dir, const std::string& what,
+                             std::filesystem::path* folder = nullptr);
 
 /// Encodes `picture` as PNG and writes it atomically.
 void write_png(const std::filesystem::path& path, const cv::Mat& picture);

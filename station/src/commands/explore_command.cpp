@@ -9,7 +9,9 @@
 
 #include "cli_support.hpp"
 #include "commands/command_files.hpp"
+#include "commands/explore_resume.hpp"
 #include "exploration_summary.hpp"
+#include "live_session.hpp"
 #include "nbv/drivers/io/grid_files.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
@@ -44,6 +46,7 @@ struct ExploreArguments {
     bool auto_approve = false;  ///< with --web: the station approves every proposal itself
     bool exit_when_done = false;
     std::string robot;  ///< --robot: the robot file
+    std::string resume;  ///< --resume SESSION: go on with an unfinished session
 };
 
 /// Where the robot starts when --start is not given: room A of the built-in building, else the
@@ -62,8 +65,6 @@ Pose2 default_start(const WorldArguments& world, const drivers::WorldMesh& mesh,
     }
     return best;
 }
-
-std::string ply_name(const std::string& image) { return image + ".ply"; }
 
 /// The web station around a mission: the operator loop, its pictures and the HTTP server, with
 /// Ctrl-C ending the mission cleanly (the session is written) instead of the program.
@@ -91,63 +92,84 @@ struct WebStation {
     WebServer server;
 };
 
-int run_explore(const ExploreArguments& args) {
-    const auto begin = std::chrono::steady_clock::now();
-    // Supervised: Ctrl-C ends the mission and the session is written. Taken before any thread
-    // starts (the world's ray tracer makes some), so that none of them dies of it.
-    std::unique_ptr<SignalWatch> signals;
-    if (!args.web.empty()) {
-        web_options(args.web, args.web_names);  // a malformed address fails here, before anything is made
-        use_one_renderer_thread();
-        signals = std::make_unique<SignalWatch>();
-    }
-    const std::filesystem::path out = args.out;
-    const RobotDescription robot = load_robot(args.robot);  // a bad file fails before the session is begun
-    const std::filesystem::path partial = begin_session(out, args.force);
-    std::optional<Pose2> given_start;
-    if (!args.start.empty()) given_start = parse_pose2(args.start, "--start");
-    WorldArguments world_args = args.world;
-    if (given_start) world_args.start_xy = given_start->translation();
-    const drivers::WorldMesh world = load_world_from(world_args);
-    const Pose2 start = given_start ? *given_start : default_start(args.world, world, robot);
+/// Supervised (--web): Ctrl-C ends the mission and the session is written. Taken before any
+/// thread starts (the world's ray tracer makes some), so that none of them dies of it.
+std::unique_ptr<SignalWatch> watch_signals(const ExploreArguments& args) {
+    if (args.web.empty()) return nullptr;
+    web_options(args.web, args.web_names);  // a malformed address fails here, before anything is made
+    use_one_renderer_thread();
+    return std::make_unique<SignalWatch>();
+}
 
-    const drivers::SimulationConfig config = drivers::simulation_for(robot, args.seed);
+std::unique_ptr<ExplorationPlanner> make_planner(const RunOptions& options) {
+    if (options.planner == "frontier") {
+        FrontierParams p;
+        p.ring_images = options.ring_images;
+        return std::make_unique<FrontierPlanner>(p);
+    }
+    NbvParams p;
+    p.ring_images = options.ring_images;
+    return std::make_unique<NbvPlanner>(p);
+}
+
+MissionParams mission_params(const RunOptions& options, const drivers::WorldMesh& world) {
+    MissionParams params;
+    params.max_scans = options.max_scans;
+    params.max_mission_time_s = 60.0 * options.max_mission_time_min;
+    params.grid.floor_z_m = world.floor_z();  // the map frame is the world's: the start pose's
+    params.loop_closing = options.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
+    return params;
+}
+
+/// One exploration, fresh or resumed, to its end: the mission with its session written as it
+/// goes, driven by itself or through the web station; the session moved into place at the end.
+int explore(const ExploreArguments& args, const RunOptions& options, const RobotDescription& robot,
+            const drivers::WorldMesh& world, const std::filesystem::path& partial, std::unique_ptr<SignalWatch> signals,
+            std::optional<ResumePoint> resume) {
+    const auto begin = std::chrono::steady_clock::now();
+    drivers::SimulationConfig config = drivers::simulation_for(robot, options.seed);
+    if (resume) config.counters = resume->counters;
     std::unique_ptr<drivers::SimulatedRobot> sim;
     try {
-        sim = std::make_unique<drivers::SimulatedRobot>(world, start, robot, config);
+        sim = std::make_unique<drivers::SimulatedRobot>(world, resume ? resume->true_pose : options.start, robot, config);
     } catch (const std::invalid_argument& e) {
-        std::filesystem::remove_all(partial);
-        throw InputError(std::string("--start: ") + e.what());
+        if (!resume) std::filesystem::remove_all(partial);
+        throw InputError(std::string(resume ? "resume.json's true pose: " : "--start: ") + e.what());
     }
-    std::unique_ptr<ExplorationPlanner> planner;
-    if (args.planner == "frontier") {
-        FrontierParams p;
-        p.ring_images = args.ring_images;
-        planner = std::make_unique<FrontierPlanner>(p);
-    } else {
-        NbvParams p;
-        p.ring_images = args.ring_images;
-        planner = std::make_unique<NbvPlanner>(p);
+    const std::unique_ptr<ExplorationPlanner> planner = make_planner(options);
+    const MissionParams params = mission_params(options, world);
+    std::unique_ptr<Mission> mission_ptr;
+    try {
+        mission_ptr = resume ? std::make_unique<Mission>(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params,
+                                                         resume->checkpoint, std::move(resume->clouds))
+                             : std::make_unique<Mission>(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("cannot resume: ") + e.what());
     }
-    MissionParams params;
-    params.max_scans = args.max_scans;
-    params.max_mission_time_s = 60.0 * args.max_mission_time_min;
-    params.grid.floor_z_m = world.floor_z();  // the map frame is the world's: the start pose's
-    params.loop_closing = args.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
-    Mission mission(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
+    Mission& mission = *mission_ptr;
     std::function<void(const TakenImage&)> web_images;  // the web station's copy, when there is one
-    // The simulator's truth, kept beside the session for evaluation tools only.
-    nlohmann::json truth = nlohmann::json::array();
+    // The session on disk as the mission goes (live_session.hpp); the simulator's truth beside
+    // it for evaluation tools only.
+    LiveSession session = resume ? LiveSession(partial, resume->truth, mission.map().size())
+                                 : LiveSession(partial, run_options_json(options), robot);
+    RunFacts facts;
+    facts.world = options.world.path.empty() ? "built-in building" : options.world.path;
+    facts.start = options.start;
+    facts.seed = options.seed;
+    facts.robot = robot.name;
+    const double earlier_compute_s = resume ? resume->compute_time_s : 0.0;
+    const auto compute_time_s = [&] {
+        return earlier_compute_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    };
     mission.on_image([&](const TakenImage& image) {
-        drivers::write_scan(partial / "images" / ply_name(image.name), image.scan->mesh, Eigen::Isometry3d::Identity());
-        const Pose2 t = sim->true_pose();
-        truth.push_back({{"name", image.name}, {"x", t.x_m}, {"y", t.y_m}, {"yaw_deg", rad_to_deg(t.yaw_rad)}});
+        session.add_image(mission, image, sim->true_pose(), simulator_json(*sim));
         if (web_images) web_images(image);
     });
-    spdlog::info("exploring with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, {}, at most {:.0f} min of mission time{}",
-                 planner->name(), start.x_m, start.y_m, rad_to_deg(start.yaw_rad), args.seed,
-                 args.max_scans > 0 ? "at most " + std::to_string(args.max_scans) + " images" : "no image limit",
-                 args.max_mission_time_min,
+    spdlog::info("{} with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, {}, at most {:.0f} min of mission time{}",
+                 resume ? "resuming the exploration" : "exploring", planner->name(), options.start.x_m, options.start.y_m,
+                 rad_to_deg(options.start.yaw_rad), options.seed,
+                 options.max_scans > 0 ? "at most " + std::to_string(options.max_scans) + " images" : "no image limit",
+                 options.max_mission_time_min,
                  args.web.empty() ? "" : args.auto_approve ? ", watched on the web" : ", supervised on the web");
     const auto on_step = [&](const Proposal& p, const Outcome& o) {
         const Pose2 at = mission.pose();
@@ -155,6 +177,8 @@ int run_explore(const ExploreArguments& args) {
                      mission.mission_time_s() / 60.0, mission.path_length_m(), to_string(p.mode), p.reason,
                      o.completed ? "" : " -- FAILED: " + o.failure);
         spdlog::debug("  now at ({:.2f}, {:.2f}, {:.0f} deg)", at.x_m, at.y_m, rad_to_deg(at.yaw_rad));
+        facts.compute_time_s = compute_time_s();
+        session.step(mission, facts, simulator_json(*sim));
     };
     std::unique_ptr<WebStation> web;
     if (args.web.empty()) {
@@ -163,35 +187,16 @@ int run_explore(const ExploreArguments& args) {
         try {
             web = std::make_unique<WebStation>(mission, args, *signals);
         } catch (const std::runtime_error& e) {
-            std::filesystem::remove_all(partial);
+            if (!resume) std::filesystem::remove_all(partial);
             throw InputError(std::string("--web: ") + e.what());
         }
         web_images = [&](const TakenImage& image) { web->loop.add_image(image); };
         web->loop.run(on_step);
     }
-    std::vector<drivers::SessionPose> poses;
-    for (std::size_t i = 0; i < mission.map().size(); ++i) {
-        const MappedScan& s = mission.map().scan(static_cast<int>(i));
-        poses.push_back({s.name, s.T_map_scan, s.registered || i == 0, s.failure});
-    }
-    drivers::write_poses_json(partial / "poses.json", poses);
-    drivers::write_file_atomically(partial / "robot.yaml", drivers::robot_file_text(robot));
-    drivers::write_grid_map(partial, mission.grid());
-    std::vector<unsigned char> png;
-    cv::imencode(".png", drivers::grid_attribute_image(mission.grid(), 2), png);
-    drivers::write_file_atomically(partial / "grid_attributes.png", std::string(png.begin(), png.end()));
-    RunFacts facts;
-    facts.world = args.world.path.empty() ? "built-in building" : args.world.path;
-    facts.start = start;
-    facts.seed = args.seed;
-    facts.robot = robot.name;
-    facts.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    const nlohmann::json summary = exploration_summary(mission, facts);
-    drivers::write_file_atomically(partial / "summary.json", summary.dump(2) + "\n");
-    drivers::write_file_atomically(partial / "truth.json",
-                                   nlohmann::json{{"format", "nbv-simulator-truth"}, {"version", 1},
-                                                  {"note", "true robot poses at each image; for evaluation only"},
-                                                  {"images", truth}}.dump(2) + "\n");
+    facts.compute_time_s = compute_time_s();
+    const nlohmann::json summary = session.finish(mission, facts);
+    spdlog::debug("writing the session as it went took {:.2f} s", session.write_seconds());
+    const std::filesystem::path out = args.resume.empty() ? args.out : args.resume;
     finish_session(partial, out);
     std::printf("%s after %zu images, %.1f m, %.1f min of mission time (%.1f s compute): %s\nwrote %s\n",
                 summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),
@@ -209,6 +214,37 @@ int run_explore(const ExploreArguments& args) {
     }
     if (summary["finished"].get<bool>()) return kExitOk;
     return is_limit(mission.end()) ? kExitLimit : kExitFailure;
+}
+
+int run_explore(const ExploreArguments& args) {
+    std::unique_ptr<SignalWatch> signals = watch_signals(args);
+    if (!args.resume.empty()) {
+        ResumePoint resume = read_resume_point(args.resume);
+        WorldArguments world_args = resume.options.world;
+        world_args.start_xy = resume.options.start.translation();
+        const drivers::WorldMesh world = load_world_from(world_args);
+        const RunOptions options = resume.options;
+        const RobotDescription robot = resume.robot;
+        const std::filesystem::path partial = resume.partial;
+        return explore(args, options, robot, world, partial, std::move(signals), std::move(resume));
+    }
+    const RobotDescription robot = load_robot(args.robot);  // a bad file fails before the session is begun
+    const std::filesystem::path partial = begin_session(args.out, args.force);
+    std::optional<Pose2> given_start;
+    if (!args.start.empty()) given_start = parse_pose2(args.start, "--start");
+    WorldArguments world_args = args.world;
+    if (given_start) world_args.start_xy = given_start->translation();
+    const drivers::WorldMesh world = load_world_from(world_args);
+    RunOptions options;
+    options.world = args.world;
+    options.start = given_start ? *given_start : default_start(args.world, world, robot);
+    options.planner = args.planner;
+    options.seed = args.seed;
+    options.max_scans = args.max_scans;
+    options.max_mission_time_min = args.max_mission_time_min;
+    options.ring_images = args.ring_images;
+    options.loop_closing = args.loop_closing;
+    return explore(args, options, robot, world, partial, std::move(signals), std::nullopt);
 }
 
 }  // namespace
@@ -242,7 +278,12 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
         ->check(CLI::Range(2, 12));
     cmd->add_option("--loop-closing", args->loop_closing, "How a ring's loop is closed: slerp (the paper's, default) or pose-graph")
         ->check(CLI::IsMember({"slerp", "pose-graph"}));
-    cmd->add_option("--out", args->out, "The session folder to write (created; see --force)")->required();
+    cmd->add_option("--out", args->out, "The session folder to write (created; see --force). The session is written "
+                                        "as the mission goes, in OUT.partial until it ends (see --resume)");
+    cmd->add_option("--resume", args->resume,
+                    "Go on with the unfinished session SESSION (SESSION.partial: a mission whose process was killed or "
+                    "died) from its last checkpoint, with the world, robot, seed and options it was started with, "
+                    "to its end; only --web, --web-name, --auto and --exit-when-done may be given with it");
     cmd->add_flag("--force", args->force, "Replace an existing session in --out (never a folder that holds anything else)");
     cmd->add_option("--web", args->web,
                     "Serve the web station on HOST:PORT (e.g. 127.0.0.1:8080; port 0 picks a free one) and "
@@ -252,7 +293,22 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_flag("--auto", args->auto_approve, "With --web: approve every proposal without waiting (watch only)");
     cmd->add_flag("--exit-when-done", args->exit_when_done,
                   "With --web: exit once the session is written instead of serving it until Ctrl-C");
-    cmd->callback([&run, args] { run = [args] { return run_explore(*args); }; });
+    cmd->callback([&run, args, cmd] {
+        run = [args, cmd] {
+            if (args->resume.empty() == args->out.empty()) throw InputError("explore: give --out OUT, or --resume SESSION");
+            if (!args->resume.empty()) {
+                for (const CLI::Option* o : cmd->get_options()) {
+                    const std::string name = o->get_name();
+                    if (o->count() > 0 && name != "--resume" && name != "--web" && name != "--web-name" &&
+                        name != "--auto" && name != "--exit-when-done") {
+                        throw InputError("explore --resume goes on with the session's own options; " + name +
+                                         " cannot be given with it");
+                    }
+                }
+            }
+            return run_explore(*args);
+        };
+    });
 }
 
 }  // namespace nbv::station

@@ -69,10 +69,10 @@ int serve_review(const ReviewArguments& args) {
     const WebServerOptions options = web_options(args.web, args.web_names);
     use_one_renderer_thread();
     SignalWatch signals;
-    require_session(args.session, "SESSION");
+    const std::filesystem::path folder = require_session(args.session, "SESSION");
     std::unique_ptr<ReviewBackend> backend;
     try {
-        backend = std::make_unique<ReviewBackend>(args.session);
+        backend = std::make_unique<ReviewBackend>(folder);
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
@@ -83,7 +83,7 @@ int serve_review(const ReviewArguments& args) {
     } catch (const std::runtime_error& e) {
         throw InputError(std::string("--web: ") + e.what());
     }
-    std::printf("reviewing %s (%zu images) on the web station: %s\ntoken: %s\nuntil Ctrl-C\n", args.session.c_str(),
+    std::printf("reviewing %s (%zu images) on the web station: %s\ntoken: %s\nuntil Ctrl-C\n", folder.c_str(),
                 backend->snapshot()->images.size(), server->url().c_str(), server->token().c_str());
     std::fflush(stdout);
     signals.on_signal([&] { backend->shut_down(); });
@@ -112,7 +112,8 @@ int run_review(const ReviewArguments& args) {
         views.push_back(name);
         from = comma + 1;
     }
-    const SessionContents session = open_session(args.session, "SESSION");
+    std::filesystem::path folder;
+    const SessionContents session = open_session(args.session, "SESSION", &folder);
     const std::filesystem::path out = args.out;
     std::error_code ec;
     if (std::filesystem::exists(out)) {
@@ -126,11 +127,11 @@ int run_review(const ReviewArguments& args) {
     }
     int registered = 0;
     for (const auto& image : session.images) registered += image.pose.registered;
-    std::printf("session %s: %zu images, %d registered\n", args.session.c_str(), session.images.size(), registered);
+    std::printf("session %s: %zu images, %d registered\n", folder.c_str(), session.images.size(), registered);
     for (const auto& image : session.images) {
         if (!image.pose.registered) std::printf("  %s not registered: %s\n", image.pose.name.c_str(), image.pose.failure.c_str());
     }
-    print_summary(std::filesystem::path(args.session) / "summary.json");
+    print_summary(folder / "summary.json");
     std::unique_ptr<OffscreenRenderer> renderer;
     try {
         renderer = std::make_unique<OffscreenRenderer>(w, h);

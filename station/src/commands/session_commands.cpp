@@ -23,7 +23,6 @@ namespace nbv::station {
 namespace {
 
 std::vector<drivers::SessionImage> load_session(const std::filesystem::path& dir) {
-    require_session(dir, "session");
     try {
         return drivers::read_session_images(dir);
     } catch (const drivers::FileError& e) {
@@ -90,13 +89,14 @@ struct EvaluateArguments {
 
 int run_evaluate(const EvaluateArguments& args) {
     const auto begin = std::chrono::steady_clock::now();
-    const auto images = load_session(args.session);
-    const Pose2 start = session_start(args.session);
+    const std::filesystem::path folder = require_session(args.session, "session");
+    const auto images = load_session(folder);
+    const Pose2 start = session_start(folder);
     WorldArguments world_args = args.world;
     world_args.start_xy = start.translation();
     const drivers::WorldMesh world = load_world_from(world_args);
     const ScanMesh model = drivers::session_model_points(images);
-    const RobotDescription robot = session_robot(args.robot, args.session);
+    const RobotDescription robot = session_robot(args.robot, folder);
     drivers::EvaluationParams params;
     params.rays_per_probe = args.rays;
     params.footprint_radius_m = robot.footprint_radius_m;
@@ -122,7 +122,7 @@ int run_evaluate(const EvaluateArguments& args) {
         {"model_points", e.model_points},
         {"accuracy", {{"mean_m", e.mean_error_m}, {"median_m", e.median_error_m}, {"p95_m", e.p95_error_m},
                       {"share_beyond_m", params.outlier_distance_m}, {"share_beyond", e.share_beyond_outlier}}},
-        {"pose_error", pose_error_json(args.session, images, robot)},
+        {"pose_error", pose_error_json(folder, images, robot)},
         {"time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count()}};
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;

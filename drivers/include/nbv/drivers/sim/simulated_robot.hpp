@@ -49,11 +49,21 @@ struct SimBaseConfig {
     bool stops_at_contact = true;
 };
 
+/// The simulator's clock and the counts its random draws are keyed by (with the seed): a
+/// simulation started with the counts another reached goes on with that one's draws.
+struct SimulationCounters {
+    double clock_s = 0.0;
+    std::uint64_t images = 0;
+    std::uint64_t frames = 0;
+    std::uint64_t motions = 0;
+};
+
 struct SimulationConfig {
     SimScannerConfig scanner{};
     SimCameraConfig camera{};
     SimBaseConfig base{};
     std::uint64_t seed = 1;
+    SimulationCounters counters{};  ///< where it starts: zero, or a resumed session's
 };
 
 /// The simulation of `robot` as its file describes it: its speed limits, its declared odometry
@@ -74,6 +84,7 @@ public:
 
     // --- The truth, for evaluation tools and tests only. ---
     Pose2 true_pose() const;
+    SimulationCounters counters() const;
     /// Per cell of the last depth image: 0 for a clean return, 1 where the simulator mixed two
     /// surfaces into a range more than mixed_min_gap_m from both, 2 where it mixed them into a
     /// range near one of them.

@@ -6,31 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "nbv/engine/exploration/planner_checkpoint.hpp"
 #include "nbv/engine/exploration/proposal.hpp"
 #include "nbv/engine/planning/attributed_grid.hpp"
 #include "nbv/engine/planning/doors.hpp"
 
 namespace nbv {
-
-enum class SpaceKind { Room, Floor };
-const char* to_string(SpaceKind kind);
-
-/// A room or floor (corridor) the robot entered and scanned around (FastRoomScan).
-struct Space {
-    SpaceKind kind = SpaceKind::Room;
-    Eigen::Vector2d ring_center = Eigen::Vector2d::Zero();
-    double unreflected_share = 0.0;  ///< mean over the ring's images
-    std::vector<int> images;         ///< every image taken while exploring it
-    bool done = false;
-    std::string done_reason;
-};
-
-/// A goal given up after failed tries, with why.
-struct Blacklisted {
-    Eigen::Vector2d position = Eigen::Vector2d::Zero();
-    double radius_m = 0.0;
-    std::string reason;
-};
 
 class ExplorationPlanner {
 public:
@@ -48,6 +29,11 @@ public:
     /// An operator's refusal of door `index`: it is not proposed again (and does not keep the
     /// exploration from Finished). False when there is no such door.
     bool refuse_door(int index);
+
+    /// What the planner remembers now; restore() gives it back to a fresh planner of the same
+    /// kind (a resumed mission). Each kind adds its own part to the common one.
+    virtual PlannerCheckpoint checkpoint() const;
+    virtual void restore(const PlannerCheckpoint& checkpoint);
 
 protected:
     ExplorationPlanner(ExplorationMode first_mode, int max_failures, double blacklist_radius_m)

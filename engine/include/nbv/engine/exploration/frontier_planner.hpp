@@ -31,6 +31,8 @@ public:
     std::string name() const override { return "frontier"; }
     Proposal propose(const AttributedGrid& grid, const Pose2& robot) override;
     void report(const Proposal& proposal, const Outcome& outcome) override;
+    PlannerCheckpoint checkpoint() const override;
+    void restore(const PlannerCheckpoint& checkpoint) override;
 
 private:
     // spaces() and doors() stay empty: the baseline knows no rooms and drives through doors

@@ -16,6 +16,8 @@
 
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/exploration/exploration_planner.hpp"
+#include "nbv/engine/exploration/mission_checkpoint.hpp"
+#include "nbv/engine/exploration/mission_log.hpp"
 #include "nbv/engine/exploration/odometry_uncertainty.hpp"
 #include "nbv/engine/planning/map_grid.hpp"
 #include "nbv/engine/registration/map_loop_closing.hpp"
@@ -144,38 +146,6 @@ inline bool is_limit(MissionEnd end) {
     return end == MissionEnd::ImageLimit || end == MissionEnd::TimeLimit || end == MissionEnd::ProposalLimit;
 }
 
-/// What a line of the mission's log reports.
-enum class MissionEvent {
-    Proposal,    ///< the next view or door the planner proposes (with its goal and path)
-    Outcome,     ///< how the proposal's motion and images went (LogEntry::completed)
-    Image,       ///< an image taken and registered, or not
-    Operator,    ///< an operator's action
-    Loop,        ///< a ring's loop closed
-    Relocalise,  ///< an image taken to correct the pose estimate
-    LookBack,    ///< an image facing back along an unconstrained direction
-    Graph,       ///< the pose graph left out an edge, or did not converge
-    Bump,        ///< a refused motion marked on the grid
-    BackOff,     ///< the robot backed off after a refused motion
-    Finished,    ///< the planner found nothing more to do
-    Stopped,     ///< the mission was stopped (a limit or an operator)
-};
-/// "proposal", "outcome", "image", "operator", "loop", "relocalise", "look back", "graph",
-/// "bump", "back off", "finished", "stopped".
-const char* to_string(MissionEvent event);
-
-/// One line of the mission's log: a proposal, an outcome or an operator's action.
-struct LogEntry {
-    double mission_time_s = 0.0;
-    ExplorationMode mode = ExplorationMode::MakeFirstScan;
-    MissionEvent event = MissionEvent::Image;
-    std::string text;   ///< for people: what happened, with its figures
-    bool completed = false;  ///< of an Outcome: the motion reached its goal
-    Pose2 goal{};
-    ViewRating view{};
-    double path_length_m = 0.0;
-    std::vector<Eigen::Vector2d> waypoints;  ///< of a proposal: the path to drive
-};
-
 /// One image as taken, for whoever keeps the session (its pose may change later: read it from
 /// the map).
 struct TakenImage {
@@ -188,6 +158,20 @@ class Mission {
 public:
     Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotDescription robot,
             ExplorationPlanner& planner, MissionParams params = {});
+
+    /// A mission resumed where `checkpoint` left it (after its process died): the map of its
+    /// images (clouds[i] the points of checkpoint.images[i] as they were taken) and graph, the
+    /// grid, the log and counts, the estimate with its uncertainty, and `planner` (a fresh one
+    /// of the kind that ran) given checkpoint.planner. The robot stands where it stood then;
+    /// `base`'s odometry starts again there and its clock goes on from checkpoint.mission_time_s.
+    /// Logged as an operator event. Throws std::invalid_argument where the checkpoint does not fit.
+    Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotDescription robot,
+            ExplorationPlanner& planner, MissionParams params, const MissionCheckpoint& checkpoint,
+            std::vector<SurfelCloud> clouds);
+    /// The mission as it is now (see mission_checkpoint.hpp). Taken between steps (on_step) it
+    /// holds the planner as the last report left it; taken in on_image, during a proposal, the
+    /// planner's part is as the last report left it too, and a resumed mission proposes again.
+    MissionCheckpoint checkpoint() const;
 
     /// The planner's next proposal (logged).
     Proposal propose();

@@ -52,6 +52,8 @@ public:
     std::string name() const override { return "nbv"; }
     Proposal propose(const AttributedGrid& grid, const Pose2& robot) override;
     void report(const Proposal& proposal, const Outcome& outcome) override;
+    PlannerCheckpoint checkpoint() const override;
+    void restore(const PlannerCheckpoint& checkpoint) override;
 
     const NbvParams& params() const { return params_; }
 

@@ -17,6 +17,8 @@ public:
 
     /// The estimate was just registered: no odometry error since.
     void reset();
+    /// Takes a covariance kept by a checkpoint (a resumed mission).
+    void restore(const Eigen::Matrix3d& covariance) { covariance_ = covariance; }
     /// A straight move of `distance_m` (>= 0) starting at `heading_rad` (map frame).
     void translate(double heading_rad, double distance_m);
     /// A turn on the spot.

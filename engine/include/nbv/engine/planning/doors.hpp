@@ -33,6 +33,9 @@ std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& param
 
 class DoorSet {
 public:
+    DoorSet() = default;
+    /// The doors as they were kept (a resumed mission's), flags and all.
+    explicit DoorSet(std::vector<Door> doors) : doors_(std::move(doors)) {}
     /// Adds the doors not already known (a known door lies within one door width); returns how
     /// many were new. Known doors take the found geometry (the grid has grown) and keep their
     /// used and refused flags.

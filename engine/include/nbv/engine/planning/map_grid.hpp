@@ -32,6 +32,11 @@ public:
     void add_bump(const Eigen::Vector2d& xy);
 
     const AttributedGrid& grid() const { return grid_; }
+    const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& driven_segments() const { return driven_; }
+    const std::vector<Eigen::Vector2d>& bumps() const { return bumps_; }
+    /// Starts again from the drives and bumps a checkpoint kept: the next update() builds the
+    /// grid from the map's images and these.
+    void restore(std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> driven, std::vector<Eigen::Vector2d> bumps);
 
 private:
     AttributedGrid grid_;

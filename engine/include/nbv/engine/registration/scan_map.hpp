@@ -143,6 +143,18 @@ struct MappedScan {
     SphericalRangeImage ranges;        ///< its own ranges, a reference for later images
 };
 
+/// An image of the map as a checkpoint keeps it, without its points (those are the session's
+/// file): ScanMap::restore puts it back as it was, without registering it again.
+struct MappedScanRecord {
+    std::string name;
+    Eigen::Isometry3d T_map_scan = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d T_map_scan_guess = Eigen::Isometry3d::Identity();
+    bool registered = false;
+    std::string failure;
+    std::optional<CorrectionLimit> limit;
+    std::vector<int> model_images;
+};
+
 class ScanMap {
 public:
     explicit ScanMap(ScanMapParams params = {});
@@ -185,6 +197,13 @@ public:
     /// registered image), turned about that guess's position. Images that fail again keep the
     /// moved guess, a better estimate than the odometry's alone.
     std::vector<SecondTry> retry_skipped(int index, const std::function<double(int)>& share);
+
+    /// The images as records, and the map restored from them: clouds[i] the points of
+    /// records[i] as they were added; the ring constraints and the graph's edges as they were.
+    /// Throws std::invalid_argument where the counts or an edge's images do not fit.
+    std::vector<MappedScanRecord> records() const;
+    void restore(const std::vector<MappedScanRecord>& records, std::vector<SurfelCloud> clouds,
+                 std::vector<PoseConstraint> constraints, std::vector<PoseConstraint> graph_edges);
 
     std::size_t size() const { return scans_.size(); }
     const MappedScan& scan(int index) const { return scans_.at(index); }

@@ -1,0 +1,61 @@
+// A mission's checkpoint, and a mission resumed from one.
+#include "nbv/engine/exploration/mission.hpp"
+
+namespace nbv {
+
+MissionCheckpoint Mission::checkpoint() const {
+    MissionCheckpoint c;
+    c.images = map_.records();
+    c.constraints = map_.constraints();
+    c.graph_edges = map_.graph_edges();
+    c.driven = grid_.driven_segments();
+    c.bumps = grid_.bumps();
+    c.estimate = pose();
+    c.commanded = commanded_;
+    c.odometry_since_image = odometry_at_image_.inverse() * base_.odometry();
+    c.uncertainty = uncertainty_.covariance();
+    c.since_image = since_image_.covariance();
+    c.driven_since_anchor_m = driven_since_anchor_m_;
+    c.turned_since_anchor_rad = turned_since_anchor_rad_;
+    c.log = log_;
+    c.path_length_m = path_length_m_;
+    c.image_path_m = image_path_m_;
+    c.refused_motions = refused_motions_;
+    c.executed = executed_;
+    c.mission_time_s = base_.time_s();
+    c.logged_rejections.assign(logged_rejections_.begin(), logged_rejections_.end());
+    c.planner = planner_.checkpoint();
+    return c;
+}
+
+Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotDescription robot,
+                 ExplorationPlanner& planner, MissionParams params, const MissionCheckpoint& c,
+                 std::vector<SurfelCloud> clouds)
+    : Mission(scanner, camera, base, std::move(robot), planner, std::move(params)) {
+    if (c.image_path_m.size() != c.images.size()) {
+        throw std::invalid_argument("mission checkpoint: one path length per image is needed");
+    }
+    map_.restore(c.images, std::move(clouds), c.constraints, c.graph_edges);
+    grid_.restore(c.driven, c.bumps);
+    grid_.update(map_);
+    const Pose2 odometry = base_.odometry();
+    anchor_ = c.estimate;
+    odometry_at_anchor_ = odometry;
+    commanded_ = c.commanded;
+    odometry_at_image_ = odometry * c.odometry_since_image.inverse();
+    uncertainty_.restore(c.uncertainty);
+    since_image_.restore(c.since_image);
+    driven_since_anchor_m_ = c.driven_since_anchor_m;
+    turned_since_anchor_rad_ = c.turned_since_anchor_rad;
+    log_ = c.log;
+    path_length_m_ = c.path_length_m;
+    image_path_m_ = c.image_path_m;
+    refused_motions_ = c.refused_motions;
+    executed_ = c.executed;
+    logged_rejections_.insert(c.logged_rejections.begin(), c.logged_rejections.end());
+    planner_.restore(c.planner);
+    log(MissionEvent::Resumed, "resumed from the session's checkpoint: " + std::to_string(map_.size()) +
+                                    " images, " + std::to_string(executed_) + " proposals executed");
+}
+
+}  // namespace nbv

@@ -1,0 +1,163 @@
+#include "commands/explore_resume.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "checkpoint_json.hpp"
+#include "cli_support.hpp"
+#include "nbv/drivers/io/journal_files.hpp"
+#include "nbv/drivers/io/recorded_scans.hpp"
+#include "nbv/drivers/io/robot_files.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+#include "nbv/engine/math/angles.hpp"
+#include "session_dir.hpp"
+
+namespace nbv::station {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+nlohmann::json run_options_json(const RunOptions& o) {
+    const WorldArguments& w = o.world;
+    json world = {{"path", w.path.empty() ? "" : fs::absolute(w.path).string()},
+                  {"up", w.up}, {"scale", w.scale}, {"add_floor", w.add_floor}};
+    if (w.ceiling_m) world["ceiling_m"] = *w.ceiling_m;
+    if (w.floor_z_m) world["floor_z_m"] = *w.floor_z_m;
+    return {{"world", world},
+            {"start", {{"x", o.start.x_m}, {"y", o.start.y_m}, {"yaw_deg", rad_to_deg(o.start.yaw_rad)}}},
+            {"planner", o.planner},
+            {"seed", o.seed},
+            {"max_scans", o.max_scans},
+            {"max_mission_time_min", o.max_mission_time_min},
+            {"ring_images", o.ring_images},
+            {"loop_closing", o.loop_closing}};
+}
+
+namespace {
+
+RunOptions run_options_from(const json& j) {
+    RunOptions o;
+    const json& w = j.at("world");
+    o.world.path = w.at("path").get<std::string>();
+    o.world.up = w.at("up").get<std::string>();
+    o.world.scale = w.at("scale").get<double>();
+    o.world.add_floor = w.at("add_floor").get<bool>();
+    if (w.contains("ceiling_m")) o.world.ceiling_m = w["ceiling_m"].get<double>();
+    if (w.contains("floor_z_m")) o.world.floor_z_m = w["floor_z_m"].get<double>();
+    const json& s = j.at("start");
+    o.start = {s.at("x").get<double>(), s.at("y").get<double>(), deg_to_rad(s.at("yaw_deg").get<double>())};
+    o.planner = j.at("planner").get<std::string>();
+    if (o.planner != "nbv" && o.planner != "frontier") throw std::invalid_argument("unknown planner '" + o.planner + "'");
+    o.seed = j.at("seed").get<std::uint64_t>();
+    o.max_scans = j.at("max_scans").get<int>();
+    o.max_mission_time_min = j.at("max_mission_time_min").get<double>();
+    o.ring_images = j.at("ring_images").get<int>();
+    o.loop_closing = j.at("loop_closing").get<std::string>();
+    return o;
+}
+
+/// The begin record's options (the journal's first record).
+RunOptions read_options(const fs::path& journal) {
+    drivers::JournalLines lines;
+    try {
+        lines = drivers::read_journal(journal);
+    } catch (const drivers::FileError& e) {
+        throw InputError(std::string("nothing to resume: ") + e.what());
+    }
+    try {
+        if (lines.records.empty()) throw std::invalid_argument("no begin record");
+        const json begin = json::parse(lines.records.front());
+        if (begin.at("kind") != "begin" || begin.at("format") != "nbv-session-journal" || begin.at("version") != 1) {
+            throw std::invalid_argument("the first record is no nbv-session-journal begin record, version 1");
+        }
+        return run_options_from(begin.at("options"));
+    } catch (const std::exception& e) {
+        throw InputError(journal.string() + ": " + e.what());
+    }
+}
+
+/// An image's points as the mission took them, from its PLY (points, normals, remission, colors).
+ScanMesh mesh_of(drivers::RecordedScan scan, const fs::path& file) {
+    const std::size_t n = scan.points.size();
+    if (scan.normals.size() != n || scan.remission.size() != n || scan.colors.size() != n) {
+        throw InputError("cannot resume: " + file.string() + " lacks the normals, intensity or colours an image has");
+    }
+    ScanMesh mesh;
+    mesh.vertices = std::move(scan.points);
+    mesh.normals = std::move(scan.normals);
+    mesh.remission = std::move(scan.remission);
+    mesh.colors = std::move(scan.colors);
+    return mesh;
+}
+
+}  // namespace
+
+ResumePoint read_resume_point(const fs::path& session) {
+    ResumePoint r;
+    r.partial = partial_of(session);
+    std::error_code ec;
+    if (!fs::is_directory(r.partial, ec)) {
+        throw InputError("nothing to resume: '" + r.partial.string() + "' does not exist (is '" + session.string() +
+                         "' a finished session, or one never begun?)");
+    }
+    r.options = read_options(r.partial / "journal.jsonl");
+    try {
+        r.robot = drivers::read_robot_file(r.partial / "robot.yaml");
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    const fs::path file = r.partial / "resume.json";
+    std::optional<std::string> text;
+    try {
+        text = drivers::read_optional_file(file);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    if (!text) throw InputError("nothing to resume: '" + file.string() + "' is missing (killed before its first image?)");
+    const json j = json::parse(*text, nullptr, false);
+    if (!j.is_object() || j.value("format", "") != "nbv-session-checkpoint" || j.value("version", 0) != 1) {
+        throw InputError(file.string() + ": not an nbv-session-checkpoint, version 1");
+    }
+    r.checkpoint = checkpoint_from_json(j.at("mission"), file);
+    try {
+        const json& sim = j.at("simulator");
+        const json& p = sim.at("true_pose");
+        r.true_pose = {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()};
+        const json& c = sim.at("counters");
+        r.counters = {c.at("clock_s").get<double>(), c.at("images").get<std::uint64_t>(),
+                      c.at("frames").get<std::uint64_t>(), c.at("motions").get<std::uint64_t>()};
+        r.truth = sim.at("truth");
+        if (!r.truth.is_array()) throw std::invalid_argument("\"truth\" must be a list");
+    } catch (const std::exception& e) {
+        throw InputError(file.string() + ": no simulator state (" + e.what() + ")");
+    }
+    for (const MappedScanRecord& image : r.checkpoint.images) {
+        try {
+            const fs::path ply = r.partial / "images" / (image.name + ".ply");
+            r.clouds.push_back(surfels_from_mesh(mesh_of(drivers::read_ply(ply), ply)));
+        } catch (const drivers::FileError& e) {
+            throw InputError(std::string("cannot resume: ") + e.what());
+        }
+    }
+    try {
+        if (const std::optional<std::string> summary = drivers::read_optional_file(r.partial / "summary.json")) {
+            const json s = json::parse(*summary, nullptr, false);
+            if (s.is_object() && s.contains("compute_time_s") && s["compute_time_s"].is_number()) {
+                r.compute_time_s = s["compute_time_s"].get<double>();
+            }
+        }
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    spdlog::info("resuming '{}' from its checkpoint: {} images, {:.1f} min of mission time", r.partial.string(),
+                 r.checkpoint.images.size(), r.checkpoint.mission_time_s / 60.0);
+    return r;
+}
+
+nlohmann::json simulator_json(const drivers::SimulatedRobot& sim) {
+    const Pose2 t = sim.true_pose();
+    const drivers::SimulationCounters c = sim.counters();
+    return {{"true_pose", json::array({t.x_m, t.y_m, t.yaw_rad})},
+            {"counters", {{"clock_s", c.clock_s}, {"images", c.images}, {"frames", c.frames}, {"motions", c.motions}}}};
+}
+
+}  // namespace nbv::station

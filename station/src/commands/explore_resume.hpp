@@ -1,0 +1,50 @@
+#pragma once
+// `explore --resume SESSION`: what an unfinished session (SESSION.partial, left by a mission
+// whose process died) holds to go on: the run's options from journal.jsonl's begin record, the
+// robot from robot.yaml, and from resume.json the mission's checkpoint with each image's points
+// read back from images/, and the simulator's state.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/engine/exploration/mission_checkpoint.hpp"
+#include "nbv/engine/robot_description.hpp"
+#include "world_options.hpp"
+
+namespace nbv::station {
+
+/// The run's options as the journal's begin record keeps them.
+struct RunOptions {
+    WorldArguments world;
+    Pose2 start{};
+    std::string planner = "nbv";
+    std::uint64_t seed = 1;
+    int max_scans = 0;
+    double max_mission_time_min = 240.0;
+    int ring_images = 3;
+    std::string loop_closing = "slerp";
+};
+nlohmann::json run_options_json(const RunOptions& options);
+
+struct ResumePoint {
+    std::filesystem::path partial;  ///< the unfinished session's folder
+    RunOptions options;
+    RobotDescription robot;
+    MissionCheckpoint checkpoint;
+    std::vector<SurfelCloud> clouds;  ///< one per checkpoint image
+    Pose2 true_pose{};
+    drivers::SimulationCounters counters;
+    nlohmann::json truth;  ///< truth.json's images so far
+    double compute_time_s = 0.0;  ///< what the runs before spent (summary.json's, where there is one)
+};
+
+/// Reads what `session`'s unfinished folder holds; throws InputError naming what is missing or
+/// malformed (no unfinished session, no checkpoint yet, a missing image).
+ResumePoint read_resume_point(const std::filesystem::path& session);
+
+/// The simulator's state for resume.json: the true pose and the counters.
+nlohmann::json simulator_json(const drivers::SimulatedRobot& sim);
+
+}  // namespace nbv::station
