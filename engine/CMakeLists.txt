@@ -37,9 +37,11 @@ add_library(nbv_engine
   src/exploration/mission.cpp
   src/exploration/mission_images.cpp
   src/exploration/mission_checkpoint.cpp
+  src/exploration/mission_devices.cpp
   src/exploration/mission_motion.cpp
   src/exploration/odometry_uncertainty.cpp
   src/robot_description.cpp
+  src/sensors.cpp
   src/acquisition/camera_model.cpp
 )
 add_library(nbv::engine ALIAS nbv_engine)

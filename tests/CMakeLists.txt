@@ -38,6 +38,7 @@ nbv_test(drivers_tests
   drivers/test_simulated_scanner.cpp
   drivers/test_simulated_camera.cpp
   drivers/test_simulated_base.cpp
+  drivers/test_simulated_faults.cpp
   drivers/test_builtin_building.cpp
   drivers/test_random_buildings.cpp
   drivers/test_robot_files.cpp
@@ -71,6 +72,7 @@ nbv_test(exploration_tests
   exploration/test_exploration_builtin.cpp
   exploration/test_mission_operator.cpp
   exploration/test_mission_checkpoint.cpp
+  exploration/test_mission_devices.cpp
   exploration/test_mission_look_back.cpp
   exploration/test_mission_graph.cpp
   exploration/test_odometry_uncertainty.cpp)

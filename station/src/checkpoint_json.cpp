@@ -131,7 +131,7 @@ LogEntry log_entry_from(const json& j) {
     LogEntry e;
     e.mission_time_s = j.at("t_s").get<double>();
     e.mode = enum_from<ExplorationMode>(j.at("mode"), static_cast<int>(ExplorationMode::Finished) + 1, "mode");
-    e.event = enum_from<MissionEvent>(j.at("event"), static_cast<int>(MissionEvent::Resumed) + 1, "event");
+    e.event = enum_from<MissionEvent>(j.at("event"), static_cast<int>(MissionEvent::Device) + 1, "event");
     e.text = j.at("text").get<std::string>();
     e.completed = j.at("completed").get<bool>();
     e.goal = pose_from(j.at("goal"));

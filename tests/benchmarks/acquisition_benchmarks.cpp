@@ -21,7 +21,7 @@ const Pose2 kPose{3.0, 1.0, 0.3};
 
 void BM_SimulateDepthImage(benchmark::State& state) {
     drivers::SimulatedRobot sim(building(), kPose, RobotDescription{});
-    for (auto _ : state) benchmark::DoNotOptimize(sim.scanner().acquire());
+    for (auto _ : state) benchmark::DoNotOptimize(sim.scanner().acquire().image);
     state.SetItemsProcessed(state.iterations() * 64800);
 }
 BENCHMARK(BM_SimulateDepthImage)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -39,7 +39,7 @@ struct Inputs {
 const Inputs& inputs() {
     static const Inputs in = [] {
         drivers::SimulatedRobot sim(building(), kPose, RobotDescription{});
-        return Inputs{sim.scanner().acquire(), sim.camera().capture()};
+        return Inputs{sim.scanner().acquire().image, sim.camera().capture()};
     }();
     return in;
 }

@@ -32,7 +32,7 @@ const PointGrid& grid() {
         const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
         const RobotDescription robot;
         drivers::SimulatedRobot sim(world, {3.0, 1.0, 0.3}, robot);
-        DepthImage image = sim.scanner().acquire();
+        DepthImage image = sim.scanner().acquire().image;
         mark_invalid_points(image, robot);
         return PointGrid::from_image(image);
     }();

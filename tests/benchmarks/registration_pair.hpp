@@ -30,7 +30,7 @@ inline Pair simulate_pair(std::optional<std::uint64_t> seed = std::nullopt) {
     if (seed) config.seed = *seed;
     auto take = [&](const Pose2& pose) {
         drivers::SimulatedRobot sim(world, pose, robot, config);
-        return process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh;
+        return process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot).mesh;
     };
     const Pose2 a{2.0, 3.3, 0.5}, b{2.3, 3.3, 0.5 + deg_to_rad(10)};
     const Eigen::Isometry3d T_a = a.to_isometry() * robot.T_robot_scanner;

@@ -24,7 +24,7 @@ std::vector<CalibrationView> calibration_views(const drivers::WorldMesh& world,
         drivers::SimulationConfig config;
         config.seed = 100 + k;
         drivers::SimulatedRobot sim(world, poses[k], robot, config);
-        ProcessedScan scan = process_depth_image(sim.scanner().acquire(), RgbImage{}, robot);
+        ProcessedScan scan = process_depth_image(sim.scanner().acquire().image, RgbImage{}, robot);
         views.push_back({std::move(scan.mesh), to_gray(sim.camera().capture())});
     }
     return views;

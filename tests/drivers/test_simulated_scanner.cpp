@@ -21,7 +21,7 @@ TEST(SimulatedScanner, BoxRoomPointsLieOnTheWallsWithinThreeSigma) {
     const RobotDescription robot;
     const Pose2 pose{2.5, 2.0, deg_to_rad(30)};
     SimulatedRobot sim(room, pose, robot);
-    DepthImage image = sim.scanner().acquire();
+    DepthImage image = sim.scanner().acquire().image;
     EXPECT_EQ(image.size(), 64800);
     EXPECT_EQ(image.count(PointStatus::NoReturn), 0);  // a closed room under 8 m
     mark_invalid_points(image, robot);
@@ -39,7 +39,7 @@ TEST(SimulatedScanner, BoxRoomPointsLieOnTheWallsWithinThreeSigma) {
 TEST(SimulatedScanner, BeamsBeyondTheRangeAreUnreflected) {
     const WorldMesh hall = testing::box_room(30, 30, 2.6);
     SimulatedRobot sim(hall, {15, 15, 0}, RobotDescription{});
-    const DepthImage image = sim.scanner().acquire();
+    const DepthImage image = sim.scanner().acquire().image;
     EXPECT_GT(image.count(PointStatus::NoReturn), 1000);
     for (int i = 0; i < image.size(); ++i) {
         if (image.valid(i)) {
@@ -56,19 +56,19 @@ TEST(SimulatedScanner, SameSeedSameImageOtherSeedOtherNoise) {
     SimulatedRobot b(room, {3, 2, 0}, RobotDescription{}, config);
     config.seed = 10;
     SimulatedRobot c(room, {3, 2, 0}, RobotDescription{}, config);
-    const DepthImage ia = a.scanner().acquire(), ib = b.scanner().acquire(), ic = c.scanner().acquire();
+    const DepthImage ia = a.scanner().acquire().image, ib = b.scanner().acquire().image, ic = c.scanner().acquire().image;
     EXPECT_EQ(ia.range_m, ib.range_m);
     EXPECT_EQ(ia.remission, ib.remission);
     EXPECT_NE(ia.range_m, ic.range_m);
     // A second image from the same place has fresh noise.
-    EXPECT_NE(a.scanner().acquire().range_m, ia.range_m);
+    EXPECT_NE(a.scanner().acquire().image.range_m, ia.range_m);
 }
 
 TEST(SimulatedScanner, TheRobotSeesItsOwnBodyAndTheFilterRemovesIt) {
     const WorldMesh room = testing::box_room();
     const RobotDescription robot;
     SimulatedRobot sim(room, {3, 2.5, 0}, robot);
-    DepthImage image = sim.scanner().acquire();
+    DepthImage image = sim.scanner().acquire().image;
     const Eigen::Isometry3d T_robot_scanner = robot.T_robot_scanner;
     int raw_on_body = 0;
     for (int i = 0; i < image.size(); ++i) {
@@ -89,7 +89,7 @@ TEST(SimulatedScanner, MixedReturnsAtDepthEdgesAreDetectedFromTheImage) {
     room.add_box({4.0f, 3.4f, 0}, {4.3f, 3.7f, 2.6f}, 6, 1.0f);
     const RobotDescription robot;
     SimulatedRobot sim(room, {2.0, 2.5, 0}, robot);
-    DepthImage image = sim.scanner().acquire();
+    DepthImage image = sim.scanner().acquire().image;
     const auto& truth = sim.last_mixed_truth();
     mark_invalid_points(image, robot);
     int mixed = 0, detected = 0, false_alarms = 0, valid_surface = 0;
@@ -118,14 +118,14 @@ TEST(SimulatedScanner, HundredDegreeConeGivesFewerBeams) {
     SimulationConfig config;
     config.scanner.geometry.cone_rad = deg_to_rad(100);
     SimulatedRobot sim(room, {3, 2.5, 0}, RobotDescription{}, config);
-    EXPECT_EQ(sim.scanner().acquire().size(), 180 * 200);
+    EXPECT_EQ(sim.scanner().acquire().image.size(), 180 * 200);
 }
 
 TEST(SimulatedScanner, EachImageAdvancesTheClockByItsDuration) {
     const WorldMesh room = testing::box_room();
     SimulatedRobot sim(room, {3, 2.5, 0}, RobotDescription{});
-    const DepthImage first = sim.scanner().acquire();
-    const DepthImage second = sim.scanner().acquire();
+    const DepthImage first = sim.scanner().acquire().image;
+    const DepthImage second = sim.scanner().acquire().image;
     EXPECT_DOUBLE_EQ(first.stamp_s, 10.0);
     EXPECT_DOUBLE_EQ(second.stamp_s, 20.0);
     EXPECT_DOUBLE_EQ(sim.base().time_s(), 20.0);

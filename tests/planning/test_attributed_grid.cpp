@@ -150,7 +150,7 @@ void scan_box_room(ScanMap& map, MapGrid& tracked, std::vector<MapGrid::Update>&
     const RobotDescription robot;
     for (const Pose2 pose : {Pose2{2.0, 2.0, 0.3}, Pose2{4.0, 3.0, 1.9}}) {
         drivers::SimulatedRobot sim(world, pose, robot);
-        const ProcessedScan scan = process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+        const ProcessedScan scan = process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot);
         map.add_scan("s", surfels_from_mesh(scan.mesh), pose.to_isometry() * robot.T_robot_scanner);
         updates.push_back(tracked.update(map));
     }

@@ -44,7 +44,7 @@ SurfelCloud scan_at(const drivers::WorldMesh& world, const Pose2& pose, std::uin
     drivers::SimulationConfig config;
     config.seed = seed;
     drivers::SimulatedRobot sim(world, pose, robot, config);
-    return surfels_from_mesh(process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh);
+    return surfels_from_mesh(process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot).mesh);
 }
 
 // Pairs 0.3 m / 10 deg apart along a corridor in `world`, the guess off along the corridor

@@ -37,7 +37,7 @@ protected:
         config.seed = seed;
         drivers::SimulatedRobot sim(*world_, pose, robot, config);
         const ProcessedScan scan =
-            process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+            process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot);
         return {surfels_from_mesh(scan.mesh), pose.to_isometry() * robot.T_robot_scanner};
     }
     static drivers::WorldMesh* world_;
@@ -128,7 +128,7 @@ TEST_F(IcpSimulated, FastRoomScanRingClosesWithOdometryDrift) {
             ASSERT_TRUE(sim.base().rotate(deg_to_rad(60)).completed);
         }
         const ProcessedScan scan =
-            process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+            process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot);
         clouds.push_back(surfels_from_mesh(scan.mesh));
         odometry.push_back(sim.base().odometry().to_isometry() * robot.T_robot_scanner);
         truth.push_back(sim.true_pose().to_isometry() * robot.T_robot_scanner);

@@ -40,7 +40,7 @@ const Ring& ring() {
         for (int k = 0; k < 6; ++k) {
             if (k > 0 && !sim.base().rotate(deg_to_rad(60)).completed) throw std::runtime_error("blocked");
             const ProcessedScan scan =
-                process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+                process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot);
             ring.clouds.push_back(surfels_from_mesh(scan.mesh));
             ring.odometry.push_back(sim.base().odometry().to_isometry() * robot.T_robot_scanner);
             ring.truth.push_back(sim.true_pose().to_isometry() * robot.T_robot_scanner);
@@ -212,7 +212,7 @@ TEST(ScanMap, AFlaggedImageRegistersOnASecondTryOnceTheNextOneDid) {
         drivers::SimulationConfig config;
         config.seed = seed;
         drivers::SimulatedRobot sim(world, pose, robot, config);
-        return surfels_from_mesh(process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot).mesh);
+        return surfels_from_mesh(process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot).mesh);
     };
     const auto at = [&](const Pose2& pose) { return pose.to_isometry() * robot.T_robot_scanner; };
     // A ring in room A (at the truth); 5 m along the corridor looking east (through the door

@@ -38,7 +38,7 @@ const TiledRing& tiled_corridor_ring() {
             config.seed = 1 + static_cast<std::uint64_t>(k);
             drivers::SimulatedRobot sim(world, pose, robot, config);
             out.images.push_back(surfels_from_mesh(
-                process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot,
+                process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot,
                                     MissionParams{}.acquisition).mesh));
             out.T_map_scan.push_back(pose.to_isometry() * robot.T_robot_scanner);
         }

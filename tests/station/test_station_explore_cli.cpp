@@ -3,7 +3,9 @@
 // naming the problem, and an existing session is never overwritten without --force.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -96,6 +98,30 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     const auto forced = station("explore --max-scans 1 --force --out " + session.string());
     EXPECT_EQ(forced.exit_code, 3) << forced.output;
     EXPECT_EQ(read_json(session / "summary.json")["scans"], 1);
+}
+
+// Ctrl-C (SIGINT) during a real-time image (--sim-pace 1) ends the mission at once, the image
+// discarded, and writes the session: exit 1 (stopped), well within the image's 10 s. The stopped
+// session then resumes to Finished.
+TEST(StationExplore, CtrlCCutsARealTimeImageShortAndTheStoppedSessionResumes) {
+    const fs::path session = testing::temp_dir("explore_sigint") / "session";
+    const fs::path world = fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj";
+    const pid_t pid = testing::spawn_station({"explore", "--world", world.string(), "--sim-pace", "1", "--out", session.string()});
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the world loaded, the first image under way
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    const nlohmann::json summary = read_json(session / "summary.json");
+    EXPECT_EQ(summary["end"], "stopped");
+    EXPECT_NE(summary["end_reason"].get<std::string>().find("interrupted by a signal"), std::string::npos)
+        << summary["end_reason"];
+    EXPECT_LT(summary["mission_time_s"].get<double>(), 10.0);
+    const auto resumed = station("explore --resume " + session.string());
+    EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+    EXPECT_TRUE(read_json(session / "summary.json")["finished"].get<bool>());
 }
 
 TEST(StationExplore, BadInputIsNamedWithExitCode2) {

@@ -17,7 +17,7 @@ inline AttributedGrid builtin_building_grid() {
                              Pose2{2.0, 3.3, 0.5}, Pose2{9.0, 4.0, 0.2}, Pose2{6.0, -2.0, -0.4}}) {
         drivers::SimulatedRobot sim(world, pose, robot);
         const ProcessedScan scan =
-            process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot);
+            process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot);
         grid.add_points(scan.mesh.vertices, pose.to_isometry(world.floor_z()) * robot.T_robot_scanner);
     }
     grid.update_indirect();

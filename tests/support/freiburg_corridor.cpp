@@ -26,7 +26,7 @@ CorridorScene simulate_scene(const std::vector<Pose2>& model_places, const Pose2
         config.seed = seed++;
         drivers::SimulatedRobot sim(world, pose, robot, config);
         // Processed as the mission processes its images.
-        return surfels_from_mesh(process_depth_image(sim.scanner().acquire(), sim.camera().capture(), robot,
+        return surfels_from_mesh(process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot,
                                                      MissionParams{}.acquisition).mesh);
     };
     const auto scanner_pose = [&](const Pose2& pose) { return pose.to_isometry() * robot.T_robot_scanner; };

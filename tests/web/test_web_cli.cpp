@@ -7,7 +7,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <fstream>
 #include <regex>
 
@@ -139,6 +141,29 @@ TEST(WebCli, CtrlCEndsASupervisedExplorationAndTheSessionIsWritten) {
     EXPECT_EQ(summary["scans"], 1);
     EXPECT_TRUE(fs::exists(session / "images" / "scan000.ply"));
     EXPECT_FALSE(fs::exists(session.string() + ".partial"));
+}
+
+// In real time (--sim-pace 1: a 10 s image takes 10 s), the operator's stop cuts the image under
+// way short: the mission ends Stopped with the image discarded, well within its 10 s of mission
+// time, and the session is written. Prints the wall time from the stop to the exit.
+TEST(WebCli, TheOperatorsStopCutsARealTimeImageShort) {
+    const fs::path session = temp_dir("web_cli_stop") / "session";
+    StationProcess p({"explore", "--world", kWorld, "--start", "2,2,0", "--web", "127.0.0.1:0", "--auto",
+                      "--exit-when-done", "--sim-pace", "1", "--out", session.string()});
+    ASSERT_TRUE(p.wait_until_serving()) << p.output();
+    ApiClient api(p.port(), p.token());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the first image is under way
+    const auto stopped = std::chrono::steady_clock::now();
+    ASSERT_EQ(api.post("/api/stop").status, 200);
+    EXPECT_EQ(p.wait_for_exit(), 1) << p.output();  // stopped
+    std::printf("from the stop to the exit: %.0f ms\n",
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - stopped).count());
+    const json summary = read_json(session / "summary.json");
+    EXPECT_EQ(summary["end"], "stopped");
+    EXPECT_NE(summary["end_reason"].get<std::string>().find("stopped by the operator"), std::string::npos) << summary["end_reason"];
+    EXPECT_NE(summary["end_reason"].get<std::string>().find("discarded"), std::string::npos) << summary["end_reason"];
+    EXPECT_EQ(summary["scans"], 0);
+    EXPECT_LT(summary["mission_time_s"].get<double>(), 10.0);  // the image was cut short
 }
 
 TEST(WebCli, AutoApprovesAndExitsWhenDone) {

@@ -1,6 +1,9 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <sstream>
 
 #include "sim_state.hpp"
@@ -17,6 +20,7 @@ void validate(const SimulationConfig& c) {
     if (!(g.max_range_m > g.min_range_m && g.min_range_m >= 0)) {
         throw std::invalid_argument("scanner: need 0 <= min_range_m < max_range_m");
     }
+    if (!(c.pace >= 0 && std::isfinite(c.pace))) throw std::invalid_argument("simulation: pace must be >= 0");
     if (!(c.counters.clock_s >= 0 && std::isfinite(c.counters.clock_s))) {
         throw std::invalid_argument("simulation: the clock must start at a finite time >= 0");
     }
@@ -84,6 +88,27 @@ SimulatedRobot::SimulatedRobot(const WorldMesh& world, const Pose2& start,
 }
 
 SimulatedRobot::~SimulatedRobot() = default;
+
+double SimulatedRobot::State::pass(double duration_s, double spent_s) const {
+    if (interrupted) return 0.0;
+    if (!(config.pace > 0) || !(duration_s > 0)) return 1.0;
+    using clock = std::chrono::steady_clock;
+    const double wall_s = duration_s * config.pace;
+    const auto begin = clock::now() - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(spent_s));
+    for (;;) {
+        const double elapsed = std::chrono::duration<double>(clock::now() - begin).count();
+        if (interrupted) return std::clamp(elapsed / wall_s, 0.0, 1.0 - 1e-9);
+        if (elapsed >= wall_s) return 1.0;
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::min(0.02, wall_s - elapsed)));
+    }
+}
+
+const SimFault* SimulatedRobot::State::fault_at(const std::vector<SimFault>& faults, std::uint64_t at) {
+    for (const SimFault& f : faults) {
+        if (f.at == at && f.status != DeviceStatus::Ok) return &f;
+    }
+    return nullptr;
+}
 
 DepthScanner& SimulatedRobot::scanner() { return *state_->scanner; }
 Camera& SimulatedRobot::camera() { return *state_->camera; }

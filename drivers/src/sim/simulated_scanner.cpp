@@ -2,6 +2,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 
 #include "nbv/engine/math/random.hpp"
@@ -37,8 +38,23 @@ struct BeamReturn {
 
 }  // namespace
 
-DepthImage SimulatedScanner::acquire() {
+Acquisition SimulatedScanner::acquire() {
     const SimScannerConfig& cfg = s_.config.scanner;
+    Acquisition out;
+    if (s_.interrupted) {
+        out.status = DeviceStatus::Interrupted;
+        out.detail = "interrupted before the image began";
+        return out;
+    }
+    if (const SimFault* fault = SimulatedRobot::State::fault_at(cfg.faults, s_.images_taken)) {
+        ++s_.images_taken;
+        // A timeout costs the time waited for the answer; a lost device answers nothing at once.
+        if (fault->status == DeviceStatus::Timeout) s_.clock_s += cfg.image_duration_s * s_.pass(cfg.image_duration_s);
+        out.status = fault->status;
+        out.detail = std::string("the scanner: ") + to_string(fault->status) + " (simulated fault)";
+        return out;
+    }
+    const auto began = std::chrono::steady_clock::now();
     const RosiGeometry& geometry = cfg.geometry;
     DepthImage image = DepthImage::empty(geometry);
     s_.last_mixed.assign(image.size(), 0);
@@ -96,9 +112,18 @@ DepthImage SimulatedScanner::acquire() {
             }
         }
     });
-    s_.clock_s += cfg.image_duration_s;
+    // The image takes its time (SimulationConfig::pace); an interrupt within it discards it.
+    const double done = s_.pass(cfg.image_duration_s,
+                                std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
+    s_.clock_s += cfg.image_duration_s * done;
+    if (done < 1.0) {
+        out.status = DeviceStatus::Interrupted;
+        out.detail = "interrupted during the image: discarded";
+        return out;
+    }
     image.stamp_s = s_.clock_s;
-    return image;
+    out.image = std::move(image);
+    return out;
 }
 
 }  // namespace nbv::drivers

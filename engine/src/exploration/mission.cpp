@@ -110,6 +110,7 @@ const char* to_string(MissionEvent event) {
         case MissionEvent::Finished: return "finished";
         case MissionEvent::Stopped: return "stopped";
         case MissionEvent::Resumed: return "resumed";
+        case MissionEvent::Device: return "device";
     }
     return "unknown";
 }
@@ -124,6 +125,7 @@ const char* to_string(MissionEnd end) {
         case MissionEnd::TimeLimit: return "time_limit";
         case MissionEnd::ProposalLimit: return "proposal_limit";
         case MissionEnd::Stopped: return "stopped";
+        case MissionEnd::DeviceFault: return "device_fault";
     }
     return "?";
 }
@@ -174,6 +176,7 @@ Proposal Mission::propose() {
 
 Outcome Mission::execute(const Proposal& proposal) {
     Outcome outcome;
+    if (interrupted() && !finished()) end_on_device("the mission", DeviceStatus::Interrupted, "before the proposal began");
     if (finished()) {
         outcome.failure = "the mission has ended: " + end_reason_;
         return outcome;
@@ -202,10 +205,22 @@ Outcome Mission::execute(const Proposal& proposal) {
             }
             double unreflected = 0.0;
             // A ring's images hold each other: no look back among them.
-            outcome.images.push_back(take_image(unreflected, proposal.scan_yaws_rad.size() == 1));
+            const int index = take_image(unreflected, proposal.scan_yaws_rad.size() == 1);
+            if (index < 0) {
+                outcome.completed = false;
+                outcome.failure = end_reason_;
+                break;
+            }
+            outcome.images.push_back(index);
             outcome.unreflected_share.push_back(unreflected);
             commanded_ = pose();
+            if (finished()) {  // a look back's device failed
+                outcome.completed = false;
+                outcome.failure = end_reason_;
+                break;
+            }
         }
+        if (finished()) return abandon(proposal, outcome);
         // A ring (several images here): registered again as a whole, then its last image closes
         // the loop back to its first.
         const int first = proposal.loop_from_image >= 0 ? proposal.loop_from_image
@@ -256,11 +271,13 @@ Outcome Mission::execute(const Proposal& proposal) {
     const bool image_here = map_.size() > 0 &&
         (robot_pose_from_scan(map_.scan(static_cast<int>(map_.size()) - 1).T_map_scan, robot_).translation() -
          pose().translation()).norm() < 0.3;
+    if (finished()) return abandon(proposal, outcome);  // a device failed, or the interrupt
     if (!outcome.completed && refused_motions_ > refusals_before && images_left() &&
         params_.relocalise_after_refusal && !image_here) {
         double unreflected = 0.0;
         commanded_ = pose();
         const int index = take_image(unreflected);
+        if (index < 0) return abandon(proposal, outcome);
         log(MissionEvent::Relocalise, "after the refused motion: " + map_.scan(index).name + " from where the robot stopped", &proposal);
         outcome.images.push_back(index);
         outcome.unreflected_share.push_back(unreflected);
@@ -269,11 +286,20 @@ Outcome Mission::execute(const Proposal& proposal) {
     // the estimate's fault, and a bump drawn from the wrong pose would close a door's middle.
     if (params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);
     if (params_.back_off_m > 0 && refused_contact_) back_off(*refused_contact_);
+    if (finished()) return abandon(proposal, outcome);
     outcome.pose = pose();
     log(MissionEvent::Outcome, outcome.completed ? "done, " + std::to_string(outcome.images.size()) + " images"
                                                  : "failed: " + outcome.failure, &proposal)
         .completed = outcome.completed;
     planner_.report(proposal, outcome);
+    return outcome;
+}
+
+Outcome Mission::abandon(const Proposal& proposal, Outcome& outcome) {
+    outcome.completed = false;
+    if (outcome.failure.empty()) outcome.failure = end_reason_;
+    outcome.pose = pose();
+    log(MissionEvent::Outcome, "abandoned: " + end_reason_, &proposal).completed = false;
     return outcome;
 }
 
@@ -329,6 +355,10 @@ bool Mission::refuse_door(int door, std::string& why) {
 
 void Mission::run(const std::function<void(const Proposal&, const Outcome&)>& on_step) {
     while (!finished()) {
+        if (interrupted()) {
+            end_on_device("the mission", DeviceStatus::Interrupted, "between proposals");
+            break;
+        }
         if (stop_at_limit()) break;
         const Proposal p = propose();
         const Outcome o = execute(p);

@@ -55,7 +55,9 @@ std::optional<OdometryMeasurement> Mission::odometry_since_image() const {
 }
 
 int Mission::take_image(double& unreflected_share, bool may_look_back, const CorrectionLimit* limit_override) {
-    ProcessedScan scan = process_depth_image(scanner_.acquire(), camera_.capture(), robot_, params_.acquisition);
+    std::optional<DepthImage> image = acquire_image();
+    if (!image) return -1;
+    ProcessedScan scan = process_depth_image(std::move(*image), camera_.capture(), robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
     const Eigen::Isometry3d T_map_robot = pose().to_isometry(params_.grid.floor_z_m);
     const Eigen::Isometry3d guess = T_map_robot * robot_.T_robot_scanner;
@@ -131,7 +133,7 @@ void Mission::look_back(int index) {
     const Eigen::Vector2d here = pose().translation();
     Outcome turned;
     if (!turn_to(std::atan2(from.y() - here.y(), from.x() - here.x()), turned)) {
-        log(MissionEvent::LookBack, "not taken after " + name + ": " + turned.failure);
+        if (!finished()) log(MissionEvent::LookBack, "not taken after " + name + ": " + turned.failure);
         return;
     }
     commanded_ = pose();
@@ -146,6 +148,7 @@ void Mission::look_back(int index) {
     double unreflected = 0.0;
     const Eigen::Vector3d before = map_.scan(index).T_map_scan.translation();
     const int back = take_image(unreflected, /*may_look_back=*/false, limit ? &*limit : nullptr);
+    if (back < 0) return;
     commanded_ = pose();
     const MappedScan& b = map_.scan(back);
     std::ostringstream text;

@@ -13,9 +13,9 @@ namespace nbv {
 bool Mission::turn_to(double yaw, Outcome& outcome) {
     const double turn = wrap_angle(yaw - commanded_.yaw_rad);
     if (std::abs(turn) < 1e-9) return true;
-    const MotionResult r = base_.rotate(turn);
+    const MotionResult r = command_base([&] { return base_.rotate(turn); });
     if (!r.completed) {
-        ++refused_motions_;
+        if (r.status == DeviceStatus::Ok) ++refused_motions_;
         outcome.failure = r.reason;
         return false;
     }
@@ -35,6 +35,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
     const auto stop_for_image = [&](const std::string& why, const std::string& if_unregistered) {
         double unreflected = 0.0;
         const int index = take_image(unreflected);
+        if (index < 0) return false;  // no image: the mission has ended
         const bool registered = map_.scan(index).registered;
         log(MissionEvent::Relocalise, why + map_.scan(index).name + (registered ? "" : if_unregistered));
         commanded_ = pose();
@@ -55,6 +56,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
             why.precision(1);
             why << "before the door, the position " << 100.0 * uncertainty_.position_sigma_m() << " cm uncertain: ";
             stop_for_image(why.str(), " (not registered)");
+            if (finished()) return false;
             --k;  // the door's leg from the new estimate
             continue;
         }
@@ -62,13 +64,15 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         // from the corrected estimate.
         const double reach = stops ? relocalise_reach_m() : std::numeric_limits<double>::infinity();
         const double step = distance > reach + params_.relocalise_min_step_m ? reach : distance;
-        const MotionResult r = base_.translate(step);
-        // A refused translation may have driven part of the way, up to where the base stopped.
+        const MotionResult r = command_base([&] { return base_.translate(step); });
+        // A refused (or interrupted) translation may have driven part of the way, up to where
+        // the base stopped.
         const double moved = r.completed ? step : std::clamp(r.moved_m, 0.0, step);
         record_drive(delta / distance, moved);
         if (!r.completed) {
-            ++refused_motions_;
             outcome.failure = r.reason;
+            if (r.status != DeviceStatus::Ok) return false;  // the mission has ended
+            ++refused_motions_;
             // Only a contact right ahead of where it stopped is a sensed obstacle (a bumper's or
             // a safety field's reach), not a collision a base foresaw metres ahead.
             const double ahead = r.blocked_after_m - moved;
@@ -82,6 +86,7 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
                 why.precision(2);
                 why << "on the way, after " << step << " m of a " << distance << " m drive: ";
                 stops = stop_for_image(why.str(), " (not registered: no more stops on this drive)");
+                if (finished()) return false;
             } else {
                 stops = false;
                 commanded_ = pose();

@@ -47,6 +47,7 @@ struct ExploreArguments {
     bool exit_when_done = false;
     std::string robot;  ///< --robot: the robot file
     std::string resume;  ///< --resume SESSION: go on with an unfinished session
+    double sim_pace = 0.0;  ///< --sim-pace: wall seconds per simulated second (0: as fast as it goes)
 };
 
 /// Where the robot starts when --start is not given: room A of the built-in building, else the
@@ -92,12 +93,14 @@ struct WebStation {
     WebServer server;
 };
 
-/// Supervised (--web): Ctrl-C ends the mission and the session is written. Taken before any
-/// thread starts (the world's ray tracer makes some), so that none of them dies of it.
+/// Ctrl-C (and SIGTERM) interrupt the mission: the scan or drive under way is cut short, and
+/// the session is written. Taken before any thread starts (the world's ray tracer makes some),
+/// so that none of them dies of it.
 std::unique_ptr<SignalWatch> watch_signals(const ExploreArguments& args) {
-    if (args.web.empty()) return nullptr;
-    web_options(args.web, args.web_names);  // a malformed address fails here, before anything is made
-    use_one_renderer_thread();
+    if (!args.web.empty()) {
+        web_options(args.web, args.web_names);  // a malformed address fails here, before anything is made
+        use_one_renderer_thread();
+    }
     return std::make_unique<SignalWatch>();
 }
 
@@ -129,6 +132,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
     const auto begin = std::chrono::steady_clock::now();
     drivers::SimulationConfig config = drivers::simulation_for(robot, options.seed);
     if (resume) config.counters = resume->counters;
+    config.pace = args.sim_pace;
     std::unique_ptr<drivers::SimulatedRobot> sim;
     try {
         sim = std::make_unique<drivers::SimulatedRobot>(world, resume ? resume->true_pose : options.start, robot, config);
@@ -182,7 +186,9 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
     };
     std::unique_ptr<WebStation> web;
     if (args.web.empty()) {
+        signals->on_signal([&] { mission.interrupt("interrupted by a signal (Ctrl-C or SIGTERM)"); });
         mission.run(on_step);
+        signals->on_signal({});
     } else {
         try {
             web = std::make_unique<WebStation>(mission, args, *signals);
@@ -282,14 +288,19 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                                         "as the mission goes, in OUT.partial until it ends (see --resume)");
     cmd->add_option("--resume", args->resume,
                     "Go on with the unfinished session SESSION (SESSION.partial: a mission whose process was killed or "
-                    "died) from its last checkpoint, with the world, robot, seed and options it was started with, "
-                    "to its end; only --web, --web-name, --auto and --exit-when-done may be given with it");
+                    "died; or a session stopped by the operator, Ctrl-C or a device fault) from its last checkpoint, with the world, robot, seed and options it was started with, "
+                    "to its end; only --web, --web-name, --auto, --exit-when-done and --sim-pace may be given with it");
     cmd->add_flag("--force", args->force, "Replace an existing session in --out (never a folder that holds anything else)");
     cmd->add_option("--web", args->web,
                     "Serve the web station on HOST:PORT (e.g. 127.0.0.1:8080; port 0 picks a free one) and "
                     "wait for the operator's approval before each move; prints the address and the operator "
                     "token (a line 'token: TOKEN')");
     add_web_name_option(*cmd, args->web_names);
+    cmd->add_option("--sim-pace", args->sim_pace,
+                    "Wall seconds per simulated second of sensing and driving: 0 (default) as fast as the "
+                    "computer goes, 1 in real time (a 10 s image takes 10 s, as on the robot: for watching, "
+                    "and to rehearse the operator's stop and Ctrl-C, which cut a scan or drive short)")
+        ->check(CLI::Range(0.0, 100.0));
     cmd->add_flag("--auto", args->auto_approve, "With --web: approve every proposal without waiting (watch only)");
     cmd->add_flag("--exit-when-done", args->exit_when_done,
                   "With --web: exit once the session is written instead of serving it until Ctrl-C");
@@ -300,7 +311,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                 for (const CLI::Option* o : cmd->get_options()) {
                     const std::string name = o->get_name();
                     if (o->count() > 0 && name != "--resume" && name != "--web" && name != "--web-name" &&
-                        name != "--auto" && name != "--exit-when-done") {
+                        name != "--auto" && name != "--exit-when-done" && name != "--sim-pace") {
                         throw InputError("explore --resume goes on with the session's own options; " + name +
                                          " cannot be given with it");
                     }

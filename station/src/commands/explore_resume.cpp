@@ -89,12 +89,35 @@ ScanMesh mesh_of(drivers::RecordedScan scan, const fs::path& file) {
     return mesh;
 }
 
+/// A session that ended Stopped or DeviceFault (its summary says so) goes back to being
+/// unfinished: moved to `partial`, to be resumed. False where it is no such session.
+bool reopen_stopped(const fs::path& session, const fs::path& partial) {
+    std::optional<std::string> text;
+    try {
+        if (!fs::exists(session / "resume.json")) return false;
+        text = drivers::read_optional_file(session / "summary.json");
+    } catch (const drivers::FileError&) {
+        return false;
+    }
+    if (!text) return false;
+    const json summary = json::parse(*text, nullptr, false);
+    const std::string end = summary.is_object() ? summary.value("end", "") : "";
+    if (end != "stopped" && end != "device_fault") return false;
+    std::error_code ec;
+    fs::rename(session, partial, ec);
+    if (ec) throw InputError("cannot reopen '" + session.string() + "' to resume it: " + ec.message());
+    return true;
+}
+
 }  // namespace
 
 ResumePoint read_resume_point(const fs::path& session) {
     ResumePoint r;
     r.partial = partial_of(session);
     std::error_code ec;
+    if (!fs::exists(r.partial, ec) && reopen_stopped(session, r.partial)) {
+        spdlog::info("'{}' was stopped (by the operator, a signal or a device): going on with it", session.string());
+    }
     if (!fs::is_directory(r.partial, ec)) {
         throw InputError("nothing to resume: '" + r.partial.string() + "' does not exist (is '" + session.string() +
                          "' a finished session, or one never begun?)");

@@ -40,7 +40,8 @@ struct ResumePoint {
     double compute_time_s = 0.0;  ///< what the runs before spent (summary.json's, where there is one)
 };
 
-/// Reads what `session`'s unfinished folder holds; throws InputError naming what is missing or
+/// Reads what `session`'s unfinished folder holds (a session that ended stopped or with a device
+/// fault is moved back to SESSION.partial first); throws InputError naming what is missing or
 /// malformed (no unfinished session, no checkpoint yet, a missing image).
 ResumePoint read_resume_point(const std::filesystem::path& session);
 

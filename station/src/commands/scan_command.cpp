@@ -54,7 +54,12 @@ int run_scan(const ScanArguments& args) {
     }
 
     auto start = std::chrono::steady_clock::now();
-    DepthImage image = sim->scanner().acquire();
+    Acquisition taken = sim->scanner().acquire();
+    if (!taken.ok()) {
+        spdlog::error("the scanner took no image: {} ({})", to_string(taken.status), taken.detail);
+        return kExitFailure;
+    }
+    DepthImage image = std::move(taken.image);
     const RgbImage camera_image = sim->camera().capture();
     const double simulate_s = seconds_since(start);
     start = std::chrono::steady_clock::now();

@@ -418,9 +418,10 @@ ActionResult OperatorLoop::stop() {
         if (stop_requested_) return {409, "the mission is stopping already"};
         stop_requested_ = true;
         note("stop");
-        message = phase_ == Phase::Executing ? "stopping after the current move; the session is then written"
+        message = phase_ == Phase::Executing ? "stopping now: the scan or drive under way is cut short; the session is then written"
                                              : "stopping; the session is then written";
     }
+    mission_.interrupt("stopped by the operator");  // cuts the device request under way short
     changed_.notify_all();
     return {200, message};
 }
@@ -431,6 +432,7 @@ void OperatorLoop::shut_down() {
         shut_down_ = true;
         ++version_;
     }
+    mission_.interrupt("the station was shut down");
     changed_.notify_all();
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 // The interfaces through which the engine sees its robot. Simulated and real drivers implement
 // the same ones; the engine only ever gets sensor data and odometry, never the truth.
+//
+// Devices fail as data, not by throwing: each request says how it ended (DeviceStatus), and a
+// request under way can be interrupted from another thread (the operator's stop, Ctrl-C).
 #include <string>
 
 #include "nbv/engine/acquisition/camera_model.hpp"
@@ -9,12 +12,33 @@
 
 namespace nbv {
 
+/// How a device's request ended.
+enum class DeviceStatus {
+    Ok,           ///< done (a motion may still have been stopped by a contact: MotionResult)
+    Interrupted,  ///< interrupt() ended it early: an image is discarded, a motion stopped where it was
+    Timeout,      ///< the device did not answer in time; it may answer the next request
+    DeviceLost,   ///< the device is gone (unplugged, powered off, its driver died)
+};
+/// "ok", "interrupted", "timeout", "device lost".
+const char* to_string(DeviceStatus status);
+
+/// One depth image, or why there is none.
+struct Acquisition {
+    DeviceStatus status = DeviceStatus::Ok;
+    std::string detail;  ///< the driver's words where not Ok
+    DepthImage image;    ///< empty unless Ok
+    bool ok() const { return status == DeviceStatus::Ok; }
+};
+
 class DepthScanner {
 public:
     virtual ~DepthScanner() = default;
     virtual const RosiGeometry& geometry() const = 0;
     /// Takes one depth image from where the robot stands now.
-    virtual DepthImage acquire() = 0;
+    virtual Acquisition acquire() = 0;
+    /// From any thread: the image under way, and every later one, ends at once as Interrupted
+    /// (the mission is stopping). Sticky: a driver never takes an image after it.
+    virtual void interrupt() = 0;
 };
 
 class Camera {
@@ -37,6 +61,9 @@ struct MotionResult {
     /// ... and in which direction from there the contact lies (rad, relative to the heading;
     /// 0: straight ahead), as a bumper ring or a safety field senses it.
     double contact_bearing_rad = 0.0;
+    /// Ok also where a contact stopped the motion (completed false, blocked_after_m set); else
+    /// the device's failure or the interrupt (then moved_m says how far it got).
+    DeviceStatus status = DeviceStatus::Ok;
 };
 
 class MobileBase {
@@ -50,6 +77,9 @@ public:
     virtual Pose2 odometry() const = 0;
     /// The robot's clock: driving plus sensing time since the start.
     virtual double time_s() const = 0;
+    /// From any thread: the motion under way stops where it is, and every later one ends at once,
+    /// as Interrupted (the mission is stopping). Sticky.
+    virtual void interrupt() = 0;
 };
 
 }  // namespace nbv

@@ -19,6 +19,13 @@
 
 namespace nbv::drivers {
 
+/// A device failure to rehearse: request number `at` (0-based, counted over the simulation's
+/// whole run, SimulationCounters included) ends with `status` instead of its result.
+struct SimFault {
+    std::uint64_t at = 0;
+    DeviceStatus status = DeviceStatus::Timeout;
+};
+
 struct SimScannerConfig {
     RosiGeometry geometry{};
     double range_noise_sigma_m = 0.01;
@@ -29,6 +36,7 @@ struct SimScannerConfig {
     double mixed_min_gap_m = 0.05;
     double image_duration_s = 10.0;  ///< a RoSi image takes about 10 s on the real robot
     float body_remission = 0.12;     ///< the robot's dark housing
+    std::vector<SimFault> faults;    ///< images that fail (counted by SimulationCounters::images)
 };
 
 struct SimCameraConfig {
@@ -47,6 +55,7 @@ struct SimBaseConfig {
     /// obstacle and stops there, as a base with a bumper or a safety field does; false: it is
     /// refused without moving at all (the collision may lie metres ahead).
     bool stops_at_contact = true;
+    std::vector<SimFault> faults;  ///< motions that fail (counted by SimulationCounters::motions)
 };
 
 /// The simulator's clock and the counts its random draws are keyed by (with the seed): a
@@ -64,6 +73,10 @@ struct SimulationConfig {
     SimBaseConfig base{};
     std::uint64_t seed = 1;
     SimulationCounters counters{};  ///< where it starts: zero, or a resumed session's
+    /// Wall seconds per simulated second of sensing and motion: 0 (default) as fast as the
+    /// computer goes; 1 in real time (a 10 s image takes 10 s, as on the robot), where an
+    /// interrupt() cuts a request short.
+    double pace = 0.0;
 };
 
 /// The simulation of `robot` as its file describes it: its speed limits, its declared odometry

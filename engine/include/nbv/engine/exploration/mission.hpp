@@ -7,7 +7,9 @@
 //
 // The robot's estimate is the last registered image's pose moved on by odometry since; the truth
 // is never seen here.
+#include <atomic>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <tuple>
@@ -135,11 +137,17 @@ struct MissionParams {
     /// first image too (the turn in place between them adds no distance error). Off: none.
     bool look_back_where_unconstrained = true;
     double look_back_min_drive_m = 1.0;
+    /// A device request that timed out (DeviceStatus::Timeout: a scanner's answer lost on its
+    /// link) is tried again up to this many times. A device lost, or a timeout beyond these,
+    /// ends the mission with the session written (MissionEnd::DeviceFault, the device and its
+    /// words in end_reason()); `explore --resume` goes on once the device is back.
+    int device_retries = 2;
 };
 
 /// How a mission ended; Running while it goes on.
-enum class MissionEnd { Running, Finished, ImageLimit, TimeLimit, ProposalLimit, Stopped };
-/// "running", "finished", "image_limit", "time_limit", "proposal_limit", "stopped".
+enum class MissionEnd { Running, Finished, ImageLimit, TimeLimit, ProposalLimit, Stopped, DeviceFault };
+/// "running", "finished", "image_limit", "time_limit", "proposal_limit", "stopped",
+/// "device_fault".
 const char* to_string(MissionEnd end);
 /// ImageLimit, TimeLimit or ProposalLimit.
 inline bool is_limit(MissionEnd end) {
@@ -193,6 +201,12 @@ public:
     const std::string& end_reason() const { return end_reason_; }
     /// Ends the mission (MissionEnd::Stopped) for `reason`, an operator's or the station's.
     void stop(const std::string& reason);
+    /// From any thread (the operator's stop, Ctrl-C): the scan or motion under way is cut short
+    /// through the devices' interrupt() (an image under way is discarded, never registered; a
+    /// motion stops where it is and counts as far as it went), and the mission ends Stopped for
+    /// `reason` at once; the proposal under way is abandoned (not reported to the planner, so a
+    /// resumed mission proposes it again).
+    void interrupt(const std::string& reason);
     /// Ends the mission where a limit is reached (see limit_reached()); true if it did.
     bool stop_at_limit();
     void log_operator(const std::string& text);
@@ -227,7 +241,8 @@ private:
     bool turn_to(double yaw, Outcome& outcome);
     /// With may_look_back, an image left unconstrained in a direction is followed by a look back
     /// (look_back_where_unconstrained); limit_override, where given, replaces the correction
-    /// bound from the odometry's uncertainty.
+    /// bound from the odometry's uncertainty. -1 where the scanner gave no image: the mission
+    /// has ended then (end_on_device).
     int take_image(double& unreflected_share, bool may_look_back = true,
                    const CorrectionLimit* limit_override = nullptr);
     /// The look back after image `index` (see look_back_where_unconstrained).
@@ -250,6 +265,19 @@ private:
     /// Turns away from the contact and drives back_off_m; a contact on the way is marked too.
     void back_off(const Contact& contact);
     void anchor_to(const Eigen::Isometry3d& T_map_scan);
+    /// The scanner's image, a timeout tried again (device_retries); nullopt where there is none,
+    /// the mission ended.
+    std::optional<DepthImage> acquire_image();
+    /// The base's answer to `request` (a rotate or translate that has not moved yet), a timeout
+    /// tried again; a result that is not Ok has ended the mission.
+    MotionResult command_base(const std::function<MotionResult()>& request);
+    /// Ends the mission for a device's failure (`what`: "the scanner", "the base"): Stopped where
+    /// it was the interrupt, else DeviceFault; logged.
+    void end_on_device(const char* what, DeviceStatus status, const std::string& detail);
+    bool interrupted() const { return interrupt_requested_.load(); }
+    /// The proposal under way when the mission ended (a device, the interrupt): logged as
+    /// abandoned, not reported to the planner (a resumed mission proposes it again).
+    Outcome abandon(const Proposal& proposal, Outcome& outcome);
     /// What the odometry measured from the last image to the robot's pose now (the map's
     /// graph edge), with the information of since_image_'s covariance.
     std::optional<OdometryMeasurement> odometry_since_image() const;
@@ -282,6 +310,9 @@ private:
     MissionEnd end_ = MissionEnd::Running;
     std::string end_reason_;
     std::function<void(const TakenImage&)> on_image_;
+    std::atomic<bool> interrupt_requested_{false};
+    mutable std::mutex interrupt_mutex_;
+    std::string interrupt_reason_;  ///< guarded by interrupt_mutex_
 };
 
 /// The robot's planar pose from an image's pose (the scanner's mount removed, projected).

@@ -24,9 +24,10 @@ enum class MissionEvent {
     Finished,    ///< the planner found nothing more to do
     Stopped,     ///< the mission was stopped (a limit or an operator)
     Resumed,     ///< the mission went on from a checkpoint after its process had ended
+    Device,      ///< a device request failed: tried again, or the mission ends
 };
 /// "proposal", "outcome", "image", "operator", "loop", "relocalise", "look back", "graph",
-/// "bump", "back off", "finished", "stopped", "resumed".
+/// "bump", "back off", "finished", "stopped", "resumed", "device".
 const char* to_string(MissionEvent event);
 
 /// One line of the mission's log: a proposal, an outcome or an operator's action.
