@@ -38,6 +38,7 @@ add_library(nbv_engine
   src/exploration/mission_images.cpp
   src/exploration/mission_checkpoint.cpp
   src/exploration/mission_devices.cpp
+  src/exploration/mission_log.cpp
   src/exploration/mission_motion.cpp
   src/exploration/odometry_uncertainty.cpp
   src/robot_description.cpp

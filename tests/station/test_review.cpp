@@ -1,6 +1,8 @@
 // `station review`: a finished or partial session's contents and its views as pictures.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
@@ -62,6 +64,48 @@ TEST(Review, APartialSessionWithoutSummaryOrGridStillShowsItsImages) {
     const auto corrupt = testing::station("review " + partial.string() + " --size 320x200 --out " + (dir / "q").string());
     EXPECT_EQ(corrupt.exit_code, 2);
     EXPECT_NE(corrupt.output.find("scan001.ply"), std::string::npos) << corrupt.output;
+}
+
+// A summary.json or grid.yaml whose keys have the wrong type or shape: review names the file and
+// the key with exit code 2 (before: an "end_reason" that is a number ended review with exit 1 and
+// "error: [json.exception.type_error.302] ...", no file named). Missing keys are fine (older
+// sessions).
+TEST(Review, AMalformedSummaryOrGridIsNamedWithExitCode2) {
+    const auto dir = testing::temp_dir("review_malformed");
+    const auto session = dir / "session";
+    std::filesystem::copy(kSession, session, std::filesystem::copy_options::recursive);
+    struct Case {
+        const char* file;
+        std::string text;
+        const char* expected;
+    };
+    const std::vector<Case> cases = {
+        {"summary.json", R"({"doors": [{}]})", "a door has no \"position\""},
+        {"summary.json", R"({"doors": [{"position": [1]}]})", "a door's \"position\" must be a list of two numbers"},
+        {"summary.json", R"({"end_reason": 5})", "\"end_reason\" has the wrong type (number)"},
+        {"summary.json", R"({"log": {"event": "proposal"}})", "\"log\" must be a list"},
+        {"summary.json", R"({"log": [{"event": "proposal", "waypoints": [[0, 0], ["a", 1]]}]})", "a waypoint must be a list of two numbers"},
+        {"summary.json", R"({"refused_motions": 1e300})", "\"refused_motions\" is no count"},
+        {"summary.json", "[1, 2]", "the summary must be an object"},
+        {"summary.json", "{", "not JSON"},
+        {"grid.yaml", "resolution: -1\norigin: [0, 0, 0]\n", "no usable resolution and origin"},
+        {"grid.yaml", "resolution: nan\norigin: [0, 0, 0]\n", "no usable resolution and origin"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.text);
+        const std::string before = testing::read_file(session / c.file);
+        std::ofstream(session / c.file, std::ios::trunc) << c.text;
+        const auto run = testing::station("review " + session.string() + " --views top --size 160x100 --force --out " +
+                                          (dir / "views").string());
+        EXPECT_EQ(run.exit_code, 2) << run.output;
+        EXPECT_NE(run.output.find(c.file), std::string::npos) << run.output;
+        EXPECT_NE(run.output.find(c.expected), std::string::npos) << run.output;
+        std::ofstream(session / c.file, std::ios::trunc) << before;
+    }
+    std::ofstream(session / "summary.json", std::ios::trunc) << "{}";  // every key missing: fine
+    const auto run = testing::station("review " + session.string() + " --views top --size 160x100 --force --out " +
+                                      (dir / "views").string());
+    EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "commands/command_files.hpp"
 #include "render/session_views.hpp"
 #include "session_dir.hpp"
+#include "session_summary.hpp"
 #include "signal_watch.hpp"
 #include "web/live_views.hpp"
 #include "web/review_backend.hpp"
@@ -29,8 +30,10 @@ struct ReviewArguments {
 // What summary.json says (a partial session has none).
 void print_summary(const std::filesystem::path& file) {
     std::optional<std::string> text;
+    SessionSummary s;
     try {
         text = drivers::read_optional_file(file);
+        if (text) s = parse_session_summary(*text, file.string());
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
@@ -38,29 +41,19 @@ void print_summary(const std::filesystem::path& file) {
         std::printf("summary: none (a partial session: no summary.json)\n");
         return;
     }
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(*text);
-    } catch (const std::exception& e) {
-        throw InputError(file.string() + ": not JSON (" + e.what() + ")");
+    std::printf("outcome: %s%s\n", s.finished ? "finished" : s.end == "running" ? "running (unfinished)" : "not finished",
+                s.end_reason.empty() ? "" : (": " + s.end_reason).c_str());
+    std::printf("path %.1f m, mission time %.1f min, %d refused motions\n", s.path_length_m, s.mission_time_s / 60.0,
+                s.refused_motions);
+    for (const SummaryRoom& r : s.rooms) std::printf("space: %s, %zu images, %s\n", r.kind.c_str(), r.images, r.done_reason.c_str());
+    for (const SessionDoor& d : s.doors) {
+        std::printf("door: (%.2f, %.2f), %.2f m wide, %s\n", d.position.x(), d.position.y(), d.width_m,
+                    d.used ? "used" : d.refused ? "refused" : "unused");
     }
-    std::printf("outcome: %s%s\n", j.value("finished", false) ? "finished" : "not finished",
-                j.contains("end_reason") ? (": " + j["end_reason"].get<std::string>()).c_str() : "");
-    std::printf("path %.1f m, mission time %.1f min, %d refused motions\n", j.value("path_length_m", 0.0),
-                j.value("mission_time_s", 0.0) / 60.0, j.value("refused_motions", 0));
-    for (const auto& r : j.value("rooms", nlohmann::json::array())) {
-        std::printf("space: %s, %zu images, %s\n", r.value("kind", std::string("?")).c_str(),
-                    r.value("images", nlohmann::json::array()).size(), r.value("done_reason", std::string()).c_str());
-    }
-    for (const auto& d : j.value("doors", nlohmann::json::array())) {
-        std::printf("door: (%.2f, %.2f), %.2f m wide, %s\n", d["position"][0].get<double>(), d["position"][1].get<double>(),
-                    d.value("width_m", 0.0), d.value("used", false) ? "used" : "unused");
-    }
-    const auto log = j.value("log", nlohmann::json::array());
-    const std::size_t from = log.size() > 8 ? log.size() - 8 : 0;
-    for (std::size_t k = from; k < log.size(); ++k) {
-        std::printf("log %6.1f s %-14s %-9s %s\n", log[k].value("t_s", 0.0), log[k].value("mode", std::string()).c_str(),
-                    log[k].value("event", std::string()).c_str(), log[k].value("text", std::string()).c_str());
+    const std::size_t from = s.log.size() > 8 ? s.log.size() - 8 : 0;
+    for (std::size_t k = from; k < s.log.size(); ++k) {
+        const SummaryLogLine& l = s.log[k];
+        std::printf("log %6.1f s %-14s %-9s %s\n", l.t_s, l.mode.c_str(), l.event.c_str(), l.text.c_str());
     }
 }
 

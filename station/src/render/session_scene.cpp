@@ -19,37 +19,9 @@ namespace {
 void read_summary(const std::filesystem::path& file, SessionContents& s) {
     const std::optional<std::string> text = drivers::read_optional_file(file);
     if (!text) return;
-    try {
-        const nlohmann::json j = nlohmann::json::parse(*text);
-        const nlohmann::json log = j.value("log", nlohmann::json::array());
-        for (std::size_t k = 0; k < log.size(); ++k) {
-            if (log[k].value("event", std::string()) != "proposal" || !log[k].contains("waypoints")) continue;
-            DrivenPath path;
-            for (const auto& w : log[k].at("waypoints")) path.waypoints.emplace_back(w.at(0).get<double>(), w.at(1).get<double>());
-            // Its outcome is the next "outcome" entry.
-            for (std::size_t n = k + 1; n < log.size(); ++n) {
-                if (log[n].value("event", std::string()) != "outcome") continue;
-                // Sessions written before outcomes carried "completed" say it in their text.
-                path.completed = log[n].contains("completed")
-                                     ? log[n].at("completed").get<bool>()
-                                     : log[n].value("text", std::string()).rfind("done", 0) == 0;
-                break;
-            }
-            if (path.waypoints.size() >= 2) s.paths.push_back(std::move(path));
-        }
-        if (!j.contains("doors")) return;
-        for (const auto& d : j.at("doors")) {
-            SessionDoor door;
-            door.position = {d.at("position").at(0).get<double>(), d.at("position").at(1).get<double>()};
-            door.crossing_yaw_rad = d.at("orientation_deg").get<double>() * M_PI / 180.0;
-            door.width_m = d.at("width_m").get<double>();
-            door.used = d.at("used").get<bool>();
-            door.refused = d.value("refused", false);
-            s.doors.push_back(door);
-        }
-    } catch (const std::exception& e) {
-        throw drivers::FileError(file.string() + ": unreadable doors or log (" + e.what() + ")");
-    }
+    SessionSummary summary = parse_session_summary(*text, file.string());
+    s.doors = std::move(summary.doors);
+    s.paths = std::move(summary.paths);
 }
 
 // grid.yaml's resolution and origin, and the attribute picture beside it.
@@ -58,30 +30,15 @@ GridPicture read_grid(const std::filesystem::path& dir) {
     const std::filesystem::path yaml = dir / "grid.yaml", picture = dir / "grid_attributes.png", map = dir / "grid.png";
     const std::optional<std::string> text = drivers::read_optional_file(yaml);
     if (!text || !std::filesystem::exists(picture)) return g;
-    std::istringstream in(*text);
-    double resolution = 0.0;
-    Eigen::Vector2d origin = Eigen::Vector2d::Zero();
-    bool have_resolution = false, have_origin = false;
-    for (std::string line; std::getline(in, line);) {
-        if (line.rfind("resolution:", 0) == 0) {
-            have_resolution = static_cast<bool>(std::istringstream(line.substr(11)) >> resolution);
-        } else if (line.rfind("origin:", 0) == 0) {
-            std::string rest = line.substr(7);
-            for (char& c : rest) if (c == '[' || c == ']' || c == ',') c = ' ';
-            have_origin = static_cast<bool>(std::istringstream(rest) >> origin.x() >> origin.y());
-        }
-    }
-    if (!have_resolution || !have_origin || !(resolution > 0)) {
-        throw drivers::FileError(yaml.string() + ": no usable resolution and origin");
-    }
+    const GridYaml placed = parse_grid_yaml(*text, yaml.string());
     g.bgr = cv::imread(picture.string(), cv::IMREAD_COLOR);
     const cv::Mat cells = cv::imread(map.string(), cv::IMREAD_GRAYSCALE);
     if (g.bgr.empty() || cells.empty() || cells.cols < 1) {
         throw drivers::FileError(picture.string() + " or " + map.string() + ": not a readable PNG");
     }
     // grid_attributes.png may draw each cell as several pixels.
-    g.metres_per_pixel = resolution * cells.cols / g.bgr.cols;
-    g.origin = origin;
+    g.metres_per_pixel = placed.resolution_m * cells.cols / g.bgr.cols;
+    g.origin = placed.origin;
     return g;
 }
 

@@ -10,16 +10,9 @@
 #include "nbv/drivers/io/session_files.hpp"
 #include "nbv/engine/robot_description.hpp"
 #include "render/scene.hpp"
+#include "session_summary.hpp"
 
 namespace nbv::station {
-
-struct SessionDoor {
-    Eigen::Vector2d position = Eigen::Vector2d::Zero();
-    double crossing_yaw_rad = 0.0;
-    double width_m = 0.0;
-    bool used = false;
-    bool refused = false;  ///< the operator refused to cross it
-};
 
 /// The grid's attribute image (north up) and where it lies: the map position of its lower-left
 /// corner and metres per pixel.
@@ -28,12 +21,6 @@ struct GridPicture {
     Eigen::Vector2d origin = Eigen::Vector2d::Zero();
     double metres_per_pixel = 0.05;
     bool empty() const { return bgr.empty(); }
-};
-
-/// A path the robot was sent along (a proposal's waypoints) and whether it got there.
-struct DrivenPath {
-    std::vector<Eigen::Vector2d> waypoints;
-    bool completed = false;
 };
 
 struct SessionContents {
