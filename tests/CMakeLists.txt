@@ -90,7 +90,8 @@ nbv_test(station_tests station/test_station_cli.cpp station/test_station_registr
   station/test_station_explore_cli.cpp station/test_station_journal.cpp station/test_station_suite_cli.cpp station/test_suite_acceptance.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(station_tests PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>")
+target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>"
+  NBV_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus")
 add_dependencies(station_tests station)
 
 # The renderer: scenes, snapshots of a small fixed session against goldens, `station render`.

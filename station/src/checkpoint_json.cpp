@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "cli_support.hpp"
+#include "json_numbers.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 
 namespace nbv::station {
@@ -77,10 +78,10 @@ json constraint(const PoseConstraint& c) {
 }
 PoseConstraint constraint_from(const json& j) {
     PoseConstraint c;
-    c.a = j.at("a").get<int>(), c.b = j.at("b").get<int>();
+    c.a = json_int(j.at("a")), c.b = json_int(j.at("b"));
     c.T_a_b = isometry_from(j.at("T_a_b"));
     matrix_from(j.at("information"), c.information);
-    const int source = j.at("source").get<int>();
+    const int source = json_int(j.at("source"));
     if (source < 0 || source > static_cast<int>(PoseConstraint::Source::LoopClosure)) throw std::invalid_argument("unknown constraint source");
     c.source = static_cast<PoseConstraint::Source>(source);
     return c;
@@ -106,7 +107,7 @@ MappedScanRecord image_from(const json& j) {
     r.T_map_scan_guess = isometry_from(j.at("T_map_scan_guess"));
     r.registered = j.at("registered").get<bool>();
     r.failure = j.at("failure").get<std::string>();
-    r.model_images = j.at("model_images").get<std::vector<int>>();
+    r.model_images = json_ints(j.at("model_images"));
     if (j.contains("limit")) {
         const json& l = j["limit"];
         CorrectionLimit limit;
@@ -138,8 +139,8 @@ LogEntry log_entry_from(const json& j) {
     e.path_length_m = j.at("path_length_m").get<double>();
     e.waypoints = list_from<Eigen::Vector2d>(j.at("waypoints"), xy_from);
     const json& v = j.at("view");
-    e.view = {v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<int>(), v.at(3).get<int>(),
-              v.at(4).get<int>(), v.at(5).get<double>(), v.at(6).get<double>()};
+    e.view = {v.at(0).get<double>(), v.at(1).get<double>(), json_int(v.at(2)), json_int(v.at(3)),
+              json_int(v.at(4)), v.at(5).get<double>(), v.at(6).get<double>()};
     return e;
 }
 
@@ -151,7 +152,7 @@ PlannerCheckpoint planner_from(const json& j) {
         space.kind = enum_from<SpaceKind>(s.at("kind"), 2, "space kind");
         space.ring_center = xy_from(s.at("ring_center"));
         space.unreflected_share = s.at("unreflected_share").get<double>();
-        space.images = s.at("images").get<std::vector<int>>();
+        space.images = json_ints(s.at("images"));
         space.done = s.at("done").get<bool>();
         space.done_reason = s.at("done_reason").get<std::string>();
         return space;
@@ -169,13 +170,13 @@ PlannerCheckpoint planner_from(const json& j) {
         return Blacklisted{xy_from(b.at("position")), b.at("radius_m").get<double>(), b.at("reason").get<std::string>()};
     });
     p.failures = list_from<std::pair<Eigen::Vector2d, int>>(j.at("failures"), [](const json& f) {
-        return std::make_pair(xy_from(f.at("position")), f.at("tries").get<int>());
+        return std::make_pair(xy_from(f.at("position")), json_int(f.at("tries")));
     });
-    p.door_failures = j.at("door_failures").get<std::vector<int>>();
+    p.door_failures = json_ints(j.at("door_failures"));
     p.view_positions = list_from<Eigen::Vector2d>(j.at("view_positions"), xy_from);
-    p.first_ring_images = j.at("first_ring_images").get<int>();
-    p.current_space = j.at("current_space").get<int>();
-    p.ring_images = j.at("ring_images").get<std::vector<int>>();
+    p.first_ring_images = json_int(j.at("first_ring_images"));
+    p.current_space = json_int(j.at("current_space"));
+    p.ring_images = json_ints(j.at("ring_images"));
     p.ring_unreflected = j.at("ring_unreflected").get<std::vector<double>>();
     p.goals = list_from<Eigen::Vector2d>(j.at("goals"), xy_from);
     p.given_up = list_from<Eigen::Vector2d>(j.at("given_up"), xy_from);
@@ -261,11 +262,11 @@ MissionCheckpoint checkpoint_from_json(const json& j, const std::filesystem::pat
         c.log = list_from<LogEntry>(j.at("log"), log_entry_from);
         c.path_length_m = j.at("path_length_m").get<double>();
         c.image_path_m = j.at("image_path_m").get<std::vector<double>>();
-        c.refused_motions = j.at("refused_motions").get<int>();
-        c.executed = j.at("executed").get<int>();
+        c.refused_motions = json_int(j.at("refused_motions"));
+        c.executed = json_int(j.at("executed"));
         c.mission_time_s = j.at("mission_time_s").get<double>();
         c.logged_rejections = list_from<std::tuple<int, int, int>>(j.at("logged_rejections"), [](const json& t) {
-            return std::make_tuple(t.at(0).get<int>(), t.at(1).get<int>(), t.at(2).get<int>());
+            return std::make_tuple(json_int(t.at(0)), json_int(t.at(1)), json_int(t.at(2)));
         });
         c.planner = planner_from(j.at("planner"));
         return c;

@@ -179,6 +179,22 @@ TEST(StationJournal, ResumeRefusesWhatItCannotGoOnWith) {
     run = station("explore --resume " + session.string());
     EXPECT_EQ(run.exit_code, 2) << run.output;
     EXPECT_NE(run.output.find("resume.json: not a mission checkpoint"), std::string::npos) << run.output;
+    // Found by fuzz_checkpoint: a count that is a number beyond int (a double) was converted,
+    // undefined behaviour; an index past the images reached the map. Both are named now.
+    nlohmann::json checkpoint = {{"format", "nbv-session-checkpoint"}, {"version", 1},
+                                 {"mission", nlohmann::json::parse(std::ifstream(fs::path(NBV_FUZZ_CORPUS_DIR) / "checkpoint" / "two_images.json"))},
+                                 {"simulator", {{"true_pose", {4.6, 4.0, 0.0}}, {"counters", {{"clock_s", 0.0}, {"images", 2}, {"frames", 2}, {"motions", 0}}}, {"truth", nlohmann::json::array()}}}};
+    checkpoint["mission"]["executed"] = -1.16415e10;
+    std::ofstream(session.string() + ".partial/resume.json", std::ios::trunc) << checkpoint.dump();
+    run = station("explore --resume " + session.string());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("an integer from"), std::string::npos) << run.output;
+    checkpoint["mission"]["executed"] = 3;
+    checkpoint["mission"]["planner"]["ring_images"] = {0, 7};
+    std::ofstream(session.string() + ".partial/resume.json", std::ios::trunc) << checkpoint.dump();
+    run = station("explore --resume " + session.string());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("the ring names image 7 of 2"), std::string::npos) << run.output;
 }
 
 }  // namespace

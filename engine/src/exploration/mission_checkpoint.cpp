@@ -35,6 +35,18 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     if (c.image_path_m.size() != c.images.size()) {
         throw std::invalid_argument("mission checkpoint: one path length per image is needed");
     }
+    const int n = static_cast<int>(c.images.size());
+    const auto check = [n](const std::vector<int>& indices, const char* what) {
+        for (const int i : indices) {
+            if (i < 0 || i >= n) {
+                throw std::invalid_argument(std::string("mission checkpoint: ") + what + " names image " +
+                                            std::to_string(i) + " of " + std::to_string(n));
+            }
+        }
+    };
+    for (const MappedScanRecord& r : c.images) check(r.model_images, "an image's model");
+    for (const Space& s : c.planner.spaces) check(s.images, "a space");
+    check(c.planner.ring_images, "the ring");
     map_.restore(c.images, std::move(clouds), c.constraints, c.graph_edges);
     grid_.restore(c.driven, c.bumps);
     grid_.update(map_);

@@ -124,33 +124,61 @@ MissionParams mission_params(const RunOptions& options, const drivers::WorldMesh
     return params;
 }
 
+/// The simulated robot, the planner and the mission, fresh or resumed from `resume`.
+struct MissionRig {
+    std::unique_ptr<drivers::SimulatedRobot> sim;
+    std::unique_ptr<ExplorationPlanner> planner;
+    std::unique_ptr<Mission> mission;
+};
+
+MissionRig make_rig(const ExploreArguments& args, const RunOptions& options, const RobotDescription& robot,
+                    const drivers::WorldMesh& world, const std::filesystem::path& partial, std::optional<ResumePoint>& resume) {
+    MissionRig rig;
+    drivers::SimulationConfig config = drivers::simulation_for(robot, options.seed);
+    if (resume) config.counters = resume->counters;
+    config.pace = args.sim_pace;
+    try {
+        rig.sim = std::make_unique<drivers::SimulatedRobot>(world, resume ? resume->true_pose : options.start, robot, config);
+    } catch (const std::invalid_argument& e) {
+        if (!resume) std::filesystem::remove_all(partial);
+        throw InputError(std::string(resume ? "resume.json's true pose: " : "--start: ") + e.what());
+    }
+    rig.planner = make_planner(options);
+    const MissionParams params = mission_params(options, world);
+    drivers::SimulatedRobot& sim = *rig.sim;
+    try {
+        rig.mission = resume ? std::make_unique<Mission>(sim.scanner(), sim.camera(), sim.base(), robot, *rig.planner, params,
+                                                         resume->checkpoint, std::move(resume->clouds))
+                             : std::make_unique<Mission>(sim.scanner(), sim.camera(), sim.base(), robot, *rig.planner, params);
+    } catch (const std::invalid_argument& e) {
+        throw InputError(std::string("cannot resume: ") + e.what());
+    }
+    return rig;
+}
+
+/// What the mission came to, for the terminal.
+void print_end(const nlohmann::json& summary, const Mission& mission, double compute_time_s,
+               const std::filesystem::path& out) {
+    std::printf("%s after %zu images, %.1f m, %.1f min of mission time (%.1f s compute): %s\nwrote %s\n",
+                summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),
+                mission.path_length_m(), mission.mission_time_s() / 60.0, compute_time_s,
+                mission.end_reason().c_str(), out.string().c_str());
+    const nlohmann::json& left = summary["remaining"];
+    std::printf("unknown space left: %d frontiers, %.1f m; within reach: %d, %.1f m\n",
+                left["frontiers"].get<int>(), left["frontier_m"].get<double>(),
+                left["reachable_frontiers"].get<int>(), left["reachable_frontier_m"].get<double>());
+    std::fflush(stdout);
+}
+
 /// One exploration, fresh or resumed, to its end: the mission with its session written as it
 /// goes, driven by itself or through the web station; the session moved into place at the end.
 int explore(const ExploreArguments& args, const RunOptions& options, const RobotDescription& robot,
             const drivers::WorldMesh& world, const std::filesystem::path& partial, std::unique_ptr<SignalWatch> signals,
             std::optional<ResumePoint> resume) {
     const auto begin = std::chrono::steady_clock::now();
-    drivers::SimulationConfig config = drivers::simulation_for(robot, options.seed);
-    if (resume) config.counters = resume->counters;
-    config.pace = args.sim_pace;
-    std::unique_ptr<drivers::SimulatedRobot> sim;
-    try {
-        sim = std::make_unique<drivers::SimulatedRobot>(world, resume ? resume->true_pose : options.start, robot, config);
-    } catch (const std::invalid_argument& e) {
-        if (!resume) std::filesystem::remove_all(partial);
-        throw InputError(std::string(resume ? "resume.json's true pose: " : "--start: ") + e.what());
-    }
-    const std::unique_ptr<ExplorationPlanner> planner = make_planner(options);
-    const MissionParams params = mission_params(options, world);
-    std::unique_ptr<Mission> mission_ptr;
-    try {
-        mission_ptr = resume ? std::make_unique<Mission>(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params,
-                                                         resume->checkpoint, std::move(resume->clouds))
-                             : std::make_unique<Mission>(sim->scanner(), sim->camera(), sim->base(), robot, *planner, params);
-    } catch (const std::invalid_argument& e) {
-        throw InputError(std::string("cannot resume: ") + e.what());
-    }
-    Mission& mission = *mission_ptr;
+    const MissionRig rig = make_rig(args, options, robot, world, partial, resume);
+    Mission& mission = *rig.mission;
+    const drivers::SimulatedRobot& sim = *rig.sim;
     std::function<void(const TakenImage&)> web_images;  // the web station's copy, when there is one
     // The session on disk as the mission goes (live_session.hpp); the simulator's truth beside
     // it for evaluation tools only.
@@ -166,11 +194,11 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
         return earlier_compute_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     };
     mission.on_image([&](const TakenImage& image) {
-        session.add_image(mission, image, sim->true_pose(), simulator_json(*sim));
+        session.add_image(mission, image, sim.true_pose(), simulator_json(sim));
         if (web_images) web_images(image);
     });
     spdlog::info("{} with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, {}, at most {:.0f} min of mission time{}",
-                 resume ? "resuming the exploration" : "exploring", planner->name(), options.start.x_m, options.start.y_m,
+                 resume ? "resuming the exploration" : "exploring", rig.planner->name(), options.start.x_m, options.start.y_m,
                  rad_to_deg(options.start.yaw_rad), options.seed,
                  options.max_scans > 0 ? "at most " + std::to_string(options.max_scans) + " images" : "no image limit",
                  options.max_mission_time_min,
@@ -182,7 +210,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
                      o.completed ? "" : " -- FAILED: " + o.failure);
         spdlog::debug("  now at ({:.2f}, {:.2f}, {:.0f} deg)", at.x_m, at.y_m, rad_to_deg(at.yaw_rad));
         facts.compute_time_s = compute_time_s();
-        session.step(mission, facts, simulator_json(*sim));
+        session.step(mission, facts, simulator_json(sim));
     };
     std::unique_ptr<WebStation> web;
     if (args.web.empty()) {
@@ -204,15 +232,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
     spdlog::debug("writing the session as it went took {:.2f} s", session.write_seconds());
     const std::filesystem::path out = args.resume.empty() ? args.out : args.resume;
     finish_session(partial, out);
-    std::printf("%s after %zu images, %.1f m, %.1f min of mission time (%.1f s compute): %s\nwrote %s\n",
-                summary["finished"].get<bool>() ? "finished" : "stopped", mission.map().size(),
-                mission.path_length_m(), mission.mission_time_s() / 60.0, facts.compute_time_s,
-                mission.end_reason().c_str(), out.string().c_str());
-    const nlohmann::json& left = summary["remaining"];
-    std::printf("unknown space left: %d frontiers, %.1f m; within reach: %d, %.1f m\n",
-                left["frontiers"].get<int>(), left["frontier_m"].get<double>(),
-                left["reachable_frontiers"].get<int>(), left["reachable_frontier_m"].get<double>());
-    std::fflush(stdout);
+    print_end(summary, mission, facts.compute_time_s, out);
     if (web && !args.exit_when_done && !signals->fired()) {
         std::printf("the web station goes on showing the session at %s until Ctrl-C\n", web->server.url().c_str());
         std::fflush(stdout);

@@ -4,6 +4,7 @@
 
 #include "checkpoint_json.hpp"
 #include "cli_support.hpp"
+#include "json_numbers.hpp"
 #include "nbv/drivers/io/journal_files.hpp"
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
@@ -47,10 +48,10 @@ RunOptions run_options_from(const json& j) {
     o.start = {s.at("x").get<double>(), s.at("y").get<double>(), deg_to_rad(s.at("yaw_deg").get<double>())};
     o.planner = j.at("planner").get<std::string>();
     if (o.planner != "nbv" && o.planner != "frontier") throw std::invalid_argument("unknown planner '" + o.planner + "'");
-    o.seed = j.at("seed").get<std::uint64_t>();
-    o.max_scans = j.at("max_scans").get<int>();
+    o.seed = json_integer<std::uint64_t>(j.at("seed"));
+    o.max_scans = json_int(j.at("max_scans"));
     o.max_mission_time_min = j.at("max_mission_time_min").get<double>();
-    o.ring_images = j.at("ring_images").get<int>();
+    o.ring_images = json_int(j.at("ring_images"));
     o.loop_closing = j.at("loop_closing").get<std::string>();
     return o;
 }
@@ -146,8 +147,8 @@ ResumePoint read_resume_point(const fs::path& session) {
         const json& p = sim.at("true_pose");
         r.true_pose = {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()};
         const json& c = sim.at("counters");
-        r.counters = {c.at("clock_s").get<double>(), c.at("images").get<std::uint64_t>(),
-                      c.at("frames").get<std::uint64_t>(), c.at("motions").get<std::uint64_t>()};
+        r.counters = {c.at("clock_s").get<double>(), json_integer<std::uint64_t>(c.at("images")),
+                      json_integer<std::uint64_t>(c.at("frames")), json_integer<std::uint64_t>(c.at("motions"))};
         r.truth = sim.at("truth");
         if (!r.truth.is_array()) throw std::invalid_argument("\"truth\" must be a list");
     } catch (const std::exception& e) {
