@@ -37,6 +37,7 @@ add_library(nbv_web STATIC
   src/web/web_server.cpp
   src/exploration_summary.cpp
   src/live_session.cpp
+  src/run_options.cpp
   src/checkpoint_json.cpp
 )
 target_include_directories(nbv_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

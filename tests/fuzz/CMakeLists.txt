@@ -1,6 +1,6 @@
 # libFuzzer targets for every reader of outside bytes: recorded scans (PCD in its three
 # encodings, PLY ascii and binary with faces, 3DTK .3d and .pose), a session's poses.json,
-# summary.json, grid.yaml and mission checkpoint (resume.json), a robot file, and the web
+# summary.json, grid.yaml, mission checkpoint (resume.json) and journal's begin record, a robot file, and the web
 # station's command bodies. A project of its own, built with clang (Debian's clang 14 carries libFuzzer):
 #
 #   CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo
@@ -44,15 +44,16 @@ target_include_directories(nbv_fuzz_web PUBLIC ${NBV_ROOT}/station/src)
 target_link_libraries(nbv_fuzz_web PUBLIC nlohmann_json::nlohmann_json)
 target_compile_options(nbv_fuzz_web PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
 
-# The session files the station reads besides the images: summary.json, grid.yaml and the mission
-# checkpoint (resume.json), with the engine's enum names they use.
+# The session files the station reads besides the images: summary.json, grid.yaml, the mission
+# checkpoint (resume.json) and the journal's begin record, with the engine's enum names they use.
 add_library(nbv_fuzz_session STATIC ${NBV_ROOT}/station/src/session_summary.cpp ${NBV_ROOT}/station/src/checkpoint_json.cpp
+  ${NBV_ROOT}/station/src/run_options.cpp
   ${NBV_ROOT}/engine/src/exploration/proposal.cpp ${NBV_ROOT}/engine/src/exploration/mission_log.cpp)
 target_include_directories(nbv_fuzz_session PUBLIC ${NBV_ROOT}/station/src ${NBV_ROOT}/engine/include ${NBV_ROOT}/drivers/include)
 target_link_libraries(nbv_fuzz_session PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(nbv_fuzz_session PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
 
-foreach(target pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint)
+foreach(target pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint journal_begin)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE nbv_fuzz_readers nbv_fuzz_web nbv_fuzz_session)
   target_compile_options(fuzz_${target} PRIVATE ${NBV_SANITIZE} -fsanitize=fuzzer)

@@ -81,7 +81,8 @@ def file_seeds():
     put('summary_json', 'room_a.json', open(os.path.join(room_a, 'summary.json'), 'rb').read())
     put('grid_yaml', 'room_a.yaml', open(os.path.join(room_a, 'grid.yaml'), 'rb').read())
     put('grid_yaml', 'spaced.yaml', 'image: grid.png\nresolution:  0.1\norigin: [ -3.5 ,2, 0]\n')
-    # checkpoint/two_images.json is kept as it is: the resume.json of `station explore --world
+    # journal_begin/*.json (the first lines of two sessions' journal.jsonl) and
+    # checkpoint/two_images.json are kept as they are: the resume.json of `station explore --world
     # tests/data/worlds/two_rooms.obj --max-scans 2` (the mission's checkpoint after two images).
     put('command_body', 'override.json', '\x00{"x": 6.5, "y": 3.0, "yaw": 90}')
     put('command_body', 'door.json', '\x01{"id": 2, "approve": true}')

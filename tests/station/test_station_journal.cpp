@@ -162,7 +162,7 @@ TEST(StationJournal, KilledMissionsEachResumeToFinished) {
 }
 
 // What --resume cannot go on with is named, with exit code 2: no unfinished session, a mission
-// option given with it, a checkpoint that is not one.
+// option given with it, a checkpoint that is not one, a begin record whose options are not.
 TEST(StationJournal, ResumeRefusesWhatItCannotGoOnWith) {
     const fs::path dir = testing::temp_dir("journal_resume_bad");
     auto run = station("explore --resume " + (dir / "none").string());
@@ -195,6 +195,19 @@ TEST(StationJournal, ResumeRefusesWhatItCannotGoOnWith) {
     run = station("explore --resume " + session.string());
     EXPECT_EQ(run.exit_code, 2) << run.output;
     EXPECT_NE(run.output.find("the ring names image 7 of 2"), std::string::npos) << run.output;
+    // The begin record's options are checked as the command line checks them.
+    const fs::path journal = session.string() + ".partial/journal.jsonl";
+    std::ifstream in(journal);
+    std::string first, rest, line;
+    std::getline(in, first);
+    while (std::getline(in, line)) rest += line + "\n";
+    in.close();
+    nlohmann::json begin = nlohmann::json::parse(first);
+    begin["options"]["ring_images"] = 40;
+    std::ofstream(journal, std::ios::trunc) << begin.dump() << "\n" << rest;
+    run = station("explore --resume " + session.string());
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("journal.jsonl: \"ring_images\" must be 2 to 12"), std::string::npos) << run.output;
 }
 
 }  // namespace

@@ -17,44 +17,7 @@ namespace nbv::station {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-nlohmann::json run_options_json(const RunOptions& o) {
-    const WorldArguments& w = o.world;
-    json world = {{"path", w.path.empty() ? "" : fs::absolute(w.path).string()},
-                  {"up", w.up}, {"scale", w.scale}, {"add_floor", w.add_floor}};
-    if (w.ceiling_m) world["ceiling_m"] = *w.ceiling_m;
-    if (w.floor_z_m) world["floor_z_m"] = *w.floor_z_m;
-    return {{"world", world},
-            {"start", {{"x", o.start.x_m}, {"y", o.start.y_m}, {"yaw_deg", rad_to_deg(o.start.yaw_rad)}}},
-            {"planner", o.planner},
-            {"seed", o.seed},
-            {"max_scans", o.max_scans},
-            {"max_mission_time_min", o.max_mission_time_min},
-            {"ring_images", o.ring_images},
-            {"loop_closing", o.loop_closing}};
-}
-
 namespace {
-
-RunOptions run_options_from(const json& j) {
-    RunOptions o;
-    const json& w = j.at("world");
-    o.world.path = w.at("path").get<std::string>();
-    o.world.up = w.at("up").get<std::string>();
-    o.world.scale = w.at("scale").get<double>();
-    o.world.add_floor = w.at("add_floor").get<bool>();
-    if (w.contains("ceiling_m")) o.world.ceiling_m = w["ceiling_m"].get<double>();
-    if (w.contains("floor_z_m")) o.world.floor_z_m = w["floor_z_m"].get<double>();
-    const json& s = j.at("start");
-    o.start = {s.at("x").get<double>(), s.at("y").get<double>(), deg_to_rad(s.at("yaw_deg").get<double>())};
-    o.planner = j.at("planner").get<std::string>();
-    if (o.planner != "nbv" && o.planner != "frontier") throw std::invalid_argument("unknown planner '" + o.planner + "'");
-    o.seed = json_integer<std::uint64_t>(j.at("seed"));
-    o.max_scans = json_int(j.at("max_scans"));
-    o.max_mission_time_min = j.at("max_mission_time_min").get<double>();
-    o.ring_images = json_int(j.at("ring_images"));
-    o.loop_closing = j.at("loop_closing").get<std::string>();
-    return o;
-}
 
 /// The begin record's options (the journal's first record).
 RunOptions read_options(const fs::path& journal) {
@@ -64,16 +27,8 @@ RunOptions read_options(const fs::path& journal) {
     } catch (const drivers::FileError& e) {
         throw InputError(std::string("nothing to resume: ") + e.what());
     }
-    try {
-        if (lines.records.empty()) throw std::invalid_argument("no begin record");
-        const json begin = json::parse(lines.records.front());
-        if (begin.at("kind") != "begin" || begin.at("format") != "nbv-session-journal" || begin.at("version") != 1) {
-            throw std::invalid_argument("the first record is no nbv-session-journal begin record, version 1");
-        }
-        return run_options_from(begin.at("options"));
-    } catch (const std::exception& e) {
-        throw InputError(journal.string() + ": " + e.what());
-    }
+    if (lines.records.empty()) throw InputError(journal.string() + ": no begin record");
+    return run_options_from_begin_record(lines.records.front(), journal.string());
 }
 
 /// An image's points as the mission took them, from its PLY (points, normals, remission, colors).

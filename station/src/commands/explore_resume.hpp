@@ -11,22 +11,9 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/exploration/mission_checkpoint.hpp"
 #include "nbv/engine/robot_description.hpp"
-#include "world_options.hpp"
+#include "run_options.hpp"
 
 namespace nbv::station {
-
-/// The run's options as the journal's begin record keeps them.
-struct RunOptions {
-    WorldArguments world;
-    Pose2 start{};
-    std::string planner = "nbv";
-    std::uint64_t seed = 1;
-    int max_scans = 0;
-    double max_mission_time_min = 240.0;
-    int ring_images = 3;
-    std::string loop_closing = "slerp";
-};
-nlohmann::json run_options_json(const RunOptions& options);
 
 struct ResumePoint {
     std::filesystem::path partial;  ///< the unfinished session's folder

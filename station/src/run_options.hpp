@@ -1,0 +1,31 @@
+#pragma once
+// An exploration's options as journal.jsonl's begin record keeps them (live_session.hpp), so that
+// `explore --resume` goes on as the run would have.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "nbv/engine/math/pose2.hpp"
+#include "world_arguments.hpp"
+
+namespace nbv::station {
+
+struct RunOptions {
+    WorldArguments world;
+    Pose2 start{};
+    std::string planner = "nbv";
+    std::uint64_t seed = 1;
+    int max_scans = 0;
+    double max_mission_time_min = 240.0;
+    int ring_images = 3;
+    std::string loop_closing = "slerp";
+};
+
+/// The begin record's "options" (the world's path made absolute).
+nlohmann::json run_options_json(const RunOptions& options);
+
+/// The options of a journal's first record (its text); throws InputError naming `file` where it
+/// is no nbv-session-journal begin record of version 1 or an option is missing or malformed.
+RunOptions run_options_from_begin_record(const std::string& record, const std::string& file);
+
+}  // namespace nbv::station
