@@ -15,6 +15,15 @@ option(NBV_BUILD_BENCHMARKS "Build the Google Benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
 
+# The whole program and its tests under AddressSanitizer and UndefinedBehaviorSanitizer:
+#   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNBV_SANITIZE=ON -DNBV_BUILD_BENCHMARKS=OFF
+# (docs/FUZZING.md: what it runs and what it found). A sanitizer's report ends the run (no recovery).
+option(NBV_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(NBV_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(engine)
