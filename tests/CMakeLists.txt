@@ -14,6 +14,9 @@ function(nbv_test name)
   if(DEFINED NBV_TEST_TIMEOUT)
     set(timeout ${NBV_TEST_TIMEOUT})
   endif()
+  if(NBV_SANITIZE)  # ASan and UBSan run the suite about 2-4 times slower
+    math(EXPR timeout "${timeout} * 4")
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endfunction()
 
