@@ -47,7 +47,7 @@ bool explore_and_kill(const fs::path& session, int images, int delay_ms,
     EXPECT_GT(pid, 0);
     const fs::path journal = session.string() + ".partial/journal.jsonl";
     int status = 0;
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(600);  // a hang guard (ASan: 4 images in minutes)
     while (!testing::station_ended(pid, status)) {
         if (fs::exists(journal) && static_cast<int>(journal_images(journal).size()) >= images) {
             std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));

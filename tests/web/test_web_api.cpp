@@ -265,6 +265,25 @@ TEST(WebApi, AReviewServesTheSessionButTakesNoCommands) {
     views.stop();
 }
 
+// Found by the sanitized suite: a viewer waiting longer than forget_after had its view erased
+// under it (heap-use-after-free). A view is forgotten only when nobody waits for it.
+TEST(WebApi, AViewWaitedForLongerThanItsForgetTimeIsKept) {
+    station::ReviewBackend review(NBV_TEST_SESSION_DIR);
+    station::LiveViewOptions options;
+    options.forget_after = std::chrono::milliseconds(1);
+    station::LiveViews views(review, options);
+    const station::LiveCamera camera{0, 0, 100, 64, 48};
+    const auto first = views.frame(camera, 0, std::chrono::seconds(120));
+    ASSERT_TRUE(first);
+    EXPECT_FALSE(first->jpeg.empty()) << first->error;
+    // No newer model: waits its 300 ms while the rendering thread looks every 100 ms for views to
+    // forget, then returns the frame there is.
+    const auto again = views.frame(camera, first->version, std::chrono::milliseconds(300));
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->version, first->version);
+    views.stop();
+}
+
 TEST(WebApi, AddressesAreChecked) {
     station::WebServerOptions o;
     EXPECT_THROW(station::parse_web_address("8080", o), std::invalid_argument);

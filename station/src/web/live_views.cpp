@@ -98,8 +98,13 @@ std::shared_ptr<const LiveFrame> LiveViews::frame(const LiveCamera& camera, std:
     wanted.last_asked = std::chrono::steady_clock::now();
     const auto fresh = [&] { return stopping_ || (wanted.frame && wanted.frame->version != have); };
     if (!fresh()) {
+        // Held while waiting: a wait longer than forget_after (a first frame of a large model on
+        // a slow renderer) would otherwise see its view erased under it (ASan: use after free).
+        ++wanted.waiting;
         requested_.notify_all();
         rendered_.wait_for(lock, timeout, fresh);
+        --wanted.waiting;
+        wanted.last_asked = std::chrono::steady_clock::now();
     }
     return wanted.frame;
 }
@@ -121,7 +126,7 @@ void LiveViews::render_loop() {
             if (stopping_) return;
             const auto now = std::chrono::steady_clock::now();
             for (auto it = views_.begin(); it != views_.end();) {
-                if (now - it->second.last_asked > options_.forget_after) {
+                if (it->second.waiting == 0 && now - it->second.last_asked > options_.forget_after) {
                     it = views_.erase(it);
                     continue;
                 }

@@ -80,6 +80,7 @@ private:
     struct Wanted {
         std::chrono::steady_clock::time_point last_asked;
         std::shared_ptr<const LiveFrame> frame;
+        int waiting = 0;  ///< viewers in frame() now: the view is not forgotten under them
     };
     std::map<LiveCamera, Wanted> views_;
     bool stopping_ = false;
