@@ -50,15 +50,21 @@ RunOptions run_options_from(const json& j) {
     // What the command line would have refused (explore's checks).
     if (o.world.up != "y" && o.world.up != "z") throw std::invalid_argument("\"up\" must be y or z");
     if (!(o.world.scale > 0) || !std::isfinite(o.world.scale)) throw std::invalid_argument("\"scale\" must be > 0");
-    if ((o.world.ceiling_m && !std::isfinite(*o.world.ceiling_m)) || (o.world.floor_z_m && !std::isfinite(*o.world.floor_z_m))) {
-        throw std::invalid_argument("the ceiling and floor heights must be finite");
+    if (o.world.ceiling_m && !(*o.world.ceiling_m > 0 && std::isfinite(*o.world.ceiling_m))) {
+        throw std::invalid_argument("\"ceiling_m\" must be > 0");
     }
+    if (o.world.floor_z_m && !std::isfinite(*o.world.floor_z_m)) throw std::invalid_argument("\"floor_z_m\" must be finite");
     if (!o.start.translation().allFinite() || !std::isfinite(o.start.yaw_rad)) throw std::invalid_argument("\"start\" must be finite");
-    if (o.max_scans < 0 || o.max_scans > 100000) throw std::invalid_argument("\"max_scans\" must be 0 to 100000");
+    if (o.max_scans < 0 || o.max_scans > kMaxScansLimit) {
+        throw std::invalid_argument("\"max_scans\" must be 0 to " + std::to_string(kMaxScansLimit));
+    }
     if (!(o.max_mission_time_min > 0) || !std::isfinite(o.max_mission_time_min)) {
         throw std::invalid_argument("\"max_mission_time_min\" must be > 0");
     }
-    if (o.ring_images < 2 || o.ring_images > 12) throw std::invalid_argument("\"ring_images\" must be 2 to 12");
+    if (o.ring_images < kMinRingImages || o.ring_images > kMaxRingImages) {
+        throw std::invalid_argument("\"ring_images\" must be " + std::to_string(kMinRingImages) + " to " +
+                                    std::to_string(kMaxRingImages));
+    }
     if (o.loop_closing != "slerp" && o.loop_closing != "pose-graph") {
         throw std::invalid_argument("\"loop_closing\" must be slerp or pose-graph");
     }

@@ -10,6 +10,11 @@
 
 namespace nbv::station {
 
+/// Bounds that explore's command line and the journal's options share.
+inline constexpr int kMaxScansLimit = 100000;
+inline constexpr int kMinRingImages = 2;
+inline constexpr int kMaxRingImages = 12;
+
 struct RunOptions {
     WorldArguments world;
     Pose2 start{};

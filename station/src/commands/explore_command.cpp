@@ -12,6 +12,7 @@
 #include "commands/explore_resume.hpp"
 #include "exploration_summary.hpp"
 #include "live_session.hpp"
+#include "run_options.hpp"
 #include "nbv/drivers/io/grid_files.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
@@ -293,7 +294,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--max-scans", args->max_scans,
                     "Stop after this many depth images (default 0: no limit); a stop for any limit "
                     "is said in summary.json (\"end\") and by exit code 3")
-        ->check(CLI::Range(0, 100000));
+        ->check(CLI::Range(0, kMaxScansLimit));
     cmd->add_option("--max-mission-time", args->max_mission_time_min,
                     "Stop after this much mission time, in minutes of the base's clock (driving, turning, "
                     "imaging; default 240): the safety limit")
@@ -301,7 +302,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--ring-images", args->ring_images,
                     "Images per full turn at one place (FastRoomScan's n, and the frontier baseline's "
                     "set; default 3: the 180 deg cone overlaps 60 deg)")
-        ->check(CLI::Range(2, 12));
+        ->check(CLI::Range(kMinRingImages, kMaxRingImages));
     cmd->add_option("--loop-closing", args->loop_closing, "How a ring's loop is closed: slerp (the paper's, default) or pose-graph")
         ->check(CLI::IsMember({"slerp", "pose-graph"}));
     cmd->add_option("--out", args->out, "The session folder to write (created; see --force). The session is written "
