@@ -3,6 +3,7 @@ find_package(assimp REQUIRED)
 include(GoogleTest)
 
 # Tests that need a display-free environment only; each executable mirrors a source folder.
+# NBV_TEST_FILTER, where set, leaves the tests it excludes (a --gtest_filter) to be added apart.
 function(nbv_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main nbv_test_support)
@@ -17,7 +18,12 @@ function(nbv_test name)
   if(NBV_SANITIZE)  # ASan and UBSan run the suite about 2-4 times slower
     math(EXPR timeout "${timeout} * 4")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
+  set(filter "*")
+  if(DEFINED NBV_TEST_FILTER)
+    set(filter ${NBV_TEST_FILTER})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${filter} PROPERTIES TIMEOUT ${timeout})
+  set(nbv_test_timeout ${timeout} PARENT_SCOPE)
 endfunction()
 
 add_library(nbv_test_support STATIC support/test_worlds.cpp support/freiburg_corridor.cpp)
@@ -67,9 +73,11 @@ nbv_test(planning_tests
   planning/test_grid_path.cpp
   planning/test_doors.cpp)
 
-# Whole missions (ExplorationBuiltin.BeatsTheNearestFrontierBaseline runs two, 6-10 minutes on
-# 2 cores beside the other tests).
+# Whole missions. The ExplorationBuiltin tests share one mission of the built-in building (and
+# the last adds the baseline's): one CTest test runs them in one process, so the mission is
+# simulated once (3-6 minutes on 2 cores beside the other tests).
 set(NBV_TEST_TIMEOUT 1200)
+set(NBV_TEST_FILTER "-ExplorationBuiltin.*")
 nbv_test(exploration_tests
   exploration/test_nbv_planner.cpp
   exploration/test_exploration_builtin.cpp
@@ -79,6 +87,9 @@ nbv_test(exploration_tests
   exploration/test_mission_look_back.cpp
   exploration/test_mission_graph.cpp
   exploration/test_odometry_uncertainty.cpp)
+add_test(NAME ExplorationBuiltin COMMAND exploration_tests --gtest_filter=ExplorationBuiltin.*)
+set_tests_properties(ExplorationBuiltin PROPERTIES TIMEOUT ${nbv_test_timeout})
+unset(NBV_TEST_FILTER)
 unset(NBV_TEST_TIMEOUT)
 target_link_libraries(exploration_tests PRIVATE nbv_building_plan)
 

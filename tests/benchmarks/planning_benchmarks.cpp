@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <chrono>
 
+#include "nbv/drivers/sim/model_evaluation.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/exploration/frontier_planner.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/exploration/nbv_planner.hpp"
+#include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/planning/attributed_grid.hpp"
 #include "nbv/engine/planning/grid_path.hpp"
 #include "nbv/engine/planning/doors.hpp"
@@ -113,6 +115,29 @@ void BM_Exploration(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_Exploration, NbvPlanner)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK_TEMPLATE(BM_Exploration, FrontierPlanner)->Arg(1)->Arg(0)->Unit(benchmark::kSecond)->Iterations(1);
+
+// `station evaluate`'s measure of a model against the built-in building: four images of room A
+// (about 200k points) shifted along x by the argument in cm. 0: a good map, every point near
+// the surface; 30: a broken one, most points beyond the 10 cm outlier distance.
+void BM_EvaluateModel(benchmark::State& state) {
+    const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+    const RobotDescription robot;
+    std::vector<Eigen::Vector3f> model;
+    for (const Pose2& pose : {Pose2{2.0, 3.3, 0.5}, Pose2{4.6, 4.0, 0.0}, Pose2{3.0, 2.0, 2.0}, Pose2{1.5, 4.5, -1.0}}) {
+        drivers::SimulatedRobot sim(world, pose, robot);
+        const Eigen::Isometry3f T = (pose.to_isometry() * robot.T_robot_scanner).cast<float>();
+        const Eigen::Vector3f shift(static_cast<float>(state.range(0)) / 100.0f, 0.0f, 0.0f);
+        for (const auto& p : process_depth_image(sim.scanner().acquire().image, sim.camera().capture(), robot).mesh.vertices) {
+            model.push_back(T * p + shift);
+        }
+    }
+    for (auto _ : state) {
+        const drivers::ModelEvaluation e = drivers::evaluate_model(world, model, {4.6, 4.0, 0.0});
+        state.counters["beyond_10cm"] = e.share_beyond_outlier;
+    }
+    state.counters["points"] = static_cast<double>(model.size());
+}
+BENCHMARK(BM_EvaluateModel)->Arg(0)->Arg(30)->Unit(benchmark::kSecond);
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 // the mission itself never sees.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "building_plan.hpp"
@@ -110,15 +111,17 @@ TEST(ExplorationBuiltin, MeetsTheImageTimeAndModelGoals) {
 
 TEST(ExplorationBuiltin, BeatsTheNearestFrontierBaseline) {
     const MissionRun& nbv = nbv_run();
+    // The baseline gets a third more images than the paper's strategy took (the margin asked
+    // for below): the strategy wins if the baseline needs more than that to finish, or sees less
+    // with them. Past that budget the baseline's own map breaks here (from image 42: rings of
+    // flagged images 3-5 deg off, 77% complete after 81 images; issue 23, docs/PERFORMANCE.md),
+    // so its images beyond the budget would measure its localisation, not its choice of views.
+    const int budget = static_cast<int>(std::ceil(nbv.images / 0.75));
     FrontierPlanner planner;
-    const MissionRun frontier = explore(planner, 90);
-    std::printf("frontier: %d images, %.1f m, %.1f min, completeness %.4f, finished %d, refused %d\n", frontier.images,
-                frontier.path_m, frontier.mission_s / 60.0, frontier.evaluation.completeness, frontier.finished,
-                frontier.refused);
-    // The baseline's own refusals are not checked: with the map's pose graph its map breaks from
-    // image 42 here (a ring of flagged images 3-5 deg off; 74.7% complete, one refused motion),
-    // a regression of the baseline's localisation that issue 23 has yet to explain
-    // (docs/PERFORMANCE.md). The nbv run's refusals are checked above.
+    const MissionRun frontier = explore(planner, budget);
+    std::printf("frontier (at most %d images): %d images, %.1f m, %.1f min, completeness %.4f, finished %d, refused %d\n",
+                budget, frontier.images, frontier.path_m, frontier.mission_s / 60.0, frontier.evaluation.completeness,
+                frontier.finished, frontier.refused);
     // At least 25% fewer images or a shorter path, with no less completeness.
     EXPECT_TRUE(nbv.images <= 0.75 * frontier.images || nbv.path_m < frontier.path_m);
     EXPECT_GE(nbv.evaluation.completeness, frontier.evaluation.completeness - 0.005);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <stdexcept>
 #include <unordered_map>
@@ -30,10 +31,15 @@ public:
     PointIndex(const std::vector<Eigen::Vector3f>& points, double cell) : points_(points), cell_(cell) {
         for (std::uint32_t i = 0; i < points.size(); ++i) cells_[key(points[i])].push_back(i);
     }
-    /// Distance to the nearest point, searching `rings` cells around (inf when none there).
-    double nearest(const Eigen::Vector3f& q, int rings) const {
-        double best = std::numeric_limits<double>::infinity();
-        visit(q, rings, [&](std::uint32_t i) { best = std::min(best, static_cast<double>((points_[i] - q).norm())); });
+    /// Distance to the nearest point, or `cap` when none is nearer: shells of cells around q's
+    /// are searched outwards until no farther shell can hold a nearer point (a point r + 1 cells
+    /// away along an axis is at least r cells' width away).
+    double nearest(const Eigen::Vector3f& q, double cap) const {
+        double best = cap;
+        const CellKey k = key(q);
+        for (int r = 0; r * cell_ < best; ++r) {
+            visit_shell(k, r, [&](std::uint32_t i) { best = std::min(best, static_cast<double>((points_[i] - q).norm())); });
+        }
         return best;
     }
     /// The lowest index of the points within `distance` (< `cell`) of q; points.size() if none.
@@ -50,13 +56,22 @@ private:
     template <typename F>
     void visit(const Eigen::Vector3f& q, int rings, F&& f) const {
         const CellKey k = key(q);
-        for (int dz = -rings; dz <= rings; ++dz)
-            for (int dy = -rings; dy <= rings; ++dy)
-                for (int dx = -rings; dx <= rings; ++dx) {
+        for (int r = 0; r <= rings; ++r) visit_shell(k, r, f);
+    }
+    /// Calls f(index) for every point in the cells exactly r cells from k (Chebyshev distance).
+    template <typename F>
+    void visit_shell(const CellKey& k, int r, F&& f) const {
+        for (int dz = -r; dz <= r; ++dz)
+            for (int dy = -r; dy <= r; ++dy) {
+                const bool inner = std::abs(dz) < r && std::abs(dy) < r;  // only the two x faces
+                for (int dx = -r; dx <= r; dx += inner ? 2 * r : 1) {
                     const auto it = cells_.find({k.x + dx, k.y + dy, k.z + dz});
-                    if (it == cells_.end()) continue;
-                    for (std::uint32_t i : it->second) f(i);
+                    if (it != cells_.end()) {
+                        for (std::uint32_t i : it->second) f(i);
+                    }
+                    if (r == 0) break;
                 }
+            }
     }
     CellKey key(const Eigen::Vector3f& p) const {
         return {static_cast<std::int64_t>(std::floor(p.x() / cell_)), static_cast<std::int64_t>(std::floor(p.y() / cell_)),
@@ -67,16 +82,23 @@ private:
     std::unordered_map<CellKey, std::vector<std::uint32_t>, CellHash> cells_;
 };
 
+/// Points on every triangle at most `spacing` apart in rows parallel to its longest edge, the
+/// rows at most `spacing` apart: about area / spacing^2 of them, however thin the triangle.
 std::vector<Eigen::Vector3f> sample_surface(const WorldMesh& world, double spacing) {
     std::vector<Eigen::Vector3f> out;
     for (const auto& t : world.triangles) {
-        const Eigen::Vector3f a = world.vertices[t[0]], b = world.vertices[t[1]], c = world.vertices[t[2]];
-        const int n = std::max(1, static_cast<int>(std::ceil(std::max((b - a).norm(), (c - a).norm()) / spacing)));
-        for (int i = 0; i <= n; ++i) {
-            for (int j = 0; i + j <= n; ++j) {
-                const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
-                out.push_back(a + u * (b - a) + v * (c - a));
-            }
+        Eigen::Vector3f a = world.vertices[t[0]], b = world.vertices[t[1]], c = world.vertices[t[2]];
+        if ((c - a).squaredNorm() > (b - a).squaredNorm()) std::swap(b, c);  // a-b: the longest edge
+        if ((c - b).squaredNorm() > (b - a).squaredNorm()) std::swap(a, c);
+        const Eigen::Vector3f base = b - a;
+        const double base_length = base.norm();
+        const double height = base_length > 0 ? base.cross(c - a).norm() / base_length : 0.0;
+        const int rows = std::max(1, static_cast<int>(std::ceil(height / spacing)));
+        for (int j = 0; j <= rows; ++j) {
+            const float v = static_cast<float>(j) / rows;
+            const Eigen::Vector3f from = a + v * (c - a), to = b + v * (c - b);
+            const int n = std::max(1, static_cast<int>(std::ceil((to - from).norm() / spacing)));
+            for (int i = 0; i <= n; ++i) out.push_back(from + (static_cast<float>(i) / n) * (to - from));
         }
     }
     return out;
@@ -171,16 +193,10 @@ ModelEvaluation evaluate_model(const WorldMesh& world, const std::vector<Eigen::
     out.completeness = out.visible_samples ? static_cast<double>(out.covered_samples) / out.visible_samples : 0.0;
     // Accuracy against dense samples of the whole surface.
     const std::vector<Eigen::Vector3f> surface = sample_surface(world, params.accuracy_sample_m);
-    const double search_cell = 0.1;
-    const PointIndex surface_index(surface, search_cell);
-    const int rings = static_cast<int>(std::ceil(params.max_error_m / search_cell));
+    const PointIndex surface_index(surface, 0.1);
     std::vector<double> errors(model.size());
     parallel_chunks(model.size(), 16, 0, [&](int, std::size_t first, std::size_t last) {
-        for (std::size_t i = first; i < last; ++i) {
-            double d = surface_index.nearest(model[i], 1);
-            if (d > search_cell) d = surface_index.nearest(model[i], rings);
-            errors[i] = std::min(d, params.max_error_m);
-        }
+        for (std::size_t i = first; i < last; ++i) errors[i] = surface_index.nearest(model[i], params.max_error_m);
     });
     if (!errors.empty()) {
         double sum = 0.0;

@@ -8,7 +8,8 @@
 // share of those with a model point within completeness_distance_m is the completeness.
 //
 // Accuracy: each model point's distance to the world's surface, measured to surface samples
-// accuracy_sample_m apart (which overstates a distance by at most about half of that).
+// accuracy_sample_m apart in rows (which overstates a distance by at most 0.71 of that),
+// counted as max_error_m when none is nearer.
 #include <Eigen/Core>
 #include <vector>
 
