@@ -48,9 +48,12 @@ public:
     }
 
     // The plane of p's neighbourhood; none where it holds fewer than min_neighbours points or
-    // no clear plane (surface variation above max_surface_variation).
-    std::optional<LocalPlane> plane(const Eigen::Vector3f& p) const {
-        const Eigen::Vector3i c = voxel_cell(p, cell_m_);
+    // no clear plane (surface variation above max_surface_variation). The same for every point
+    // of p's cell: plane_of_cell(cell(p)).
+    std::optional<LocalPlane> plane(const Eigen::Vector3f& p) const { return plane_of_cell(cell(p)); }
+    Eigen::Vector3i cell(const Eigen::Vector3f& p) const { return voxel_cell(p, cell_m_); }
+
+    std::optional<LocalPlane> plane_of_cell(const Eigen::Vector3i& c) const {
         // Moments of the block relative to the corner of p's cell.
         double count = 0;
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -91,10 +94,17 @@ std::vector<Eigen::Vector3f> estimate_normals(const std::vector<Eigen::Vector3f>
                                               const NormalEstimationParams& params) {
     const Neighbourhoods neighbourhoods(points, params);
     std::vector<Eigen::Vector3f> normals(points.size(), Eigen::Vector3f::Zero());
+    // A cell's points share their neighbourhood: its plane is fitted once.
+    std::unordered_map<std::uint64_t, std::optional<Eigen::Vector3f>> cell_normals;
+    cell_normals.reserve(points.size() / 4 + 1);
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const std::optional<LocalPlane> plane = neighbourhoods.plane(points[i]);
-        if (!plane) continue;
-        Eigen::Vector3f n = plane->normal.cast<float>();
+        const Eigen::Vector3i c = neighbourhoods.cell(points[i]);
+        auto [it, fresh] = cell_normals.try_emplace(voxel_key(c));
+        if (fresh) {
+            if (const std::optional<LocalPlane> plane = neighbourhoods.plane_of_cell(c)) it->second = plane->normal.cast<float>();
+        }
+        if (!it->second) continue;
+        Eigen::Vector3f n = *it->second;
         if (n.dot(viewpoint - points[i]) < 0) n = -n;
         normals[i] = n;
     }
