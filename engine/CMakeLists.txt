@@ -16,6 +16,7 @@ add_library(nbv_engine
   src/registration/surfel_cloud.cpp
   src/registration/voxel_hash.cpp
   src/registration/icp.cpp
+  src/registration/icp_information.cpp
   src/registration/remission_gradients.cpp
   src/registration/loop_closing.cpp
   src/registration/point_normals.cpp
@@ -32,6 +33,7 @@ add_library(nbv_engine
   src/planning/doors.cpp
   src/exploration/proposal.cpp
   src/exploration/nbv_planner.cpp
+  src/exploration/nbv_planner_doors.cpp
   src/exploration/frontier_planner.cpp
   src/exploration/remaining_unknown.cpp
   src/exploration/mission.cpp

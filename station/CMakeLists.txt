@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 add_library(nbv_web STATIC
   src/web/station_backend.cpp
   src/web/operator_loop.cpp
+  src/web/operator_loop_publish.cpp
   src/web/review_backend.cpp
   src/web/live_views.cpp
   src/web/command_bodies.cpp

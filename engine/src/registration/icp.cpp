@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "nbv/engine/math/parallel.hpp"
+#include "icp_information.hpp"
 #include "remission_gradients.hpp"
 
 namespace nbv {
@@ -22,6 +23,9 @@ struct LinearSystem {
     double sum_sq = 0.0;
     int pairs = 0;
     std::vector<float> residuals;  ///< of each pair, when evaluating
+
+    /// The pairs' information without kernel weights: geometry plus remission.
+    Matrix6d information() const { return unweighted_H + remission_H; }
 
     void add(const LinearSystem& o) {
         H += o.H, g += o.g, unweighted_H += o.unweighted_H, remission_H += o.remission_H;
@@ -167,77 +171,6 @@ Eigen::Isometry3d exp_left(const Eigen::Matrix<double, 6, 1>& delta) {
     return D;
 }
 
-// The scale-free coordinates of a motion: about the source's centroid c (in the target frame),
-// with rotations scaled to displacements at the RMS radius L around it, so that information
-// eigenvalues compare between a bunny and a building. delta = M delta_scale_free.
-Matrix6d scale_free_basis(const SurfelCloud& source, const Eigen::Isometry3d& T) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (const auto& p : source.points) c += T * p.cast<double>();
-    c /= std::max<std::size_t>(1, source.size());
-    double sq = 0;
-    for (const auto& p : source.points) sq += (T * p.cast<double>() - c).squaredNorm();
-    const double L = std::max(std::sqrt(sq / std::max<std::size_t>(1, source.size())), 1e-9);
-    // A perturbation (w, v) about c is (w, v + c x w) about the origin.
-    Matrix6d A = Matrix6d::Identity();
-    Eigen::Matrix3d c_hat;
-    c_hat << 0, -c.z(), c.y(), c.z(), 0, -c.x(), -c.y(), c.x(), 0;
-    A.bottomLeftCorner<3, 3>() = c_hat;
-    Matrix6d S = Matrix6d::Identity();
-    S.diagonal().head<3>().setConstant(1.0 / L);
-    return A * S;
-}
-
-/// The motions solved for (columns, in delta coordinates (rotation, translation)): all six, or
-/// with IcpParams::planar the yaw about Z and the translation along X and Y.
-Eigen::MatrixXd motion_basis(const IcpParams& params) {
-    if (!params.planar) return Eigen::MatrixXd::Identity(6, 6);
-    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(6, 3);
-    P(2, 0) = P(3, 1) = P(4, 2) = 1.0;
-    return P;
-}
-
-/// The scale-free information per pair (geometry plus remission) within the motions P, and the
-/// change of coordinates Mp from those scale-free ones to P's (delta_P = Mp delta_scale_free).
-/// scale_free_basis maps P's span onto itself for both P of motion_basis (a yaw about the
-/// centroid is a yaw and a horizontal translation), so Mp = P^T M P.
-struct ReducedInformation {
-    Eigen::MatrixXd info;
-    Eigen::MatrixXd Mp;
-};
-ReducedInformation reduced_information(const LinearSystem& sys, const SurfelCloud& source,
-                                       const Eigen::Isometry3d& T, const Eigen::MatrixXd& P) {
-    const Matrix6d M = scale_free_basis(source, T);
-    ReducedInformation r;
-    r.Mp = P.transpose() * M * P;
-    r.info = r.Mp.transpose() * (P.transpose() * ((sys.unweighted_H + sys.remission_H) / std::max(1, sys.pairs)) * P) * r.Mp;
-    return r;
-}
-
-/// The directions (columns, in delta coordinates) within the motions P that the pairs
-/// constrain: scale-free information per pair at least min_information.
-Eigen::MatrixXd constrained_directions(const LinearSystem& sys, const SurfelCloud& source,
-                                       const Eigen::Isometry3d& T, double min_information,
-                                       const Eigen::MatrixXd& P) {
-    const ReducedInformation r = reduced_information(sys, source, T, P);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(r.info);
-    Eigen::MatrixXd B(6, 0);
-    for (int k = 0; k < eig.eigenvalues().size(); ++k) {
-        if (eig.eigenvalues()[k] < min_information) continue;
-        B.conservativeResize(6, B.cols() + 1);
-        B.col(B.cols() - 1) = P * (r.Mp * eig.eigenvectors().col(k));
-    }
-    return B;
-}
-
-/// The Gauss-Newton step restricted to the directions B; the others keep their value.
-Eigen::Matrix<double, 6, 1> constrained_step(const LinearSystem& sys, const Eigen::MatrixXd& B) {
-    if (B.cols() == 6) return sys.H.ldlt().solve(-sys.g);
-    if (B.cols() == 0) return Eigen::Matrix<double, 6, 1>::Zero();
-    const Eigen::MatrixXd Hr = B.transpose() * sys.H * B;
-    const Eigen::VectorXd gr = B.transpose() * sys.g;
-    return B * Hr.ldlt().solve(-gr);
-}
-
 // The noise taken for a cloud whose noise is unknown: below any range sensor's.
 constexpr double kMinNoiseM = 1e-3;
 
@@ -260,6 +193,57 @@ void validate(const IcpParams& p) {
         p.max_iterations_per_level < 1) {
         throw std::invalid_argument("icp: search_radius_factor and iterations must be positive");
     }
+}
+
+// The result measured at the finest level with pairs within the inlier distance (two finest
+// voxels unless set), and accepted or rejected with the first reason that holds.
+void judge(const RegistrationTarget& target, const SurfelCloud& source, const IcpParams& params,
+           const Eigen::MatrixXd& motions, bool finest_converged, double last_step_m, double last_step_rad,
+           IcpResult& result) {
+    LevelTerms evaluation = level_terms(params, params.voxel_sizes_m.size() - 1);
+    evaluation.radius_m = params.inlier_distance_m > 0 ? params.inlier_distance_m : 2.0 * params.voxel_sizes_m.back();
+    LinearSystem last = linearise(target, source, result.T_target_source, evaluation, params, /*evaluate=*/true);
+    result.inliers = last.pairs;
+    result.overlap = static_cast<double>(last.pairs) / source.size();
+    result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
+    result.remission_rms = last.pairs ? std::sqrt(last.remission_sum_sq / last.pairs) : 0.0;
+    result.residuals_m = std::move(last.residuals);
+    const double noise_t = std::max(target.levels.back().noise_m, kMinNoiseM);
+    const double noise_s = std::max(source.noise_m, kMinNoiseM);
+    result.noise_m = std::hypot(noise_t, noise_s);
+    const double sigma_sq = std::max(result.rms_m * result.rms_m, 1e-8);
+    result.information = last.unweighted_H / sigma_sq;
+
+    std::ostringstream why;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+        reduced_information(last.information(), last.pairs, source, result.T_target_source, motions).info);
+    result.rejection = Rejection::None;
+    if (!finest_converged) {
+        result.rejection = Rejection::NotConverged;
+        why << "did not converge in " << params.max_iterations_per_level
+            << " iterations at the finest level (last step " << last_step_m * 1000.0 << " mm, "
+            << last_step_rad * 180.0 / M_PI << " deg)";
+    } else if (result.overlap < params.min_overlap) {
+        result.rejection = Rejection::TooLittleOverlap;
+        why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
+    } else if (result.rms_m > params.max_rms_noise_ratio * result.noise_m) {
+        result.rejection = Rejection::ResidualTooLarge;
+        why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_noise_ratio
+            << " x the clouds' noise " << result.noise_m << " m";
+    } else if (eig.eigenvalues().minCoeff() < params.min_information) {
+        int degenerate = 0;
+        const double floor = params.keep_guess_in_degenerate_directions ? params.degenerate_direction_information : params.min_information;
+        for (int k = 0; k < eig.eigenvalues().size(); ++k) degenerate += eig.eigenvalues()[k] < floor;
+        result.degenerate_directions = degenerate;
+        if (!params.keep_guess_in_degenerate_directions || degenerate > params.max_degenerate_directions) {
+            result.rejection = Rejection::Degenerate;
+            why << "degenerate geometry: smallest normalised information " << eig.eigenvalues().minCoeff();
+            if (params.keep_guess_in_degenerate_directions) why << " in " << degenerate << " directions";
+        }
+    } else {
+        result.degenerate_directions = 0;
+    }
+    result.failure = why.str();
 }
 
 }  // namespace
@@ -340,12 +324,13 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
                 // The constrained directions are decided once per level, so that the steps
                 // settle instead of switching subspaces.
                 if (it == 0) {
-                    directions = constrained_directions(last, source[level], result.T_target_source,
+                    directions = constrained_directions(last.information(), last.pairs, source[level],
+                                                        result.T_target_source,
                                                         params.degenerate_direction_information, motions);
                 }
-                delta = constrained_step(last, directions);
+                delta = constrained_step(last.H, last.g, directions);
             } else {
-                delta = constrained_step(last, motions);
+                delta = constrained_step(last.H, last.g, motions);
             }
             if (!delta.allFinite()) return false;
             result.T_target_source = exp_left(delta) * result.T_target_source;
@@ -367,7 +352,8 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
         const std::size_t fine_level = params.voxel_sizes_m.size() - 1;
         const LinearSystem at = linearise(target, source[fine_level], result.T_target_source,
                                           level_terms(params, fine_level), params);
-        const Eigen::MatrixXd B = constrained_directions(at, source[fine_level], result.T_target_source,
+        const Eigen::MatrixXd B = constrained_directions(at.information(), at.pairs, source[fine_level],
+                                                         result.T_target_source,
                                                          params.degenerate_direction_information, motions);
         if (at.pairs >= 6 && B.cols() > 0 && B.cols() < motions.cols()) {
             const Eigen::Isometry3d C = result.T_target_source * guess.inverse();
@@ -382,51 +368,7 @@ IcpResult register_icp(const RegistrationTarget& target, const std::vector<Surfe
             finest_converged = run_level(fine_level);
         }
     }
-    // Evaluate the result at the finest level with pairs closer than two voxels.
-    LevelTerms evaluation = level_terms(params, params.voxel_sizes_m.size() - 1);
-    evaluation.radius_m = params.inlier_distance_m > 0 ? params.inlier_distance_m : 2.0 * params.voxel_sizes_m.back();
-    last = linearise(target, source.back(), result.T_target_source, evaluation, params, /*evaluate=*/true);
-    result.inliers = last.pairs;
-    result.overlap = static_cast<double>(last.pairs) / source.back().size();
-    result.rms_m = last.pairs ? std::sqrt(last.sum_sq / last.pairs) : 0.0;
-    result.remission_rms = last.pairs ? std::sqrt(last.remission_sum_sq / last.pairs) : 0.0;
-    result.residuals_m = std::move(last.residuals);
-    const double noise_t = std::max(target.levels.back().noise_m, kMinNoiseM);
-    const double noise_s = std::max(source.back().noise_m, kMinNoiseM);
-    result.noise_m = std::hypot(noise_t, noise_s);
-    const double sigma_sq = std::max(result.rms_m * result.rms_m, 1e-8);
-    result.information = last.unweighted_H / sigma_sq;
-
-    std::ostringstream why;
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
-        reduced_information(last, source.back(), result.T_target_source, motions).info);
-    result.rejection = Rejection::None;
-    if (!finest_converged) {
-        result.rejection = Rejection::NotConverged;
-        why << "did not converge in " << params.max_iterations_per_level
-            << " iterations at the finest level (last step " << last_step_m * 1000.0 << " mm, "
-            << last_step_rad * 180.0 / M_PI << " deg)";
-    } else if (result.overlap < params.min_overlap) {
-        result.rejection = Rejection::TooLittleOverlap;
-        why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
-    } else if (result.rms_m > params.max_rms_noise_ratio * result.noise_m) {
-        result.rejection = Rejection::ResidualTooLarge;
-        why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_noise_ratio
-            << " x the clouds' noise " << result.noise_m << " m";
-    } else if (eig.eigenvalues().minCoeff() < params.min_information) {
-        int degenerate = 0;
-        const double floor = params.keep_guess_in_degenerate_directions ? params.degenerate_direction_information : params.min_information;
-        for (int k = 0; k < eig.eigenvalues().size(); ++k) degenerate += eig.eigenvalues()[k] < floor;
-        result.degenerate_directions = degenerate;
-        if (!params.keep_guess_in_degenerate_directions || degenerate > params.max_degenerate_directions) {
-            result.rejection = Rejection::Degenerate;
-            why << "degenerate geometry: smallest normalised information " << eig.eigenvalues().minCoeff();
-            if (params.keep_guess_in_degenerate_directions) why << " in " << degenerate << " directions";
-        }
-    } else {
-        result.degenerate_directions = 0;
-    }
-    result.failure = why.str();
+    judge(target, source.back(), params, motions, finest_converged, last_step_m, last_step_rad, result);
     return result;
 }
 
