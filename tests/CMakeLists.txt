@@ -48,6 +48,7 @@ nbv_test(drivers_tests
   drivers/test_simulated_camera.cpp
   drivers/test_simulated_base.cpp
   drivers/test_simulated_faults.cpp
+  drivers/test_model_evaluation.cpp
   drivers/test_builtin_building.cpp
   drivers/test_random_buildings.cpp
   drivers/test_robot_files.cpp
