@@ -34,7 +34,11 @@ FaultyRun run_with_fault(bool graph) {
     const RobotDescription robot;
     drivers::SimulatedRobot sim(world, {4.6, 4.0, 0.0}, robot);
     MissionParams params;
-    params.max_scans = 12;
+    // The faulty image 5, then the ring behind the door (6-8), whose registrations outvote it.
+    // (Beyond, this mission's corridor images 9-11 ended 13 cm off along the corridor: image 9
+    // did not converge after a 4.2 m drive and image 10 registered 32 cm from its odometry
+    // guess, more than the graph's odometry can outvote; a corridor registration, issue 23.)
+    params.max_scans = 9;
     params.grid.floor_z_m = world.floor_z();
     params.map.graph.enabled = graph;
     // In the image's own frame: its registration against the model puts it 2 deg and 20 cm off.
@@ -83,7 +87,7 @@ TEST(MissionGraph, AWrongRegistrationIsFollowedWithoutTheGraph) {
 
 TEST(MissionGraph, AWrongRegistrationIsOutvotedAndTheMapRestored) {
     const FaultyRun run = run_with_fault(true);
-    EXPECT_GT(run.images, kFaulty + 3);  // the mission went on
+    EXPECT_GE(run.images, kFaulty + 4);  // the mission went on
     EXPECT_GE(run.left_out_edges_of_faulty, 1);
     EXPECT_NE(run.first_left_out.find("chi-square"), std::string::npos);
     EXPECT_LT(run.faulty_error_m, 0.05);

@@ -1,7 +1,7 @@
 // The paper's strategy step by step on synthetic floor plans: the first image and the ring, room
 // or floor from the unreflected share, the door crossed through its middle, Finished only when
-// no door is left, goals given up after repeated failures, and a stop's second image facing back
-// where that half gains too.
+// no door is left, goals given up after repeated failures, a stop's second image facing back
+// where that half gains too, and no view's gain behind a door not crossed yet.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -120,6 +120,51 @@ TEST(NbvPlanner, CrossesTheDoorThroughItsMiddleAndFinishesWhenNoDoorIsLeft) {
     EXPECT_EQ(last.kind, Proposal::Kind::Finish) << last.reason;
     EXPECT_EQ(planner.mode(), ExplorationMode::Finished);
     EXPECT_EQ(planner.spaces().size(), 2u);
+}
+
+TEST(NbvPlanner, AStopIsChosenForWhatItAddsNotForTheWallsItSees) {
+    // A hall 8 x 4 m, known but for a small patch of floor near the robot (x 1.6-1.9, y 3.2-3.5)
+    // and what lies beyond its open east end (3 m open, y 0.5-3.5). A view beside the patch sees
+    // every wall and a little unknown; one 5 m on sees much unknown through the open end. Rated
+    // by G (w_h 0.3 of every wall beam) the near one won; by what it adds the far one.
+    std::vector<Eigen::Vector3f> floor, points;
+    testing::add_floor(floor, 0.0f, 8.0f, 0.0f, 4.0f);
+    for (const Eigen::Vector3f& p : floor) {
+        if (!(p.x() > 1.6f && p.x() < 1.9f && p.y() > 3.2f && p.y() < 3.5f)) points.push_back(p);
+    }
+    testing::add_wall(points, 0.0f, 8.0f, 0.0f, 0.04f);
+    testing::add_wall(points, 0.0f, 8.0f, 3.96f, 4.0f);
+    testing::add_wall(points, 0.0f, 0.04f, 0.0f, 4.0f);
+    testing::add_wall(points, 7.96f, 8.0f, 0.0f, 0.5f);
+    testing::add_wall(points, 7.96f, 8.0f, 3.5f, 4.0f);
+    const AttributedGrid grid = testing::grid_of(points);
+    NbvPlanner planner;
+    const Pose2 start{1.5, 2.0, 0.0};
+    first_ring(planner, grid, start, 0.0);
+    const Proposal view = planner.propose(grid, start);
+    ASSERT_EQ(view.kind, Proposal::Kind::Scan) << view.reason;
+    EXPECT_GT(view.goal.x_m, 4.0) << view.reason;
+    EXPECT_GT(view.view.gain, 100.0) << view.reason;
+}
+
+TEST(NbvPlanner, WhatLiesBehindADoorNotCrossedYetIsNoViewsGain) {
+    // The left room is known, the right one only 1.2 m past its 0.9 m door (as a ring sees it
+    // through the door): a view beside the door would look through it into the unknown, but
+    // that is the other space's, seen from inside it after the crossing. The room is done and
+    // the door is next.
+    std::vector<Eigen::Vector3f> points;
+    for (const Eigen::Vector3f& p : testing::rooms_with_opening_points(0.9f, true)) {
+        if (p.x() < 5.2f) points.push_back(p);
+    }
+    const AttributedGrid grid = testing::grid_of(points);
+    NbvPlanner planner;
+    const Pose2 start{2.0, 2.0, 0.0};
+    first_ring(planner, grid, start, 0.0);
+    const Proposal next = planner.propose(grid, start);
+    EXPECT_EQ(next.kind, Proposal::Kind::CrossDoor) << next.reason;
+    EXPECT_TRUE(planner.spaces()[0].done);
+    EXPECT_NE(planner.spaces()[0].done_reason.find("no view worth taking"), std::string::npos)
+        << planner.spaces()[0].done_reason;
 }
 
 TEST(NbvPlanner, ADoorNarrowerThanTheFootprintIsReportedTooNarrowWithItsWidth) {

@@ -91,7 +91,9 @@ async function main() {
       await page.click('#approve');
       await waitUntilDecided(page, p);
     }
-    await waitForDecision(page, 'view');
+    // Next the door (the ring saw all of room A; what lies behind the door is room B's), or a
+    // view: the operator overrides it either way.
+    await waitForDecision(page, null);
     stepTo('see the stream and the grid');
     // The stream shows the model; the grid has its picture and heat map.
     await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 120000 });

@@ -89,6 +89,35 @@ TEST(ViewRating, TheOpeningIsWhatAViewWants) {
     EXPECT_THROW(rate_views(grid, params), std::invalid_argument);
 }
 
+TEST(ViewRating, BeamsEndUnratedOnOpaqueCells) {
+    // The opening masked, as the exploration masks a door not crossed yet: what lies behind it
+    // is no gain.
+    const AttributedGrid grid = room_with_opening();
+    RatingParams params;
+    params.window_rad = M_PI;
+    std::vector<std::uint8_t> opaque(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+    for (int row = 0; row < grid.rows(); ++row) {
+        for (int col = 0; col < grid.cols(); ++col) {
+            const Eigen::Vector2d xy = grid.cell_center(col, row);
+            if (xy.x() > 5.95 && xy.x() < 6.15 && xy.y() > 1.98 && xy.y() < 3.02 && !grid.at(col, row).is_wall) {
+                opaque[static_cast<std::size_t>(row) * grid.cols() + col] = 1;
+            }
+        }
+    }
+    const ViewRatings open = rate_views(grid, params), masked = rate_views(grid, params, opaque);
+    const Eigen::Vector2i c = *grid.cell_of({5.0, 2.5});
+    const std::size_t i = static_cast<std::size_t>(c.y()) * open.cols + c.x();
+    EXPECT_GT(open.unknown_hits[i], 50);
+    EXPECT_GT(open.gain[i], 40.0f);
+    EXPECT_EQ(masked.unknown_hits[i], 0);
+    EXPECT_EQ(masked.gain[i], 0.0f);
+    // The walls as before, but for a few beams grazing the jambs' ends through the mask.
+    EXPECT_NEAR(masked.wall_hits[i], open.wall_hits[i], 0.01 * params.beams);
+    EXPECT_EQ(masked.candidates, open.candidates);
+    opaque.pop_back();
+    EXPECT_THROW(rate_views(grid, params, opaque), std::invalid_argument);
+}
+
 // A corridor 2 m wide explored from its closed west end (x = 0) to x = 6; beyond, unknown.
 AttributedGrid corridor_end() {
     std::vector<Eigen::Vector3f> points;

@@ -73,9 +73,12 @@ TEST(WebApi, ApprovalExecutesTheProposalAndIsLogged) {
 }
 
 TEST(WebApi, OverrideIsCheckedAndTheRobotGoesWhereItWasTold) {
-    LiveStation station;
+    // A 12 x 4 m hall: the first ring from (2, 2) leaves its far end (beyond the 8 m range)
+    // unknown, so a view is proposed next (in the two rooms the ring sees all of room A and the
+    // door is next).
+    LiveStation station(false, 30, true, testing::box_room(12.0f, 4.0f, 2.6f));
     ApiClient api(station.server().port(), station.token());
-    // The first ring: three images at the start, then a view of room A is proposed.
+    // The first ring: three images at the start, then a view of the hall is proposed.
     for (int k = 0; k < 2; ++k) {
         ASSERT_TRUE(api.wait_for_pending());
         ASSERT_EQ(api.post("/api/approve").status, 200);

@@ -50,13 +50,13 @@ Proposal NbvPlanner::ring_here(const Pose2& robot, int first, int images, std::s
 
 std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const PathPlanner& planner,
                                               const Pose2& robot, const RatingParams& rating,
-                                              std::string& why) const {
+                                              std::string& why, const std::vector<std::uint8_t>& opaque) const {
     const auto start = grid.cell_of(robot.translation());
     if (!start) {
         why = "the robot is outside the grid";
         return std::nullopt;
     }
-    const ViewRatings ratings = rate_views(grid, rating);
+    const ViewRatings ratings = rate_views(grid, rating, opaque);
     // A second image facing the other way sees beams the first does not (RoSi's half-space).
     const bool opposite_apart = 2 * ratings.window_beams <= rating.beams;
     const std::vector<float> costs = planner.costs_from(*start);
@@ -66,8 +66,10 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
     const auto second_image = [&](std::size_t i) {
         return opposite_apart && ratings.opposite_gain[i] >= min_gain && ratings.opposite_wall_hits[i] >= min_walls;
     };
-    const auto stop_rating = [&](std::size_t i) {
-        return ratings.rating[i] + (second_image(i) ? ratings.opposite_gain[i] : 0.0f);
+    // What the stop adds: the unknown its images would see. The known walls they see are the
+    // overlap a registration needs (min_overlap_share, the registrable share), not coverage.
+    const auto stop_gain = [&](std::size_t i) {
+        return ratings.gain[i] + (second_image(i) ? ratings.opposite_gain[i] : 0.0f);
     };
     std::size_t best = ratings.rating.size();
     double best_quality = -1.0, best_gain_seen = 0.0;
@@ -92,7 +94,7 @@ std::optional<Proposal> NbvPlanner::best_view(const AttributedGrid& grid, const 
                 ++low_overlap;
                 continue;
             }
-            const double quality = stop_rating(i) * ratings.registrable_share(i, rating) *
+            const double quality = stop_gain(i) * ratings.registrable_share(i, rating) *
                                    std::exp(-costs[i] / params_.path_decay_m);
             if (quality > best_quality) best_quality = quality, best = i;
         }
@@ -167,7 +169,7 @@ Proposal NbvPlanner::propose(const AttributedGrid& grid, const Pose2& robot) {
             const RatingParams& rating = space.kind == SpaceKind::Room ? params_.room_rating : params_.floor_rating;
             doors_.merge(find_doors(grid, params_.doors));
             const PathPlanner within(grid, params_.path, door_keepout(grid));
-            if (auto view = best_view(grid, within, robot, rating, why)) return *view;
+            if (auto view = best_view(grid, within, robot, rating, why, door_openings(grid))) return *view;
         } else {
             why = "the most views a space may take (" + std::to_string(params_.max_views_per_space) + ")";
         }

@@ -29,6 +29,14 @@ std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid, b
     return mask;
 }
 
+std::vector<std::uint8_t> NbvPlanner::door_openings(const AttributedGrid& grid) const {
+    std::vector<Door> unused;
+    for (const Door& d : doors_.doors()) {
+        if (!d.used) unused.push_back(d);
+    }
+    return nbv::door_openings(grid, unused);
+}
+
 std::optional<Proposal> NbvPlanner::door_crossing(const AttributedGrid& grid, const Pose2& robot,
                                                   std::string& why) {
     doors_.merge(find_doors(grid, params_.doors));

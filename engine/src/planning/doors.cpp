@@ -157,4 +157,29 @@ int DoorSet::nearest_unused(const Eigen::Vector2d& from) const {
     return best;
 }
 
+std::vector<std::uint8_t> door_openings(const AttributedGrid& grid, const std::vector<Door>& doors) {
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+    const double cell_m = grid.config().cell_m;
+    // Thick enough that no traced beam (a digital line) slips through between its cells.
+    const double half_depth_m = 2.0 * cell_m;
+    for (const Door& d : doors) {
+        const Eigen::Vector2d axis(std::cos(d.crossing_yaw_rad), std::sin(d.crossing_yaw_rad));
+        const Eigen::Vector2d across(-axis.y(), axis.x());
+        const double half_width_m = 0.5 * d.width_m + cell_m;
+        const double r = half_width_m + half_depth_m;
+        const auto lo = grid.cell_of(d.center - Eigen::Vector2d(r, r));
+        const auto hi = grid.cell_of(d.center + Eigen::Vector2d(r, r));
+        if (!lo || !hi) continue;
+        for (int row = lo->y(); row <= hi->y(); ++row) {
+            for (int col = lo->x(); col <= hi->x(); ++col) {
+                const Eigen::Vector2d offset = grid.cell_center(col, row) - d.center;
+                if (std::abs(offset.dot(axis)) <= half_depth_m && std::abs(offset.dot(across)) <= half_width_m) {
+                    mask[static_cast<std::size_t>(row) * grid.cols() + col] = 1;
+                }
+            }
+        }
+    }
+    return mask;
+}
+
 }  // namespace nbv

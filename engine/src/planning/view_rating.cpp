@@ -14,10 +14,10 @@ namespace {
 // What a beam ends on: nothing, unknown space or a wall; a wall's code also says its normal
 // information, quantised (kWall + level * kNormalAngles + angle: anisotropy level / 3, normal
 // angle in steps of 180 / kNormalAngles deg).
-enum Kind : std::uint8_t { kNone = 0, kUnknown = 1, kWall = 2 };
+enum Kind : std::uint8_t { kNone = 0, kUnknown = 1, kWall = 2, kOpaque = 255 };
 constexpr int kNormalAngles = 60, kAnisotropyLevels = 4;
 constexpr double kWallThicknessRatio = 0.2;
-static_assert(kWall + kNormalAngles * kAnisotropyLevels <= 256);
+static_assert(kWall + kNormalAngles * kAnisotropyLevels <= kOpaque);
 
 std::uint8_t wall_code(const Eigen::Vector3d& m) {
     // M = a n n^T + (1 - a) / 2 I: a from the eigenvalues' difference, n from the larger one's vector.
@@ -105,8 +105,12 @@ Eigen::Vector3d wall_normal_information(const AttributedGrid& grid, int col, int
     return {m(0, 0), m(0, 1), m(1, 1)};
 }
 
-ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
+ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params,
+                       const std::vector<std::uint8_t>& opaque) {
     validate(params);
+    if (!opaque.empty() && opaque.size() != static_cast<std::size_t>(grid.cols()) * grid.rows()) {
+        throw std::invalid_argument("rate_views: the opaque mask must have one entry per grid cell");
+    }
     const int cols = grid.cols(), rows = grid.rows();
     const std::size_t n = static_cast<std::size_t>(cols) * rows;
     const int bins = params.orientation_bins;
@@ -150,7 +154,9 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
         for (int c = c0; c <= c1; ++c) {
             const GridCell& cell = grid.at(c, r);
             const std::size_t i = static_cast<std::size_t>(r - r0) * sub_cols + (c - c0);
-            if (cell.is_wall) {
+            if (!opaque.empty() && opaque[static_cast<std::size_t>(r) * cols + c]) {
+                own[i] = kOpaque;
+            } else if (cell.is_wall) {
                 own[i] = registrable ? wall_code(wall_normal_information(grid, c, r)) : std::uint8_t{kWall};
             } else {
                 own[i] = cell.is_explored() ? kNone : kUnknown;
@@ -219,7 +225,7 @@ ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params) {
             }
             for (std::size_t q = 0; q < candidates.size(); ++q) {
                 const std::uint32_t i = candidates[q];
-                if (kind[i] == kNone) continue;
+                if (kind[i] == kNone || kind[i] == kOpaque) continue;
                 const bool wall = kind[i] >= kWall;
                 const double g = hit_weight(steps[i] * step_m, params);
                 const double w = g * (wall ? params.weight_wall : params.weight_unknown);

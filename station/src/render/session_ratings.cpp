@@ -31,7 +31,10 @@ SessionRatings rate_session(const SessionContents& session, const SessionSceneOp
     const NbvPlanner planner(params);
     const PathPlanner paths(r.grid, params.path);
     const Pose2 robot{poses.back().x(), poses.back().y(), poses.back().z()};
-    r.next_view = planner.best_view(r.grid, paths, robot, params.room_rating, r.why_none);
+    // As the mission rates a space's views: nothing behind a door counts (every door found
+    // here; the review does not know which the mission crossed).
+    const std::vector<std::uint8_t> openings = door_openings(r.grid, find_doors(r.grid, params.doors));
+    r.next_view = planner.best_view(r.grid, paths, robot, params.room_rating, r.why_none, openings);
     return r;
 }
 

@@ -24,9 +24,10 @@ struct NbvParams {
     double min_gain_share = 0.1;
     /// The share of the window's beams that must end on known walls: overlap for registration.
     double min_overlap_share = 0.3;
-    /// A stop's quality = (G of its first image + the gain of a second one facing the other way,
-    /// where that half also gains at least min_gain_share and sees min_overlap_share on known
-    /// walls) times the registrable share, times exp(-path cost / path_decay_m).
+    /// A stop's quality = (the gain of its first image + that of a second one facing the other
+    /// way, where that half also gains at least min_gain_share and sees min_overlap_share on
+    /// known walls) times the registrable share, times exp(-path cost / path_decay_m). The known
+    /// walls are the overlap constraint, not coverage: G (their w_h share) is left out.
     double path_decay_m = 6.0;
     double min_view_separation_m = 0.6;  ///< views keep this far from earlier image positions
     /// Views keep the robot's radius plus this from low obstacles and unexplored space (room to
@@ -62,7 +63,7 @@ public:
     /// ways where both gain.
     std::optional<Proposal> best_view(const AttributedGrid& grid, const PathPlanner& planner,
                                       const Pose2& robot, const RatingParams& rating,
-                                      std::string& why) const;
+                                      std::string& why, const std::vector<std::uint8_t>& opaque = {}) const;
 
 private:
     Proposal ring_here(const Pose2& robot, int first, int images, std::string reason) const;
@@ -70,6 +71,8 @@ private:
     /// The cells around the doors (only the refused ones with `refused_only`), as a path
     /// planner's forbidden mask.
     std::vector<std::uint8_t> door_keepout(const AttributedGrid& grid, bool refused_only = false) const;
+    /// The openings of the doors not crossed yet, as rate_views' opaque mask.
+    std::vector<std::uint8_t> door_openings(const AttributedGrid& grid) const;
 
     NbvParams params_;
     std::vector<int> door_failures_;

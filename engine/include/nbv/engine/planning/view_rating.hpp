@@ -75,8 +75,11 @@ struct ViewRatings {
 };
 
 /// Rates every candidate cell (isGround and not isNearObstacle); throws std::invalid_argument
-/// for bad parameters. The grid's indirect attributes must be up to date.
-ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params = {});
+/// for bad parameters. The grid's indirect attributes must be up to date. Beams end unrated on
+/// the cells `opaque` marks (one entry per cell, row-major; empty: none), as the exploration's
+/// doors not crossed yet: what lies behind them is another space's.
+ViewRatings rate_views(const AttributedGrid& grid, const RatingParams& params = {},
+                       const std::vector<std::uint8_t>& opaque = {});
 
 struct BeamHit {
     double distance_m = 0.0;
