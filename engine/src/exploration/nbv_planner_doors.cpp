@@ -11,22 +11,11 @@
 namespace nbv {
 
 std::vector<std::uint8_t> NbvPlanner::door_keepout(const AttributedGrid& grid, bool refused_only) const {
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
+    std::vector<Door> kept;
     for (const Door& d : doors_.doors()) {
-        if (refused_only && !d.refused) continue;
-        const double r = 0.5 * d.width_m + params_.door_keepout_m;
-        const auto lo = grid.cell_of(d.center - Eigen::Vector2d(r, r));
-        const auto hi = grid.cell_of(d.center + Eigen::Vector2d(r, r));
-        if (!lo || !hi) continue;
-        for (int row = lo->y(); row <= hi->y(); ++row) {
-            for (int col = lo->x(); col <= hi->x(); ++col) {
-                if ((grid.cell_center(col, row) - d.center).norm() <= r) {
-                    mask[static_cast<std::size_t>(row) * grid.cols() + col] = 1;
-                }
-            }
-        }
+        if (!refused_only || d.refused) kept.push_back(d);
     }
-    return mask;
+    return door_discs(grid, kept, params_.door_keepout_m);
 }
 
 std::vector<std::uint8_t> NbvPlanner::door_openings(const AttributedGrid& grid) const {

@@ -157,29 +157,51 @@ int DoorSet::nearest_unused(const Eigen::Vector2d& from) const {
     return best;
 }
 
-std::vector<std::uint8_t> door_openings(const AttributedGrid& grid, const std::vector<Door>& doors) {
+namespace {
+
+/// A mask with one entry per grid cell, row-major, set on the cells within the square of
+/// half-side reach(door) about each door's centre where inside(door, offset from the centre)
+/// holds; a door whose square leaves the grid is left out.
+template <class Reach, class Inside>
+std::vector<std::uint8_t> door_mask(const AttributedGrid& grid, const std::vector<Door>& doors, Reach reach,
+                                    Inside inside) {
     std::vector<std::uint8_t> mask(static_cast<std::size_t>(grid.cols()) * grid.rows(), 0);
-    const double cell_m = grid.config().cell_m;
-    // Thick enough that no traced beam (a digital line) slips through between its cells.
-    const double half_depth_m = 2.0 * cell_m;
     for (const Door& d : doors) {
-        const Eigen::Vector2d axis(std::cos(d.crossing_yaw_rad), std::sin(d.crossing_yaw_rad));
-        const Eigen::Vector2d across(-axis.y(), axis.x());
-        const double half_width_m = 0.5 * d.width_m + cell_m;
-        const double r = half_width_m + half_depth_m;
+        const double r = reach(d);
         const auto lo = grid.cell_of(d.center - Eigen::Vector2d(r, r));
         const auto hi = grid.cell_of(d.center + Eigen::Vector2d(r, r));
         if (!lo || !hi) continue;
         for (int row = lo->y(); row <= hi->y(); ++row) {
             for (int col = lo->x(); col <= hi->x(); ++col) {
-                const Eigen::Vector2d offset = grid.cell_center(col, row) - d.center;
-                if (std::abs(offset.dot(axis)) <= half_depth_m && std::abs(offset.dot(across)) <= half_width_m) {
+                if (inside(d, grid.cell_center(col, row) - d.center)) {
                     mask[static_cast<std::size_t>(row) * grid.cols() + col] = 1;
                 }
             }
         }
     }
     return mask;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> door_discs(const AttributedGrid& grid, const std::vector<Door>& doors, double margin_m) {
+    const auto radius = [margin_m](const Door& d) { return 0.5 * d.width_m + margin_m; };
+    return door_mask(grid, doors, radius, [&](const Door& d, const Eigen::Vector2d& offset) {
+        return offset.norm() <= radius(d);
+    });
+}
+
+std::vector<std::uint8_t> door_openings(const AttributedGrid& grid, const std::vector<Door>& doors) {
+    const double cell_m = grid.config().cell_m;
+    // Thick enough that no traced beam (a digital line) slips through between its cells.
+    const double half_depth_m = 2.0 * cell_m;
+    const auto half_width = [cell_m](const Door& d) { return 0.5 * d.width_m + cell_m; };
+    return door_mask(grid, doors, [&](const Door& d) { return half_width(d) + half_depth_m; },
+                     [&](const Door& d, const Eigen::Vector2d& offset) {
+                         const Eigen::Vector2d axis(std::cos(d.crossing_yaw_rad), std::sin(d.crossing_yaw_rad));
+                         const Eigen::Vector2d across(-axis.y(), axis.x());
+                         return std::abs(offset.dot(axis)) <= half_depth_m && std::abs(offset.dot(across)) <= half_width(d);
+                     });
 }
 
 }  // namespace nbv

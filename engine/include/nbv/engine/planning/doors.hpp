@@ -30,6 +30,9 @@ struct Door {
 
 /// The doors the grid shows now (indirect attributes must be up to date).
 std::vector<Door> find_doors(const AttributedGrid& grid, const DoorParams& params = {});
+/// The cells within half a door's width plus margin_m of its centre, one entry per grid cell,
+/// row-major: a path planner's forbidden mask around doors.
+std::vector<std::uint8_t> door_discs(const AttributedGrid& grid, const std::vector<Door>& doors, double margin_m);
 /// The cells of the doors' openings (the width plus a cell, 0.2 m deep), one entry per grid
 /// cell, row-major: rate_views' opaque mask for doors not crossed yet.
 std::vector<std::uint8_t> door_openings(const AttributedGrid& grid, const std::vector<Door>& doors);
