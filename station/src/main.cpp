@@ -12,6 +12,7 @@
 #include "commands/suite_command.hpp"
 #include "commands/render_command.hpp"
 #include "commands/replay_command.hpp"
+#include "commands/reregister_command.hpp"
 #include "commands/review_command.hpp"
 #include "commands/scan_command.hpp"
 #include "commands/session_commands.hpp"
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     register_render_command(app, run);
     register_review_command(app, run);
     register_suite_command(app, run);
+    register_reregister_command(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

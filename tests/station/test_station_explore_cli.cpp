@@ -3,6 +3,7 @@
 // naming the problem, and an existing session is never overwritten without --force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -76,6 +77,18 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     EXPECT_EQ(e["pose_error"]["images"][0]["position_m"].get<double>(), 0.0);  // the start is the map frame
     EXPECT_LT(e["pose_error"]["max_m"].get<double>(), 0.05);
     EXPECT_LE(e["pose_error"]["median_m"].get<double>(), e["pose_error"]["max_m"].get<double>());
+    // The session's images registered again from guesses drawn from their odometry bounds,
+    // against the images before them at their true poses: in one room all three are accepted
+    // and right; a CSV row each.
+    const fs::path csv = dir / "reregister.csv";
+    const auto again_registered = station("reregister " + session.string() + " --csv " + csv.string());
+    ASSERT_EQ(again_registered.exit_code, 0) << again_registered.output;
+    EXPECT_NE(again_registered.output.find("3 registrations: 3 accepted (0 of them beyond 10 cm or 1.0 deg)"),
+              std::string::npos)
+        << again_registered.output;
+    const std::string rows = testing::read_file(csv);
+    EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 4) << rows;
+    EXPECT_NE(rows.find(session.string() + ",scan003,"), std::string::npos) << rows;
     // A truth moved 0.3 m along x for the last image shows as that image's error.
     nlohmann::json truth = read_json(session / "truth.json");
     truth["images"][3]["x"] = truth["images"][3]["x"].get<double>() + 0.3;
@@ -89,6 +102,9 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     const auto broken = station("evaluate " + session.string() + " --rays 200");
     EXPECT_EQ(broken.exit_code, 2);
     EXPECT_NE(broken.output.find("truth.json"), std::string::npos) << broken.output;
+    const auto no_truth = station("reregister " + session.string());
+    EXPECT_EQ(no_truth.exit_code, 2);
+    EXPECT_NE(no_truth.output.find("truth.json"), std::string::npos) << no_truth.output;
 
     // Never overwritten without --force.
     const auto again = station("explore --max-scans 1 --out " + session.string());

@@ -31,20 +31,6 @@ RunOptions read_options(const fs::path& journal) {
     return run_options_from_begin_record(lines.records.front(), journal.string());
 }
 
-/// An image's points as the mission took them, from its PLY (points, normals, remission, colors).
-ScanMesh mesh_of(drivers::RecordedScan scan, const fs::path& file) {
-    const std::size_t n = scan.points.size();
-    if (scan.normals.size() != n || scan.remission.size() != n || scan.colors.size() != n) {
-        throw InputError("cannot resume: " + file.string() + " lacks the normals, intensity or colours an image has");
-    }
-    ScanMesh mesh;
-    mesh.vertices = std::move(scan.points);
-    mesh.normals = std::move(scan.normals);
-    mesh.remission = std::move(scan.remission);
-    mesh.colors = std::move(scan.colors);
-    return mesh;
-}
-
 /// A session that ended Stopped or DeviceFault (its summary says so) goes back to being
 /// unfinished: moved to `partial`, to be resumed. False where it is no such session.
 bool reopen_stopped(const fs::path& session, const fs::path& partial) {
@@ -67,6 +53,39 @@ bool reopen_stopped(const fs::path& session, const fs::path& partial) {
 
 }  // namespace
 
+SurfelCloud read_image_cloud(const fs::path& ply) {
+    try {
+        drivers::RecordedScan scan = drivers::read_ply(ply);
+        const std::size_t n = scan.points.size();
+        if (scan.normals.size() != n || scan.remission.size() != n || scan.colors.size() != n) {
+            throw InputError(ply.string() + " lacks the normals, intensity or colours an image has");
+        }
+        ScanMesh mesh;
+        mesh.vertices = std::move(scan.points);
+        mesh.normals = std::move(scan.normals);
+        mesh.remission = std::move(scan.remission);
+        mesh.colors = std::move(scan.colors);
+        return surfels_from_mesh(mesh);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+nlohmann::json read_checkpoint_file(const fs::path& file) {
+    std::optional<std::string> text;
+    try {
+        text = drivers::read_optional_file(file);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    if (!text) throw InputError("'" + file.string() + "' is missing (killed before its first image?)");
+    json j = json::parse(*text, nullptr, false);
+    if (!j.is_object() || j.value("format", "") != "nbv-session-checkpoint" || j.value("version", 0) != 1) {
+        throw InputError(file.string() + ": not an nbv-session-checkpoint, version 1");
+    }
+    return j;
+}
+
 ResumePoint read_resume_point(const fs::path& session) {
     ResumePoint r;
     r.partial = partial_of(session);
@@ -85,16 +104,11 @@ ResumePoint read_resume_point(const fs::path& session) {
         throw InputError(e.what());
     }
     const fs::path file = r.partial / "resume.json";
-    std::optional<std::string> text;
+    json j;
     try {
-        text = drivers::read_optional_file(file);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
-    if (!text) throw InputError("nothing to resume: '" + file.string() + "' is missing (killed before its first image?)");
-    const json j = json::parse(*text, nullptr, false);
-    if (!j.is_object() || j.value("format", "") != "nbv-session-checkpoint" || j.value("version", 0) != 1) {
-        throw InputError(file.string() + ": not an nbv-session-checkpoint, version 1");
+        j = read_checkpoint_file(file);
+    } catch (const InputError& e) {
+        throw InputError(std::string("nothing to resume: ") + e.what());
     }
     r.checkpoint = checkpoint_from_json(j.at("mission"), file);
     try {
@@ -111,9 +125,8 @@ ResumePoint read_resume_point(const fs::path& session) {
     }
     for (const MappedScanRecord& image : r.checkpoint.images) {
         try {
-            const fs::path ply = r.partial / "images" / (image.name + ".ply");
-            r.clouds.push_back(surfels_from_mesh(mesh_of(drivers::read_ply(ply), ply)));
-        } catch (const drivers::FileError& e) {
+            r.clouds.push_back(read_image_cloud(r.partial / "images" / (image.name + ".ply")));
+        } catch (const InputError& e) {
             throw InputError(std::string("cannot resume: ") + e.what());
         }
     }

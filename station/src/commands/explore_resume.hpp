@@ -27,6 +27,12 @@ struct ResumePoint {
     double compute_time_s = 0.0;  ///< what the runs before spent (summary.json's, where there is one)
 };
 
+/// An image's points as the mission took them, from its PLY (points, normals, remission,
+/// colours); throws InputError naming the file where one is missing or malformed.
+SurfelCloud read_image_cloud(const std::filesystem::path& ply);
+/// A session's resume.json (format and version checked); throws InputError naming the file.
+nlohmann::json read_checkpoint_file(const std::filesystem::path& file);
+
 /// Reads what `session`'s unfinished folder holds (a session that ended stopped or with a device
 /// fault is moved back to SESSION.partial first); throws InputError naming what is missing or
 /// malformed (no unfinished session, no checkpoint yet, a missing image).
