@@ -89,6 +89,11 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     const std::string rows = testing::read_file(csv);
     EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 4) << rows;
     EXPECT_NE(rows.find(session.string() + ",scan003,"), std::string::npos) << rows;
+    fs::rename(session / "resume.json", dir / "resume.json");
+    const auto no_checkpoint = station("reregister " + session.string());
+    EXPECT_EQ(no_checkpoint.exit_code, 2);
+    EXPECT_NE(no_checkpoint.output.find("resume.json' is missing"), std::string::npos) << no_checkpoint.output;
+    fs::rename(dir / "resume.json", session / "resume.json");
     // A truth moved 0.3 m along x for the last image shows as that image's error.
     nlohmann::json truth = read_json(session / "truth.json");
     truth["images"][3]["x"] = truth["images"][3]["x"].get<double>() + 0.3;

@@ -71,14 +71,14 @@ SurfelCloud read_image_cloud(const fs::path& ply) {
     }
 }
 
-nlohmann::json read_checkpoint_file(const fs::path& file) {
+std::optional<nlohmann::json> read_checkpoint_file(const fs::path& file) {
     std::optional<std::string> text;
     try {
         text = drivers::read_optional_file(file);
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
-    if (!text) throw InputError("'" + file.string() + "' is missing (killed before its first image?)");
+    if (!text) return std::nullopt;
     json j = json::parse(*text, nullptr, false);
     if (!j.is_object() || j.value("format", "") != "nbv-session-checkpoint" || j.value("version", 0) != 1) {
         throw InputError(file.string() + ": not an nbv-session-checkpoint, version 1");
@@ -104,15 +104,16 @@ ResumePoint read_resume_point(const fs::path& session) {
         throw InputError(e.what());
     }
     const fs::path file = r.partial / "resume.json";
-    json j;
+    std::optional<json> j;
     try {
         j = read_checkpoint_file(file);
     } catch (const InputError& e) {
         throw InputError(std::string("nothing to resume: ") + e.what());
     }
-    r.checkpoint = checkpoint_from_json(j.at("mission"), file);
+    if (!j) throw InputError("nothing to resume: '" + file.string() + "' is missing (killed before its first image?)");
+    r.checkpoint = checkpoint_from_json(j->at("mission"), file);
     try {
-        const json& sim = j.at("simulator");
+        const json& sim = j->at("simulator");
         const json& p = sim.at("true_pose");
         r.true_pose = {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()};
         const json& c = sim.at("counters");

@@ -30,8 +30,9 @@ struct ResumePoint {
 /// An image's points as the mission took them, from its PLY (points, normals, remission,
 /// colours); throws InputError naming the file where one is missing or malformed.
 SurfelCloud read_image_cloud(const std::filesystem::path& ply);
-/// A session's resume.json (format and version checked); throws InputError naming the file.
-nlohmann::json read_checkpoint_file(const std::filesystem::path& file);
+/// A session's resume.json (format and version checked), nullopt where there is none; throws
+/// InputError naming the file where it cannot be read or is no checkpoint.
+std::optional<nlohmann::json> read_checkpoint_file(const std::filesystem::path& file);
 
 /// Reads what `session`'s unfinished folder holds (a session that ended stopped or with a device
 /// fault is moved back to SESSION.partial first); throws InputError naming what is missing or

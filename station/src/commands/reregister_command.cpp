@@ -85,7 +85,9 @@ TrueImages true_images(const fs::path& session) {
         throw InputError(e.what() + std::string(" (reregister needs a simulated session)"));
     }
     const fs::path file = session / "resume.json";
-    const MissionCheckpoint checkpoint = checkpoint_from_json(read_checkpoint_file(file).at("mission"), file);
+    const std::optional<nlohmann::json> saved = read_checkpoint_file(file);
+    if (!saved) throw InputError("'" + file.string() + "' is missing: reregister needs the session's checkpoint");
+    const MissionCheckpoint checkpoint = checkpoint_from_json(saved->at("mission"), file);
     if (checkpoint.images.empty()) throw InputError(file.string() + ": no images");
     std::map<std::string, Pose2> true_pose;
     for (const drivers::TruthPose& t : truth) true_pose[t.name] = t.pose;
@@ -152,6 +154,11 @@ std::vector<Attempt> reregister(const fs::path& session, const Args& args) {
     return out;
 }
 
+/// Accepted beyond --wrong-m or --wrong-deg of the truth.
+bool accepted_wrong(const Attempt& a, const Args& args) {
+    return a.registered && (a.error_m > args.wrong_m || a.error_deg > args.wrong_deg);
+}
+
 double quantile(std::vector<double> v, double q) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
@@ -163,7 +170,7 @@ int run_reregister(const Args& args) {
     for (const std::string& s : args.sessions) {
         const std::vector<Attempt> a = reregister(s, args);
         int wrong = 0;
-        for (const Attempt& x : a) wrong += x.registered && (x.error_m > args.wrong_m || x.error_deg > args.wrong_deg);
+        for (const Attempt& x : a) wrong += accepted_wrong(x, args);
         spdlog::info("{}: {} images, {} accepted wrong", s, a.size(), wrong);
         all.insert(all.end(), a.begin(), a.end());
     }
@@ -186,7 +193,7 @@ int run_reregister(const Args& args) {
         }
         ++accepted;
         errors.push_back(a.error_m);
-        const bool off = a.error_m > args.wrong_m || a.error_deg > args.wrong_deg;
+        const bool off = accepted_wrong(a, args);
         wrong += off;
         partial += a.left_to_guess > 0;
         partial_wrong += off && a.left_to_guess > 0;
