@@ -43,6 +43,7 @@ add_library(nbv_engine
   src/exploration/mission_log.cpp
   src/exploration/mission_motion.cpp
   src/exploration/odometry_uncertainty.cpp
+  src/exploration/localizer.cpp
   src/robot_description.cpp
   src/sensors.cpp
   src/acquisition/camera_model.cpp

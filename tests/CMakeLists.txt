@@ -87,7 +87,8 @@ nbv_test(exploration_tests
   exploration/test_mission_devices.cpp
   exploration/test_mission_look_back.cpp
   exploration/test_mission_graph.cpp
-  exploration/test_odometry_uncertainty.cpp)
+  exploration/test_odometry_uncertainty.cpp
+  exploration/test_localizer.cpp)
 add_test(NAME ExplorationBuiltin COMMAND exploration_tests --gtest_filter=ExplorationBuiltin.*)
 set_tests_properties(ExplorationBuiltin PROPERTIES TIMEOUT ${nbv_test_timeout})
 unset(NBV_TEST_FILTER)

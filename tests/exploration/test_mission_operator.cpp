@@ -112,8 +112,8 @@ TEST(MissionOperator, ALongDriveStopsForAnImageWhereTheHeadingWouldDriftTooFar) 
     NbvPlanner planner;
     MissionParams params;
     params.grid.floor_z_m = world.floor_z();
-    params.relocalise_heading_sigma_rad = deg_to_rad(1.0);
-    params.relocalise_min_step_m = 0.5;
+    params.localizer.relocalise_heading_sigma_rad = deg_to_rad(1.0);
+    params.localizer.relocalise_min_step_m = 0.5;
     Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
     mission.execute(mission.propose());
     const std::size_t images_before = mission.map().size();
@@ -139,7 +139,7 @@ TEST(MissionOperator, ADoorIsCrossedFromAnImageWhereThePositionGrewUncertain) {
     // With a bound below any drive's uncertainty, the crossing stops at its approach point for
     // an image (registered: the door's leg starts from it); with the bound off, no such image.
     for (const double bound : {0.001, 0.0}) {
-        TwoRooms t([&](MissionParams& p) { p.door_position_sigma_m = bound; });
+        TwoRooms t([&](MissionParams& p) { p.localizer.door_position_sigma_m = bound; });
         const std::optional<Proposal> door = t.run_until(Proposal::Kind::CrossDoor);
         ASSERT_TRUE(door) << "no door transition proposed";
         const std::size_t images = t.mission.map().size();
@@ -174,10 +174,10 @@ TEST(MissionOperator, BadContactTiltAndStopParametersAreRefused) {
     };
     refused("bump_reach_m", [](MissionParams& p) { p.bump_reach_m = -0.1; });
     refused("back_off_m", [](MissionParams& p) { p.back_off_m = -0.05; });
-    refused("max_tilt_rad", [](MissionParams& p) { p.max_tilt_rad = 0.0; });
-    refused("relocalise_min_step_m", [](MissionParams& p) { p.relocalise_min_step_m = 0.0; });
-    refused("door_position_sigma_m", [](MissionParams& p) { p.door_position_sigma_m = -0.01; });
-    refused("correction_max_planar_sigmas", [](MissionParams& p) { p.correction_max_planar_sigmas = -1.0; });
+    refused("max_tilt_rad", [](MissionParams& p) { p.localizer.max_tilt_rad = 0.0; });
+    refused("relocalise_min_step_m", [](MissionParams& p) { p.localizer.relocalise_min_step_m = 0.0; });
+    refused("door_position_sigma_m", [](MissionParams& p) { p.localizer.door_position_sigma_m = -0.01; });
+    refused("correction_max_planar_sigmas", [](MissionParams& p) { p.localizer.correction_max_planar_sigmas = -1.0; });
     refused("look_back_min_drive_m", [](MissionParams& p) { p.look_back_min_drive_m = -1.0; });
 }
 

@@ -76,7 +76,7 @@ TEST(OdometryUncertainty, AMissionRefusesANegativeNumberOfSigmas) {
     drivers::SimulatedRobot sim(room, {2.0, 2.5, 0.0}, robot);
     NbvPlanner planner;
     MissionParams params;
-    params.correction_sigmas = -1.0;
+    params.localizer.correction_sigmas = -1.0;
     try {
         Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
         FAIL() << "a negative correction_sigmas was accepted";

@@ -21,12 +21,6 @@ MissionParams for_robot(MissionParams params, const RobotDescription& robot) {
 
 }  // namespace
 
-Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot) {
-    const Eigen::Isometry3d T_map_robot = T_map_scan * robot.T_robot_scanner.inverse();
-    const Eigen::Vector3d forward = T_map_robot.linear().col(0);
-    return {T_map_robot.translation().x(), T_map_robot.translation().y(), std::atan2(forward.y(), forward.x())};
-}
-
 Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotDescription robot,
                  ExplorationPlanner& planner, MissionParams params)
     : scanner_(scanner),
@@ -37,33 +31,14 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
       params_(for_robot(std::move(params), robot_)),
       map_(params_.map),
       grid_(params_.grid, robot_.T_robot_scanner.inverse()),
-      anchor_(base.odometry()),
-      odometry_at_anchor_(base.odometry()),
-      commanded_(base.odometry()),
-      uncertainty_(robot_.odometry),
-      since_image_(robot_.odometry) {
+      localizer_(params_.localizer, robot_, params_.grid.floor_z_m, base.odometry()),
+      commanded_(base.odometry()) {
     if (params_.max_scans < 0 || params_.max_proposals < 1 || !(params_.max_mission_time_s > 0)) {
         throw std::invalid_argument(
             "MissionParams: need max_scans >= 0 (0: no limit), max_proposals >= 1 and max_mission_time_s > 0");
     }
-    if (!(params_.correction_sigmas >= 0)) {
-        throw std::invalid_argument("MissionParams: correction_sigmas must be >= 0");
-    }
-    if (!(params_.correction_max_planar_sigmas >= 0)) {
-        throw std::invalid_argument("MissionParams: correction_max_planar_sigmas must be >= 0 (0: not checked)");
-    }
-    if (!(params_.max_tilt_rad > 0)) {
-        throw std::invalid_argument("MissionParams: max_tilt_rad must be > 0 (infinity: no check)");
-    }
     if (!(params_.back_off_m >= 0)) {
         throw std::invalid_argument("MissionParams: back_off_m must be >= 0");
-    }
-    if (!(params_.relocalise_heading_sigma_rad >= 0) || !(params_.relocalise_min_step_m > 0)) {
-        throw std::invalid_argument(
-            "MissionParams: relocalise_heading_sigma_rad must be >= 0 and relocalise_min_step_m > 0");
-    }
-    if (!(params_.door_position_sigma_m >= 0)) {
-        throw std::invalid_argument("MissionParams: door_position_sigma_m must be >= 0 (0: off)");
     }
     if (!(params_.bump_reach_m >= 0)) {
         throw std::invalid_argument("MissionParams: bump_reach_m must be >= 0");
@@ -73,15 +48,7 @@ Mission::Mission(DepthScanner& scanner, Camera& camera, MobileBase& base, RobotD
     }
 }
 
-Pose2 Mission::pose() const { return anchor_ * (odometry_at_anchor_.inverse() * base_.odometry()); }
-
-void Mission::anchor_to(const Eigen::Isometry3d& T_map_scan) {
-    anchor_ = robot_pose_from_scan(T_map_scan, robot_);
-    odometry_at_anchor_ = base_.odometry();
-    driven_since_anchor_m_ = 0.0;
-    turned_since_anchor_rad_ = 0.0;
-    uncertainty_.reset();
-}
+Pose2 Mission::pose() const { return localizer_.pose(base_.odometry()); }
 
 LogEntry& Mission::log(MissionEvent event, std::string text, const Proposal* proposal) {
     LogEntry e;
@@ -210,9 +177,7 @@ Outcome Mission::execute(const Proposal& proposal) {
             // (one 60 deg overlap for the second), or failed to: again against the whole ring,
             // both sides. (The robot's estimate stays anchored to the last image's first
             // registration unless the loop closes.)
-            const CorrectionLimit limit{params_.correction_base_m,
-                                        params_.correction_base_rad + params_.correction_rad_per_rad * 2.0 * M_PI,
-                                        params_.max_tilt_rad};
+            const CorrectionLimit limit = localizer_.ring_limit();
             for (int i = first + 1; i <= outcome.images.back(); ++i) {
                 const bool was = map_.scan(i).registered;
                 const Eigen::Isometry3d before = map_.scan(i).T_map_scan;
@@ -238,7 +203,7 @@ Outcome Mission::execute(const Proposal& proposal) {
                     map_.optimise();
                     log_graph();
                 }
-                anchor_to(map_.scan(outcome.images.back()).T_map_scan);
+                localizer_.anchor(map_.scan(outcome.images.back()).T_map_scan, base_.odometry());
                 grid_.update(map_);
             } else {
                 text << "ring " << first << ".." << outcome.images.back() << " not closed: " << loop.failure;

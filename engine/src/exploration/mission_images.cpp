@@ -21,37 +21,8 @@ std::string image_name(std::size_t index) {
 
 std::optional<OdometryMeasurement> Mission::odometry_since_image() const {
     if (map_.size() == 0) return std::nullopt;
-    const double z = params_.grid.floor_z_m;
-    const Eigen::Isometry3d T_rs = robot_.T_robot_scanner;
-    OdometryMeasurement m;
-    m.from = static_cast<int>(map_.size()) - 1;
-    m.T_from_to = (odometry_at_image_.to_isometry(z) * T_rs).inverse() * (base_.odometry().to_isometry(z) * T_rs);
-    // The planar covariance (x, y, heading of the robot, map frame) as a left perturbation of the
-    // scanner's pose in the map: a heading error psi about the robot's position p moves it by
-    // (psi p.y, -psi p.x) about the map's origin. Below the odometry's noise, a floor: a
-    // millimetre and a hundredth of a degree. Height, roll and pitch are the flat floor's and
-    // the mount's (a third of max_tilt_rad, a centimetre): the planar registrations leave them
-    // to this chain.
-    const Eigen::Vector2d p = pose().translation();
-    const Eigen::Vector3d p_scan = (pose().to_isometry(z) * T_rs).translation();
-    Eigen::Matrix<double, 6, 3> J = Eigen::Matrix<double, 6, 3>::Zero();
-    J(2, 2) = 1.0;
-    J(3, 0) = 1.0, J(3, 2) = p.y();
-    J(4, 1) = 1.0, J(4, 2) = -p.x();
-    const Eigen::Matrix3d planar = since_image_.covariance() +
-                                   Eigen::Vector3d(1e-6, 1e-6, std::pow(deg_to_rad(0.01), 2)).asDiagonal().toDenseMatrix();
-    Matrix6d covariance = J * planar * J.transpose();
-    const double tilt = params_.max_tilt_rad / 3.0;
-    for (int axis = 0; axis < 2; ++axis) {  // about the scanner: delta = (w, -w x p_scan)
-        Eigen::Matrix<double, 6, 1> d;
-        const Eigen::Vector3d w = Eigen::Vector3d::Unit(axis);
-        d << w, -w.cross(p_scan);
-        covariance += tilt * tilt * d * d.transpose();
-    }
-    covariance(5, 5) += 0.01 * 0.01;
-    const Eigen::Isometry3d T_map_from = map_.scan(m.from).T_map_scan;
-    m.information = information_in_frame(covariance.inverse(), T_map_from);
-    return m;
+    const int from = static_cast<int>(map_.size()) - 1;
+    return localizer_.odometry_since_image(from, map_.scan(from).T_map_scan, base_.odometry());
 }
 
 int Mission::take_image(double& unreflected_share, bool may_look_back, const CorrectionLimit* limit_override) {
@@ -61,42 +32,19 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
     const Eigen::Isometry3d T_map_robot = pose().to_isometry(params_.grid.floor_z_m);
     const Eigen::Isometry3d guess = T_map_robot * robot_.T_robot_scanner;
-    CorrectionLimit limit;
-    limit.translation_m = params_.correction_base_m + params_.correction_per_m * driven_since_anchor_m_;
-    limit.rotation_rad = params_.correction_base_rad + params_.correction_rad_per_m * driven_since_anchor_m_ +
-                         params_.correction_rad_per_rad * turned_since_anchor_rad_;
-    limit.translation_m = std::max(limit.translation_m, params_.correction_base_m +
-                                   params_.correction_sigmas * uncertainty_.position_sigma_m());
-    limit.rotation_rad = std::max(limit.rotation_rad, params_.correction_base_rad +
-                                  params_.correction_sigmas * uncertainty_.heading_sigma_rad());
-    limit.tilt_rad = params_.max_tilt_rad;
-    if (params_.correction_max_planar_sigmas > 0) {
-        // The robot's (x, y, heading) covariance moved to the scanner ahead of it: a heading
-        // error also moves the scanner sideways by the mount's lever arm.
-        const Eigen::Vector3d lever = T_map_robot.linear() * robot_.T_robot_scanner.translation();
-        Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
-        J(0, 2) = -lever.y(), J(1, 2) = lever.x();
-        const double base_m = params_.correction_base_m / 3.0, base_rad = params_.correction_base_rad / 3.0;
-        limit.planar_covariance = J * uncertainty_.covariance() * J.transpose() +
-                                  Eigen::Vector3d(base_m * base_m, base_m * base_m, base_rad * base_rad).asDiagonal().toDenseMatrix();
-        limit.max_planar_sigmas = params_.correction_max_planar_sigmas;
-    }
+    CorrectionLimit limit = localizer_.correction_limit(base_.odometry());
     if (limit_override) limit = *limit_override;
     const std::optional<OdometryMeasurement> odometry = odometry_since_image();
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit, odometry);
-    odometry_at_image_ = base_.odometry();
-    since_image_.reset();
+    localizer_.image_taken(base_.odometry());
     image_path_m_.push_back(path_length_m_);
     const MappedScan& s = map_.scan(index);
     // A failed registration keeps the guess; the next image's bound still counts from the last
     // registered one.
     if (s.registered || index == 0) {
-        anchor_to(s.T_map_scan);
+        localizer_.anchor(s.T_map_scan, base_.odometry());
     } else {
-        // Re-base the estimate on the image's pose (the odometry's, or the graph's solution)
-        // without touching the accumulated bound.
-        odometry_at_anchor_ = base_.odometry();
-        anchor_ = robot_pose_from_scan(s.T_map_scan, robot_);
+        localizer_.rebase(s.T_map_scan, base_.odometry());
     }
     std::ostringstream text;
     text << s.name << ": ";
@@ -140,11 +88,7 @@ void Mission::look_back(int index) {
     // The first image's bound: its registration measured nothing along the direction it left,
     // so the position is as uncertain as before it (plus the turn's heading).
     std::optional<CorrectionLimit> limit = s.limit;
-    if (limit) {
-        const double turn_rad = params_.correction_rad_per_rad * M_PI;
-        limit->rotation_rad += turn_rad;
-        limit->planar_covariance(2, 2) += turn_rad * turn_rad / 9.0;
-    }
+    if (limit) limit = localizer_.look_back_limit(*limit);
     double unreflected = 0.0;
     const Eigen::Vector3d before = map_.scan(index).T_map_scan.translation();
     const int back = take_image(unreflected, /*may_look_back=*/false, limit ? &*limit : nullptr);

@@ -20,9 +20,7 @@ bool Mission::turn_to(double yaw, Outcome& outcome) {
         return false;
     }
     commanded_.yaw_rad = wrap_angle(yaw);
-    turned_since_anchor_rad_ += std::abs(turn);
-    uncertainty_.rotate(turn);
-    since_image_.rotate(turn);
+    localizer_.turned(turn);
     return true;
 }
 
@@ -46,15 +44,13 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         const double distance = delta.norm();
         if (distance < 1e-3) continue;
         if (!turn_to(std::atan2(delta.y(), delta.x()), outcome)) return false;
-        if (door_image && k + 1 == waypoints.size() && params_.door_position_sigma_m > 0 &&
-            uncertainty_.position_sigma_m() > params_.door_position_sigma_m &&
-            images_left()) {
+        if (door_image && k + 1 == waypoints.size() && localizer_.needs_door_image() && images_left()) {
             // Facing the door: the image sees this side's wall and through it.
             door_image = false;
             std::ostringstream why;
             why.setf(std::ios::fixed);
             why.precision(1);
-            why << "before the door, the position " << 100.0 * uncertainty_.position_sigma_m() << " cm uncertain: ";
+            why << "before the door, the position " << 100.0 * localizer_.position_sigma_m() << " cm uncertain: ";
             stop_for_image(why.str(), " (not registered)");
             if (finished()) return false;
             --k;  // the door's leg from the new estimate
@@ -62,8 +58,8 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
         }
         // Far enough for the heading to drift past the bound: up to there, an image, and on
         // from the corrected estimate.
-        const double reach = stops ? relocalise_reach_m() : std::numeric_limits<double>::infinity();
-        const double step = distance > reach + params_.relocalise_min_step_m ? reach : distance;
+        const double reach = stops ? localizer_.relocalise_reach_m() : std::numeric_limits<double>::infinity();
+        const double step = distance > reach + localizer_.params().relocalise_min_step_m ? reach : distance;
         const MotionResult r = command_base([&] { return base_.translate(step); });
         // A refused (or interrupted) translation may have driven part of the way, up to where
         // the base stopped.
@@ -102,21 +98,11 @@ bool Mission::drive(const std::vector<Eigen::Vector2d>& waypoints, double final_
 void Mission::record_drive(const Eigen::Vector2d& direction, double moved_m) {
     if (!(moved_m > 0.0)) return;
     path_length_m_ += moved_m;
-    driven_since_anchor_m_ += moved_m;
-    uncertainty_.translate(commanded_.yaw_rad, moved_m);
-    since_image_.translate(commanded_.yaw_rad, moved_m);
+    localizer_.drove(commanded_.yaw_rad, moved_m);
     // Where the robot believes it drove (its estimate may have drifted since the last image).
     const Pose2 now = pose();
     grid_.add_driven_segment(commanded_.translation(), now.translation());
     commanded_.x_m += moved_m * direction.x(), commanded_.y_m += moved_m * direction.y();
-}
-
-double Mission::relocalise_reach_m() const {
-    const double bound = params_.relocalise_heading_sigma_rad, per_m = robot_.odometry.heading_sigma_rad_per_m;
-    if (!(bound > 0) || !(per_m > 0)) return std::numeric_limits<double>::infinity();
-    const double sigma = uncertainty_.heading_sigma_rad();
-    const double room = bound * bound - sigma * sigma;
-    return std::max(params_.relocalise_min_step_m, room > 0 ? std::sqrt(room) / per_m : 0.0);
 }
 
 void Mission::mark_refusal(const Contact& sensed) {

@@ -18,9 +18,9 @@
 
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/exploration/exploration_planner.hpp"
+#include "nbv/engine/exploration/localizer.hpp"
 #include "nbv/engine/exploration/mission_checkpoint.hpp"
 #include "nbv/engine/exploration/mission_log.hpp"
-#include "nbv/engine/exploration/odometry_uncertainty.hpp"
 #include "nbv/engine/planning/map_grid.hpp"
 #include "nbv/engine/registration/map_loop_closing.hpp"
 #include "nbv/engine/registration/scan_map.hpp"
@@ -90,45 +90,9 @@ struct MissionParams {
     /// towards the obstacle by a centimetre was refused again (Freiburg 52: the same step 38
     /// times along a wall, from an estimate that no image could correct). 0: stays in contact.
     double back_off_m = 0.05;
-    /// A registration may correct the odometry guess by at most these bounds: a base part and
-    /// one per metre driven and per radian turned since the last registered image (about three
-    /// sigma of the simulated base's odometry over the short moves between views) ...
-    double correction_base_m = 0.15;
-    double correction_per_m = 0.08;
-    double correction_base_rad = 0.05;
-    double correction_rad_per_m = 0.06;
-    double correction_rad_per_rad = 0.04;
-    /// ... or, where larger, the base part plus correction_sigmas of the odometry's propagated
-    /// uncertainty (odometry_uncertainty.hpp, with the robot's RobotDescription::odometry):
-    /// after a long straight drive the heading's drift puts the robot off sideways by a multiple
-    /// the linear bound does not allow (Freiburg 52, seed 4: 16 m to a door and 2 m through it,
-    /// 1.63 m off, the right correction refused).
-    double correction_sigmas = 3.0;
-    /// A correction may also measure at most this many sigma (Mahalanobis, planar) in the
-    /// odometry's propagated covariance of the scanner, plus a base of a third of
-    /// correction_base_m and correction_base_rad (5 cm, 1 deg). The norm bounds above let an
-    /// image slide along a plain corridor toward the earlier images, where the overlap grows:
-    /// Freiburg 52, the first image 3.5-4.5 m down the corridor registered 0.39-0.45 m back
-    /// (seeds 2 and 4), where the odometry knows the distance driven to 7-9 cm. 0: not checked.
-    double correction_max_planar_sigmas = 4.0;
-    /// The base stands on the grid's flat floor, so its roll and pitch are the guess's: a
-    /// registration that tilts the image further is not believed. A tilt of 1 deg lifts the
-    /// floor 7 cm at 4 m, where the grid then sees low obstacles (Freiburg 52: corridor images
-    /// tilted 0.5-1.5 deg where their weakest direction mixed the corridor's axis with pitch,
-    /// and phantom obstacles closed the corridor). Infinity: no such check.
-    double max_tilt_rad = deg_to_rad(0.5);
-    /// A long drive stops for an image where the odometry's heading sigma since the last
-    /// registered image would pass this, and goes on from the corrected estimate (at least
-    /// relocalise_min_step_m between such stops). The heading drifts about 1 deg per metre: a
-    /// 14 m approach to a door left a ring 8.8 deg off, which it then registered wrongly
-    /// (Freiburg 52). 0: no stops.
-    double relocalise_heading_sigma_rad = deg_to_rad(5.0);
-    double relocalise_min_step_m = 2.0;
-    /// Before crossing a door, an image at the approach point where the odometry's position
-    /// sigma since the last registered image passes this: a door leaves the footprint a few
-    /// centimetres on each side (Freiburg 52: 6.6 m after the last image, the estimate was 32 cm
-    /// off at the approach and the jamb stopped the crossing). 0: no such image.
-    double door_position_sigma_m = 0.05;
+    /// The estimate between registered images and the bounds on each registration
+    /// (localizer.hpp).
+    LocalizerParams localizer{};
     /// An image that registered with a direction left to the odometry (a plain corridor's axis:
     /// nothing in it holds the image along the corridor) after a drive of at least
     /// look_back_min_drive_m gets one more image from the same place, facing the image it drove
@@ -254,8 +218,6 @@ private:
     void register_skipped_images(int index);
     /// Counts a straight move of moved_m along `direction` (unit, map frame) from commanded_.
     void record_drive(const Eigen::Vector2d& direction, double moved_m);
-    /// How far the robot may drive on before the heading's sigma passes the relocalising bound.
-    double relocalise_reach_m() const;
     /// A contact the base sensed when it refused a translation.
     struct Contact {
         double ahead_m;      ///< how far ahead of where the base stopped the centre was blocked
@@ -264,7 +226,6 @@ private:
     void mark_refusal(const Contact& contact);
     /// Turns away from the contact and drives back_off_m; a contact on the way is marked too.
     void back_off(const Contact& contact);
-    void anchor_to(const Eigen::Isometry3d& T_map_scan);
     /// The scanner's image, a timeout tried again (device_retries); nullopt where there is none,
     /// the mission ended.
     std::optional<DepthImage> acquire_image();
@@ -291,16 +252,9 @@ private:
     MissionParams params_;
     ScanMap map_;
     MapGrid grid_;
-    /// The estimate: anchor_ (registered) moved by odometry since odometry_at_anchor_.
-    Pose2 anchor_{};
-    Pose2 odometry_at_anchor_{};
+    Localizer localizer_;  ///< the estimate
     Pose2 commanded_{};  ///< where the open-loop commands have put the robot, in the map
-    double driven_since_anchor_m_ = 0.0;
-    double turned_since_anchor_rad_ = 0.0;
     std::optional<Contact> refused_contact_;  ///< of the current proposal's refused translation
-    OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
-    OdometryUncertainty since_image_;  ///< of the odometry since the last image
-    Pose2 odometry_at_image_{};        ///< the base's odometry when the last image was taken
     std::set<std::tuple<int, int, int>> logged_rejections_;  ///< graph edges (a, b, source) logged as left out
     std::vector<LogEntry> log_;
     double path_length_m_ = 0.0;
@@ -314,8 +268,5 @@ private:
     mutable std::mutex interrupt_mutex_;
     std::string interrupt_reason_;  ///< guarded by interrupt_mutex_
 };
-
-/// The robot's planar pose from an image's pose (the scanner's mount removed, projected).
-Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot);
 
 }  // namespace nbv
