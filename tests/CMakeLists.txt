@@ -52,7 +52,8 @@ nbv_test(drivers_tests
   drivers/test_builtin_building.cpp
   drivers/test_random_buildings.cpp
   drivers/test_robot_files.cpp
-  drivers/test_camera_calibration.cpp)
+  drivers/test_camera_calibration.cpp
+  drivers/test_lms2xx_telegram.cpp)
 target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
 nbv_test(registration_tests

@@ -3,6 +3,7 @@
 // Run: build/tests/benchmarks/acquisition_benchmarks
 #include <benchmark/benchmark.h>
 
+#include "nbv/drivers/lms/lms2xx_telegram.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
@@ -82,6 +83,23 @@ void BM_WholePipeline(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_WholePipeline)->Unit(benchmark::kMillisecond);
+
+// One LMS200 scan line off the serial line: 361 values (180 deg at 0.5 deg) read from the bytes
+// (resynchronisation, checksum) and parsed into ranges. A RoSi image is 180 such lines.
+void BM_Lms2xxReadLine(benchmark::State& state) {
+    std::vector<std::uint16_t> mm(361);
+    for (std::size_t i = 0; i < mm.size(); ++i) mm[i] = static_cast<std::uint16_t>(400 + 19 * i);
+    const std::vector<std::uint8_t> bytes = drivers::lms::encode(drivers::lms::measured_values_reply(mm));
+    drivers::lms::TelegramReader reader;
+    for (auto _ : state) {
+        reader.feed(bytes);
+        const auto r = reader.next();
+        const drivers::lms::MeasuredValues m = drivers::lms::parse_measured_values(r->telegram);
+        benchmark::DoNotOptimize(m.ranges.data());
+    }
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
+}
+BENCHMARK(BM_Lms2xxReadLine)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,7 +1,7 @@
 # libFuzzer targets for every reader of outside bytes: recorded scans (PCD in its three
 # encodings, PLY ascii and binary with faces, 3DTK .3d and .pose), a session's poses.json,
 # summary.json, grid.yaml, mission checkpoint (resume.json) and journal's begin record, a robot file, and the web
-# station's command bodies. A project of its own, built with clang (Debian's clang 14 carries libFuzzer):
+# station's command bodies, and the LMS2xx scanner's telegrams. A project of its own, built with clang (Debian's clang 14 carries libFuzzer):
 #
 #   CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo
 #   cmake --build build-fuzz -j2
@@ -53,9 +53,15 @@ target_include_directories(nbv_fuzz_session PUBLIC ${NBV_ROOT}/station/src ${NBV
 target_link_libraries(nbv_fuzz_session PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(nbv_fuzz_session PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
 
-foreach(target pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint journal_begin)
+# The LMS2xx telegram layer (drivers/src/lms): what a scanner's serial line delivers.
+add_library(nbv_fuzz_devices STATIC ${NBV_ROOT}/drivers/src/lms/lms2xx_telegram.cpp)
+target_include_directories(nbv_fuzz_devices PUBLIC ${NBV_ROOT}/drivers/include)
+target_compile_options(nbv_fuzz_devices PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
+
+foreach(target pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint journal_begin
+               lms_telegram)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE nbv_fuzz_readers nbv_fuzz_web nbv_fuzz_session)
+  target_link_libraries(fuzz_${target} PRIVATE nbv_fuzz_readers nbv_fuzz_web nbv_fuzz_session nbv_fuzz_devices)
   target_compile_options(fuzz_${target} PRIVATE ${NBV_SANITIZE} -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE ${NBV_SANITIZE} -fsanitize=fuzzer)
 endforeach()

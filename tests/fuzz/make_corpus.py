@@ -91,9 +91,34 @@ def file_seeds():
     for name in sorted(os.listdir(robots)):
         put('robot_yaml', name, open(os.path.join(robots, name), 'rb').read())
 
+def lms_crc(data):
+    crc, previous = 0, 0
+    for b in data:
+        crc = (((crc & 0x7FFF) << 1) ^ 0x8005) if crc & 0x8000 else (crc << 1) & 0xFFFF
+        crc ^= b | (previous << 8)
+        previous = b
+    return crc
+
+def lms_telegram(address, body):
+    head = bytes([0x02, address]) + struct.pack('<H', len(body)) + bytes(body)
+    return head + struct.pack('<H', lms_crc(head))
+
+def lms_seeds():
+    # A scan of 361 values (180 deg at 0.5 deg) with flags and no-measurement codes, the replies
+    # to a mode and a variant switch, and a stream with an ACK, garbage and a broken copy.
+    values = [500 + 20 * i for i in range(361)]
+    values[7], values[9] = 0x1FFF, 1234 | 0x8000
+    scan = lms_telegram(0x80, [0xB0, 361 & 0xFF, (361 >> 8) | 0x40] + list(struct.pack('<361H', *values)) + [0x10])
+    put('lms_telegram', 'scan361.bin', scan)
+    put('lms_telegram', 'mode_reply.bin', lms_telegram(0x80, [0xA0, 0x00, 0x10]))
+    put('lms_telegram', 'variant_reply.bin', lms_telegram(0x80, [0xBB, 0x01, 180, 0, 50, 0, 0x10]))
+    small = lms_telegram(0x80, [0xB0, 3, 0x40] + list(struct.pack('<3H', 1000, 2000, 3000)) + [0x10])
+    broken = bytearray(small); broken[6] ^= 1
+    put('lms_telegram', 'stream.bin', b'\x55\x02\x00\xff\xff\x06' + small + bytes(broken) + small[:5] + small[6:] + b'\x15' + small)
+
 if __name__ == '__main__':
     if not os.path.isdir(shared):
         sys.exit('make_corpus.py: no ../shared/data beside the checkout (' + shared + ')')
-    pcd_seeds(); ply_seeds(); threedtk_seeds(); file_seeds()
+    pcd_seeds(); ply_seeds(); threedtk_seeds(); file_seeds(); lms_seeds()
     for target in sorted(os.listdir(out)):
         print(target, len(os.listdir(os.path.join(out, target))), 'files')

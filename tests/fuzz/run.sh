@@ -8,7 +8,7 @@ build=${1:?usage: run.sh BUILD [SECONDS] [TARGET...]}
 seconds=${2:-600}
 shift $(( $# >= 2 ? 2 : 1 ))
 here=$(cd "$(dirname "$0")" && pwd)
-targets=${*:-pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint journal_begin}
+targets=${*:-pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint journal_begin lms_telegram}
 status=0
 printf '%-12s %12s %10s %8s %8s  %s\n' target executions exec/s cov features findings
 for t in $targets; do
