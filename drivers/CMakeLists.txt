@@ -30,6 +30,7 @@ add_library(nbv_drivers
   src/sim/model_evaluation.cpp
   src/sim/pose_errors.cpp
   src/lms/lms2xx_telegram.cpp
+  src/lms/serial_port.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
