@@ -31,6 +31,8 @@ add_library(nbv_drivers
   src/sim/pose_errors.cpp
   src/lms/lms2xx_telegram.cpp
   src/lms/serial_port.cpp
+  src/lms/lms200.cpp
+  src/sim/simulated_lms200.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

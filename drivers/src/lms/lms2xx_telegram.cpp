@@ -51,10 +51,16 @@ std::vector<std::uint8_t> encode(const Telegram& t) {
         throw std::invalid_argument("LMS telegram: a body of " + std::to_string(t.body.size()) +
                                     " bytes (1 to " + std::to_string(kMaxBody) + ")");
     }
-    std::vector<std::uint8_t> out{kStx, t.address};
-    put_u16(out, static_cast<std::uint16_t>(t.body.size()));
-    out.insert(out.end(), t.body.begin(), t.body.end());
-    put_u16(out, crc16(out));
+    const std::size_t n = t.body.size();
+    std::vector<std::uint8_t> out(kHeader + n + kTrailer);
+    out[0] = kStx;
+    out[1] = t.address;
+    out[2] = static_cast<std::uint8_t>(n & 0xFF);
+    out[3] = static_cast<std::uint8_t>(n >> 8);
+    std::copy(t.body.begin(), t.body.end(), out.begin() + kHeader);
+    const std::uint16_t crc = crc16({out.data(), kHeader + n});
+    out[kHeader + n] = static_cast<std::uint8_t>(crc & 0xFF);
+    out[kHeader + n + 1] = static_cast<std::uint8_t>(crc >> 8);
     return out;
 }
 
@@ -122,10 +128,14 @@ std::optional<OperatingMode> baud_mode(int baud) {
 }
 
 Telegram switch_mode(OperatingMode mode, std::uint8_t address, const std::string& password) {
-    Telegram t{address, {0x20, static_cast<std::uint8_t>(mode)}};
+    Telegram t;
+    t.address = address;
+    t.body.reserve(10);
+    t.body.push_back(0x20);
+    t.body.push_back(static_cast<std::uint8_t>(mode));
     if (mode == OperatingMode::Installation) {
         if (password.size() != 8) throw std::invalid_argument("LMS installation mode: the password has 8 characters");
-        t.body.insert(t.body.end(), password.begin(), password.end());
+        for (const char c : password) t.body.push_back(static_cast<std::uint8_t>(c));
     }
     return t;
 }

@@ -1,0 +1,65 @@
+#pragma once
+// A simulated SICK LMS200 on a pseudo-terminal: it speaks the unit's telegrams (lms2xx_telegram)
+// on the device end of a pty, so that a driver opens line_path() as it would /dev/ttyUSB0. It
+// starts as a unit does after power on (9600 baud, values on request, 180 deg at 0.5 deg) unless
+// told otherwise, answers mode switches, variant switches and requests for values with ACK and
+// its reply, NAKs what it does not know, and in continuous output sends one scan line every
+// line_period_s. It hears only what arrives at its own rate: bytes sent at another (the line's
+// termios speed differs) are lost, as on a real line. Faults for tests: the next replies
+// corrupted, NAKed or not answered at all, the stream's next lines corrupted, and the cable
+// pulled (the device end closed).
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace nbv::drivers {
+
+class SimulatedLms200 {
+public:
+    /// `scan_mm(k)`: line k's values in millimetres (13 bits, flags in the top three), as many
+    /// as the variant has (361 for 180 deg at 0.5 deg). Throws std::runtime_error where no pty
+    /// can be made.
+    SimulatedLms200(std::function<std::vector<std::uint16_t>(int line)> scan_mm, int baud = 9600,
+                    double line_period_s = 1.0 / 75.0);
+    ~SimulatedLms200();
+    SimulatedLms200(const SimulatedLms200&) = delete;
+    SimulatedLms200& operator=(const SimulatedLms200&) = delete;
+
+    const std::string& line_path() const { return path_; }
+    int baud() const { return baud_.load(); }
+    bool streaming() const { return streaming_.load(); }
+    int angle_deg() const { return angle_deg_.load(); }
+    int resolution_cdeg() const { return resolution_cdeg_.load(); }
+    int lines_sent() const { return lines_sent_.load(); }
+
+    /// Faults: the next n requests answered NAK / not at all; the next n replies or stream
+    /// lines sent with a bit flipped; the device end closed now.
+    void nak_next(int n) { nak_.store(n); }
+    void ignore_next(int n) { ignore_.store(n); }
+    void corrupt_next(int n) { corrupt_.store(n); }
+    void unplug();
+
+private:
+    void run();
+    void handle(const std::vector<std::uint8_t>& body);
+    void send(std::vector<std::uint8_t> bytes);
+    bool line_at_my_rate() const;
+
+    std::function<std::vector<std::uint16_t>(int)> scan_mm_;
+    double line_period_s_;
+    int device_ = -1, line_ = -1;  ///< the pty's master (ours) and slave (held to read its speed)
+    std::string path_;
+    std::atomic<int> baud_;
+    std::atomic<bool> streaming_{false};
+    std::atomic<int> angle_deg_{180}, resolution_cdeg_{50}, lines_sent_{0};
+    std::atomic<int> nak_{0}, ignore_{0}, corrupt_{0};
+    std::atomic<bool> quit_{false};
+    std::mutex write_mutex_;
+    std::thread thread_;
+};
+
+}  // namespace nbv::drivers

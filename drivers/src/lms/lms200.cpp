@@ -1,0 +1,151 @@
+#include "nbv/drivers/lms/lms200.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace nbv::drivers {
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+Lms200Config checked(Lms200Config c) {
+    if (!lms::baud_mode(c.baud)) {
+        throw std::invalid_argument("LMS200: baud " + std::to_string(c.baud) + " (9600, 19200, 38400 or 500000)");
+    }
+    lms::set_variant(c.angle_deg, c.resolution_cdeg);  // throws for a variant the unit has not
+    if (!(c.answer_timeout_s > 0) || c.retries < 0) {
+        throw std::invalid_argument("LMS200: answer_timeout_s must be > 0 and retries >= 0");
+    }
+    return c;
+}
+
+std::string hex(std::uint8_t b) {
+    static const char* digits = "0123456789ABCDEF";
+    return std::string("0x") + digits[b >> 4] + digits[b & 0x0F];
+}
+
+}  // namespace
+
+Lms200::Lms200(Lms200Config config) : config_(checked(std::move(config))), port_(config_.port, 9600) {}
+
+DeviceStatus Lms200::receive(lms::Received& item, clock::time_point deadline) {
+    std::vector<std::uint8_t> bytes;
+    for (;;) {
+        if (auto r = reader_.next()) {
+            item = std::move(*r);
+            return DeviceStatus::Ok;
+        }
+        const double left = std::chrono::duration<double>(deadline - clock::now()).count();
+        if (left <= 0) return DeviceStatus::Timeout;
+        bytes.clear();
+        const DeviceStatus s = port_.read_some(bytes, left);
+        if (s == DeviceStatus::DeviceLost) return s;
+        if (s == DeviceStatus::Ok) reader_.feed(bytes);
+    }
+}
+
+LmsAnswer Lms200::ask(const lms::Telegram& request, lms::Telegram& reply) {
+    const std::vector<std::uint8_t> bytes = lms::encode(request);
+    const std::uint8_t want = static_cast<std::uint8_t>(request.command() | lms::kReplyBit);
+    LmsAnswer answer;
+    for (int attempt = 0; attempt <= config_.retries; ++attempt) {
+        port_.discard_input();
+        reader_.reset();
+        if (port_.write(bytes, config_.answer_timeout_s) == DeviceStatus::DeviceLost) {
+            return {DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
+        }
+        const clock::time_point deadline =
+            clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(config_.answer_timeout_s));
+        bool acked = false, nak = false;
+        for (;;) {
+            lms::Received item;
+            const DeviceStatus s = receive(item, deadline);
+            if (s == DeviceStatus::DeviceLost) {
+                return {DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
+            }
+            if (s != DeviceStatus::Ok) break;
+            if (item.kind == lms::Received::Kind::Ack) {
+                acked = true;
+            } else if (item.kind == lms::Received::Kind::Nak) {
+                nak = true;
+                break;
+            } else if (item.telegram.command() == want) {
+                reply = std::move(item.telegram);  // (an ACK lost on the line does not matter)
+                return {};
+            }  // else: a streamed scan or a stale reply, skipped
+        }
+        answer.status = DeviceStatus::Timeout;
+        answer.why = "command " + hex(request.command()) + ": " +
+                     (nak ? "the LMS200 answered NAK" : acked ? "no reply after the ACK" : "no answer") + " after " +
+                     std::to_string(attempt + 1) + " tries at " + std::to_string(port_.baud()) + " baud";
+    }
+    return answer;
+}
+
+LmsAnswer Lms200::switch_to(lms::OperatingMode mode, const char* what) {
+    lms::Telegram reply;
+    LmsAnswer a = ask(lms::switch_mode(mode), reply);
+    if (!a.ok()) return a;
+    const lms::ModeReply r = lms::parse_mode_reply(reply);
+    if (r.error != lms::ReplyError::None) {
+        return {DeviceStatus::Ok, true, std::string("the LMS200 did not switch to ") + what + ": " + lms::to_string(r.error)};
+    }
+    return a;
+}
+
+LmsAnswer Lms200::start() {
+    const lms::OperatingMode rate = *lms::baud_mode(config_.baud);
+    const std::string rate_words = std::to_string(config_.baud) + " baud";
+    if (port_.baud() != config_.baud) {
+        LmsAnswer a = switch_to(rate, rate_words.c_str());
+        if (a.status == DeviceStatus::Timeout) {
+            // No answer at 9600: an earlier session may have left the unit at the rate asked for.
+            port_.set_baud(config_.baud);
+            reader_.reset();
+            a = switch_to(rate, rate_words.c_str());
+            if (!a.ok()) {
+                a.why = "no answer at 9600 baud nor at " + rate_words + " (" + a.why + ")";
+                return a;
+            }
+        } else if (!a.ok()) {
+            return a;
+        }
+        port_.set_baud(config_.baud);
+    }
+    lms::Telegram reply;
+    LmsAnswer a = ask(lms::set_variant(config_.angle_deg, config_.resolution_cdeg), reply);
+    if (!a.ok()) return a;
+    const lms::VariantReply v = lms::parse_variant_reply(reply);
+    if (v.error != lms::ReplyError::None || v.angle_deg != config_.angle_deg ||
+        v.resolution_cdeg != config_.resolution_cdeg) {
+        std::ostringstream why;
+        why << "the LMS200 did not take the variant " << config_.angle_deg << " deg at " << config_.resolution_cdeg / 100.0
+            << " deg (it answered " << lms::to_string(v.error) << ", " << v.angle_deg << " deg at "
+            << v.resolution_cdeg / 100.0 << " deg)";
+        return {DeviceStatus::Ok, true, why.str()};
+    }
+    return switch_to(lms::OperatingMode::ContinuousOutput, "continuous output");
+}
+
+LmsAnswer Lms200::stop() { return switch_to(lms::OperatingMode::ValuesOnRequest, "values on request"); }
+
+DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
+    const clock::time_point deadline =
+        clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(std::max(0.0, timeout_s)));
+    for (;;) {
+        lms::Received item;
+        const DeviceStatus s = receive(item, deadline);
+        if (s != DeviceStatus::Ok) return s;
+        if (item.kind != lms::Received::Kind::Telegram || item.telegram.command() != 0xB0) continue;
+        const lms::MeasuredValues m = lms::parse_measured_values(item.telegram);
+        if (m.error != lms::ReplyError::None) continue;
+        line.received = clock::now();
+        line.partial_scan = m.partial_scan;
+        line.flags = m.flags;
+        line.ranges_m.resize(m.ranges.size());
+        for (std::size_t i = 0; i < m.ranges.size(); ++i) line.ranges_m[i] = m.range_m(i);
+        return DeviceStatus::Ok;
+    }
+}
+
+}  // namespace nbv::drivers
