@@ -32,6 +32,7 @@ add_library(nbv_drivers
   src/lms/lms2xx_telegram.cpp
   src/lms/serial_port.cpp
   src/lms/lms200.cpp
+  src/lms/rotation_unit.cpp
   src/sim/simulated_lms200.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
