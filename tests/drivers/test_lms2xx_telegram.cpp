@@ -42,6 +42,10 @@ TEST(Lms2xxTelegram, RequestsAndRepliesRoundTrip) {
     EXPECT_THROW(set_variant(180, 25), std::invalid_argument);  // 0.25 deg only over 100 deg
     EXPECT_EQ(baud_mode(19200), OperatingMode::Baud19200);
     EXPECT_FALSE(baud_mode(115200));
+    EXPECT_EQ(mode_baud(static_cast<std::uint8_t>(OperatingMode::Baud500k)), 500000);
+    EXPECT_FALSE(mode_baud(static_cast<std::uint8_t>(OperatingMode::ContinuousOutput)));
+    EXPECT_TRUE(valid_variant(100, 25));
+    EXPECT_FALSE(valid_variant(180, 25));
     EXPECT_EQ(request_values().body, (Bytes{0x30, 0x01}));
 
     // Replies as a unit sends them: the mode accepted, then refused; the variant set.

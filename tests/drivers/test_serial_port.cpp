@@ -76,6 +76,8 @@ TEST(SerialPort, ARequestAndItsAnswerCrossAPseudoTerminal) {
     // Then the line follows.
     port.set_baud(38400);
     EXPECT_EQ(port.baud(), 38400);
+    EXPECT_EQ(line_baud(pty.line), 38400);  // what the device's end of the line sees
+    EXPECT_EQ(line_baud(-1), 0);
     port.set_baud(500000);
     EXPECT_THROW(port.set_baud(12345), SerialError);
 }

@@ -1,5 +1,6 @@
 #include "nbv/drivers/lms/lms200.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,6 +18,10 @@ Lms200Config checked(Lms200Config c) {
         throw std::invalid_argument("LMS200: answer_timeout_s must be > 0 and retries >= 0");
     }
     return c;
+}
+
+clock::time_point after(double seconds) {
+    return clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(std::max(0.0, seconds)));
 }
 
 std::string hex(std::uint8_t b) {
@@ -54,8 +59,7 @@ LmsAnswer Lms200::ask(const lms::Telegram& request, lms::Telegram& reply) {
         if (port_.write(bytes, config_.answer_timeout_s) == DeviceStatus::DeviceLost) {
             return {DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
         }
-        const clock::time_point deadline =
-            clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(config_.answer_timeout_s));
+        const clock::time_point deadline = after(config_.answer_timeout_s);
         bool acked = false, nak = false;
         for (;;) {
             lms::Received item;
@@ -130,8 +134,7 @@ LmsAnswer Lms200::start() {
 LmsAnswer Lms200::stop() { return switch_to(lms::OperatingMode::ValuesOnRequest, "values on request"); }
 
 DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
-    const clock::time_point deadline =
-        clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(std::max(0.0, timeout_s)));
+    const clock::time_point deadline = after(timeout_s);
     for (;;) {
         lms::Received item;
         const DeviceStatus s = receive(item, deadline);

@@ -117,14 +117,37 @@ void TelegramReader::reset() {
     start_ = 0;
 }
 
+namespace {
+
+struct BaudMode {
+    int baud;
+    OperatingMode mode;
+};
+constexpr BaudMode kBaudModes[] = {{9600, OperatingMode::Baud9600},
+                                   {19200, OperatingMode::Baud19200},
+                                   {38400, OperatingMode::Baud38400},
+                                   {500000, OperatingMode::Baud500k}};
+
+}  // namespace
+
 std::optional<OperatingMode> baud_mode(int baud) {
-    switch (baud) {
-        case 9600: return OperatingMode::Baud9600;
-        case 19200: return OperatingMode::Baud19200;
-        case 38400: return OperatingMode::Baud38400;
-        case 500000: return OperatingMode::Baud500k;
-        default: return std::nullopt;
+    for (const BaudMode& b : kBaudModes) {
+        if (b.baud == baud) return b.mode;
     }
+    return std::nullopt;
+}
+
+std::optional<int> mode_baud(std::uint8_t mode) {
+    for (const BaudMode& b : kBaudModes) {
+        if (static_cast<std::uint8_t>(b.mode) == mode) return b.baud;
+    }
+    return std::nullopt;
+}
+
+bool valid_variant(int angle_deg, int resolution_cdeg) {
+    return (angle_deg == 100 || angle_deg == 180) &&
+           (resolution_cdeg == 25 || resolution_cdeg == 50 || resolution_cdeg == 100) &&
+           !(angle_deg == 180 && resolution_cdeg == 25);
 }
 
 Telegram switch_mode(OperatingMode mode, std::uint8_t address, const std::string& password) {
@@ -141,14 +164,13 @@ Telegram switch_mode(OperatingMode mode, std::uint8_t address, const std::string
 }
 
 Telegram set_variant(int angle_deg, int resolution_cdeg, std::uint8_t address) {
-    if ((angle_deg != 100 && angle_deg != 180) ||
-        (resolution_cdeg != 25 && resolution_cdeg != 50 && resolution_cdeg != 100)) {
+    if (!valid_variant(angle_deg, resolution_cdeg)) {
+        if (angle_deg == 180 && resolution_cdeg == 25) {
+            throw std::invalid_argument("LMS variant: 0.25 deg steps only over 100 deg");
+        }
         throw std::invalid_argument("LMS variant: " + std::to_string(angle_deg) + " deg at " +
                                     std::to_string(resolution_cdeg) +
                                     " hundredths (100 or 180 deg; 25, 50 or 100 hundredths)");
-    }
-    if (angle_deg == 180 && resolution_cdeg == 25) {
-        throw std::invalid_argument("LMS variant: 0.25 deg steps only over 100 deg");
     }
     Telegram t{address, {0x3B}};
     put_u16(t.body, static_cast<std::uint16_t>(angle_deg));

@@ -13,17 +13,18 @@
 namespace nbv::drivers {
 namespace {
 
+struct Rate {
+    int baud;
+    speed_t speed;
+};
+constexpr Rate kRates[] = {{9600, B9600},     {19200, B19200},   {38400, B38400},  {57600, B57600},
+                           {115200, B115200}, {230400, B230400}, {500000, B500000}};
+
 speed_t speed_of(int baud) {
-    switch (baud) {
-        case 9600: return B9600;
-        case 19200: return B19200;
-        case 38400: return B38400;
-        case 57600: return B57600;
-        case 115200: return B115200;
-        case 230400: return B230400;
-        case 500000: return B500000;
-        default: return B0;
+    for (const Rate& r : kRates) {
+        if (r.baud == baud) return r.speed;
     }
+    return B0;
 }
 
 std::string system_words() { return std::strerror(errno); }
@@ -36,6 +37,16 @@ int milliseconds(double seconds) {
 }  // namespace
 
 bool SerialPort::supported_baud(int baud) { return speed_of(baud) != B0; }
+
+int line_baud(int fd) {
+    termios t{};
+    if (::tcgetattr(fd, &t) != 0) return 0;
+    const speed_t speed = ::cfgetispeed(&t);
+    for (const Rate& r : kRates) {
+        if (r.speed == speed) return r.baud;
+    }
+    return 0;
+}
 
 SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
     if (!supported_baud(baud)) {

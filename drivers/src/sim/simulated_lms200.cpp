@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "nbv/drivers/lms/lms2xx_telegram.hpp"
+#include "nbv/drivers/lms/serial_port.hpp"  // line_baud
 
 namespace nbv::drivers {
 namespace {
@@ -18,36 +19,11 @@ namespace {
 using clock = std::chrono::steady_clock;
 constexpr std::uint8_t kStatus = 0x10;  // the unit's status byte: no fault
 
-speed_t speed_of(int baud) {
-    switch (baud) {
-        case 9600: return B9600;
-        case 19200: return B19200;
-        case 38400: return B38400;
-        case 500000: return B500000;
-        default: return B0;
-    }
-}
-
-int baud_of_mode(std::uint8_t mode) {
-    switch (static_cast<lms::OperatingMode>(mode)) {
-        case lms::OperatingMode::Baud9600: return 9600;
-        case lms::OperatingMode::Baud19200: return 19200;
-        case lms::OperatingMode::Baud38400: return 38400;
-        case lms::OperatingMode::Baud500k: return 500000;
-        default: return 0;
-    }
-}
-
-bool valid_variant(int angle, int resolution) {
-    return (angle == 100 || angle == 180) && (resolution == 25 || resolution == 50 || resolution == 100) &&
-           !(angle == 180 && resolution == 25);
-}
-
 }  // namespace
 
 SimulatedLms200::SimulatedLms200(std::function<std::vector<std::uint16_t>(int)> scan_mm, int baud, double line_period_s)
     : scan_mm_(std::move(scan_mm)), line_period_s_(line_period_s), baud_(baud) {
-    if (speed_of(baud) == B0 || !(line_period_s > 0)) {
+    if (!lms::baud_mode(baud) || !(line_period_s > 0)) {
         throw std::invalid_argument("simulated LMS200: baud 9600, 19200, 38400 or 500000 and a positive line period");
     }
     char name[128] = {};
@@ -73,8 +49,7 @@ void SimulatedLms200::unplug() {
 }
 
 bool SimulatedLms200::line_at_my_rate() const {
-    termios t{};
-    return ::tcgetattr(line_, &t) == 0 && ::cfgetispeed(&t) == speed_of(baud_.load());
+    return line_baud(line_) == baud_.load();
 }
 
 void SimulatedLms200::send(std::vector<std::uint8_t> bytes) {
@@ -110,7 +85,7 @@ void SimulatedLms200::handle(const std::vector<std::uint8_t>& body) {
     const std::uint8_t command = body.front();
     if (command == 0x20 && body.size() >= 2) {
         const std::uint8_t mode = body[1];
-        const int rate = baud_of_mode(mode);
+        const int rate = lms::mode_baud(mode).value_or(0);
         bool ok = rate > 0 || mode == 0x24 || mode == 0x25;
         if (mode == 0x00) ok = body.size() == 10 && std::memcmp(&body[2], "SICK_LMS", 8) == 0;
         if (mode == 0x24) streaming_.store(true);
@@ -122,7 +97,7 @@ void SimulatedLms200::handle(const std::vector<std::uint8_t>& body) {
         }
     } else if (command == 0x3B && body.size() >= 5) {
         const int angle = body[1] | (body[2] << 8), resolution = body[3] | (body[4] << 8);
-        const bool ok = valid_variant(angle, resolution);
+        const bool ok = lms::valid_variant(angle, resolution);
         if (ok) angle_deg_.store(angle), resolution_cdeg_.store(resolution);
         const int a = angle_deg_.load(), r = resolution_cdeg_.load();
         reply({0xBB, static_cast<std::uint8_t>(ok ? 0x01 : 0x00), static_cast<std::uint8_t>(a & 0xFF),

@@ -89,6 +89,11 @@ enum class OperatingMode : std::uint8_t {
 };
 /// The operating mode for a line rate (9600, 19200, 38400 or 500000); nullopt for another.
 std::optional<OperatingMode> baud_mode(int baud);
+/// The line rate a mode byte switches the unit to; nullopt for a mode that is no rate.
+std::optional<int> mode_baud(std::uint8_t mode);
+/// A variant the LMS2xx has: 100 or 180 deg at 25, 50 or 100 hundredths of a degree (25 only
+/// over 100 deg).
+bool valid_variant(int angle_deg, int resolution_cdeg);
 
 /// Command 0x20; the installation mode carries the password (8 characters, "SICK_LMS" by
 /// default; std::invalid_argument for another length).

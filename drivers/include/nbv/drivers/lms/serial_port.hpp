@@ -52,4 +52,8 @@ private:
     int baud_ = 0;
 };
 
+/// The rate the serial line open as `fd` receives at now (one of SerialPort::supported_baud's),
+/// 0 for another or for no serial line: what a simulated device on a pty's other end hears.
+int line_baud(int fd);
+
 }  // namespace nbv::drivers
