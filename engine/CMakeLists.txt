@@ -4,6 +4,7 @@ find_package(Ceres REQUIRED)
 add_library(nbv_engine
   src/math/random.cpp
   src/math/nelder_mead.cpp
+  src/math/minimum_delay_fit.cpp
   src/acquisition/rosi_geometry.cpp
   src/acquisition/depth_image.cpp
   src/acquisition/invalid_points.cpp
@@ -13,6 +14,8 @@ add_library(nbv_engine
   src/acquisition/colorize.cpp
   src/acquisition/camera_calibration.cpp
   src/acquisition/pipeline.cpp
+  src/acquisition/rosi_assembly.cpp
+  src/acquisition/rosi_calibration.cpp
   src/registration/surfel_cloud.cpp
   src/registration/voxel_hash.cpp
   src/registration/icp.cpp

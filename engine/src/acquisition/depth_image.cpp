@@ -29,6 +29,7 @@ DepthImage DepthImage::empty(const RosiGeometry& geometry) {
     image.status.assign(n, PointStatus::NoReturn);
     image.max_range_m = geometry.max_range_m;
     image.min_range_m = geometry.min_range_m;
+    image.beta_step_rad = geometry.beta_step_rad;
     for (int r = 0; r < image.rows; ++r) {
         for (int c = 0; c < image.cols; ++c) {
             image.alpha_rad[image.index(r, c)] = static_cast<float>(geometry.alpha_rad(c));
@@ -47,10 +48,8 @@ int DepthImage::count(PointStatus s) const {
 }
 
 bool DepthImage::wraps_half_turn() const {
-    if (rows < 2 || cols < 1) return false;
-    const double step = beta_rad[index(1, 0)] - beta_rad[index(0, 0)];
-    const double after_last = beta_rad[index(rows - 1, 0)] + step - beta_rad[index(0, 0)];
-    return step > 0 && std::abs(after_last - std::numbers::pi) < 0.25 * step;
+    const double step = beta_step_rad;
+    return rows >= 2 && cols >= 1 && step > 0 && std::abs(step * rows - std::numbers::pi) < 0.25 * step;
 }
 
 }  // namespace nbv

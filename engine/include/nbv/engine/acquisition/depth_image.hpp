@@ -32,6 +32,9 @@ struct DepthImage {
     double max_range_m = 8.0;
     double min_range_m = 0.1;
     double stamp_s = 0.0;  ///< time at the end of the image
+    /// The rows' nominal beta step (the geometry's): row r is meant at beta r * step, while each
+    /// cell keeps the angles it was measured at (a real line is turned a little off its row's).
+    double beta_step_rad = 0.0;
 
     /// An image of the geometry's size with its angles set, all cells NoReturn.
     static DepthImage empty(const RosiGeometry& geometry);
@@ -42,7 +45,7 @@ struct DepthImage {
     /// The paper's formula for cell i, in the scanner frame.
     Eigen::Vector3f point(int i) const;
     int count(PointStatus s) const;
-    /// True when the rows span exactly a half turn of beta: then the row after the last is the
+    /// True when the rows span exactly a half turn of beta (rows * beta_step_rad): then the row after the last is the
     /// first one with its columns reversed (beta + 180 deg at alpha is beta at 180 deg - alpha).
     bool wraps_half_turn() const;
 };
