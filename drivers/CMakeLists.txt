@@ -34,6 +34,7 @@ add_library(nbv_drivers
   src/lms/lms200.cpp
   src/lms/rotation_unit.cpp
   src/sim/simulated_lms200.cpp
+  src/sim/simulated_rotation_unit.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -39,10 +39,9 @@ std::vector<RosiLine> cast_lines(const BoxRoom& room, const LmsSweep& sweep, con
     std::vector<RosiLine> lines(count);
     for (int k = 0; k < count; ++k) {
         RosiLine& line = lines[k];
-        line.first_axis_rad = start_rad + k * rate;
-        line.last_axis_rad = line.first_axis_rad + sweep_turn_rad;
         for (int j = 0; j < sweep.values; ++j) {
-            const double axis = line.first_axis_rad + sweep_turn_rad * j / (sweep.values - 1);
+            const double axis = start_rad + k * rate + sweep_turn_rad * j / (sweep.values - 1);
+            line.axis_rad.push_back(axis);
             const double a = sweep.first_angle_rad + j * sweep.step_rad;
             // The beam's origin and direction from the mounted point at ranges 0 and 1.
             const Eigen::Vector3d o = mounted_point(mount, a, axis, 0.0);
@@ -135,6 +134,7 @@ TEST(RosiAssembly, RowsNoLineCameNearAreMissingAndWrongLinesRefused) {
     EXPECT_EQ(image.count(PointStatus::Valid), report.lines_used * image.cols);
     std::vector<RosiLine> bad(1);
     bad[0].range_m.assign(181, 1.0f);
+    bad[0].axis_rad.assign(181, 0.0);
     EXPECT_THROW(assemble_rosi_image(bad, g, RosiMount{}), std::invalid_argument);
 }
 

@@ -95,6 +95,10 @@ bool EncoderAngles::take(std::string_view line, std::string& why) {
 
 std::optional<double> EncoderAngles::angle_rad(double t_s) const { return interpolate(t_s_, angle_rad_, t_s); }
 
+std::optional<double> EncoderAngles::last_time_s() const {
+    return t_s_.empty() ? std::nullopt : std::optional<double>(t_s_.back());
+}
+
 bool IndexedAngles::take(std::string_view line, std::string& why) {
     const std::vector<std::string_view> w = words(line);
     std::uint32_t micros = 0;
@@ -115,10 +119,16 @@ bool IndexedAngles::take(std::string_view line, std::string& why) {
 }
 
 std::optional<double> IndexedAngles::angle_rad(double t_s) const {
-    if (t_s_.size() < 2) return std::nullopt;
-    std::vector<double> turns(t_s_.size());
-    for (std::size_t k = 0; k < turns.size(); ++k) turns[k] = 2.0 * M_PI * static_cast<double>(k);
-    return interpolate(t_s_, turns, t_s);
+    if (t_s_.size() < 2 || t_s < t_s_.front() || t_s > t_s_.back()) return std::nullopt;
+    // A full turn between pulses k-1 and k, at the speed of that turn.
+    const auto it = std::upper_bound(t_s_.begin(), t_s_.end(), t_s);
+    const std::size_t k = it == t_s_.end() ? t_s_.size() - 1 : static_cast<std::size_t>(it - t_s_.begin());
+    const double f = (t_s - t_s_[k - 1]) / (t_s_[k] - t_s_[k - 1]);
+    return 2.0 * M_PI * (static_cast<double>(k - 1) + f);
+}
+
+std::optional<double> IndexedAngles::last_time_s() const {
+    return t_s_.empty() ? std::nullopt : std::optional<double>(t_s_.back());
 }
 
 }  // namespace nbv::drivers

@@ -1,7 +1,6 @@
 #include "nbv/drivers/sim/simulated_lms200.hpp"
 
 #include <poll.h>
-#include <pty.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -12,6 +11,7 @@
 
 #include "nbv/drivers/lms/lms2xx_telegram.hpp"
 #include "nbv/drivers/lms/serial_port.hpp"  // line_baud
+#include "pty.hpp"
 
 namespace nbv::drivers {
 namespace {
@@ -26,16 +26,8 @@ SimulatedLms200::SimulatedLms200(std::function<std::vector<std::uint16_t>(int)> 
     if (!lms::baud_mode(baud) || !(line_period_s > 0)) {
         throw std::invalid_argument("simulated LMS200: baud 9600, 19200, 38400 or 500000 and a positive line period");
     }
-    char name[128] = {};
-    if (::openpty(&device_, &line_, name, nullptr, nullptr) != 0) {
-        throw std::runtime_error(std::string("simulated LMS200: no pseudo-terminal: ") + std::strerror(errno));
-    }
-    path_ = name;
-    // Raw until a driver configures it: no echo of what the unit sends.
-    termios t{};
-    ::tcgetattr(line_, &t);
-    ::cfmakeraw(&t);
-    ::tcsetattr(line_, TCSANOW, &t);
+    Pty pty = Pty::open("simulated LMS200");
+    device_ = pty.device, line_ = pty.line, path_ = pty.path;
     thread_ = std::thread([this] { run(); });
 }
 
@@ -137,7 +129,12 @@ void SimulatedLms200::run() {
         if (!streaming_.load()) {
             next_line = clock::now() + period;
         } else if (clock::now() >= next_line) {
-            if (line_at_my_rate()) send(lms::encode(lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1)), kStatus)));
+            if (line_at_my_rate()) {
+                std::vector<std::uint8_t> line = lms::encode(lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1)), kStatus));
+                // A line leaves the unit at its baud rate: its last byte arrives that much later.
+                if (pace_.load()) std::this_thread::sleep_for(std::chrono::duration<double>(line.size() * 10.0 / baud_.load()));
+                send(std::move(line));
+            }
             next_line += period;
         }
     }

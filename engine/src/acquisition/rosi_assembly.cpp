@@ -52,7 +52,7 @@ DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeo
                                const RosiMount& mount, RosiAssemblyReport* report) {
     const LmsSweep sweep = LmsSweep::for_geometry(geometry);
     for (const RosiLine& line : lines) {
-        if (static_cast<int>(line.range_m.size()) != sweep.values ||
+        if (static_cast<int>(line.range_m.size()) != sweep.values || line.axis_rad.size() != line.range_m.size() ||
             (!line.remission.empty() && line.remission.size() != line.range_m.size())) {
             throw std::invalid_argument("RoSi assembly: a line of " + std::to_string(line.range_m.size()) +
                                         " values, the sweep has " + std::to_string(sweep.values));
@@ -67,7 +67,7 @@ DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeo
         int best = -1;
         double best_offset = std::numeric_limits<double>::infinity();
         for (std::size_t k = 0; k < lines.size(); ++k) {
-            const double mid = 0.5 * (lines[k].first_axis_rad + lines[k].last_axis_rad) - mount.beta_zero_rad;
+            const double mid = lines[k].mid_axis_rad() - mount.beta_zero_rad;
             const double offset = std::remainder(mid - beta_row, kPi);
             if (std::abs(offset) < std::abs(best_offset)) best = static_cast<int>(k), best_offset = offset;
         }
@@ -78,7 +78,7 @@ DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeo
         ++out.lines_used;
         out.max_row_offset_rad = std::max(out.max_row_offset_rad, std::abs(best_offset));
         const RosiLine& line = lines[best];
-        const double mid = 0.5 * (line.first_axis_rad + line.last_axis_rad) - mount.beta_zero_rad;
+        const double mid = line.mid_axis_rad() - mount.beta_zero_rad;
         // The second half turn sees the first one's directions with the line reversed.
         const bool flipped = std::lround((mid - best_offset - beta_row) / kPi) % 2 != 0;
         for (int c = 0; c < image.cols; ++c) {
@@ -86,9 +86,7 @@ DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeo
             const float range = line.range_m[j];
             const int i = image.index(r, c);
             if (!std::isfinite(range)) continue;  // stays NoReturn
-            const double axis = line.first_axis_rad +
-                                (line.last_axis_rad - line.first_axis_rad) * j / static_cast<double>(sweep.values - 1);
-            const Eigen::Vector3d p = mounted_point(mount, sweep.first_angle_rad + j * sweep.step_rad, axis, range);
+            const Eigen::Vector3d p = mounted_point(mount, sweep.first_angle_rad + j * sweep.step_rad, line.axis_rad[j], range);
             cell_angles(p, image.alpha_rad[i], image.beta_rad[i], image.alpha_rad[i], image.beta_rad[i]);
             image.range_m[i] = static_cast<float>(p.norm());
             image.remission[i] = line.remission.empty() ? 0.0f : line.remission[j];

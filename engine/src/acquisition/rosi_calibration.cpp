@@ -36,8 +36,7 @@ std::vector<Eigen::Vector3d> points_of(const std::vector<Value>& values, const L
     for (std::size_t k = 0; k < values.size(); ++k) {
         const RosiLine& l = *values[k].line;
         const int j = values[k].j;
-        const double axis = l.first_axis_rad + (l.last_axis_rad - l.first_axis_rad) * j / std::max(1, sweep.values - 1);
-        out[k] = mounted_point(mount, sweep.first_angle_rad + j * sweep.step_rad, axis, l.range_m[j]);
+        out[k] = mounted_point(mount, sweep.first_angle_rad + j * sweep.step_rad, l.axis_rad.at(j), l.range_m[j]);
     }
     return out;
 }
@@ -109,10 +108,12 @@ RosiCalibration calibrate_rosi_mount(const std::vector<RosiLine>& lines, const L
     RosiCalibration out;
     out.mount = initial;
     double lo = 0.0, hi = 0.0;
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-        const double a = std::min(lines[k].first_axis_rad, lines[k].last_axis_rad);
-        const double b = std::max(lines[k].first_axis_rad, lines[k].last_axis_rad);
-        lo = k ? std::min(lo, a) : a, hi = k ? std::max(hi, b) : b;
+    bool first = true;
+    for (const RosiLine& line : lines) {
+        for (double a : line.axis_rad) {
+            lo = first ? a : std::min(lo, a), hi = first ? a : std::max(hi, a);
+            first = false;
+        }
     }
     out.turn_rad = hi - lo;
     if (out.turn_rad < 2.0 * std::numbers::pi - 1e-6) {

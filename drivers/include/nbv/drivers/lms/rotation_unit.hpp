@@ -26,6 +26,9 @@ public:
     /// The axis angle [rad, unwrapped: it grows past 2 pi] at t_s (the unit's clock in
     /// seconds, unwrapped), nullopt outside what the unit reported.
     virtual std::optional<double> angle_rad(double t_s) const = 0;
+    /// The unit's (unwrapped) time of the last report taken, nullopt before the first: what the
+    /// host's clock is matched against when the report arrives.
+    virtual std::optional<double> last_time_s() const = 0;
 };
 
 /// "A <ticks> <micros>".
@@ -35,6 +38,7 @@ public:
     explicit EncoderAngles(std::uint32_t ticks_per_turn);
     bool take(std::string_view line, std::string& why) override;
     std::optional<double> angle_rad(double t_s) const override;
+    std::optional<double> last_time_s() const override;
     std::size_t samples() const { return t_s_.size(); }
 
 private:
@@ -49,6 +53,7 @@ class IndexedAngles : public RotationAngles {
 public:
     bool take(std::string_view line, std::string& why) override;
     std::optional<double> angle_rad(double t_s) const override;
+    std::optional<double> last_time_s() const override;
     std::size_t pulses() const { return t_s_.size(); }
 
 private:

@@ -7,7 +7,8 @@
 // line_period_s. It hears only what arrives at its own rate: bytes sent at another (the line's
 // termios speed differs) are lost, as on a real line. Faults for tests: the next replies
 // corrupted, NAKed or not answered at all, the stream's next lines corrupted, and the cable
-// pulled (the device end closed).
+// pulled (the device end closed). scan_mm is called when a line's sweep ends (its time on the
+// steady clock is the line's); with pace_lines its bytes then take their time at the baud rate.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -42,6 +43,9 @@ public:
     void ignore_next(int n) { ignore_.store(n); }
     void corrupt_next(int n) { corrupt_.store(n); }
     void unplug();
+    /// Stream lines take their time on the line (10 bits a byte at the unit's rate) before they
+    /// arrive, as on a real one; off by default (the protocol tests want no wait).
+    void pace_lines(bool on) { pace_.store(on); }
 
 private:
     void run();
@@ -57,7 +61,7 @@ private:
     std::atomic<bool> streaming_{false};
     std::atomic<int> angle_deg_{180}, resolution_cdeg_{50}, lines_sent_{0};
     std::atomic<int> nak_{0}, ignore_{0}, corrupt_{0};
-    std::atomic<bool> quit_{false};
+    std::atomic<bool> quit_{false}, pace_{false};
     std::mutex write_mutex_;
     std::thread thread_;
 };

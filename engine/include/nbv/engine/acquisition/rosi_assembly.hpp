@@ -1,6 +1,6 @@
 #pragma once
-// A real RoSi image from the lines of a turning LMS200 (paper, section II.A): each line comes
-// with the rotation unit's angle at the time of its first and last value (the driver maps the
+// A real RoSi image from the lines of a turning LMS200 (paper, section II.A): each line comes with
+// each value's rotation-unit angle at the time it was measured (the driver maps the
 // line's time to the unit's clock and interpolates the unit's angle), and the scanner's mount on
 // the unit (RosiMount, from a calibration) turns each value into a point. The image keeps the
 // engine's grid (RosiGeometry: rows by beta, columns by alpha) so that every later step works on
@@ -36,8 +36,11 @@ Eigen::Vector3d mounted_point(const RosiMount& mount, double lms_angle_rad, doub
 struct RosiLine {
     std::vector<float> range_m;    ///< value j at LMS angle first_angle + j * step; NaN: no echo
     std::vector<float> remission;  ///< in [0, 1] where the unit gives it; empty: none (0)
-    double first_axis_rad = 0.0;   ///< the unit's (unwrapped) angle when value 0 was measured
-    double last_axis_rad = 0.0;    ///< ... and when the last one was
+    /// The unit's (unwrapped) angle when each value was measured (the driver's timing: a line's
+    /// values are measured in one or more passes of the LMS's mirror while the unit turns).
+    std::vector<double> axis_rad;
+    /// The unit's angle at the line's middle value (what the line's row is chosen by).
+    double mid_axis_rad() const { return axis_rad.empty() ? 0.0 : axis_rad[axis_rad.size() / 2]; }
 };
 
 /// The LMS's line: its values' angles. The 180 deg variant measures at 0 .. 180 deg, the 100 deg
@@ -60,7 +63,8 @@ struct RosiAssemblyReport {
 /// The image of a half turn from `lines` (any order, any number of turns: each row takes the line
 /// nearest its beta modulo a half turn, within a row step). Values beyond the range limits keep
 /// their range and are Valid (mark_invalid_points judges them); NaN ones are NoReturn.
-/// Throws std::invalid_argument for lines whose value count is not the sweep's.
+/// Throws std::invalid_argument for lines whose value count is not the sweep's (or whose angles
+/// or remissions are not one per value).
 DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeometry& geometry,
                                const RosiMount& mount, RosiAssemblyReport* report = nullptr);
 
