@@ -33,6 +33,7 @@ add_library(nbv_drivers
   src/lms/serial_port.cpp
   src/lms/lms200.cpp
   src/lms/rotation_unit.cpp
+  src/lms/rosi_scanner.cpp
   src/sim/simulated_lms200.cpp
   src/sim/simulated_rotation_unit.cpp
 )

@@ -57,7 +57,8 @@ nbv_test(drivers_tests
   drivers/test_lms2xx_telegram.cpp
   drivers/test_serial_port.cpp
   drivers/test_lms200.cpp
-  drivers/test_rotation_unit.cpp)
+  drivers/test_rotation_unit.cpp
+  drivers/test_rosi_scanner.cpp)
 target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
 nbv_test(registration_tests

@@ -7,6 +7,7 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
+#include "nbv/engine/acquisition/rosi_assembly.hpp"
 #include "test_worlds.hpp"
 
 namespace {
@@ -100,6 +101,24 @@ void BM_Lms2xxReadLine(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
 }
 BENCHMARK(BM_Lms2xxReadLine)->Unit(benchmark::kMicrosecond);
+
+// A real RoSi image from its lines: 190 lines of 361 values (a half turn and a bit, each value
+// with its axis angle) through a calibrated mount into the 180 x 360 grid (rosi_assembly.hpp).
+void BM_AssembleRosiImage(benchmark::State& state) {
+    const RosiGeometry geometry;
+    const LmsSweep sweep = LmsSweep::for_geometry(geometry);
+    RosiMount mount;
+    mount.offset_y_m = 0.015, mount.tilt_rad = 0.005;
+    std::vector<RosiLine> lines(190);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+        for (int j = 0; j < sweep.values; ++j) {
+            lines[k].range_m.push_back(1.0f + 0.01f * static_cast<float>(j % 300));
+            lines[k].axis_rad.push_back(0.3 + deg_to_rad(0.97) * (static_cast<double>(k) + j / 720.0));
+        }
+    }
+    for (auto _ : state) benchmark::DoNotOptimize(assemble_rosi_image(lines, geometry, mount).range_m.data());
+}
+BENCHMARK(BM_AssembleRosiImage)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -38,6 +38,9 @@ DeviceStatus Lms200::receive(lms::Received& item, clock::time_point deadline) {
     for (;;) {
         if (auto r = reader_.next()) {
             item = std::move(*r);
+            // Its last byte came in the first piece that reaches past it.
+            while (pieces_.size() > 1 && pieces_.front().first < reader_.position()) pieces_.pop_front();
+            arrived_ = pieces_.empty() ? clock::now() : pieces_.front().second;
             return DeviceStatus::Ok;
         }
         const double left = std::chrono::duration<double>(deadline - clock::now()).count();
@@ -45,7 +48,11 @@ DeviceStatus Lms200::receive(lms::Received& item, clock::time_point deadline) {
         bytes.clear();
         const DeviceStatus s = port_.read_some(bytes, left);
         if (s == DeviceStatus::DeviceLost) return s;
-        if (s == DeviceStatus::Ok) reader_.feed(bytes);
+        if (s == DeviceStatus::Ok) {
+            reader_.feed(bytes);
+            fed_ += bytes.size();
+            pieces_.push_back({fed_, clock::now()});
+        }
     }
 }
 
@@ -55,7 +62,7 @@ LmsAnswer Lms200::ask(const lms::Telegram& request, lms::Telegram& reply) {
     LmsAnswer answer;
     for (int attempt = 0; attempt <= config_.retries; ++attempt) {
         port_.discard_input();
-        reader_.reset();
+        reader_.reset(), pieces_.clear();
         if (port_.write(bytes, config_.answer_timeout_s) == DeviceStatus::DeviceLost) {
             return {DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
         }
@@ -105,7 +112,7 @@ LmsAnswer Lms200::start() {
         if (a.status == DeviceStatus::Timeout) {
             // No answer at 9600: an earlier session may have left the unit at the rate asked for.
             port_.set_baud(config_.baud);
-            reader_.reset();
+            reader_.reset(), pieces_.clear();
             a = switch_to(rate, rate_words.c_str());
             if (!a.ok()) {
                 a.why = "no answer at 9600 baud nor at " + rate_words + " (" + a.why + ")";
@@ -131,6 +138,13 @@ LmsAnswer Lms200::start() {
     return switch_to(lms::OperatingMode::ContinuousOutput, "continuous output");
 }
 
+void Lms200::discard_pending() {
+    port_.discard_input();
+    reader_.reset();
+    pieces_.clear();
+    fed_ = reader_.position();
+}
+
 LmsAnswer Lms200::stop() { return switch_to(lms::OperatingMode::ValuesOnRequest, "values on request"); }
 
 DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
@@ -142,7 +156,7 @@ DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
         if (item.kind != lms::Received::Kind::Telegram || item.telegram.command() != 0xB0) continue;
         const lms::MeasuredValues m = lms::parse_measured_values(item.telegram);
         if (m.error != lms::ReplyError::None) continue;
-        line.received = clock::now();
+        line.received = arrived_;
         line.partial_scan = m.partial_scan;
         line.flags = m.flags;
         line.ranges_m.resize(m.ranges.size());

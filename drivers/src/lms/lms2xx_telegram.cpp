@@ -67,6 +67,7 @@ std::vector<std::uint8_t> encode(const Telegram& t) {
 void TelegramReader::feed(std::span<const std::uint8_t> bytes) {
     if (start_ > 0 && start_ >= buffer_.size() / 2) {  // keep the buffer from growing
         buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(start_));
+        erased_ += start_;
         start_ = 0;
     }
     buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
@@ -113,6 +114,7 @@ std::optional<Received> TelegramReader::next() {
 }
 
 void TelegramReader::reset() {
+    erased_ += buffer_.size();
     buffer_.clear();
     start_ = 0;
 }

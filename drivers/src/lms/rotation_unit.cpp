@@ -83,7 +83,8 @@ bool EncoderAngles::take(std::string_view line, std::string& why) {
         if (delta <= -n / 2) delta += n;
         turns_ += delta / n;
     } else {
-        turns_ = static_cast<double>(ticks) / ticks_per_turn_;
+        // A count of n means the angle lies in [n, n + 1) ticks: its middle.
+        turns_ = (static_cast<double>(ticks) + 0.5) / ticks_per_turn_;
     }
     last_ticks_ = ticks;
     last_micros_ = last_micros;

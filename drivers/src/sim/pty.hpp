@@ -1,6 +1,7 @@
 #pragma once
 // A pseudo-terminal for a simulated serial device: the device's end (ours) and the line's end,
 // raw until a driver opening the line's path configures it.
+#include <fcntl.h>
 #include <pty.h>
 #include <termios.h>
 #include <unistd.h>
@@ -29,6 +30,8 @@ struct Pty {
         ::tcgetattr(p.line, &t);
         ::cfmakeraw(&t);  // no echo of what the device sends
         ::tcsetattr(p.line, TCSANOW, &t);
+        // A device never waits for its reader: what does not fit the line's buffer is lost.
+        ::fcntl(p.device, F_SETFL, ::fcntl(p.device, F_GETFL) | O_NONBLOCK);
         return p;
     }
     void close() {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
@@ -22,6 +23,9 @@ constexpr std::uint8_t kStatus = 0x10;  // the unit's status byte: no fault
 }  // namespace
 
 SimulatedLms200::SimulatedLms200(std::function<std::vector<std::uint16_t>(int)> scan_mm, int baud, double line_period_s)
+    : SimulatedLms200(TimedScan([f = std::move(scan_mm)](int k, clock::time_point) { return f(k); }), baud, line_period_s) {}
+
+SimulatedLms200::SimulatedLms200(TimedScan scan_mm, int baud, double line_period_s)
     : scan_mm_(std::move(scan_mm)), line_period_s_(line_period_s), baud_(baud) {
     if (!lms::baud_mode(baud) || !(line_period_s > 0)) {
         throw std::invalid_argument("simulated LMS200: baud 9600, 19200, 38400 or 500000 and a positive line period");
@@ -51,10 +55,16 @@ void SimulatedLms200::send(std::vector<std::uint8_t> bytes) {
     if (expected > 0 && bytes.size() > 6) bytes[5] ^= 0x04;
     const std::lock_guard<std::mutex> lock(write_mutex_);
     std::size_t sent = 0;
-    while (sent < bytes.size()) {
+    while (sent < bytes.size() && !quit_.load()) {
         const ssize_t n = ::write(device_, bytes.data() + sent, bytes.size() - sent);
-        if (n <= 0) return;  // nobody reads the line: what a unit's output does then
-        sent += static_cast<std::size_t>(n);
+        if (n > 0) {
+            sent += static_cast<std::size_t>(n);
+            continue;
+        }
+        // A full line (nobody reads it): wait a little for room, then the rest is lost, as a
+        // unit's output is.
+        pollfd p{device_, POLLOUT, 0};
+        if (errno != EAGAIN || ::poll(&p, 1, 50) <= 0) return;
     }
 }
 
@@ -96,7 +106,7 @@ void SimulatedLms200::handle(const std::vector<std::uint8_t>& body) {
                static_cast<std::uint8_t>(a >> 8), static_cast<std::uint8_t>(r & 0xFF), static_cast<std::uint8_t>(r >> 8),
                kStatus});
     } else if (command == 0x30) {
-        const lms::Telegram t = lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1)), kStatus);
+        const lms::Telegram t = lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1), clock::now()), kStatus);
         std::vector<std::uint8_t> out{lms::kAck};
         const std::vector<std::uint8_t> bytes = lms::encode(t);
         out.insert(out.end(), bytes.begin(), bytes.end());
@@ -130,9 +140,13 @@ void SimulatedLms200::run() {
             next_line = clock::now() + period;
         } else if (clock::now() >= next_line) {
             if (line_at_my_rate()) {
-                std::vector<std::uint8_t> line = lms::encode(lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1)), kStatus));
+                std::vector<std::uint8_t> line =
+                    lms::encode(lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1), next_line), kStatus));
                 // A line leaves the unit at its baud rate: its last byte arrives that much later.
-                if (pace_.load()) std::this_thread::sleep_for(std::chrono::duration<double>(line.size() * 10.0 / baud_.load()));
+                if (pace_.load()) {
+                    std::this_thread::sleep_until(next_line + std::chrono::duration_cast<clock::duration>(
+                                                                  std::chrono::duration<double>(line.size() * 10.0 / baud_.load())));
+                }
                 send(std::move(line));
             }
             next_line += period;

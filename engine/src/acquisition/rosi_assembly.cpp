@@ -11,33 +11,46 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+/// An angle's difference brought into [-pi, pi] (differences here stay within a few turns).
+double wrap(double angle) {
+    while (angle > kPi) angle -= 2.0 * kPi;
+    while (angle < -kPi) angle += 2.0 * kPi;
+    return angle;
+}
+
 /// The angles (alpha, beta) of `p` for DepthImage::point nearest the cell's nominal ones: a point
 /// has two, (a, b) and (pi - a, b + pi).
 void cell_angles(const Eigen::Vector3d& p, double alpha_nominal, double beta_nominal, float& alpha, float& beta) {
     const double a1 = std::atan2(p.z(), std::hypot(p.x(), p.y()));
     const double b1 = std::atan2(p.y(), p.x());
     const double a2 = kPi - a1, b2 = b1 + kPi;
-    const auto wrap = [](double angle) { return std::remainder(angle, 2.0 * kPi); };
-    // Beta matters less near the axis, where the point hardly depends on it.
-    const double w = std::cos(alpha_nominal);
-    const double d1 = std::pow(a1 - alpha_nominal, 2) + std::pow(w * wrap(b1 - beta_nominal), 2);
-    const double d2 = std::pow(a2 - alpha_nominal, 2) + std::pow(w * wrap(b2 - beta_nominal), 2);
-    const bool first = d1 <= d2;
+    bool first = alpha_nominal < kPi / 2;
+    if (std::abs(alpha_nominal - kPi / 2) < 0.1) {
+        // Near the axis: by both angles, beta weighted by how much the point depends on it.
+        const double w = std::cos(alpha_nominal);
+        const auto sq = [](double x) { return x * x; };
+        first = sq(a1 - alpha_nominal) + sq(w * wrap(b1 - beta_nominal)) <=
+                sq(a2 - alpha_nominal) + sq(w * wrap(b2 - beta_nominal));
+    }
     alpha = static_cast<float>(first ? a1 : a2);
     beta = static_cast<float>(beta_nominal + wrap((first ? b1 : b2) - beta_nominal));
+}
+
+/// The mounted point of a value whose LMS angle's cosine and sine (alpha zero added) are known.
+Eigen::Vector3d mounted(const RosiMount& mount, double cos_a, double sin_a, double axis_rad, double range_m) {
+    const double u = cos_a * range_m, w = sin_a * range_m;
+    // The tilt about the frame's x, then the mirror's offset, then the unit's turn about z.
+    const double x = u + mount.offset_x_m, y = -w * std::sin(mount.tilt_rad) + mount.offset_y_m;
+    const double z = w * std::cos(mount.tilt_rad) + mount.offset_z_m;
+    const double b = axis_rad - mount.beta_zero_rad, cb = std::cos(b), sb = std::sin(b);
+    return {cb * x - sb * y, sb * x + cb * y, z};
 }
 
 }  // namespace
 
 Eigen::Vector3d mounted_point(const RosiMount& mount, double lms_angle_rad, double axis_rad, double range_m) {
     const double a = lms_angle_rad + mount.alpha_zero_rad;
-    const double u = std::cos(a) * range_m, w = std::sin(a) * range_m;
-    // The tilt about the frame's x, then the mirror's offset, then the unit's turn about z.
-    const Eigen::Vector3d in_frame(u + mount.offset_x_m, -w * std::sin(mount.tilt_rad) + mount.offset_y_m,
-                                   w * std::cos(mount.tilt_rad) + mount.offset_z_m);
-    const double b = axis_rad - mount.beta_zero_rad;
-    return {std::cos(b) * in_frame.x() - std::sin(b) * in_frame.y(),
-            std::sin(b) * in_frame.x() + std::cos(b) * in_frame.y(), in_frame.z()};
+    return mounted(mount, std::cos(a), std::sin(a), axis_rad, range_m);
 }
 
 LmsSweep LmsSweep::for_geometry(const RosiGeometry& geometry) {
@@ -60,6 +73,11 @@ DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeo
     }
     DepthImage image = DepthImage::empty(geometry);
     RosiAssemblyReport out;
+    std::vector<double> cos_a(sweep.values), sin_a(sweep.values);
+    for (int j = 0; j < sweep.values; ++j) {
+        cos_a[j] = std::cos(sweep.first_angle_rad + j * sweep.step_rad + mount.alpha_zero_rad);
+        sin_a[j] = std::sin(sweep.first_angle_rad + j * sweep.step_rad + mount.alpha_zero_rad);
+    }
     const double step = geometry.beta_step_rad;
     for (int r = 0; r < image.rows; ++r) {
         const double beta_row = geometry.beta_rad(r);
@@ -86,7 +104,7 @@ DepthImage assemble_rosi_image(const std::vector<RosiLine>& lines, const RosiGeo
             const float range = line.range_m[j];
             const int i = image.index(r, c);
             if (!std::isfinite(range)) continue;  // stays NoReturn
-            const Eigen::Vector3d p = mounted_point(mount, sweep.first_angle_rad + j * sweep.step_rad, line.axis_rad[j], range);
+            const Eigen::Vector3d p = mounted(mount, cos_a[j], sin_a[j], line.axis_rad[j], range);
             cell_angles(p, image.alpha_rad[i], image.beta_rad[i], image.alpha_rad[i], image.beta_rad[i]);
             image.range_m[i] = static_cast<float>(p.norm());
             image.remission[i] = line.remission.empty() ? 0.0f : line.remission[j];

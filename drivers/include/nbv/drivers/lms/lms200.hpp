@@ -7,6 +7,7 @@
 // says so: the caller (the RoSi assembly, the mission) decides; nothing here blocks longer than
 // it was allowed.
 #include <chrono>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,7 +39,7 @@ struct ScanLine {
     std::vector<std::optional<double>> ranges_m;  ///< nullopt where the unit measured nothing
     std::vector<std::uint8_t> flags;              ///< per value: field A, field B, dazzle bits
     int partial_scan = 0;
-    std::chrono::steady_clock::time_point received;  ///< when its last byte was read
+    std::chrono::steady_clock::time_point received;  ///< when its last byte was read from the line
 };
 
 class Lms200 {
@@ -53,6 +54,8 @@ public:
     /// The next scan line within timeout_s (Timeout where none came; telegrams with a bad
     /// checksum are dropped and counted in dropped()).
     DeviceStatus next_line(ScanLine& line, double timeout_s);
+    /// Drops what arrived and was not read (the stream's lines from before a new image).
+    void discard_pending();
     /// Back to values on request: the stream stops.
     LmsAnswer stop();
     const lms::TelegramReader::Dropped& dropped() const { return reader_.dropped(); }
@@ -69,6 +72,11 @@ private:
     Lms200Config config_;
     SerialPort port_;
     lms::TelegramReader reader_;
+    /// The pieces read and not yet parsed: the count of bytes fed by each one's end, and when
+    /// it came (a line parsed late, after bytes a false header held, keeps its arrival).
+    std::deque<std::pair<std::uint64_t, std::chrono::steady_clock::time_point>> pieces_;
+    std::uint64_t fed_ = 0;
+    std::chrono::steady_clock::time_point arrived_;
 };
 
 }  // namespace nbv::drivers

@@ -64,6 +64,9 @@ public:
     /// The next complete item, in the order it arrived; nullopt until more bytes are fed.
     std::optional<Received> next();
     const Dropped& dropped() const { return dropped_; }
+    /// How many bytes were fed before the first one not yet read (after next() gave an item:
+    /// the item's last byte is the one before): which of the pieces fed held an item's end.
+    std::uint64_t position() const { return erased_ + start_; }
     /// Bytes held for a telegram not complete yet.
     std::size_t pending() const { return buffer_.size() - start_; }
     /// Forgets what is held (a port reopened, a baud rate changed).
@@ -72,6 +75,7 @@ public:
 private:
     std::vector<std::uint8_t> buffer_;
     std::size_t start_ = 0;  ///< where the unread bytes begin
+    std::uint64_t erased_ = 0;  ///< bytes fed and no longer in buffer_
     Dropped dropped_;
 };
 

@@ -7,9 +7,10 @@
 // line_period_s. It hears only what arrives at its own rate: bytes sent at another (the line's
 // termios speed differs) are lost, as on a real line. Faults for tests: the next replies
 // corrupted, NAKed or not answered at all, the stream's next lines corrupted, and the cable
-// pulled (the device end closed). scan_mm is called when a line's sweep ends (its time on the
-// steady clock is the line's); with pace_lines its bytes then take their time at the baud rate.
+// pulled (the device end closed). lines are sent one line period apart; with pace_lines a line's bytes arrive
+// their time at the baud rate after its sweep ends.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -26,6 +27,10 @@ public:
     /// can be made.
     SimulatedLms200(std::function<std::vector<std::uint16_t>(int line)> scan_mm, int baud = 9600,
                     double line_period_s = 1.0 / 75.0);
+    /// A steady mirror: line k's sweep ends at the given time, one line period after the one
+    /// before, however late the simulator's thread gets to it (a RoSi's truth is cast at it).
+    using TimedScan = std::function<std::vector<std::uint16_t>(int line, std::chrono::steady_clock::time_point sweep_end)>;
+    SimulatedLms200(TimedScan scan_mm, int baud, double line_period_s);
     ~SimulatedLms200();
     SimulatedLms200(const SimulatedLms200&) = delete;
     SimulatedLms200& operator=(const SimulatedLms200&) = delete;
@@ -53,7 +58,7 @@ private:
     void send(std::vector<std::uint8_t> bytes);
     bool line_at_my_rate() const;
 
-    std::function<std::vector<std::uint16_t>(int)> scan_mm_;
+    TimedScan scan_mm_;
     double line_period_s_;
     int device_ = -1, line_ = -1;  ///< the pty's master (ours) and slave (held to read its speed)
     std::string path_;
