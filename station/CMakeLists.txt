@@ -50,6 +50,7 @@ add_library(nbv_station_cli STATIC
   src/world_options.cpp
   src/robot_options.cpp
   src/commands/scan_command.cpp
+  src/commands/rosi_commands.cpp
   src/commands/register_command.cpp
   src/commands/replay_command.cpp
   src/commands/explore_command.cpp

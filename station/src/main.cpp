@@ -15,6 +15,7 @@
 #include "commands/reregister_command.hpp"
 #include "commands/review_command.hpp"
 #include "commands/scan_command.hpp"
+#include "commands/rosi_commands.hpp"
 #include "commands/session_commands.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
     std::function<int()> run;
     register_scan_command(app, run);
+    register_calibrate_rosi_command(app, run);
     register_register_command(app, run);
     register_replay_command(app, run);
     register_explore_command(app, run);

@@ -10,79 +10,17 @@
 #include <mutex>
 #include <numbers>
 
-#include "nbv/drivers/lms/rosi_scanner.hpp"
-#include "nbv/drivers/sim/ray_caster.hpp"
-#include "nbv/drivers/sim/simulated_lms200.hpp"
-#include "nbv/drivers/sim/simulated_rotation_unit.hpp"
 #include "nbv/engine/math/median.hpp"
+#include "pty_rosi.hpp"
 #include "test_worlds.hpp"
 
 namespace nbv::drivers {
 namespace {
 
 using clock = std::chrono::steady_clock;
+using testing::PtyRosi;
 constexpr double kPi = std::numbers::pi;
 double deg(double d) { return d * kPi / 180.0; }
-
-/// The devices on their ptys, casting into `world` from the scanner at T_world_scanner with the
-/// true `mount`; every line's values and true axis angles kept for the figures.
-struct PtyRosi {
-    const WorldMesh& world;
-    RayCaster caster;
-    Eigen::Isometry3d T_world_scanner;
-    RosiMount mount;
-    int resolution_cdeg;
-    SimulatedRotationUnit unit;
-    std::mutex mutex;
-    std::map<std::vector<std::uint16_t>, std::vector<double>> truth;  ///< a line's values -> its true angles
-    std::unique_ptr<SimulatedLms200> lms;
-
-    PtyRosi(const WorldMesh& w, const Eigen::Isometry3d& T, RosiMount m, int res_cdeg, SimRotationUnitConfig unit_config)
-        : world(w), caster(w), T_world_scanner(T), mount(m), resolution_cdeg(res_cdeg), unit(unit_config) {
-        const int passes = 100 / res_cdeg;
-        lms = std::make_unique<SimulatedLms200>(
-            SimulatedLms200::TimedScan([this](int, clock::time_point end) { return cast(end); }), 9600, passes / 75.0);
-        lms->pace_lines(true);
-    }
-
-    /// A line whose sweep ends at `end`: value j in pass j mod passes of the mirror at 75 Hz.
-    std::vector<std::uint16_t> cast(clock::time_point end) {
-        const int n = 180 * 100 / resolution_cdeg + 1, passes = 100 / resolution_cdeg;
-        const double step = deg(resolution_cdeg / 100.0), turn_s = 1.0 / 75.0;
-        std::vector<std::uint16_t> mm(n);
-        std::vector<double> angles(n);
-        for (int j = 0; j < n; ++j) {
-            const double t = (passes - 1 - j % passes) * turn_s + (kPi - j * step) / (2 * kPi) * turn_s;
-            angles[j] = unit.true_angle_rad(end - std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(t)));
-            const Eigen::Vector3d o = mounted_point(mount, j * step, angles[j], 0.0);
-            const Eigen::Vector3d d = (mounted_point(mount, j * step, angles[j], 1.0) - o).normalized();
-            const auto hit = caster.cast((T_world_scanner * o).cast<float>(), (T_world_scanner.linear() * d).cast<float>(), 8.0f);
-            mm[j] = hit ? static_cast<std::uint16_t>(std::lround(hit->distance_m * 1000.0)) : 0x1FFF;
-        }
-        const std::lock_guard<std::mutex> lock(mutex);
-        truth[mm] = std::move(angles);
-        return mm;
-    }
-
-    /// The range the world shows from the scanner's origin along a cell's angles (nullopt: none).
-    std::optional<double> direct(double alpha, double beta) {
-        const Eigen::Vector3d d = T_world_scanner.linear() * rosi_direction(alpha, beta);
-        const auto hit = caster.cast(T_world_scanner.translation().cast<float>(), d.cast<float>(), 8.5f);
-        return hit ? std::optional<double>(hit->distance_m) : std::nullopt;
-    }
-
-    RosiScannerConfig config(int res_cdeg, double beta_step_rad) const {
-        RosiScannerConfig c;
-        c.lms.port = lms->line_path();
-        c.lms.baud = 500000;
-        c.lms.resolution_cdeg = res_cdeg;
-        c.unit.port = unit.line_path();
-        c.beta_step_rad = beta_step_rad;
-        c.mount = mount;  // as a calibration found it
-        c.image_timeout_s = 20.0;
-        return c;
-    }
-};
 
 Eigen::Isometry3d scanner_in(const Pose2& pose) { return pose.to_isometry() * RobotDescription{}.T_robot_scanner; }
 
@@ -175,13 +113,8 @@ TEST(RosiScanner, AConstantSpeedUnitWithAnIndexGivesAnImage) {
     const Acquisition a = scanner.acquire();
     ASSERT_TRUE(a.ok()) << a.detail;
     EXPECT_EQ(scanner.last_timing().rows_missing, 0);
-    int within = 0, valid = 0;
-    for (int i = 0; i < a.image.size(); ++i) {
-        if (!a.image.valid(i)) continue;
-        ++valid;
-        const std::optional<double> d = devices.direct(a.image.alpha_rad[i], a.image.beta_rad[i]);
-        within += d && std::abs(*d - a.image.range_m[i]) < 0.01;
-    }
+    int valid = 0;
+    const int within = devices.within(a.image, 0.01, &valid);
     EXPECT_EQ(valid, 90 * 180) << "missing " << scanner.last_timing().rows_missing << " lines " << scanner.last_timing().lines;  // a closed room
     EXPECT_GE(within, 0.99 * valid);
 }
@@ -201,13 +134,8 @@ TEST(RosiScanner, CorruptedLinesLeaveTheirGapAndTheImageStaysRight) {
     const Acquisition a = scanner.acquire();
     spoiler.join();
     ASSERT_TRUE(a.ok()) << a.detail;
-    int within = 0, valid = 0;
-    for (int i = 0; i < a.image.size(); ++i) {
-        if (!a.image.valid(i)) continue;
-        ++valid;
-        const std::optional<double> d = devices.direct(a.image.alpha_rad[i], a.image.beta_rad[i]);
-        within += d && std::abs(*d - a.image.range_m[i]) < 0.01;
-    }
+    int valid = 0;
+    const int within = devices.within(a.image, 0.01, &valid);
     EXPECT_GE(within, 0.99 * valid);
     EXPECT_LE(scanner.last_timing().rows_missing, 6);
 }

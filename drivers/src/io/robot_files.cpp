@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <set>
 
 #include "parse_support.hpp"
+#include "yaml_section.hpp"
 #include "yaml_subset.hpp"
 
 namespace nbv::drivers {
@@ -26,70 +26,6 @@ Eigen::Vector3d rpy_deg_of(const Eigen::Matrix3d& R) {
     const double roll = std::atan2(R(2, 1), R(2, 2)), yaw = std::atan2(R(1, 0), R(0, 0));
     return Eigen::Vector3d(rad_to_deg(roll), rad_to_deg(pitch), rad_to_deg(yaw));
 }
-
-/// Reads the keys of one mapping, each checked against its range, and refuses the others.
-class Section {
-public:
-    Section(const json& node, std::string where, const std::filesystem::path& path)
-        : node_(node), where_(std::move(where)), path_(path) {
-        if (!node.is_object()) throw error("", "must be a mapping of keys");
-    }
-    ~Section() = default;
-
-    void finish() const {
-        for (const auto& [key, value] : node_.items()) {
-            if (!known_.count(key)) throw error(key, "is not a robot file key (docs/ROBOT.md)");
-        }
-    }
-    bool has(const std::string& key) {
-        known_.insert(key);
-        return node_.contains(key) && !node_.at(key).is_null();
-    }
-    double number(const std::string& key, double value, double lo, double hi) {
-        if (!has(key)) return value;
-        const json& v = node_.at(key);
-        if (!v.is_number()) throw error(key, "must be a number");
-        const double x = v.get<double>();
-        if (!(x >= lo && x <= hi)) throw error(key, "must be in [" + text(lo) + ", " + text(hi) + "], not " + text(x));
-        return x;
-    }
-    std::vector<double> numbers(const std::string& key, std::size_t n, const std::vector<double>& value, double lo,
-                                double hi) {
-        if (!has(key)) return value;
-        return list(node_.at(key), key, n, lo, hi);
-    }
-    std::vector<double> list(const json& v, const std::string& key, std::size_t n, double lo, double hi) const {
-        if (!v.is_array() || v.size() != n) throw error(key, "must be a list of " + std::to_string(n) + " numbers");
-        std::vector<double> out;
-        for (const json& x : v) {
-            if (!x.is_number() || !(x.get<double>() >= lo && x.get<double>() <= hi)) {
-                throw error(key, "must hold numbers in [" + text(lo) + ", " + text(hi) + "]");
-            }
-            out.push_back(x.get<double>());
-        }
-        return out;
-    }
-    const json& node(const std::string& key) {
-        known_.insert(key);
-        return node_.at(key);
-    }
-    std::string child(const std::string& key) const { return where_.empty() ? key : where_ + "." + key; }
-    FileError error(const std::string& key, const std::string& what) const {
-        const std::string name = key.empty() ? where_ : child(key);
-        return parse::error_at(path_, 0, (name.empty() ? "the file" : "'" + name + "'") + " " + what);
-    }
-
-private:
-    static std::string text(double x) {
-        char b[32];
-        std::snprintf(b, sizeof(b), "%g", x);
-        return b;
-    }
-    const json& node_;
-    std::string where_;
-    const std::filesystem::path& path_;
-    std::set<std::string> known_;
-};
 
 Eigen::Isometry3d mount(Section& parent, const std::string& key, const Eigen::Isometry3d& value,
                         const Eigen::Matrix3d& axes, const std::filesystem::path& path, PinholeCamera* camera) {
@@ -180,6 +116,7 @@ RobotDescription parse_robot_file(const std::string& text, const std::filesystem
         o.finish();
     }
     robot.image_time_s = top.number("image_time_s", robot.image_time_s, 0.1, 600.0);
+    top.has("rosi");  // the real RoSi's devices: read by read_robot_rosi (rosi_files.hpp)
     top.finish();
     return robot;
 }

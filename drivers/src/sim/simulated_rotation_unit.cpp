@@ -19,8 +19,7 @@ SimulatedRotationUnit::SimulatedRotationUnit(SimRotationUnitConfig config) : con
         !(config_.baud > 0) || !(std::abs(config_.wobble) < 0.5)) {
         throw std::invalid_argument("simulated rotation unit: positive periods, ticks and baud, a wobble under 0.5");
     }
-    Pty pty = Pty::open("simulated rotation unit");
-    device_ = pty.device, line_ = pty.line, path_ = pty.path;
+    pty_ = std::make_unique<Pty>(Pty::open("simulated rotation unit"));
     start_ = clock::now();
     thread_ = std::thread([this] { run(); });
 }
@@ -30,9 +29,10 @@ SimulatedRotationUnit::~SimulatedRotationUnit() { unplug(); }
 void SimulatedRotationUnit::unplug() {
     quit_.store(true);
     if (thread_.joinable()) thread_.join();
-    if (device_ >= 0) ::close(device_), device_ = -1;
-    if (line_ >= 0) ::close(line_), line_ = -1;
+    pty_->close();
 }
+
+const std::string& SimulatedRotationUnit::line_path() const { return pty_->path; }
 
 double SimulatedRotationUnit::true_angle_rad(clock::time_point t) const {
     // omega (t + w P / (2 pi) (1 - cos(2 pi t / P))): the speed omega (1 + w sin(2 pi t / P)).
@@ -74,7 +74,7 @@ void SimulatedRotationUnit::run() {
         if (!report.empty() && !silent_.load()) {
             // The report leaves at the unit's rate: it arrives after its bytes' time.
             std::this_thread::sleep_for(std::chrono::duration<double>(report.size() * 10.0 / config_.baud));
-            if (::write(device_, report.data(), report.size()) > 0) reports_.fetch_add(1);
+            if (::write(pty_->device, report.data(), report.size()) > 0) reports_.fetch_add(1);
         }
         std::this_thread::sleep_for(std::chrono::microseconds(500));
     }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli_support.hpp"
+#include "commands/rosi_commands.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
@@ -24,26 +25,26 @@ struct ScanArguments {
     int cone_deg = 180;
     std::string out;
     std::string frame = "world";
+    bool devices = false;  ///< --devices: the robot file's RoSi instead of a simulated world
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-int run_scan(const ScanArguments& args) {
-    const Pose2 pose = parse_pose2(args.pose, "--pose");
-    const std::filesystem::path out = args.out;
-    check_output_path(out);
-    try {
-        drivers::scan_format_from_extension(out);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
+/// The image, the camera's, where it was taken (world frame) and the simulated time, from the
+/// simulator or the robot's devices.
+struct Taken {
+    Acquisition acquisition;
+    RgbImage camera;
+    Eigen::Isometry3d T_world_robot = Eigen::Isometry3d::Identity();
+    double time_s = 0.0;
+};
+
+Taken take_simulated(const ScanArguments& args, const Pose2& pose, const RobotDescription& robot) {
     WorldArguments world_args = args.world;
     world_args.start_xy = pose.translation();
     const drivers::WorldMesh world = load_world_from(world_args);
-
-    const RobotDescription robot = load_robot(args.robot);
     drivers::SimulationConfig config = drivers::simulation_for(robot, args.seed);
     config.scanner.geometry.cone_rad = deg_to_rad(args.cone_deg);
     std::unique_ptr<drivers::SimulatedRobot> sim;
@@ -52,23 +53,44 @@ int run_scan(const ScanArguments& args) {
     } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--pose: ") + e.what());
     }
+    Taken t;
+    t.acquisition = sim->scanner().acquire();
+    if (t.acquisition.ok()) t.camera = sim->camera().capture();
+    // The engine's estimate of where the scan was taken: the given pose (odometry at the start).
+    t.T_world_robot = sim->base().odometry().to_isometry(world.floor_z());
+    t.time_s = sim->base().time_s();
+    return t;
+}
 
+int run_scan(const ScanArguments& args) {
+    if (args.pose.empty() && !args.devices) throw InputError("--pose is needed (where the simulated robot stands)");
+    const Pose2 pose = args.pose.empty() ? Pose2{} : parse_pose2(args.pose, "--pose");
+    const std::filesystem::path out = args.out;
+    check_output_path(out);
+    try {
+        drivers::scan_format_from_extension(out);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    const RobotDescription robot = load_robot(args.robot);
     auto start = std::chrono::steady_clock::now();
-    Acquisition taken = sim->scanner().acquire();
-    if (!taken.ok()) {
-        spdlog::error("the scanner took no image: {} ({})", to_string(taken.status), taken.detail);
+    Taken taken;
+    if (args.devices) {
+        taken.acquisition = take_device_image(args.robot);
+        taken.T_world_robot = pose.to_isometry();  // no camera yet: uncoloured
+    } else {
+        taken = take_simulated(args, pose, robot);
+    }
+    if (!taken.acquisition.ok()) {
+        spdlog::error("the scanner took no image: {} ({})", to_string(taken.acquisition.status), taken.acquisition.detail);
         return kExitFailure;
     }
-    DepthImage image = std::move(taken.image);
-    const RgbImage camera_image = sim->camera().capture();
-    const double simulate_s = seconds_since(start);
+    const double acquire_s = seconds_since(start);
     start = std::chrono::steady_clock::now();
-    const ProcessedScan scan = process_depth_image(std::move(image), camera_image, robot);
+    const ProcessedScan scan = process_depth_image(std::move(taken.acquisition.image), taken.camera, robot);
     const double process_s = seconds_since(start);
 
-    // The engine's estimate of where the scan was taken: the given pose (odometry at the start).
-    const Eigen::Isometry3d T_world_scanner =
-        sim->base().odometry().to_isometry(world.floor_z()) * robot.T_robot_scanner;
+    const Eigen::Isometry3d T_world_scanner = taken.T_world_robot * robot.T_robot_scanner;
     const Eigen::Isometry3d T_frame_scanner =
         args.frame == "sensor" ? Eigen::Isometry3d::Identity() : T_world_scanner;
     try {
@@ -80,8 +102,9 @@ int run_scan(const ScanArguments& args) {
     std::size_t colored = 0;
     for (auto c : scan.mesh.has_camera_color) colored += c;
     const int cells = scan.image.size();
-    std::printf("depth image: %d x %d = %d beams, cone %d deg, seed %llu\n", scan.image.rows,
-                scan.image.cols, cells, args.cone_deg, static_cast<unsigned long long>(args.seed));
+    std::printf("depth image: %d x %d = %d beams, %s\n", scan.image.rows, scan.image.cols, cells,
+                args.devices ? "from the robot's RoSi devices"
+                             : ("cone " + std::to_string(args.cone_deg) + " deg, seed " + std::to_string(args.seed)).c_str());
     std::printf("  unreflected (no echo within %.1f m): %d\n", scan.image.max_range_m,
                 scan.unreflected_beams);
     std::printf("  invalid: out of range %d, mixed returns %d, robot body %d\n",
@@ -89,8 +112,8 @@ int run_scan(const ScanArguments& args) {
     std::printf("  valid points: %zu, triangles: %zu, camera-colored: %zu (%.1f%%)\n",
                 scan.mesh.size(), scan.mesh.triangles.size(), colored,
                 scan.mesh.size() ? 100.0 * colored / scan.mesh.size() : 0.0);
-    std::printf("  simulated time: %.1f s; compute: simulate %.3f s, process %.3f s\n",
-                sim->base().time_s(), simulate_s, process_s);
+    if (!args.devices) std::printf("  simulated time: %.1f s\n", taken.time_s);
+    std::printf("  compute: %s %.3f s, process %.3f s\n", args.devices ? "acquire" : "simulate", acquire_s, process_s);
     std::printf("wrote %s (%s frame)\n", out.string().c_str(), args.frame.c_str());
     return kExitOk;
 }
@@ -100,14 +123,13 @@ int run_scan(const ScanArguments& args) {
 void register_scan_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<ScanArguments>();
     CLI::App* cmd = app.add_subcommand(
-        "scan", "Take one RoSi depth image in a simulated world and write it, filtered, "
-                "triangulated and colored, as PLY (mesh) or PCD (points)");
+        "scan", "Take one RoSi depth image in a simulated world (or with the robot's devices: --devices) and "
+                "write it, filtered, triangulated and colored, as PLY (mesh) or PCD (points)");
     add_world_options(*cmd, args->world);
     add_robot_option(*cmd, args->robot);
     cmd->add_option("--pose", args->pose,
                     "Robot pose X,Y,YAW on the floor: metres, metres, degrees (use --pose=-1,2,0 "
-                    "for a negative X)")
-        ->required();
+                    "for a negative X); with --devices where the robot stands (default 0,0,0)");
     cmd->add_option("--seed", args->seed, "Seed of the sensor noise (default 1)");
     cmd->add_option("--cone", args->cone_deg, "Viewing cone in degrees: 100 or 180 (default 180)")
         ->check(CLI::IsMember({100, 180}));
@@ -116,6 +138,9 @@ void register_scan_command(CLI::App& app, std::function<int()>& run) {
                     "Frame of the output: world (default; the given pose) or sensor (the "
                     "scanner's own frame)")
         ->check(CLI::IsMember({"world", "sensor"}));
+    cmd->add_flag("--devices", args->devices,
+                  "Take the image with the robot file's RoSi devices (its rosi: section and calibration file, "
+                  "docs/ROBOT.md) instead of simulating a world; no camera yet, so uncoloured");
     cmd->callback([&run, args] { run = [args] { return run_scan(*args); }; });
 }
 

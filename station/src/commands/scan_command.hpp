@@ -1,5 +1,6 @@
 #pragma once
-// `station scan`: one depth image in a simulated world, filtered, triangulated and colored.
+// `station scan`: one depth image in a simulated world (or from the robot's RoSi devices),
+// filtered, triangulated and colored.
 #include <CLI/CLI.hpp>
 #include <functional>
 

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -33,7 +34,7 @@ public:
     SimulatedRotationUnit(const SimulatedRotationUnit&) = delete;
     SimulatedRotationUnit& operator=(const SimulatedRotationUnit&) = delete;
 
-    const std::string& line_path() const { return path_; }
+    const std::string& line_path() const;
     /// The axis angle [rad, unwrapped] at steady-clock time t.
     double true_angle_rad(std::chrono::steady_clock::time_point t) const;
     int reports_sent() const { return reports_.load(); }
@@ -47,8 +48,7 @@ private:
 
     SimRotationUnitConfig config_;
     std::chrono::steady_clock::time_point start_;
-    int device_ = -1, line_ = -1;
-    std::string path_;
+    std::unique_ptr<struct Pty> pty_;
     std::atomic<int> reports_{0};
     std::atomic<bool> silent_{false}, quit_{false};
     std::thread thread_;
