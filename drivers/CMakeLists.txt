@@ -1,7 +1,7 @@
 # drivers: the simulated building and robot (Embree, assimp, OpenCV) and scan files.
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -35,6 +35,8 @@ add_library(nbv_drivers
   src/lms/lms200.cpp
   src/lms/rotation_unit.cpp
   src/lms/rosi_scanner.cpp
+  src/camera/camera_intrinsics.cpp
+  src/camera/video_camera.cpp
   src/sim/simulated_lms200.cpp
   src/sim/simulated_rotation_unit.cpp
 )

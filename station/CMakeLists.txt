@@ -51,6 +51,7 @@ add_library(nbv_station_cli STATIC
   src/robot_options.cpp
   src/commands/scan_command.cpp
   src/commands/rosi_commands.cpp
+  src/commands/camera_commands.cpp
   src/commands/register_command.cpp
   src/commands/replay_command.cpp
   src/commands/explore_command.cpp

@@ -58,7 +58,8 @@ nbv_test(drivers_tests
   drivers/test_serial_port.cpp
   drivers/test_lms200.cpp
   drivers/test_rotation_unit.cpp
-  drivers/test_rosi_scanner.cpp)
+  drivers/test_rosi_scanner.cpp
+  drivers/test_camera_devices.cpp)
 target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
 nbv_test(registration_tests
@@ -110,7 +111,7 @@ target_link_libraries(scan_files_tests PRIVATE ${PCL_LIBRARIES})
 
 nbv_test(station_tests station/test_station_cli.cpp station/test_station_registration_cli.cpp
   station/test_station_explore_cli.cpp station/test_station_journal.cpp station/test_station_suite_cli.cpp station/test_suite_acceptance.cpp
-  station/test_station_rosi_cli.cpp)
+  station/test_station_rosi_cli.cpp station/test_station_camera_cli.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(station_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>"

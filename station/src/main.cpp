@@ -16,6 +16,7 @@
 #include "commands/review_command.hpp"
 #include "commands/scan_command.hpp"
 #include "commands/rosi_commands.hpp"
+#include "commands/camera_commands.hpp"
 #include "commands/session_commands.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
     std::function<int()> run;
     register_scan_command(app, run);
     register_calibrate_rosi_command(app, run);
+    register_camera_commands(app, run);
     register_register_command(app, run);
     register_replay_command(app, run);
     register_explore_command(app, run);

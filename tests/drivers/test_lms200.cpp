@@ -133,6 +133,46 @@ TEST(Lms200, TheVariantIsSetAndOneTheUnitHasNotIsRefusedByName) {
     }
 }
 
+TEST(Lms200, RemissionWhereTheUnitHasItAndARefusalWhereItHasNot) {
+    // An LMS 291-S14 at 1 deg (181 values: with remission a whole line fits one telegram):
+    // line k's ranges are 1000 + 10 i + k mm, its remission k + i (mod 256).
+    const auto scan181 = [](int k) {
+        std::vector<std::uint16_t> mm(181);
+        for (std::size_t i = 0; i < mm.size(); ++i) mm[i] = static_cast<std::uint16_t>(1000 + 10 * i + k);
+        return mm;
+    };
+    SimulatedLms200 fast(scan181, 9600, 0.01);
+    fast.set_reflectivity([](int k) {
+        std::vector<std::uint8_t> r(181);
+        for (std::size_t i = 0; i < r.size(); ++i) r[i] = static_cast<std::uint8_t>((k + i) % 256);
+        return r;
+    });
+    Lms200Config c = config_for(fast);
+    c.resolution_cdeg = 100;
+    c.reflectivity = true;
+    Lms200 lms(c);
+    const LmsAnswer a = lms.start();
+    ASSERT_TRUE(a.ok()) << a.why;
+    ScanLine line;
+    ASSERT_EQ(lms.next_line(line, 2.0), DeviceStatus::Ok);
+    ASSERT_EQ(line.remission.size(), 181u);
+    const int k = line_number(line);
+    EXPECT_NEAR(line.remission[100], ((k + 100) % 256) / 255.0f, 1e-6);
+    // A standard LMS200 has no remission: the start says so.
+    SimulatedLms200 standard(scan181, 9600, 0.01);
+    Lms200Config s = config_for(standard);
+    s.resolution_cdeg = 100;
+    s.reflectivity = true;
+    Lms200 plain(s);
+    const LmsAnswer refused = plain.start();
+    EXPECT_TRUE(refused.refused);
+    EXPECT_NE(refused.why.find("only the LMS 211 / 221 / 291-S14"), std::string::npos) << refused.why;
+    // 361 values with remission do not fit a telegram (812 bytes): refused before anything is sent.
+    Lms200Config wide = config_for(standard);
+    wide.reflectivity = true;
+    EXPECT_THROW(Lms200{wide}, std::invalid_argument);
+}
+
 TEST(Lms200, ThePulledCableEndsTheStreamAsTheDeviceLost) {
     SimulatedLms200 unit(scan, 9600, 0.01);
     Lms200 lms(config_for(unit));

@@ -86,6 +86,39 @@ TEST(Lms2xxTelegram, RequestsAndRepliesRoundTrip) {
     EXPECT_EQ(parse_measured_values(cut).error, ReplyError::CountMismatch);
 }
 
+TEST(Lms2xxTelegram, RangesWithRemissionRoundTripAndBadBlocksAreRefused) {
+    EXPECT_EQ(stream_range_and_reflectivity(1, 361).body, (Bytes{0x20, 0x50, 1, 0, 0x69, 0x01}));
+    EXPECT_THROW(stream_range_and_reflectivity(0, 10), std::invalid_argument);
+    EXPECT_THROW(stream_range_and_reflectivity(20, 10), std::invalid_argument);
+    // 181 values (1 deg), remission for values 10 .. 99.
+    std::vector<std::uint16_t> mm(181, 2500);
+    std::vector<std::uint8_t> remission(90);
+    for (std::size_t i = 0; i < remission.size(); ++i) remission[i] = static_cast<std::uint8_t>(2 * i + 3);
+    const Telegram t = range_and_reflectivity_reply(mm, remission, 10, 0x10);
+    EXPECT_EQ(t.command(), 0xC4);
+    TelegramReader reader;
+    reader.feed(encode(t));
+    const std::vector<Received> got = read_all(reader);
+    ASSERT_EQ(got.size(), 1u);
+    const MeasuredValues m = parse_measured_values(got[0].telegram);
+    ASSERT_EQ(m.error, ReplyError::None);
+    ASSERT_EQ(m.ranges.size(), 181u);
+    EXPECT_NEAR(*m.range_m(50), 2.5, 1e-12);
+    EXPECT_FALSE(m.remission(9));
+    EXPECT_NEAR(*m.remission(10), 3 / 255.0f, 1e-7);
+    EXPECT_NEAR(*m.remission(99), 181 / 255.0f, 1e-7);
+    EXPECT_FALSE(m.remission(100));
+    EXPECT_EQ(m.status, 0x10);
+    // A remission block whose count is not its indices' span, or that runs past the line.
+    Telegram bad = t;
+    bad.body[1 + 2 + 2 * 181 + 2] = 12;  // first index 12 (1-based): 88 values, the count says 90
+    EXPECT_EQ(parse_measured_values(bad).error, ReplyError::CountMismatch);
+    bad = t;
+    bad.body.erase(bad.body.end() - 6, bad.body.end() - 1);  // five remission bytes lost
+    EXPECT_EQ(parse_measured_values(bad).error, ReplyError::CountMismatch);
+    EXPECT_THROW(range_and_reflectivity_reply(mm, remission, 100), std::invalid_argument);
+}
+
 TEST(Lms2xxTelegram, TheReaderResynchronisesOnWhatALineDoesToBytes) {
     const Bytes a = encode(measured_values_reply({1000, 2000, 3000}));
     const Bytes b = encode({0x80, {0xA0, 0x00, 0x10}});

@@ -74,6 +74,33 @@ TEST(RosiScanner, AnImageThroughThePtyDevicesIsTheWorldSeenAtItsCellsAngles) {
     EXPECT_NEAR(timing.line_period_s, 2.0 / 75.0, 1e-4);
 }
 
+TEST(RosiScanner, AUnitWithRemissionGivesTheImageItsRemission) {
+    const WorldMesh world = testing::box_room();  // a material a wall
+    SimRotationUnitConfig uc;
+    uc.turn_period_s = 4.8;
+    PtyRosi devices(world, scanner_in({2.5, 2.0, deg(17)}), RosiMount{}, 100, uc);
+    RosiScannerConfig c = devices.config(100, deg(1.0));
+    c.lms.reflectivity = true;
+    RosiScanner scanner(c);
+    const Acquisition a = scanner.acquire();
+    ASSERT_TRUE(a.ok()) << a.detail;
+    int valid = 0, same = 0, close = 0;
+    double lo = 1.0, hi = 0.0;
+    for (int i = 0; i < a.image.size(); ++i) {
+        if (!a.image.valid(i)) continue;
+        ++valid;
+        const std::optional<float> r = devices.direct_remission(a.image.alpha_rad[i], a.image.beta_rad[i]);
+        same += r && std::abs(*r - a.image.remission[i]) <= 1.0f / 255.0f;
+        close += r && std::abs(*r - a.image.remission[i]) <= 0.05f;
+        lo = std::min(lo, static_cast<double>(a.image.remission[i])), hi = std::max(hi, static_cast<double>(a.image.remission[i]));
+    }
+    EXPECT_GT(hi - lo, 0.1);  // the walls' materials differ
+    // Where two walls meet, the angles' few hundredths of a degree move the sample across.
+    std::printf("RoSi remission: %.1f%% of %d cells within 1/255 of the world's at their angles, %.1f%% within 0.05\n",
+                100.0 * same / valid, valid, 100.0 * close / valid);
+    EXPECT_GE(same, 0.99 * valid);
+}
+
 TEST(RosiScanner, EachValuesAngleIsTheUnitsTrueAngle) {
     const WorldMesh world = testing::box_room();
     SimRotationUnitConfig uc;

@@ -111,6 +111,9 @@ def lms_seeds():
     scan = lms_telegram(0x80, [0xB0, 361 & 0xFF, (361 >> 8) | 0x40] + list(struct.pack('<361H', *values)) + [0x10])
     put('lms_telegram', 'scan361.bin', scan)
     put('lms_telegram', 'mode_reply.bin', lms_telegram(0x80, [0xA0, 0x00, 0x10]))
+    # Ranges with remission (0xC4): 5 values, remission of values 2 .. 4 (1-based).
+    ranged = [0xC4, 5, 0x40] + list(struct.pack('<5H', 900, 1900, 2900, 3900, 4900))
+    put('lms_telegram', 'remission_reply.bin', lms_telegram(0x80, ranged + [3, 0, 2, 0, 4, 0, 10, 120, 250, 0x10]))
     put('lms_telegram', 'variant_reply.bin', lms_telegram(0x80, [0xBB, 0x01, 180, 0, 50, 0, 0x10]))
     small = lms_telegram(0x80, [0xB0, 3, 0x40] + list(struct.pack('<3H', 1000, 2000, 3000)) + [0x10])
     broken = bytearray(small); broken[6] ^= 1

@@ -2,6 +2,7 @@
 // A simulated RoSi on pseudo-terminals for tests: a SimulatedLms200 whose lines are cast into a
 // world at a SimulatedRotationUnit's true angle of each value, through a true mount, as the real
 // devices would send them (drivers_tests, station_tests).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -36,6 +37,7 @@ struct PtyRosi {
     SimulatedRotationUnit unit;
     std::mutex mutex;
     std::map<std::vector<std::uint16_t>, std::vector<double>> truth;  ///< a line's values -> its true angles
+    std::vector<std::uint8_t> last_remission;  ///< the last line cast's, for its 0xC4 reply
     std::unique_ptr<SimulatedLms200> lms;
 
     PtyRosi(const WorldMesh& w, const Eigen::Isometry3d& T, RosiMount m, int res_cdeg, SimRotationUnitConfig unit_config)
@@ -44,6 +46,11 @@ struct PtyRosi {
         lms = std::make_unique<SimulatedLms200>(
             SimulatedLms200::TimedScan([this](int, std::chrono::steady_clock::time_point end) { return cast(end); }), 9600, passes / 75.0);
         lms->pace_lines(true);
+        // Remission as the simulator gives it, 0-255 (the unit then behaves as an LMS 291-S14).
+        lms->set_reflectivity([this](int) {
+            const std::lock_guard<std::mutex> lock(mutex);
+            return last_remission;
+        });
     }
 
     /// A line whose sweep ends at `end`: value j in pass j mod passes of the mirror at 75 Hz.
@@ -51,6 +58,7 @@ struct PtyRosi {
         const int n = 180 * 100 / resolution_cdeg + 1, passes = 100 / resolution_cdeg;
         const double step = resolution_cdeg / 100.0 * std::numbers::pi / 180.0, turn_s = 1.0 / 75.0;
         std::vector<std::uint16_t> mm(n);
+        std::vector<std::uint8_t> remission(n, 0);
         std::vector<double> angles(n);
         for (int j = 0; j < n; ++j) {
             const double t = (passes - 1 - j % passes) * turn_s + (std::numbers::pi - j * step) / (2 * std::numbers::pi) * turn_s;
@@ -59,8 +67,10 @@ struct PtyRosi {
             const Eigen::Vector3d d = (mounted_point(mount, j * step, angles[j], 1.0) - o).normalized();
             const auto hit = caster.cast((T_world_scanner * o).cast<float>(), (T_world_scanner.linear() * d).cast<float>(), 8.0f);
             mm[j] = hit ? static_cast<std::uint16_t>(std::lround(hit->distance_m * 1000.0)) : 0x1FFF;
+            if (hit) remission[j] = static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(caster.remission(*hit), 0.0f, 1.0f)));
         }
         const std::lock_guard<std::mutex> lock(mutex);
+        last_remission = remission;
         truth[mm] = std::move(angles);
         return mm;
     }
@@ -83,6 +93,13 @@ struct PtyRosi {
         }
         if (valid) *valid = v;
         return n;
+    }
+
+    /// The world's remission along a cell's angles (nullopt: nothing there).
+    std::optional<float> direct_remission(double alpha, double beta) {
+        const Eigen::Vector3d d = T_world_scanner.linear() * rosi_direction(alpha, beta);
+        const auto hit = caster.cast(T_world_scanner.translation().cast<float>(), d.cast<float>(), 8.5f);
+        return hit ? std::optional<float>(caster.remission(*hit)) : std::nullopt;
     }
 
     RosiScannerConfig config(int res_cdeg, double beta_step_rad) const {

@@ -41,6 +41,7 @@ Lms200Config lms_from(Section& rosi, const std::filesystem::path& path) {
         throw s.error("resolution_deg", "with angle_deg: 100 or 180 deg at 0.5 or 1 deg, or 100 deg at 0.25 deg");
     }
     c.answer_timeout_s = s.number("answer_timeout_s", c.answer_timeout_s, 0.05, 10.0);
+    c.reflectivity = s.boolean("reflectivity", c.reflectivity);
     s.finish();
     return c;
 }

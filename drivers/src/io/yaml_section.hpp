@@ -36,6 +36,11 @@ public:
         if (!node_.at(key).is_string()) throw error(key, "must be a text");
         return node_.at(key).get<std::string>();
     }
+    bool boolean(const std::string& key, bool value) {
+        if (!has(key)) return value;
+        if (!node_.at(key).is_boolean()) throw error(key, "must be true or false");
+        return node_.at(key).get<bool>();
+    }
     bool has(const std::string& key) {
         known_.insert(key);
         return node_.contains(key) && !node_.at(key).is_null();

@@ -1,6 +1,7 @@
 #include "nbv/drivers/lms/lms200.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,6 +15,13 @@ Lms200Config checked(Lms200Config c) {
         throw std::invalid_argument("LMS200: baud " + std::to_string(c.baud) + " (9600, 19200, 38400 or 500000)");
     }
     lms::set_variant(c.angle_deg, c.resolution_cdeg);  // throws for a variant the unit has not
+    // A 0xC4 telegram holds 2 bytes of range and 1 of remission a value, and 10 more.
+    const int values = c.angle_deg * 100 / c.resolution_cdeg + 1;
+    if (c.reflectivity && 3 * values + 10 > static_cast<int>(lms::kMaxBody)) {
+        throw std::invalid_argument("LMS200: remission over a line of " + std::to_string(values) +
+                                    " values does not fit a telegram (at most " + std::to_string((lms::kMaxBody - 10) / 3) +
+                                    "): use 1 deg steps or the 100 deg variant at 0.5 deg");
+    }
     if (!(c.answer_timeout_s > 0) || c.retries < 0) {
         throw std::invalid_argument("LMS200: answer_timeout_s must be > 0 and retries >= 0");
     }
@@ -135,7 +143,17 @@ LmsAnswer Lms200::start() {
             << v.resolution_cdeg / 100.0 << " deg)";
         return {DeviceStatus::Ok, true, why.str()};
     }
-    return switch_to(lms::OperatingMode::ContinuousOutput, "continuous output");
+    if (!config_.reflectivity) return switch_to(lms::OperatingMode::ContinuousOutput, "continuous output");
+    const auto values = static_cast<std::uint16_t>(config_.angle_deg * 100 / config_.resolution_cdeg + 1);
+    a = ask(lms::stream_range_and_reflectivity(1, values), reply);
+    if (!a.ok()) return a;
+    const lms::ModeReply r = lms::parse_mode_reply(reply);
+    if (r.error != lms::ReplyError::None) {
+        return {DeviceStatus::Ok, true,
+                std::string("the unit did not switch to ranges with remission (mode 0x50: only the LMS 211 / 221 / "
+                            "291-S14 have it): ") + lms::to_string(r.error)};
+    }
+    return a;
 }
 
 void Lms200::discard_pending() {
@@ -153,7 +171,8 @@ DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
         lms::Received item;
         const DeviceStatus s = receive(item, deadline);
         if (s != DeviceStatus::Ok) return s;
-        if (item.kind != lms::Received::Kind::Telegram || item.telegram.command() != 0xB0) continue;
+        if (item.kind != lms::Received::Kind::Telegram) continue;
+        if (item.telegram.command() != 0xB0 && item.telegram.command() != 0xC4) continue;
         const lms::MeasuredValues m = lms::parse_measured_values(item.telegram);
         if (m.error != lms::ReplyError::None) continue;
         line.received = arrived_;
@@ -161,6 +180,13 @@ DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
         line.flags = m.flags;
         line.ranges_m.resize(m.ranges.size());
         for (std::size_t i = 0; i < m.ranges.size(); ++i) line.ranges_m[i] = m.range_m(i);
+        line.remission.clear();
+        if (!m.reflectivity.empty()) {
+            line.remission.resize(m.ranges.size());
+            for (std::size_t i = 0; i < m.ranges.size(); ++i) {
+                line.remission[i] = m.remission(i).value_or(std::numeric_limits<float>::quiet_NaN());
+            }
+        }
         return DeviceStatus::Ok;
     }
 }

@@ -182,6 +182,16 @@ Telegram set_variant(int angle_deg, int resolution_cdeg, std::uint8_t address) {
 
 Telegram request_values(std::uint8_t address) { return {address, {0x30, 0x01}}; }
 
+Telegram stream_range_and_reflectivity(std::uint16_t first, std::uint16_t last, std::uint8_t address) {
+    if (first < 1 || last < first || last > 1023) {
+        throw std::invalid_argument("LMS range and reflectivity: values 1 <= first <= last <= 1023");
+    }
+    Telegram t{address, {0x20, static_cast<std::uint8_t>(OperatingMode::RangeAndReflectivity)}};
+    put_u16(t.body, first);
+    put_u16(t.body, last);
+    return t;
+}
+
 const char* to_string(ReplyError e) {
     switch (e) {
         case ReplyError::None: return "none";
@@ -219,27 +229,62 @@ std::optional<double> MeasuredValues::range_m(std::size_t i) const {
     return v * (unit == Unit::Millimetre ? 0.001 : 0.01);
 }
 
-MeasuredValues parse_measured_values(const Telegram& t) {
-    MeasuredValues m;
-    const auto data = reply_data(t, 0xB0, 2, m.error);
-    if (!data) return m;
-    m.status = t.body.back();
-    const std::uint8_t* p = data->data();
+std::optional<float> MeasuredValues::remission(std::size_t i) const {
+    if (i < reflectivity_first || i >= reflectivity_first + reflectivity.size()) return std::nullopt;
+    return reflectivity[i - reflectivity_first] / 255.0f;
+}
+
+namespace {
+
+/// The count word and the values after it (0xB0's and 0xC4's first block); false where the
+/// data hold fewer than its count says.
+bool read_ranges(std::span<const std::uint8_t> data, MeasuredValues& m) {
+    const std::uint8_t* p = data.data();
     const std::size_t count = p[0] | ((p[1] & 0x03) << 8);
     m.partial_scan = (p[1] >> 3) & 0x03;
     m.unit = ((p[1] >> 6) & 0x03) == 0x01 ? MeasuredValues::Unit::Millimetre : MeasuredValues::Unit::Centimetre;
-    // Values, and at most one byte more (a real-time scan index where configured).
-    const std::size_t have = data->size() - 2;
-    if (have < 2 * count || have > 2 * count + 1) {
-        m.error = ReplyError::CountMismatch;
-        return m;
-    }
+    if (data.size() - 2 < 2 * count) return false;
     m.ranges.resize(count);
     m.flags.resize(count);
     for (std::size_t i = 0; i < count; ++i) {
         const std::uint16_t v = u16(p + 2 + 2 * i);
         m.ranges[i] = v & MeasuredValues::kRangeMask;
         m.flags[i] = static_cast<std::uint8_t>(v >> 13);
+    }
+    return true;
+}
+
+/// 0xC4's second block: count, first and last index (1-based), one byte a value.
+bool read_reflectivity(std::span<const std::uint8_t> rest, MeasuredValues& m) {
+    if (rest.size() < 6) return false;
+    const std::size_t count = rest[0] | ((rest[1] & 0x03) << 8);
+    const std::size_t first = u16(&rest[2]), last = u16(&rest[4]);
+    // The values themselves, and at most one byte more (a real-time scan index).
+    if (first < 1 || last < first || last - first + 1 != count || last > m.ranges.size()) return false;
+    if (rest.size() - 6 < count || rest.size() - 6 > count + 1) return false;
+    m.reflectivity.assign(rest.begin() + 6, rest.begin() + 6 + static_cast<std::ptrdiff_t>(count));
+    m.reflectivity_first = first - 1;
+    return true;
+}
+
+}  // namespace
+
+MeasuredValues parse_measured_values(const Telegram& t) {
+    MeasuredValues m;
+    const bool with_remission = t.command() == 0xC4;
+    const auto data = reply_data(t, with_remission ? 0xC4 : 0xB0, 2, m.error);
+    if (!data) return m;
+    m.status = t.body.back();
+    bool ok = read_ranges(*data, m);
+    const std::size_t after = 2 + 2 * m.ranges.size();
+    if (ok && with_remission) {
+        ok = read_reflectivity(data->subspan(after), m);
+    } else if (ok) {
+        ok = data->size() - after <= 1;  // at most a real-time scan index
+    }
+    if (!ok) {
+        m = MeasuredValues{};
+        m.error = ReplyError::CountMismatch;
     }
     return m;
 }
@@ -254,6 +299,24 @@ Telegram measured_values_reply(const std::vector<std::uint16_t>& ranges_mm, std:
     t.body.push_back(static_cast<std::uint8_t>(n & 0xFF));
     t.body.push_back(static_cast<std::uint8_t>(((n >> 8) & 0x03) | (partial_scan << 3) | (0x01 << 6)));
     for (const std::uint16_t v : ranges_mm) put_u16(t.body, v);
+    t.body.push_back(status);
+    return t;
+}
+
+Telegram range_and_reflectivity_reply(const std::vector<std::uint16_t>& ranges_mm, const std::vector<std::uint8_t>& reflectivity,
+                                      std::size_t first, std::uint8_t status, std::uint8_t address) {
+    if (reflectivity.empty() || first + reflectivity.size() > ranges_mm.size()) {
+        throw std::invalid_argument("LMS range and reflectivity: remission for values within the line");
+    }
+    Telegram t = measured_values_reply(ranges_mm, status, address);
+    t.body.front() = 0xC4;
+    t.body.pop_back();  // the status goes last
+    const std::size_t n = reflectivity.size();
+    t.body.push_back(static_cast<std::uint8_t>(n & 0xFF));
+    t.body.push_back(static_cast<std::uint8_t>((n >> 8) & 0x03));
+    put_u16(t.body, static_cast<std::uint16_t>(first + 1));
+    put_u16(t.body, static_cast<std::uint16_t>(first + n));
+    t.body.insert(t.body.end(), reflectivity.begin(), reflectivity.end());
     t.body.push_back(status);
     return t;
 }

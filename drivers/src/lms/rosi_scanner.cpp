@@ -207,6 +207,10 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
                 lines[i].axis_rad[j] = value_angle(fit, arrivals, i, j, not_yet).value_or(*first);
                 lines[i].range_m[j] = ranges[j] ? static_cast<float>(*ranges[j]) : std::numeric_limits<float>::quiet_NaN();
             }
+            // The unit's remission where it has it (0 for values outside its range).
+            const std::vector<float>& remission = arrivals[i].line.remission;
+            lines[i].remission.clear();
+            for (const float r : remission) lines[i].remission.push_back(std::isnan(r) ? 0.0f : r);
         }
         timing_.lines = static_cast<int>(n);
         timing_.latency_s = host_now() - arrivals.back().host_s;

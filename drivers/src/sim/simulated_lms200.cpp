@@ -90,7 +90,8 @@ void SimulatedLms200::handle(const std::vector<std::uint8_t>& body) {
         const int rate = lms::mode_baud(mode).value_or(0);
         bool ok = rate > 0 || mode == 0x24 || mode == 0x25;
         if (mode == 0x00) ok = body.size() == 10 && std::memcmp(&body[2], "SICK_LMS", 8) == 0;
-        if (mode == 0x24) streaming_.store(true);
+        if (mode == 0x50) ok = reflectivity_ && body.size() == 6;  // a standard LMS200 has no remission
+        if (mode == 0x24 || (mode == 0x50 && ok)) streaming_.store(true), with_reflectivity_.store(mode == 0x50);
         if (mode == 0x25) streaming_.store(false);
         reply({0xA0, static_cast<std::uint8_t>(ok ? 0x00 : 0x01), kStatus});
         if (rate > 0) {
@@ -140,8 +141,11 @@ void SimulatedLms200::run() {
             next_line = clock::now() + period;
         } else if (clock::now() >= next_line) {
             if (line_at_my_rate()) {
+                const int k = lines_sent_.fetch_add(1);
+                const std::vector<std::uint16_t> mm = scan_mm_(k, next_line);
                 std::vector<std::uint8_t> line =
-                    lms::encode(lms::measured_values_reply(scan_mm_(lines_sent_.fetch_add(1), next_line), kStatus));
+                    lms::encode(with_reflectivity_.load() ? lms::range_and_reflectivity_reply(mm, reflectivity_(k), 0, kStatus)
+                                                          : lms::measured_values_reply(mm, kStatus));
                 // A line leaves the unit at its baud rate: its last byte arrives that much later.
                 if (pace_.load()) {
                     std::this_thread::sleep_until(next_line + std::chrono::duration_cast<clock::duration>(

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cli_support.hpp"
 #include "commands/rosi_commands.hpp"
@@ -26,6 +28,7 @@ struct ScanArguments {
     std::string out;
     std::string frame = "world";
     bool devices = false;  ///< --devices: the robot file's RoSi instead of a simulated world
+    std::string camera_out;  ///< --camera-out: the camera's image as PNG
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -72,6 +75,10 @@ int run_scan(const ScanArguments& args) {
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
+    if (!args.camera_out.empty()) {
+        if (args.devices) throw InputError("--camera-out: the robot's devices have no camera yet");
+        check_output_path(args.camera_out);
+    }
     const RobotDescription robot = load_robot(args.robot);
     auto start = std::chrono::steady_clock::now();
     Taken taken;
@@ -99,6 +106,14 @@ int run_scan(const ScanArguments& args) {
         throw InputError(e.what());
     }
 
+    if (!args.camera_out.empty()) {
+        cv::Mat bgr;
+        cv::cvtColor(cv::Mat(taken.camera.height, taken.camera.width, CV_8UC3, taken.camera.rgb.data()), bgr, cv::COLOR_RGB2BGR);
+        std::vector<unsigned char> png;
+        cv::imencode(".png", bgr, png);
+        drivers::write_file_atomically(args.camera_out, std::string(png.begin(), png.end()));
+    }
+
     std::size_t colored = 0;
     for (auto c : scan.mesh.has_camera_color) colored += c;
     const int cells = scan.image.size();
@@ -114,7 +129,8 @@ int run_scan(const ScanArguments& args) {
                 scan.mesh.size() ? 100.0 * colored / scan.mesh.size() : 0.0);
     if (!args.devices) std::printf("  simulated time: %.1f s\n", taken.time_s);
     std::printf("  compute: %s %.3f s, process %.3f s\n", args.devices ? "acquire" : "simulate", acquire_s, process_s);
-    std::printf("wrote %s (%s frame)\n", out.string().c_str(), args.frame.c_str());
+    std::printf("wrote %s (%s frame)%s%s\n", out.string().c_str(), args.frame.c_str(),
+                args.camera_out.empty() ? "" : " and the camera's image ", args.camera_out.c_str());
     return kExitOk;
 }
 
@@ -138,6 +154,8 @@ void register_scan_command(CLI::App& app, std::function<int()>& run) {
                     "Frame of the output: world (default; the given pose) or sensor (the "
                     "scanner's own frame)")
         ->check(CLI::IsMember({"world", "sensor"}));
+    cmd->add_option("--camera-out", args->camera_out,
+                    "Also write the camera's image as PNG (with a scan in --frame sensor, a pair for station calibrate)");
     cmd->add_flag("--devices", args->devices,
                   "Take the image with the robot file's RoSi devices (its rosi: section and calibration file, "
                   "docs/ROBOT.md) instead of simulating a world; no camera yet, so uncoloured");

@@ -24,6 +24,9 @@ struct Lms200Config {
     int resolution_cdeg = 50;      ///< ... at 25, 50 or 100 hundredths of a degree
     double answer_timeout_s = 0.5; ///< for a request's ACK and its reply, each try
     int retries = 2;               ///< more tries of a request after the first
+    /// Stream remission with the ranges (mode 0x50, reply 0xC4): the LMS 211 / 221 / 291-S14
+    /// have it; a standard LMS200 refuses it, and start() says so.
+    bool reflectivity = false;
 };
 
 /// How a request to the unit ended.
@@ -38,6 +41,7 @@ struct LmsAnswer {
 struct ScanLine {
     std::vector<std::optional<double>> ranges_m;  ///< nullopt where the unit measured nothing
     std::vector<std::uint8_t> flags;              ///< per value: field A, field B, dazzle bits
+    std::vector<float> remission;                 ///< per value in [0, 1] (NaN: none); empty without reflectivity
     int partial_scan = 0;
     std::chrono::steady_clock::time_point received;  ///< when its last byte was read from the line
 };

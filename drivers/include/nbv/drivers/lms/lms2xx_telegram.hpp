@@ -90,6 +90,10 @@ enum class OperatingMode : std::uint8_t {
     Baud19200 = 0x41,
     Baud9600 = 0x42,           ///< the unit's rate after power on
     Baud500k = 0x48,
+    /// Ranges of every scan and remission over a range of values streamed (reply 0xC4): the
+    /// LMS 211 / 221 / 291-S14 ("LMS-FAST") have it, a standard LMS200 refuses it. Takes the
+    /// first and last value with remission (stream_range_and_reflectivity).
+    RangeAndReflectivity = 0x50,
 };
 /// The operating mode for a line rate (9600, 19200, 38400 or 500000); nullopt for another.
 std::optional<OperatingMode> baud_mode(int baud);
@@ -105,6 +109,9 @@ Telegram switch_mode(OperatingMode mode, std::uint8_t address = 0, const std::st
 /// Command 0x3B: the scan's width (100 or 180 deg) and its step (25, 50 or 100 hundredths of a
 /// degree); std::invalid_argument for another.
 Telegram set_variant(int angle_deg, int resolution_cdeg, std::uint8_t address = 0);
+/// Command 0x20 with mode 0x50: stream ranges and the remission of values first..last (1-based,
+/// first <= last; std::invalid_argument otherwise).
+Telegram stream_range_and_reflectivity(std::uint16_t first, std::uint16_t last, std::uint8_t address = 0);
 /// Command 0x30 with 0x01: all measured values of the next scan.
 Telegram request_values(std::uint8_t address = 0);
 
@@ -141,16 +148,26 @@ struct MeasuredValues {
     std::vector<std::uint16_t> ranges;    ///< in `unit`, the flag bits removed
     std::vector<std::uint8_t> flags;      ///< bits 13-15 of each value, shifted down
     std::uint8_t status = 0;
+    /// Reply 0xC4 only: the remission (0-255) of values reflectivity_first .. + size - 1.
+    std::vector<std::uint8_t> reflectivity;
+    std::size_t reflectivity_first = 0;  ///< 0-based
     static constexpr std::uint16_t kFirstErrorCode = 0x1FF7;
     static constexpr std::uint16_t kRangeMask = 0x1FFF;
     /// Range i in metres, or nullopt where the unit measured nothing.
     std::optional<double> range_m(std::size_t i) const;
+    /// Value i's remission in [0, 1], or nullopt where the reply has none for it.
+    std::optional<float> remission(std::size_t i) const;
 };
+/// Reply 0xB0, or 0xC4 (ranges, then the count, first and last index and one byte each of
+/// remission); any other command is WrongCommand.
 MeasuredValues parse_measured_values(const Telegram& t);
 
 /// The unit's side (a simulated LMS200): reply 0xB0 for ranges in millimetres (each at most
 /// kRangeMask; flags in the top bits), from `address`.
 Telegram measured_values_reply(const std::vector<std::uint16_t>& ranges_mm, std::uint8_t status = 0x10,
                                std::uint8_t address = 0, int partial_scan = 0);
+/// ... and reply 0xC4: the ranges and the remission of values first .. first + size - 1 (0-based).
+Telegram range_and_reflectivity_reply(const std::vector<std::uint16_t>& ranges_mm, const std::vector<std::uint8_t>& reflectivity,
+                                      std::size_t first, std::uint8_t status = 0x10, std::uint8_t address = 0);
 
 }  // namespace nbv::drivers::lms

@@ -48,6 +48,10 @@ public:
     void ignore_next(int n) { ignore_.store(n); }
     void corrupt_next(int n) { corrupt_.store(n); }
     void unplug();
+    /// The unit has remission (an LMS 291-S14): `f(k)` gives line k's values' remission (0-255),
+    /// called right after its ranges; mode 0x50 then streams 0xC4 replies. Without it the unit
+    /// refuses mode 0x50, as a standard LMS200 does. Set before a driver starts it.
+    void set_reflectivity(std::function<std::vector<std::uint8_t>(int line)> f) { reflectivity_ = std::move(f); }
     /// Stream lines take their time on the line (10 bits a byte at the unit's rate) before they
     /// arrive, as on a real one; off by default (the protocol tests want no wait).
     void pace_lines(bool on) { pace_.store(on); }
@@ -59,6 +63,8 @@ private:
     bool line_at_my_rate() const;
 
     TimedScan scan_mm_;
+    std::function<std::vector<std::uint8_t>(int)> reflectivity_;
+    std::atomic<bool> with_reflectivity_{false};  ///< streaming 0xC4
     double line_period_s_;
     int device_ = -1, line_ = -1;  ///< the pty's master (ours) and slave (held to read its speed)
     std::string path_;
