@@ -1,6 +1,7 @@
 # libFuzzer targets for every reader of outside bytes: recorded scans (PCD in its three
 # encodings, PLY ascii and binary with faces, 3DTK .3d and .pose), a session's poses.json,
-# summary.json, grid.yaml, mission checkpoint (resume.json) and journal's begin record, a robot file, and the web
+# summary.json, grid.yaml, mission checkpoint (resume.json) and journal's begin record, a robot file (with its
+# RoSi devices and their calibration file), and the web
 # station's command bodies, and the LMS2xx scanner's telegrams. A project of its own, built with clang (Debian's clang 14 carries libFuzzer):
 #
 #   CXX=clang++ cmake -S tests/fuzz -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo
@@ -32,6 +33,7 @@ add_library(nbv_fuzz_readers STATIC
   ${NBV_ROOT}/drivers/src/io/scan_files.cpp
   ${NBV_ROOT}/drivers/src/io/yaml_subset.cpp
   ${NBV_ROOT}/drivers/src/io/robot_files.cpp
+  ${NBV_ROOT}/drivers/src/io/rosi_files.cpp
   ${NBV_ROOT}/engine/src/robot_description.cpp)
 target_include_directories(nbv_fuzz_readers PUBLIC ${NBV_ROOT}/drivers/include ${NBV_ROOT}/engine/include
                                                    ${NBV_ROOT}/drivers/src/io)
@@ -54,8 +56,9 @@ target_link_libraries(nbv_fuzz_session PUBLIC Eigen3::Eigen nlohmann_json::nlohm
 target_compile_options(nbv_fuzz_session PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
 
 # The LMS2xx telegram layer (drivers/src/lms): what a scanner's serial line delivers.
-add_library(nbv_fuzz_devices STATIC ${NBV_ROOT}/drivers/src/lms/lms2xx_telegram.cpp)
-target_include_directories(nbv_fuzz_devices PUBLIC ${NBV_ROOT}/drivers/include)
+add_library(nbv_fuzz_devices STATIC ${NBV_ROOT}/drivers/src/lms/lms2xx_telegram.cpp ${NBV_ROOT}/drivers/src/lms/serial_port.cpp)
+target_include_directories(nbv_fuzz_devices PUBLIC ${NBV_ROOT}/drivers/include ${NBV_ROOT}/engine/include)
+target_link_libraries(nbv_fuzz_devices PUBLIC Eigen3::Eigen)
 target_compile_options(nbv_fuzz_devices PUBLIC ${NBV_SANITIZE} -fsanitize=fuzzer-no-link)
 
 foreach(target pcd ply threedtk pose poses_json robot_yaml command_body summary_json grid_yaml checkpoint journal_begin

@@ -1,7 +1,15 @@
-// libFuzzer: a robot file (YAML subset) on any bytes (corpus: tests/fuzz/corpus/robot_yaml).
+// libFuzzer: a robot file (YAML subset) on any bytes (corpus: tests/fuzz/corpus/robot_yaml),
+// its robot and its RoSi devices (and, where named, their calibration file) as each is read.
 #include "fuzz_support.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
+#include "nbv/drivers/io/rosi_files.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    return nbv::fuzz::read_input("robot.yaml", data, size, [](const std::filesystem::path& f) { nbv::drivers::read_robot_file(f); });
+    return nbv::fuzz::read_input("robot.yaml", data, size, [](const std::filesystem::path& f) {
+        try {
+            nbv::drivers::read_robot_file(f);
+        } catch (const nbv::drivers::FileError&) {
+        }
+        nbv::drivers::read_robot_rosi(f);
+    });
 }

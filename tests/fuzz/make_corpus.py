@@ -90,6 +90,9 @@ def file_seeds():
     robots = os.path.join(root, 'assets', 'robots')
     for name in sorted(os.listdir(robots)):
         put('robot_yaml', name, open(os.path.join(robots, name), 'rb').read())
+    put('robot_yaml', 'rosi-devices.yaml', b'name: "rosi"\nrosi:\n  lms:\n    port: /dev/ttyUSB0\n    baud: 500000\n'
+        b'    resolution_deg: 1\n    reflectivity: true\n  unit:\n    port: /dev/ttyUSB1\n    kind: index\n'
+        b'  beta_step_deg: 1\n  calibration_file: no-such-mount.yaml\n')
 
 def lms_crc(data):
     crc, previous = 0, 0
