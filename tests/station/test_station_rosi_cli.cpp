@@ -1,12 +1,17 @@
 // `station calibrate-rosi` and `station scan --devices` on a simulated RoSi on ptys: the robot file
-// names the devices, the calibration is written and then used, bad files and ports refused.
+// names the devices, the calibration is written and then used, the camera device colours the
+// scan, bad files and ports refused.
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <numbers>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
-#include "nbv/drivers/io/rosi_files.hpp"
+#include "nbv/drivers/camera/camera_intrinsics.hpp"
 #include "nbv/drivers/io/recorded_scans.hpp"
+#include "nbv/drivers/io/rosi_files.hpp"
+#include "nbv/drivers/sim/simulated_robot.hpp"
 #include "pty_rosi.hpp"
 #include "station_runner.hpp"
 #include "test_worlds.hpp"
@@ -84,6 +89,42 @@ TEST(StationRosi, CalibratesFromAFullTurnThenScansWithTheCalibration) {
                 100 * uncalibrated);
     EXPECT_GT(calibrated, 0.96);
     EXPECT_LT(uncalibrated, calibrated - 0.1);
+}
+
+TEST(StationRosi, ADeviceScanIsColouredByTheRobotsCameraDevice) {
+    const std::filesystem::path dir = testing::temp_dir("rosi-camera-cli");
+    const drivers::WorldMesh room = testing::box_room(4.0f, 3.5f, 2.6f);
+    const Pose2 pose{1.4, 1.3, deg(30)};
+    drivers::SimRotationUnitConfig uc;
+    uc.turn_period_s = 4.8;
+    testing::PtyRosi devices(room, scanner_at(pose), RosiMount{}, 100, uc);
+    // The camera: a recorded sequence of what the simulated camera sees there, and its intrinsics.
+    const RobotDescription robot;
+    drivers::SimulatedRobot sim(room, pose, robot);
+    const RgbImage seen = sim.camera().capture();
+    cv::Mat bgr;
+    cv::cvtColor(cv::Mat(seen.height, seen.width, CV_8UC3, const_cast<std::uint8_t*>(seen.rgb.data())), bgr, cv::COLOR_RGB2BGR);
+    cv::imwrite((dir / "frame0.png").string(), bgr);
+    drivers::write_camera_intrinsics(dir / "intrinsics.yaml", {robot.camera, {}}, 0.0);
+    const std::filesystem::path robot_path = robot_file(dir, devices);
+    std::ofstream(robot_path, std::ios::app) << "camera_device:\n  source: frame%d.png\n  intrinsics_file: intrinsics.yaml\n";
+
+    const std::filesystem::path out = dir / "scan.ply", image = dir / "camera.png";
+    const CliRun scan = station("scan --robot " + robot_path.string() + " --devices --pose 1.4,1.3,30 --camera-out " +
+                                image.string() + " --out " + out.string());
+    ASSERT_EQ(scan.exit_code, 0) << scan.output;
+    const std::size_t at = scan.output.find("camera-colored: ");
+    ASSERT_NE(at, std::string::npos) << scan.output;
+    const double share = std::stod(scan.output.substr(scan.output.find('(', at) + 1));
+    std::printf("a device scan coloured by the camera device: %.1f%% of its points\n", share);
+    EXPECT_GT(share, 20.0) << scan.output;  // the camera's 640 x 480 view of the half turn
+    EXPECT_TRUE(std::filesystem::exists(image));
+
+    // --camera-out without a camera device is refused before anything is taken.
+    const std::filesystem::path plain = robot_file(dir, devices);
+    const CliRun bad = station("scan --robot " + plain.string() + " --devices --camera-out " + image.string() + " --out " + out.string());
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("names no camera_device"), std::string::npos) << bad.output;
 }
 
 TEST(StationRosi, RobotsWithoutDevicesBadSectionsAndMissingPortsAreRefusedByName) {

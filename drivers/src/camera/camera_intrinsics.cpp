@@ -53,7 +53,9 @@ void write_camera_intrinsics(const std::filesystem::path& path, const CameraIntr
         const PinholeCamera& p = in.pinhole;
         fs << "image_width" << p.width_px << "image_height" << p.height_px;
         fs << "camera_matrix" << (cv::Mat_<double>(3, 3) << p.fx_px, 0, p.cx_px, 0, p.fy_px, p.cy_px, 0, 0, 1);
-        fs << "distortion_coefficients" << cv::Mat(in.distortion, true).reshape(1, 1);
+        // No distortion is five zeros (what OpenCV's calibration writes for a perfect lens).
+        const cv::Mat d = in.distortion.empty() ? cv::Mat::zeros(1, 5, CV_64F) : cv::Mat(in.distortion, true).reshape(1, 1);
+        fs << "distortion_coefficients" << d;
         fs << "rms_px" << rms_px;
     }
     std::filesystem::rename(part, path);

@@ -7,6 +7,8 @@
 #include <numbers>
 
 #include "cli_support.hpp"
+#include "nbv/drivers/camera/video_camera.hpp"
+#include "nbv/drivers/io/camera_device_files.hpp"
 #include "nbv/drivers/io/rosi_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 
@@ -84,20 +86,43 @@ int run_calibrate(const CalibrateArguments& args) {
 
 }  // namespace
 
-Acquisition take_device_image(const std::string& robot_file) {
+bool robot_has_camera_device(const std::string& robot_file) {
+    try {
+        return drivers::read_robot_camera_device(robot_file).has_value();
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+DeviceImages take_device_images(const std::string& robot_file) {
     const drivers::RobotRosi rosi = robot_rosi(robot_file);
     if (!rosi.calibrated) {
         spdlog::warn("RoSi: no calibration ({}); the mount is taken as ideal (station calibrate-rosi)",
                      rosi.calibration_file ? rosi.calibration_file->string() : "none named");
     }
-    std::unique_ptr<drivers::RosiScanner> scanner = open_scanner(rosi);
-    Acquisition a = scanner->acquire();
-    const drivers::RosiTiming& t = scanner->last_timing();
-    if (a.ok()) {
-        spdlog::info("RoSi: {} lines in {:.2f} s, ready {:.1f} ms after the last; {} rows missing; the unit's clock {:+.0f} ppm",
-                     t.lines, t.duration_s, 1000 * t.latency_s, t.rows_missing, t.clock_drift_ppm);
+    std::optional<drivers::RobotCameraDevice> camera_device;
+    std::unique_ptr<drivers::VideoCamera> camera;
+    try {
+        camera_device = drivers::read_robot_camera_device(robot_file);
+        if (camera_device) camera = std::make_unique<drivers::VideoCamera>(camera_device->source, camera_device->intrinsics);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    } catch (const std::runtime_error& e) {
+        throw InputError(e.what());
     }
-    return a;
+    std::unique_ptr<drivers::RosiScanner> scanner = open_scanner(rosi);
+    DeviceImages out;
+    out.depth = scanner->acquire();
+    const drivers::RosiTiming& t = scanner->last_timing();
+    if (!out.depth.ok()) return out;
+    spdlog::info("RoSi: {} lines in {:.2f} s, ready {:.1f} ms after the last; {} rows missing; the unit's clock {:+.0f} ppm",
+                 t.lines, t.duration_s, 1000 * t.latency_s, t.rows_missing, t.clock_drift_ppm);
+    if (camera) {
+        out.camera = camera->capture();
+        out.camera_intrinsics = camera_device->intrinsics.pinhole;
+        if (out.camera.empty()) spdlog::warn("{}: the scan stays uncoloured", camera->last_error());
+    }
+    return out;
 }
 
 void register_calibrate_rosi_command(CLI::App& app, std::function<int()>& run) {

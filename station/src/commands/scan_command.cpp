@@ -75,16 +75,20 @@ int run_scan(const ScanArguments& args) {
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }
-    if (!args.camera_out.empty()) {
-        if (args.devices) throw InputError("--camera-out: the robot's devices have no camera yet");
-        check_output_path(args.camera_out);
+    if (!args.camera_out.empty()) check_output_path(args.camera_out);
+    RobotDescription robot = load_robot(args.robot);
+    if (args.devices && !args.camera_out.empty() && !robot_has_camera_device(args.robot)) {
+        throw InputError("--camera-out: the robot file names no camera_device (docs/ROBOT.md)");
     }
-    const RobotDescription robot = load_robot(args.robot);
     auto start = std::chrono::steady_clock::now();
     Taken taken;
     if (args.devices) {
-        taken.acquisition = take_device_image(args.robot);
-        taken.T_world_robot = pose.to_isometry();  // no camera yet: uncoloured
+        DeviceImages images = take_device_images(args.robot);
+        taken.acquisition = std::move(images.depth);
+        taken.camera = std::move(images.camera);
+        taken.T_world_robot = pose.to_isometry();
+        // The camera device's own intrinsics (its lens removed), not the robot file's pinhole.
+        if (images.camera_intrinsics) robot.camera = *images.camera_intrinsics;
     } else {
         taken = take_simulated(args, pose, robot);
     }
@@ -106,7 +110,9 @@ int run_scan(const ScanArguments& args) {
         throw InputError(e.what());
     }
 
-    if (!args.camera_out.empty()) {
+    if (!args.camera_out.empty() && taken.camera.empty()) {
+        spdlog::warn("--camera-out: the camera gave no image, nothing written");
+    } else if (!args.camera_out.empty()) {
         cv::Mat bgr;
         cv::cvtColor(cv::Mat(taken.camera.height, taken.camera.width, CV_8UC3, taken.camera.rgb.data()), bgr, cv::COLOR_RGB2BGR);
         std::vector<unsigned char> png;
@@ -158,7 +164,7 @@ void register_scan_command(CLI::App& app, std::function<int()>& run) {
                     "Also write the camera's image as PNG (with a scan in --frame sensor, a pair for station calibrate)");
     cmd->add_flag("--devices", args->devices,
                   "Take the image with the robot file's RoSi devices (its rosi: section and calibration file, "
-                  "docs/ROBOT.md) instead of simulating a world; no camera yet, so uncoloured");
+                  "docs/ROBOT.md) instead of simulating a world, coloured by its camera_device where it names one");
     cmd->callback([&run, args] { run = [args] { return run_scan(*args); }; });
 }
 
