@@ -38,8 +38,10 @@ add_library(nbv_drivers
   src/lms/rosi_scanner.cpp
   src/camera/camera_intrinsics.cpp
   src/camera/video_camera.cpp
+  src/base/line_base.cpp
   src/sim/simulated_lms200.cpp
   src/sim/simulated_rotation_unit.cpp
+  src/sim/simulated_line_base.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

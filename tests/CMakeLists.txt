@@ -59,7 +59,8 @@ nbv_test(drivers_tests
   drivers/test_lms200.cpp
   drivers/test_rotation_unit.cpp
   drivers/test_rosi_scanner.cpp
-  drivers/test_camera_devices.cpp)
+  drivers/test_camera_devices.cpp
+  drivers/test_line_base.cpp)
 target_link_libraries(drivers_tests PRIVATE nbv_building_plan assimp::assimp)
 
 nbv_test(registration_tests
