@@ -141,9 +141,10 @@ TEST(RosiScanner, AConstantSpeedUnitWithAnIndexGivesAnImage) {
     ASSERT_TRUE(a.ok()) << a.detail;
     EXPECT_EQ(scanner.last_timing().rows_missing, 0);
     int valid = 0;
-    const int within = devices.within(a.image, 0.01, &valid);
+    // Two or three pulses map the clocks: a late report moves the angles (150 deg/s), hence 2 cm.
+    const int within = devices.within(a.image, 0.02, &valid);
     EXPECT_EQ(valid, 90 * 180) << "missing " << scanner.last_timing().rows_missing << " lines " << scanner.last_timing().lines;  // a closed room
-    EXPECT_GE(within, 0.99 * valid);
+    EXPECT_GE(within, 0.98 * valid);
 }
 
 TEST(RosiScanner, CorruptedLinesLeaveTheirGapAndTheImageStaysRight) {

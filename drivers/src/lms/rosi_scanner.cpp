@@ -122,9 +122,17 @@ bool RosiScanner::fit_times(const std::vector<Arrival>& arrivals, LineTimes& fit
     if (unit_clock_.size() < 2) return false;
     std::vector<double> unit_s, host_s;
     for (const auto& [u, h] : unit_clock_) unit_s.push_back(u), host_s.push_back(h);
-    const std::optional<LinearMap> host_of_unit = fit_minimum_delay(unit_s, host_s);
-    if (!host_of_unit) return false;
-    fit.host_of_unit = *host_of_unit;
+    if (unit_s.size() < 8) {
+        // A few reports (a unit with an index reports once a turn): their drift would be the
+        // delays' noise; the clocks run at the same rate (within 100 ppm), offset by the least delay.
+        double offset = host_s[0] - unit_s[0];
+        for (std::size_t k = 1; k < unit_s.size(); ++k) offset = std::min(offset, host_s[k] - unit_s[k]);
+        fit.host_of_unit = LinearMap{offset, 1.0};
+    } else {
+        const std::optional<LinearMap> host_of_unit = fit_minimum_delay(unit_s, host_s);
+        if (!host_of_unit) return false;
+        fit.host_of_unit = *host_of_unit;
+    }
     fit.last_report_s = *angles_->last_time_s();
     return true;
 }
@@ -143,6 +151,24 @@ std::optional<double> RosiScanner::value_angle(const LineTimes& fit, const std::
     if (not_yet) return std::nullopt;
     const std::lock_guard<std::mutex> lock(unit_mutex_);
     return angles_->angle_rad(u);  // nullopt: before the unit's first report
+}
+
+std::vector<RosiLine> RosiScanner::lines_from(const std::vector<Arrival>& arrivals, const LineTimes& fit,
+                                               double fallback_rad) const {
+    std::vector<RosiLine> lines(arrivals.size());
+    bool not_yet = false;
+    for (std::size_t i = 0; i < arrivals.size(); ++i) {
+        const std::vector<std::optional<double>>& ranges = arrivals[i].line.ranges_m;
+        lines[i].range_m.resize(ranges.size());
+        lines[i].axis_rad.resize(ranges.size());
+        for (std::size_t j = 0; j < ranges.size(); ++j) {
+            lines[i].axis_rad[j] = value_angle(fit, arrivals, i, j, not_yet).value_or(fallback_rad);
+            lines[i].range_m[j] = ranges[j] ? static_cast<float>(*ranges[j]) : std::numeric_limits<float>::quiet_NaN();
+        }
+        // The unit's remission where it has it (0 for values outside its range).
+        for (const float r : arrivals[i].line.remission) lines[i].remission.push_back(std::isnan(r) ? 0.0f : r);
+    }
+    return lines;
 }
 
 DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& lines, std::string& why) {
@@ -198,20 +224,7 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         if (!newest || std::abs(*newest - *first) < turn_rad) continue;
         arrivals.resize(done);
         n = done;
-        lines.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::vector<std::optional<double>>& ranges = arrivals[i].line.ranges_m;
-            lines[i].range_m.resize(ranges.size());
-            lines[i].axis_rad.resize(ranges.size());
-            for (std::size_t j = 0; j < ranges.size(); ++j) {
-                lines[i].axis_rad[j] = value_angle(fit, arrivals, i, j, not_yet).value_or(*first);
-                lines[i].range_m[j] = ranges[j] ? static_cast<float>(*ranges[j]) : std::numeric_limits<float>::quiet_NaN();
-            }
-            // The unit's remission where it has it (0 for values outside its range).
-            const std::vector<float>& remission = arrivals[i].line.remission;
-            lines[i].remission.clear();
-            for (const float r : remission) lines[i].remission.push_back(std::isnan(r) ? 0.0f : r);
-        }
+        lines = lines_from(arrivals, fit, *first);
         timing_.lines = static_cast<int>(n);
         timing_.latency_s = host_now() - arrivals.back().host_s;
         timing_.line_period_s = fit.line_time.slope;

@@ -98,6 +98,8 @@ private:
     /// it, nullopt alone where it came before the unit's first report.
     std::optional<double> value_angle(const LineTimes& fit, const std::vector<Arrival>& arrivals, std::size_t i,
                                       std::size_t j, bool& not_yet) const;
+    /// The lines with every value's angle (fallback_rad where the unit never reported near it).
+    std::vector<RosiLine> lines_from(const std::vector<Arrival>& arrivals, const LineTimes& fit, double fallback_rad) const;
 
     RosiScannerConfig config_;
     RosiGeometry geometry_;
