@@ -20,12 +20,18 @@ LineBaseConfig config_for(const SimulatedLineBase& unit, const Pose2& start) {
     return c;
 }
 
-TEST(LineBase, MotionsAndOdometryThroughTheLine) {
-    const WorldMesh room = testing::box_room();
+/// The simulator's base in a box room behind a pty, and the driver on the pty's other end.
+struct BaseOnAPty {
     const Pose2 start{1.5, 2.0, 0.0};
-    SimulatedRobot sim(room, start, RobotDescription{});
-    SimulatedLineBase unit(sim.base());
-    LineBase base(config_for(unit, start));
+    const WorldMesh room = testing::box_room();
+    SimulatedRobot sim{room, start, RobotDescription{}};
+    SimulatedLineBase unit{sim.base()};
+    LineBase base{config_for(unit, start)};
+};
+
+TEST(LineBase, MotionsAndOdometryThroughTheLine) {
+    BaseOnAPty t;
+    auto& [start, room, sim, unit, base] = t;
     MotionResult r = base.translate(1.2);
     ASSERT_TRUE(r.completed) << r.reason;
     EXPECT_NEAR(r.moved_m, 1.2, 1e-6);
@@ -48,11 +54,8 @@ TEST(LineBase, MotionsAndOdometryThroughTheLine) {
 }
 
 TEST(LineBase, ASilentBaseIsStoppedAndAnInterruptEndsTheMotion) {
-    const WorldMesh room = testing::box_room();
-    const Pose2 start{1.5, 2.0, 0.0};
-    SimulatedRobot sim(room, start, RobotDescription{});
-    SimulatedLineBase unit(sim.base());
-    LineBase base(config_for(unit, start));
+    BaseOnAPty t;
+    auto& [start, room, sim, unit, base] = t;
     unit.ignore_motions(true);
     MotionResult r = base.translate(0.5);  // 0.5 s at 1 m/s and the 0.5 s margin
     EXPECT_EQ(r.status, DeviceStatus::Timeout);
@@ -72,11 +75,8 @@ TEST(LineBase, ASilentBaseIsStoppedAndAnInterruptEndsTheMotion) {
 }
 
 TEST(LineBase, APulledCableIsTheDeviceLost) {
-    const WorldMesh room = testing::box_room();
-    const Pose2 start{1.5, 2.0, 0.0};
-    SimulatedRobot sim(room, start, RobotDescription{});
-    SimulatedLineBase unit(sim.base());
-    LineBase base(config_for(unit, start));
+    BaseOnAPty t;
+    auto& [start, room, sim, unit, base] = t;
     unit.ignore_motions(true);
     std::thread pull([&] {
         std::this_thread::sleep_for(std::chrono::milliseconds(200));
