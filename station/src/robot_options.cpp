@@ -11,7 +11,8 @@ namespace nbv::station {
 void add_robot_option(CLI::App& command, std::string& path) {
     command.add_option("--robot", path,
                        "Robot file (YAML: footprint, height, step height, body, scanner and camera mounts, "
-                       "speed limits, odometry noise, image time; docs/ROBOT.md). Default: the built-in "
+                       "speed limits, odometry noise, image time; for real devices its rosi: and camera_device: sections; "
+                       "docs/ROBOT.md). Default: the built-in "
                        "robot, assets/robots/research-0.55m.yaml (0.55 m across)");
 }
 
