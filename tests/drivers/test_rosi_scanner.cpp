@@ -99,6 +99,10 @@ TEST(RosiScanner, AUnitWithRemissionGivesTheImageItsRemission) {
     std::printf("RoSi remission: %.1f%% of %d cells within 1/255 of the world's at their angles, %.1f%% within 0.05\n",
                 100.0 * same / valid, valid, 100.0 * close / valid);
     EXPECT_GE(same, 0.99 * valid);
+    // The longer telegrams take longer on the line: the ranges stay where they are.
+    const int ranged = devices.within(a.image, 0.01);
+    std::printf("RoSi with remission: %.2f%% of the cells within 1 cm of the world at their angles\n", 100.0 * ranged / valid);
+    EXPECT_GE(ranged, 0.995 * valid);
 }
 
 TEST(RosiScanner, EachValuesAngleIsTheUnitsTrueAngle) {

@@ -75,15 +75,19 @@ struct PtyRosi {
         return mm;
     }
 
-    /// The range the world shows from the scanner's origin along a cell's angles (nullopt: none).
-    std::optional<double> direct(double alpha, double beta) {
+    /// The world's first surface from the scanner's origin along a cell's angles.
+    std::optional<drivers::RayHit> hit_along(double alpha, double beta) const {
         const Eigen::Vector3d d = T_world_scanner.linear() * rosi_direction(alpha, beta);
-        const auto hit = caster.cast(T_world_scanner.translation().cast<float>(), d.cast<float>(), 8.5f);
+        return caster.cast(T_world_scanner.translation().cast<float>(), d.cast<float>(), 8.5f);
+    }
+    /// The range the world shows along a cell's angles (nullopt: none).
+    std::optional<double> direct(double alpha, double beta) const {
+        const auto hit = hit_along(alpha, beta);
         return hit ? std::optional<double>(hit->distance_m) : std::nullopt;
     }
 
     /// Of an image's valid cells, how many lie within tolerance_m of the world along their angles.
-    int within(const DepthImage& image, double tolerance_m, int* valid = nullptr) {
+    int within(const DepthImage& image, double tolerance_m, int* valid = nullptr) const {
         int n = 0, v = 0;
         for (int i = 0; i < image.size(); ++i) {
             if (!image.valid(i)) continue;
@@ -96,9 +100,8 @@ struct PtyRosi {
     }
 
     /// The world's remission along a cell's angles (nullopt: nothing there).
-    std::optional<float> direct_remission(double alpha, double beta) {
-        const Eigen::Vector3d d = T_world_scanner.linear() * rosi_direction(alpha, beta);
-        const auto hit = caster.cast(T_world_scanner.translation().cast<float>(), d.cast<float>(), 8.5f);
+    std::optional<float> direct_remission(double alpha, double beta) const {
+        const auto hit = hit_along(alpha, beta);
         return hit ? std::optional<float>(caster.remission(*hit)) : std::nullopt;
     }
 

@@ -10,13 +10,16 @@ namespace {
 
 using clock = std::chrono::steady_clock;
 
+/// A line's values: its width over its step, both ends included (361 at 180 deg and 0.5 deg).
+int line_values(const Lms200Config& c) { return c.angle_deg * 100 / c.resolution_cdeg + 1; }
+
 Lms200Config checked(Lms200Config c) {
     if (!lms::baud_mode(c.baud)) {
         throw std::invalid_argument("LMS200: baud " + std::to_string(c.baud) + " (9600, 19200, 38400 or 500000)");
     }
     lms::set_variant(c.angle_deg, c.resolution_cdeg);  // throws for a variant the unit has not
     // A 0xC4 telegram holds 2 bytes of range and 1 of remission a value, and 10 more.
-    const int values = c.angle_deg * 100 / c.resolution_cdeg + 1;
+    const int values = line_values(c);
     if (c.reflectivity && 3 * values + 10 > static_cast<int>(lms::kMaxBody)) {
         throw std::invalid_argument("LMS200: remission over a line of " + std::to_string(values) +
                                     " values does not fit a telegram (at most " + std::to_string((lms::kMaxBody - 10) / 3) +
@@ -67,21 +70,18 @@ DeviceStatus Lms200::receive(lms::Received& item, clock::time_point deadline) {
 LmsAnswer Lms200::ask(const lms::Telegram& request, lms::Telegram& reply) {
     const std::vector<std::uint8_t> bytes = lms::encode(request);
     const std::uint8_t want = static_cast<std::uint8_t>(request.command() | lms::kReplyBit);
+    const LmsAnswer lost{DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
     LmsAnswer answer;
     for (int attempt = 0; attempt <= config_.retries; ++attempt) {
         port_.discard_input();
         reader_.reset(), pieces_.clear();
-        if (port_.write(bytes, config_.answer_timeout_s) == DeviceStatus::DeviceLost) {
-            return {DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
-        }
+        if (port_.write(bytes, config_.answer_timeout_s) == DeviceStatus::DeviceLost) return lost;
         const clock::time_point deadline = after(config_.answer_timeout_s);
         bool acked = false, nak = false;
         for (;;) {
             lms::Received item;
             const DeviceStatus s = receive(item, deadline);
-            if (s == DeviceStatus::DeviceLost) {
-                return {DeviceStatus::DeviceLost, false, "the line to the LMS200 (" + port_.path() + ") is gone"};
-            }
+            if (s == DeviceStatus::DeviceLost) return lost;
             if (s != DeviceStatus::Ok) break;
             if (item.kind == lms::Received::Kind::Ack) {
                 acked = true;
@@ -101,9 +101,9 @@ LmsAnswer Lms200::ask(const lms::Telegram& request, lms::Telegram& reply) {
     return answer;
 }
 
-LmsAnswer Lms200::switch_to(lms::OperatingMode mode, const char* what) {
+LmsAnswer Lms200::switch_to(const lms::Telegram& request, const char* what) {
     lms::Telegram reply;
-    LmsAnswer a = ask(lms::switch_mode(mode), reply);
+    LmsAnswer a = ask(request, reply);
     if (!a.ok()) return a;
     const lms::ModeReply r = lms::parse_mode_reply(reply);
     if (r.error != lms::ReplyError::None) {
@@ -116,12 +116,12 @@ LmsAnswer Lms200::start() {
     const lms::OperatingMode rate = *lms::baud_mode(config_.baud);
     const std::string rate_words = std::to_string(config_.baud) + " baud";
     if (port_.baud() != config_.baud) {
-        LmsAnswer a = switch_to(rate, rate_words.c_str());
+        LmsAnswer a = switch_to(lms::switch_mode(rate), rate_words.c_str());
         if (a.status == DeviceStatus::Timeout) {
             // No answer at 9600: an earlier session may have left the unit at the rate asked for.
             port_.set_baud(config_.baud);
             reader_.reset(), pieces_.clear();
-            a = switch_to(rate, rate_words.c_str());
+            a = switch_to(lms::switch_mode(rate), rate_words.c_str());
             if (!a.ok()) {
                 a.why = "no answer at 9600 baud nor at " + rate_words + " (" + a.why + ")";
                 return a;
@@ -143,17 +143,9 @@ LmsAnswer Lms200::start() {
             << v.resolution_cdeg / 100.0 << " deg)";
         return {DeviceStatus::Ok, true, why.str()};
     }
-    if (!config_.reflectivity) return switch_to(lms::OperatingMode::ContinuousOutput, "continuous output");
-    const auto values = static_cast<std::uint16_t>(config_.angle_deg * 100 / config_.resolution_cdeg + 1);
-    a = ask(lms::stream_range_and_reflectivity(1, values), reply);
-    if (!a.ok()) return a;
-    const lms::ModeReply r = lms::parse_mode_reply(reply);
-    if (r.error != lms::ReplyError::None) {
-        return {DeviceStatus::Ok, true,
-                std::string("the unit did not switch to ranges with remission (mode 0x50: only the LMS 211 / 221 / "
-                            "291-S14 have it): ") + lms::to_string(r.error)};
-    }
-    return a;
+    if (!config_.reflectivity) return switch_to(lms::switch_mode(lms::OperatingMode::ContinuousOutput), "continuous output");
+    return switch_to(lms::stream_range_and_reflectivity(1, static_cast<std::uint16_t>(line_values(config_))),
+                     "ranges with remission (mode 0x50: only the LMS 211 / 221 / 291-S14 have it)");
 }
 
 void Lms200::discard_pending() {
@@ -163,7 +155,7 @@ void Lms200::discard_pending() {
     fed_ = reader_.position();
 }
 
-LmsAnswer Lms200::stop() { return switch_to(lms::OperatingMode::ValuesOnRequest, "values on request"); }
+LmsAnswer Lms200::stop() { return switch_to(lms::switch_mode(lms::OperatingMode::ValuesOnRequest), "values on request"); }
 
 DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
     const clock::time_point deadline = after(timeout_s);
@@ -176,6 +168,7 @@ DeviceStatus Lms200::next_line(ScanLine& line, double timeout_s) {
         const lms::MeasuredValues m = lms::parse_measured_values(item.telegram);
         if (m.error != lms::ReplyError::None) continue;
         line.received = arrived_;
+        line.bytes = item.telegram.body.size() + 6;  // STX, address, length, the body, CRC
         line.partial_scan = m.partial_scan;
         line.flags = m.flags;
         line.ranges_m.resize(m.ranges.size());

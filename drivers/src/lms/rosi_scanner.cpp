@@ -42,9 +42,6 @@ RosiScannerConfig checked(RosiScannerConfig c) {
 /// The mirror's passes a line's values come from (the LMS interlaces 0.5 and 0.25 deg lines).
 int passes(const Lms200Config& c) { return std::max(1, static_cast<int>(std::lround(100.0 / c.resolution_cdeg))); }
 
-/// A line's time on the line: STX, address, length, command, count, the values, status, CRC.
-double transfer_s(std::size_t values, int baud) { return (10.0 + 2.0 * values) * 10.0 / baud; }
-
 }  // namespace
 
 RosiScanner::RosiScanner(RosiScannerConfig config)
@@ -92,7 +89,7 @@ void RosiScanner::read_unit() {
                 continue;
             }
             // Its last byte came at `arrived` at the latest: the report was made its bytes' time before.
-            const double host = arrived - (line.size() + 1) * 10.0 / config_.unit.baud;
+            const double host = arrived - serial_time_s(line.size() + 1, config_.unit.baud);
             unit_clock_.emplace_back(*angles_->last_time_s(), host);
             while (unit_clock_.front().second < host - config_.clock_window_s) unit_clock_.pop_front();
         }
@@ -141,8 +138,8 @@ std::optional<double> RosiScanner::value_angle(const LineTimes& fit, const std::
                                                std::size_t j, bool& not_yet) const {
     const int n_passes = passes(config_.lms);
     const double turn_s = 1.0 / config_.mirror_hz, span = sweep_.step_rad * (sweep_.values - 1);
-    const double end = fit.line_time(fit.k[i]) - transfer_s(arrivals[i].line.ranges_m.size(), lms_.baud()) -
-                       config_.line_latency_s;
+    // Its last byte arrived its bytes' time after the sweep (a line with remission is longer).
+    const double end = fit.line_time(fit.k[i]) - serial_time_s(arrivals[i].line.bytes, lms_.baud()) - config_.line_latency_s;
     // Value j: in pass j mod passes, at its angle's share of the mirror's sweep.
     const double t = end - (n_passes - 1 - static_cast<int>(j % n_passes)) * turn_s -
                      (span - static_cast<double>(j) * sweep_.step_rad) / (2.0 * kPi) * turn_s;
@@ -203,7 +200,6 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         arrivals.push_back({std::move(line), host, lms_.dropped().bad_checksums + lms_.dropped().bad_lengths});
         if (!fit_times(arrivals, fit)) continue;
         const std::size_t mid = static_cast<std::size_t>(sweep_.values / 2);
-        std::size_t n = arrivals.size();
         bool not_yet = false;
         const std::optional<double> first = value_angle(fit, arrivals, 0, mid, not_yet);
         if (!first) {
@@ -213,7 +209,7 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         }
         // The turn so far, to the latest line the unit has reported past (a unit with an index
         // reports once a turn: the lines after its last pulse wait for the next one).
-        std::size_t done = n;
+        std::size_t done = arrivals.size();
         while (done > 1) {
             bool after_report = false;
             value_angle(fit, arrivals, done - 1, sweep_.values - 1, after_report);
@@ -223,9 +219,8 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         const std::optional<double> newest = value_angle(fit, arrivals, done - 1, mid, not_yet);
         if (!newest || std::abs(*newest - *first) < turn_rad) continue;
         arrivals.resize(done);
-        n = done;
         lines = lines_from(arrivals, fit, *first);
-        timing_.lines = static_cast<int>(n);
+        timing_.lines = static_cast<int>(done);
         timing_.latency_s = host_now() - arrivals.back().host_s;
         timing_.line_period_s = fit.line_time.slope;
         timing_.line_delay_max_s = fit.delay_max_s;
@@ -240,12 +235,12 @@ Acquisition RosiScanner::acquire() {
     std::vector<RosiLine> lines;
     out.status = collect_lines(kPi + geometry_.beta_step_rad, lines, out.detail);
     if (!out.ok()) return out;
-    timing_.duration_s = host_now() - began;  // to the lines; the assembly's time goes to the latency
+    const double lines_done = host_now();
     RosiAssemblyReport report;
     out.image = assemble_rosi_image(lines, geometry_, config_.mount, &report);
     out.image.stamp_s = host_now();
-    timing_.latency_s = host_now() - (began + timing_.duration_s) + timing_.latency_s;
-    timing_.duration_s = host_now() - began;
+    timing_.latency_s += out.image.stamp_s - lines_done;  // the assembly's time after the lines'
+    timing_.duration_s = out.image.stamp_s - began;
     timing_.rows_missing = report.rows_missing;
     const std::lock_guard<std::mutex> lock(unit_mutex_);
     timing_.reports_refused = reports_refused_;

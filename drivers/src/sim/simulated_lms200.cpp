@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "nbv/drivers/lms/lms2xx_telegram.hpp"
-#include "nbv/drivers/lms/serial_port.hpp"  // line_baud
+#include "nbv/drivers/lms/serial_port.hpp"  // line_baud, serial_time_s
 #include "pty.hpp"
 
 namespace nbv::drivers {
@@ -30,8 +30,7 @@ SimulatedLms200::SimulatedLms200(TimedScan scan_mm, int baud, double line_period
     if (!lms::baud_mode(baud) || !(line_period_s > 0)) {
         throw std::invalid_argument("simulated LMS200: baud 9600, 19200, 38400 or 500000 and a positive line period");
     }
-    Pty pty = Pty::open("simulated LMS200");
-    device_ = pty.device, line_ = pty.line, path_ = pty.path;
+    pty_ = std::make_unique<Pty>(Pty::open("simulated LMS200"));
     thread_ = std::thread([this] { run(); });
 }
 
@@ -40,12 +39,13 @@ SimulatedLms200::~SimulatedLms200() { unplug(); }
 void SimulatedLms200::unplug() {
     quit_.store(true);
     if (thread_.joinable()) thread_.join();
-    if (device_ >= 0) ::close(device_), device_ = -1;
-    if (line_ >= 0) ::close(line_), line_ = -1;
+    pty_->close();
 }
 
+const std::string& SimulatedLms200::line_path() const { return pty_->path; }
+
 bool SimulatedLms200::line_at_my_rate() const {
-    return line_baud(line_) == baud_.load();
+    return line_baud(pty_->line) == baud_.load();
 }
 
 void SimulatedLms200::send(std::vector<std::uint8_t> bytes) {
@@ -56,14 +56,14 @@ void SimulatedLms200::send(std::vector<std::uint8_t> bytes) {
     const std::lock_guard<std::mutex> lock(write_mutex_);
     std::size_t sent = 0;
     while (sent < bytes.size() && !quit_.load()) {
-        const ssize_t n = ::write(device_, bytes.data() + sent, bytes.size() - sent);
+        const ssize_t n = ::write(pty_->device, bytes.data() + sent, bytes.size() - sent);
         if (n > 0) {
             sent += static_cast<std::size_t>(n);
             continue;
         }
         // A full line (nobody reads it): wait a little for room, then the rest is lost, as a
         // unit's output is.
-        pollfd p{device_, POLLOUT, 0};
+        pollfd p{pty_->device, POLLOUT, 0};
         if (errno != EAGAIN || ::poll(&p, 1, 50) <= 0) return;
     }
 }
@@ -95,7 +95,7 @@ void SimulatedLms200::handle(const std::vector<std::uint8_t>& body) {
         if (mode == 0x25) streaming_.store(false);
         reply({0xA0, static_cast<std::uint8_t>(ok ? 0x00 : 0x01), kStatus});
         if (rate > 0) {
-            ::tcdrain(device_);
+            ::tcdrain(pty_->device);
             baud_.store(rate);  // the reply went at the old rate; from now on it hears only this one
         }
     } else if (command == 0x3B && body.size() >= 5) {
@@ -128,9 +128,9 @@ void SimulatedLms200::run() {
             const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next_line - clock::now()).count();
             wait_ms = static_cast<int>(std::clamp<long long>(left, 0, 20));
         }
-        pollfd p{device_, POLLIN, 0};
+        pollfd p{pty_->device, POLLIN, 0};
         if (::poll(&p, 1, wait_ms) > 0 && (p.revents & POLLIN)) {
-            const ssize_t n = ::read(device_, bytes.data(), bytes.size());
+            const ssize_t n = ::read(pty_->device, bytes.data(), bytes.size());
             // Bytes sent at another rate than the unit's arrive as noise: lost.
             if (n > 0 && line_at_my_rate()) reader.feed({bytes.data(), static_cast<std::size_t>(n)});
             while (auto r = reader.next()) {
@@ -149,7 +149,7 @@ void SimulatedLms200::run() {
                 // A line leaves the unit at its baud rate: its last byte arrives that much later.
                 if (pace_.load()) {
                     std::this_thread::sleep_until(next_line + std::chrono::duration_cast<clock::duration>(
-                                                                  std::chrono::duration<double>(line.size() * 10.0 / baud_.load())));
+                                                                  std::chrono::duration<double>(serial_time_s(line.size(), baud_.load()))));
                 }
                 send(std::move(line));
             }

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "nbv/drivers/lms/serial_port.hpp"  // serial_time_s
 #include "pty.hpp"
 
 namespace nbv::drivers {
@@ -73,7 +74,7 @@ void SimulatedRotationUnit::run() {
         }
         if (!report.empty() && !silent_.load()) {
             // The report leaves at the unit's rate: it arrives after its bytes' time.
-            std::this_thread::sleep_for(std::chrono::duration<double>(report.size() * 10.0 / config_.baud));
+            std::this_thread::sleep_for(std::chrono::duration<double>(serial_time_s(report.size(), config_.baud)));
             if (::write(pty_->device, report.data(), report.size()) > 0) reports_.fetch_add(1);
         }
         std::this_thread::sleep_for(std::chrono::microseconds(500));

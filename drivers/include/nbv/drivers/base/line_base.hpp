@@ -47,7 +47,7 @@ private:
     struct Reply {  ///< a motion's answer
         char kind;  ///< 'D', 'B' or 'X'
         double moved = 0.0, after_m = -1.0, bearing_rad = 0.0;
-        std::string words;
+        std::string words = {};
     };
     void read();  ///< the line's thread
     bool take(const std::string& line);

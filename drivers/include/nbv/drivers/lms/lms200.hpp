@@ -43,6 +43,7 @@ struct ScanLine {
     std::vector<std::uint8_t> flags;              ///< per value: field A, field B, dazzle bits
     std::vector<float> remission;                 ///< per value in [0, 1] (NaN: none); empty without reflectivity
     int partial_scan = 0;
+    std::size_t bytes = 0;                        ///< its telegram on the line, framing and checksum included
     std::chrono::steady_clock::time_point received;  ///< when its last byte was read from the line
 };
 
@@ -70,8 +71,8 @@ private:
     LmsAnswer ask(const lms::Telegram& request, lms::Telegram& reply);
     /// The next item the reader finds before `deadline`.
     DeviceStatus receive(lms::Received& item, std::chrono::steady_clock::time_point deadline);
-    /// Switches the unit to `mode` and checks its reply.
-    LmsAnswer switch_to(lms::OperatingMode mode, const char* what);
+    /// Sends a mode switch (command 0x20) and checks its reply (0xA0); `what` names the mode.
+    LmsAnswer switch_to(const lms::Telegram& request, const char* what);
 
     Lms200Config config_;
     SerialPort port_;

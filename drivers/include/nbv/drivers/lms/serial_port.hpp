@@ -52,6 +52,10 @@ private:
     int baud_ = 0;
 };
 
+/// How long `bytes` take on a line at `baud` (8N1: ten bits a byte, the start and stop bits with
+/// the eight of data).
+inline double serial_time_s(std::size_t bytes, int baud) { return static_cast<double>(bytes) * 10.0 / baud; }
+
 /// The rate the serial line open as `fd` receives at now (one of SerialPort::supported_baud's),
 /// 0 for another or for no serial line: what a simulated device on a pty's other end hears.
 int line_baud(int fd);

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -35,7 +36,7 @@ public:
     SimulatedLms200(const SimulatedLms200&) = delete;
     SimulatedLms200& operator=(const SimulatedLms200&) = delete;
 
-    const std::string& line_path() const { return path_; }
+    const std::string& line_path() const;
     int baud() const { return baud_.load(); }
     bool streaming() const { return streaming_.load(); }
     int angle_deg() const { return angle_deg_.load(); }
@@ -66,8 +67,7 @@ private:
     std::function<std::vector<std::uint8_t>(int)> reflectivity_;
     std::atomic<bool> with_reflectivity_{false};  ///< streaming 0xC4
     double line_period_s_;
-    int device_ = -1, line_ = -1;  ///< the pty's master (ours) and slave (held to read its speed)
-    std::string path_;
+    std::unique_ptr<struct Pty> pty_;  ///< our end, and the line's held open to read its speed
     std::atomic<int> baud_;
     std::atomic<bool> streaming_{false};
     std::atomic<int> angle_deg_{180}, resolution_cdeg_{50}, lines_sent_{0};
