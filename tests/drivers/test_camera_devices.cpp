@@ -137,6 +137,11 @@ TEST(CameraDevices, AVideoCameraRemovesTheLensDistortion) {
     EXPECT_TRUE(camera.capture().empty());  // the sequence ended
     EXPECT_NE(camera.last_error().find("no image"), std::string::npos);
     EXPECT_THROW(VideoCamera("/dev/video-nbv-none", in), std::runtime_error);
+    // Images of another size than the intrinsics': none, and the reason.
+    cv::imwrite((dir / "small0.png").string(), cv::Mat(120, 160, CV_8UC1, cv::Scalar(90)));
+    VideoCamera small((dir / "small%d.png").string(), in);
+    EXPECT_TRUE(small.capture().empty());
+    EXPECT_NE(small.last_error().find("160 x 120, the intrinsics are for 640 x 480"), std::string::npos) << small.last_error();
 }
 
 }  // namespace

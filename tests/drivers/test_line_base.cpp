@@ -1,6 +1,8 @@
 // The serial base (docs/BASE_PROTOCOL.md) against the simulator's base behind a pty: motions,
 // odometry, a contact, a base that does not answer, an interrupt and a pulled cable.
 #include <gtest/gtest.h>
+#include <pty.h>
+#include <unistd.h>
 
 #include <thread>
 
@@ -72,6 +74,23 @@ TEST(LineBase, ASilentBaseIsStoppedAndAnInterruptEndsTheMotion) {
     EXPECT_EQ(r.status, DeviceStatus::Interrupted);
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
     EXPECT_EQ(base.rotate(1.0).status, DeviceStatus::Interrupted);  // sticky
+}
+
+TEST(LineBase, ABaseThatReportsNoOdometryIsNotDriven) {
+    int device = -1, line = -1;
+    char name[128] = {};
+    ASSERT_EQ(::openpty(&device, &line, name, nullptr, nullptr), 0);  // a line nobody speaks on
+    LineBaseConfig c;
+    c.port = name;
+    c.answer_margin_s = 0.3;
+    {
+        LineBase base(c);
+        const MotionResult r = base.translate(1.0);
+        EXPECT_EQ(r.status, DeviceStatus::Timeout);
+        EXPECT_NE(r.reason.find("reports no odometry"), std::string::npos) << r.reason;
+        EXPECT_FALSE(r.completed);
+    }
+    ::close(device), ::close(line);
 }
 
 TEST(LineBase, APulledCableIsTheDeviceLost) {
