@@ -29,6 +29,7 @@ add_library(nbv_drivers
   src/io/robot_files.cpp
   src/io/rosi_files.cpp
   src/io/camera_device_files.cpp
+  src/io/base_device_files.cpp
   src/sim/model_evaluation.cpp
   src/sim/pose_errors.cpp
   src/lms/lms2xx_telegram.cpp

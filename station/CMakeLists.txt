@@ -56,6 +56,7 @@ add_library(nbv_station_cli STATIC
   src/commands/replay_command.cpp
   src/commands/explore_command.cpp
   src/commands/explore_resume.cpp
+  src/commands/explore_rig.cpp
   src/commands/session_commands.cpp
   src/commands/render_command.cpp
   src/commands/export_command.cpp

@@ -112,7 +112,7 @@ target_link_libraries(scan_files_tests PRIVATE ${PCL_LIBRARIES})
 
 nbv_test(station_tests station/test_station_cli.cpp station/test_station_registration_cli.cpp
   station/test_station_explore_cli.cpp station/test_station_journal.cpp station/test_station_suite_cli.cpp station/test_suite_acceptance.cpp
-  station/test_station_rosi_cli.cpp station/test_station_camera_cli.cpp)
+  station/test_station_rosi_cli.cpp station/test_station_camera_cli.cpp station/test_station_devices_cli.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(station_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>"

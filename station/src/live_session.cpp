@@ -72,15 +72,14 @@ LiveSession::LiveSession(fs::path folder, json truth, std::size_t images)
     });
 }
 
-void LiveSession::write_checkpoint(const Mission& mission, const json& simulator) {
+void LiveSession::write_checkpoint(const Mission& mission, const json& robot_state) {
     const MissionCheckpoint checkpoint = mission.checkpoint();
     json mission_json = checkpoint_json(checkpoint);
     if (!planner_.is_null()) mission_json["planner"] = planner_;
-    json sim = simulator;
-    sim["truth"] = truth_;
-    drivers::write_file_atomically(folder_ / "resume.json",
-                                   json{{"format", "nbv-session-checkpoint"}, {"version", 1}, {"mission", mission_json},
-                                        {"simulator", sim}}.dump(-1, ' ', false, json::error_handler_t::replace));
+    json file = {{"format", "nbv-session-checkpoint"}, {"version", 1}, {"mission", mission_json}};
+    file.update(robot_state);  // "simulator" or "devices"
+    if (file.contains("simulator")) file["simulator"]["truth"] = truth_;
+    drivers::write_file_atomically(folder_ / "resume.json", file.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
 void LiveSession::append(const json& record) {
@@ -96,17 +95,21 @@ void LiveSession::write_poses(const Mission& mission) {
     drivers::write_poses_json(folder_ / "poses.json", poses);
 }
 
-void LiveSession::add_image(const Mission& mission, const TakenImage& image, const Pose2& truth, const json& simulator) {
+void LiveSession::add_image(const Mission& mission, const TakenImage& image, const std::optional<Pose2>& truth,
+                            const json& robot_state) {
     timed(write_s_, [&] {
         drivers::write_scan(folder_ / "images" / (image.name + ".ply"), image.scan->mesh, Eigen::Isometry3d::Identity());
         const MappedScan& s = mission.map().scan(image.index);
-        const json t = {{"x", truth.x_m}, {"y", truth.y_m}, {"yaw_deg", rad_to_deg(truth.yaw_rad)}};
-        truth_.push_back({{"name", image.name}, {"x", truth.x_m}, {"y", truth.y_m}, {"yaw_deg", t["yaw_deg"]}});
-        write_checkpoint(mission, simulator);  // the image is the session's from here on
-        append({{"kind", "image"}, {"index", image.index}, {"name", image.name}, {"t_s", mission.mission_time_s()},
-                {"registered", s.registered || image.index == 0}, {"T_map_scan", matrix_json(s.T_map_scan)},
-                {"truth", t}});
+        json record = {{"kind", "image"}, {"index", image.index}, {"name", image.name}, {"t_s", mission.mission_time_s()},
+                       {"registered", s.registered || image.index == 0}, {"T_map_scan", matrix_json(s.T_map_scan)}};
+        if (truth) {
+            record["truth"] = {{"x", truth->x_m}, {"y", truth->y_m}, {"yaw_deg", rad_to_deg(truth->yaw_rad)}};
+            truth_.push_back({{"name", image.name}, {"x", truth->x_m}, {"y", truth->y_m}, {"yaw_deg", record["truth"]["yaw_deg"]}});
+        }
+        write_checkpoint(mission, robot_state);  // the image is the session's from here on
+        append(record);
         write_poses(mission);
+        if (!truth) return;
         drivers::write_file_atomically(folder_ / "truth.json",
                                        json{{"format", "nbv-simulator-truth"}, {"version", 1},
                                             {"note", "true robot poses at each image; for evaluation only"},
@@ -123,10 +126,10 @@ json LiveSession::write_state(const Mission& mission, const RunFacts& facts) {
     return summary;
 }
 
-void LiveSession::step(const Mission& mission, const RunFacts& facts, const json& simulator) {
+void LiveSession::step(const Mission& mission, const RunFacts& facts, const json& robot_state) {
     timed(write_s_, [&] {
         planner_ = planner_json(mission.planner().checkpoint());
-        write_checkpoint(mission, simulator);
+        write_checkpoint(mission, robot_state);
         write_state(mission, facts);
         append({{"kind", "step"}, {"t_s", mission.mission_time_s()}, {"images", mission.map().size()},
                 {"path_length_m", mission.path_length_m()}});

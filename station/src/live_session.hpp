@@ -4,25 +4,29 @@
 // evaluate read, and that `explore --resume` continues:
 //
 // - after every image: images/NAME.ply, then journal.jsonl's record of it, poses.json and
-//   truth.json (each file replaced atomically, flushed to the disk before its rename);
+//   truth.json where the robot is simulated (each file replaced atomically, flushed to the disk
+//   before its rename);
 // - after every executed proposal: the mission log's new entries (proposals, outcomes, operator
 //   actions) into journal.jsonl, then summary.json ("end": "running") and the grid files.
 //
 // journal.jsonl (one JSON object per line, appended and flushed, a torn last line ignored):
 //   {"kind": "begin", "format": "nbv-session-journal", "version": 1, "options": {...}}
 //   {"kind": "image", "index": 0, "name": "scan000", "t_s": 10.0, "registered": true,
-//    "T_map_scan": [16 numbers, row-major], "truth": {"x": .., "y": .., "yaw_deg": ..}}
+//    "T_map_scan": [16 numbers, row-major], "truth": {"x": .., "y": .., "yaw_deg": ..} (simulated)}
 //   {"kind": "log", "entry": {as summary.json's log}}
 //   {"kind": "step", "t_s": .., "images": .., "path_length_m": ..}
 //   {"kind": "resume", "images": ..}   (explore --resume went on from here)
 //   {"kind": "end", "t_s": .., "end": "finished"}
 //
 // resume.json (replaced after every image and step, before the image's journal record): the
-// mission's checkpoint (checkpoint_json.hpp; its planner as the last step left it) and the
-// simulator's state: {"format": "nbv-session-checkpoint", "version": 1, "mission": {...},
-// "simulator": {"true_pose": [x, y, yaw_rad], "counters": {...}, "truth": [as truth.json's]}}.
+// mission's checkpoint (checkpoint_json.hpp; its planner as the last step left it) and
+// the robot's state: the simulator's, or on devices the base's last odometry report (no truth):
+// {"format": "nbv-session-checkpoint", "version": 1, "mission": {...},
+//  "simulator": {"true_pose": [x, y, yaw_rad], "counters": {...}, "truth": [as truth.json's]}}
+//  or ... "devices": {"base": {"x": .., "y": .., "yaw_rad": .., "clock_s": ..}}}.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "exploration_summary.hpp"
 #include "nbv/drivers/io/journal_files.hpp"
@@ -41,10 +45,12 @@ public:
     LiveSession(std::filesystem::path folder, nlohmann::json truth, std::size_t images);
 
     /// An image just taken and registered: its PLY, its journal record, poses.json, truth.json.
-    /// `simulator`: the simulated robot's state now (true_pose, counters).
-    void add_image(const Mission& mission, const TakenImage& image, const Pose2& truth, const nlohmann::json& simulator);
+    /// `truth`: the simulated robot's true pose (nullopt on real devices: no truth.json, no truth
+    /// in the journal); `robot_state`: ExploreRig::checkpoint_state(), for resume.json.
+    void add_image(const Mission& mission, const TakenImage& image, const std::optional<Pose2>& truth,
+                   const nlohmann::json& robot_state);
     /// After an executed proposal: the log's new entries and the session's state files.
-    void step(const Mission& mission, const RunFacts& facts, const nlohmann::json& simulator);
+    void step(const Mission& mission, const RunFacts& facts, const nlohmann::json& robot_state);
     /// The session's files as the mission ended (summary, poses, grid and its pictures); returns
     /// the summary written.
     nlohmann::json finish(const Mission& mission, const RunFacts& facts);
@@ -56,7 +62,7 @@ public:
 private:
     void append(const nlohmann::json& record);
     void write_poses(const Mission& mission);
-    void write_checkpoint(const Mission& mission, const nlohmann::json& simulator);
+    void write_checkpoint(const Mission& mission, const nlohmann::json& robot_state);
     nlohmann::json write_state(const Mission& mission, const RunFacts& facts);
 
     std::filesystem::path folder_;

@@ -17,21 +17,30 @@ nlohmann::json run_options_json(const RunOptions& o) {
                   {"up", w.up}, {"scale", w.scale}, {"add_floor", w.add_floor}};
     if (w.ceiling_m) world["ceiling_m"] = *w.ceiling_m;
     if (w.floor_z_m) world["floor_z_m"] = *w.floor_z_m;
-    return {{"world", world},
-            {"start", {{"x", o.start.x_m}, {"y", o.start.y_m}, {"yaw_deg", rad_to_deg(o.start.yaw_rad)}}},
+    json out = {{"start", {{"x", o.start.x_m}, {"y", o.start.y_m}, {"yaw_deg", rad_to_deg(o.start.yaw_rad)}}},
             {"planner", o.planner},
             {"seed", o.seed},
             {"max_scans", o.max_scans},
             {"max_mission_time_min", o.max_mission_time_min},
             {"ring_images", o.ring_images},
             {"loop_closing", o.loop_closing}};
+    if (o.on_devices()) {
+        out["devices"] = {{"robot_file", std::filesystem::absolute(o.devices_robot_file).string()}};
+    } else {
+        out["world"] = world;
+    }
+    return out;
 }
 
 namespace {
 
 RunOptions run_options_from(const json& j) {
     RunOptions o;
-    const json& w = j.at("world");
+    if (j.contains("devices")) {
+        o.devices_robot_file = j.at("devices").at("robot_file").get<std::string>();
+        if (o.devices_robot_file.empty()) throw std::invalid_argument("\"robot_file\" must name the robot file");
+    }
+    const json& w = o.on_devices() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
     o.world.path = w.at("path").get<std::string>();
     o.world.up = w.at("up").get<std::string>();
     o.world.scale = w.at("scale").get<double>();

@@ -24,9 +24,14 @@ struct RunOptions {
     double max_mission_time_min = 240.0;
     int ring_images = 3;
     std::string loop_closing = "slerp";
+    /// Not empty: the mission ran on this robot file's devices (`explore --devices`; absolute),
+    /// and there is no world.
+    std::string devices_robot_file;
+    bool on_devices() const { return !devices_robot_file.empty(); }
 };
 
-/// The begin record's "options" (the world's path made absolute).
+/// The begin record's "options" (the world's path made absolute; "devices" instead of "world"
+/// for a mission on devices).
 nlohmann::json run_options_json(const RunOptions& options);
 
 /// The options of a journal's first record (its text); throws InputError naming `file` where it

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "nbv/drivers/io/base_device_files.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "test_worlds.hpp"
@@ -125,6 +126,37 @@ TEST(RobotFiles, BadValuesAreRefusedNamingTheFileAndTheKey) {
     EXPECT_EQ(refusal("# only the defaults\nname: 'quoted name'  # a comment\n"), "accepted");
     EXPECT_THROW(read_robot_file("/no/such/robot.yaml"), FileError);
     EXPECT_THROW(read_robot_file(kRobots), FileError);  // a folder
+}
+
+TEST(RobotFiles, TheBaseDeviceSectionNamesTheSerialBaseAndIsCheckedByKey) {
+    const std::filesystem::path dir = testing::temp_dir("robot-base-device"), file = dir / "robot.yaml";
+    std::ofstream(file) << "base:\n  max_speed_mps: 0.6\nbase_device:\n  port: /dev/ttyUSB3\n  baud: 57600\n"
+                           "  answer_margin_s: 4\n";
+    const RobotDescription robot = read_robot_file(file);  // the robot file reads with it
+    const std::optional<RobotBaseDevice> device = read_robot_base_device(file);
+    ASSERT_TRUE(device);
+    EXPECT_EQ(device->port, "/dev/ttyUSB3");
+    EXPECT_EQ(device->baud, 57600);
+    const LineBaseConfig c = line_base_config(*device, robot, {1.0, 2.0, 0.5});
+    EXPECT_EQ(c.port, "/dev/ttyUSB3");
+    EXPECT_NEAR(c.max_speed_mps, 0.6, 1e-12);  // the robot's own speed bounds a motion's wait
+    EXPECT_NEAR(c.answer_margin_s, 4.0, 1e-12);
+    EXPECT_NEAR(c.start.x_m, 1.0, 1e-12);
+    EXPECT_FALSE(read_robot_base_device(kRobots / "research-0.55m.yaml"));  // none named
+    const auto refused = [&](const std::string& section) {
+        std::ofstream(file) << section;
+        try {
+            read_robot_base_device(file);
+        } catch (const FileError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_NE(refused("base_device:\n  baud: 115200\n").find("'base_device.port' is needed"), std::string::npos);
+    EXPECT_NE(refused("base_device:\n  port: /dev/x\n  baud: 14400\n").find("'base_device.baud' must be 9600"), std::string::npos);
+    EXPECT_NE(refused("base_device:\n  port: /dev/x\n  speed: 1\n").find("'base_device.speed' is not a robot file key"),
+              std::string::npos);
+    EXPECT_NE(refused("base_device: /dev/x\n").find("'base_device' must be a mapping"), std::string::npos);
 }
 
 }  // namespace

@@ -151,6 +151,45 @@ TEST(RosiScanner, AConstantSpeedUnitWithAnIndexGivesAnImage) {
     EXPECT_GE(within, 0.98 * valid);
 }
 
+TEST(RosiScanner, AnImageHoldsNoLineMeasuredBeforeItWasAskedFor) {
+    // The LMS200 streams on between images while the robot moves: the lines on their way when
+    // the next image is asked for were measured at the old pose.
+    const WorldMesh world = testing::two_rooms_with_door();
+    SimRotationUnitConfig uc;
+    uc.turn_period_s = 4.8;
+    const Eigen::Isometry3d A = scanner_in({2.0, 2.0, 0.0}), B = scanner_in({3.2, 1.4, deg(50)});
+    PtyRosi devices(world, A, RosiMount{}, 100, uc);
+    std::mutex moving;
+    Eigen::Isometry3d now = A;
+    devices.follow = [&] {
+        const std::lock_guard<std::mutex> lock(moving);
+        return now;
+    };
+    RosiScanner scanner(devices.config(100, deg(1.0)));
+    ASSERT_TRUE(scanner.acquire().ok());
+    for (int k = 0; k < 4; ++k) {
+        SCOPED_TRACE(k);
+        // Moved, at a random phase of the lines, and asked at once.
+        std::this_thread::sleep_for(std::chrono::microseconds(3100 * k));
+        {
+            const std::lock_guard<std::mutex> lock(moving);
+            now = now.isApprox(A) ? B : A;
+            devices.T_world_scanner = now;
+        }
+        const Acquisition a = scanner.acquire();
+        ASSERT_TRUE(a.ok()) << a.detail;
+        int valid = 0, far = 0;
+        for (int i = 0; i < a.image.size(); ++i) {
+            if (!a.image.valid(i)) continue;
+            ++valid;
+            const std::optional<double> d = devices.direct(a.image.alpha_rad[i], a.image.beta_rad[i]);
+            far += !d || std::abs(*d - a.image.range_m[i]) > 0.05;
+        }
+        EXPECT_GT(valid, 25000);  // of 32400 cells: the door's view beyond the range
+        EXPECT_LT(far, valid / 1000) << far << " of " << valid << " cells more than 5 cm from the world at the new pose";
+    }
+}
+
 TEST(RosiScanner, CorruptedLinesLeaveTheirGapAndTheImageStaysRight) {
     const WorldMesh world = testing::box_room();
     SimRotationUnitConfig uc;

@@ -109,6 +109,44 @@ TEST(Localizer, TheOdometryEdgeAndACheckpointRoundTrip) {
     EXPECT_NEAR((again.T_from_to.translation() - m.T_from_to.translation()).norm(), 0.0, 1e-9);
 }
 
+TEST(Localizer, ACheckpointMovedOnByTheBasesCountIsTheEstimateAfterThatMotion) {
+    // The robot drove 2 m and was checkpointed; while the station was down its base counted a
+    // turn of 90 deg and 1 m more. The moved checkpoint is what the Localizer would have had, had
+    // it been told of that motion.
+    const RobotDescription robot;
+    Localizer l({}, robot, kFloorZ, {});
+    l.image_taken({});
+    l.drove(0.0, 2.0);
+    MissionCheckpoint c;
+    l.save(c, {2.0, 0.0, 0.0});
+    const Pose2 delta{0.0, 1.0, deg_to_rad(90.0)};  // a turn to the left, then 1 m: in the robot's frame
+    move_checkpoint(c, delta, robot.odometry);
+    Localizer told = l;
+    told.turned(deg_to_rad(90.0));
+    told.drove(deg_to_rad(90.0), 1.0);
+    const Pose2 now = Pose2{2.0, 0.0, 0.0} * Pose2{0.0, 0.0, deg_to_rad(90.0)} * Pose2{1.0, 0.0, 0.0};
+    EXPECT_NEAR(c.estimate.x_m, 2.0, 1e-9);
+    EXPECT_NEAR(c.estimate.y_m, 1.0, 1e-9);
+    EXPECT_NEAR(c.estimate.yaw_rad, deg_to_rad(90.0), 1e-9);
+    Localizer resumed({}, robot, kFloorZ, {});
+    resumed.restore(c, now);
+    EXPECT_NEAR((resumed.pose(now).translation() - told.pose(now).translation()).norm(), 0.0, 1e-9);
+    EXPECT_NEAR(resumed.position_sigma_m(), told.position_sigma_m(), 1e-9);
+    EXPECT_NEAR(resumed.correction_limit(now).translation_m, told.correction_limit(now).translation_m, 1e-9);
+    const Eigen::Isometry3d T_map_from = scan_pose(robot, {});
+    const OdometryMeasurement a = resumed.odometry_since_image(0, T_map_from, now);
+    const OdometryMeasurement b = told.odometry_since_image(0, T_map_from, now);
+    EXPECT_TRUE(a.T_from_to.isApprox(b.T_from_to, 1e-9));
+    EXPECT_TRUE(a.information.isApprox(b.information, 1e-6));
+    // Standing still moves nothing.
+    MissionCheckpoint still;
+    l.save(still, {2.0, 0.0, 0.0});
+    const Eigen::Matrix3d before = still.uncertainty;
+    move_checkpoint(still, {}, robot.odometry);
+    EXPECT_TRUE(still.uncertainty.isApprox(before));
+    EXPECT_NEAR(still.estimate.x_m, 2.0, 1e-12);
+}
+
 TEST(Localizer, BadParametersAreRefusedByName) {
     const RobotDescription robot;
     const auto refused = [&](const std::string& name, auto change) {

@@ -34,6 +34,7 @@ add_library(nbv_fuzz_readers STATIC
   ${NBV_ROOT}/drivers/src/io/yaml_subset.cpp
   ${NBV_ROOT}/drivers/src/io/robot_files.cpp
   ${NBV_ROOT}/drivers/src/io/rosi_files.cpp
+  ${NBV_ROOT}/drivers/src/io/base_device_files.cpp
   ${NBV_ROOT}/engine/src/robot_description.cpp)
 target_include_directories(nbv_fuzz_readers PUBLIC ${NBV_ROOT}/drivers/include ${NBV_ROOT}/engine/include
                                                    ${NBV_ROOT}/drivers/src/io)

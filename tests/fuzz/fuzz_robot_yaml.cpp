@@ -1,6 +1,8 @@
 // libFuzzer: a robot file (YAML subset) on any bytes (corpus: tests/fuzz/corpus/robot_yaml),
-// its robot and its RoSi devices (and, where named, their calibration file) as each is read.
+// its robot, its RoSi devices (and, where named, their calibration file) and its base device as
+// each is read.
 #include "fuzz_support.hpp"
+#include "nbv/drivers/io/base_device_files.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/rosi_files.hpp"
 
@@ -11,5 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         } catch (const nbv::drivers::FileError&) {
         }
         nbv::drivers::read_robot_rosi(f);
+        nbv::drivers::read_robot_base_device(f);
     });
 }

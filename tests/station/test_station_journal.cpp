@@ -43,24 +43,10 @@ bool explore_and_kill(const fs::path& session, int images, int delay_ms,
     args.insert(args.begin(), "explore");
     args.push_back("--out");
     args.push_back(session.string());
-    const pid_t pid = testing::spawn_station(args);
-    EXPECT_GT(pid, 0);
     const fs::path journal = session.string() + ".partial/journal.jsonl";
-    int status = 0;
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(600);  // a hang guard (ASan: 4 images in minutes)
-    while (!testing::station_ended(pid, status)) {
-        if (fs::exists(journal) && static_cast<int>(journal_images(journal).size()) >= images) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-            kill(pid, SIGKILL);
-            waitpid(pid, &status, 0);
-            return WIFSIGNALED(status);
-        }
-        if (std::chrono::steady_clock::now() > give_up) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return false;
+    // A hang guard of 600 s (ASan: 4 images in minutes).
+    return testing::spawn_and_kill_when(
+        args, [&] { return fs::exists(journal) && static_cast<int>(journal_images(journal).size()) >= images; }, delay_ms);
 }
 
 TEST(StationJournal, AMissionKilledAtAnyMomentLeavesASessionThatReviewReads) {

@@ -91,6 +91,22 @@ TEST(StationRosi, CalibratesFromAFullTurnThenScansWithTheCalibration) {
     EXPECT_LT(uncalibrated, calibrated - 0.1);
 }
 
+TEST(StationRosi, ATurnThatSeesTooFewPlanesWritesNoCalibration) {
+    // Open ground: the floor is the only plane in range, which cannot tell the mount's errors apart.
+    const std::filesystem::path dir = testing::temp_dir("rosi-cli-few-planes");
+    drivers::WorldMesh ground;
+    ground.materials = {{"floor", {0.5f, 0.5f, 0.5f}, {}, {}}};
+    ground.add_quad({-20, -20, 0}, {20, -20, 0}, {20, 20, 0}, {-20, 20, 0}, 0, 1.0f);
+    drivers::SimRotationUnitConfig uc;
+    uc.turn_period_s = 4.8;
+    testing::PtyRosi devices(ground, scanner_at({0.0, 0.0, 0.0}), RosiMount{}, 100, uc);
+    const std::filesystem::path robot = robot_file(dir, devices);
+    const CliRun cal = station("calibrate-rosi --robot " + robot.string());
+    EXPECT_EQ(cal.exit_code, 1) << cal.output;
+    EXPECT_NE(cal.output.find("no calibration: too few planes"), std::string::npos) << cal.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "rosi-mount.yaml"));
+}
+
 TEST(StationRosi, ADeviceScanIsColouredByTheRobotsCameraDevice) {
     const std::filesystem::path dir = testing::temp_dir("rosi-camera-cli");
     const drivers::WorldMesh room = testing::box_room(4.0f, 3.5f, 2.6f);

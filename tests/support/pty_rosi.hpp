@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -32,6 +33,9 @@ struct PtyRosi {
     const WorldMesh& world;
     RayCaster caster;
     Eigen::Isometry3d T_world_scanner;
+    /// Where set, where the scanner stands when a line is cast (a robot that moves), instead of
+    /// T_world_scanner.
+    std::function<Eigen::Isometry3d()> follow;
     RosiMount mount;
     int resolution_cdeg;
     SimulatedRotationUnit unit;
@@ -60,12 +64,13 @@ struct PtyRosi {
         std::vector<std::uint16_t> mm(n);
         std::vector<std::uint8_t> remission(n, 0);
         std::vector<double> angles(n);
+        const Eigen::Isometry3d T_world = follow ? follow() : T_world_scanner;
         for (int j = 0; j < n; ++j) {
             const double t = (passes - 1 - j % passes) * turn_s + (std::numbers::pi - j * step) / (2 * std::numbers::pi) * turn_s;
             angles[j] = unit.true_angle_rad(end - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(t)));
             const Eigen::Vector3d o = mounted_point(mount, j * step, angles[j], 0.0);
             const Eigen::Vector3d d = (mounted_point(mount, j * step, angles[j], 1.0) - o).normalized();
-            const auto hit = caster.cast((T_world_scanner * o).cast<float>(), (T_world_scanner.linear() * d).cast<float>(), 8.0f);
+            const auto hit = caster.cast((T_world * o).cast<float>(), (T_world.linear() * d).cast<float>(), 8.0f);
             mm[j] = hit ? static_cast<std::uint16_t>(std::lround(hit->distance_m * 1000.0)) : 0x1FFF;
             if (hit) remission[j] = static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(caster.remission(*hit), 0.0f, 1.0f)));
         }

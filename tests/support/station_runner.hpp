@@ -6,8 +6,10 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -51,5 +53,29 @@ inline pid_t spawn_station(std::vector<std::string> args) {
 
 /// Whether the spawned `pid` has ended (reaped); its exit status in `status`.
 inline bool station_ended(pid_t pid, int& status) { return waitpid(pid, &status, WNOHANG) == pid; }
+
+/// Runs `station ARGS...` in the background and kills it (SIGKILL) once `ready()` holds and a
+/// further `delay_ms`; returns whether it was killed so (not ended by itself first, nor given up
+/// on after `give_up_s`, a hang guard).
+template <typename Ready>
+bool spawn_and_kill_when(std::vector<std::string> args, Ready ready, int delay_ms, int give_up_s = 600) {
+    const pid_t pid = spawn_station(std::move(args));
+    if (pid <= 0) return false;
+    int status = 0;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(give_up_s);
+    while (!station_ended(pid, status)) {
+        if (ready()) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+            kill(pid, SIGKILL);
+            waitpid(pid, &status, 0);
+            return WIFSIGNALED(status);
+        }
+        if (std::chrono::steady_clock::now() > give_up) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return false;
+}
 
 }  // namespace nbv::testing

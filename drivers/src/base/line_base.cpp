@@ -61,6 +61,7 @@ bool LineBase::take(const std::string& line) {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (kind == 'O' && w.size() == 5) {
         last_odometry_ = Pose2{v[0], v[1], v[2]};
+        last_clock_s_ = v[3] * 1e-6;
         if (!first_odometry_) first_odometry_ = last_odometry_;
         return true;
     }
@@ -174,6 +175,12 @@ Pose2 LineBase::odometry() const {
     // The base's own odometry from its first report, placed at the start pose.
     const Pose2 delta = first_odometry_->inverse() * *last_odometry_;
     return config_.start * delta;
+}
+
+std::optional<BaseReading> LineBase::reading() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!last_odometry_) return std::nullopt;
+    return BaseReading{*last_odometry_, last_clock_s_};
 }
 
 }  // namespace nbv::drivers

@@ -118,6 +118,7 @@ RobotDescription parse_robot_file(const std::string& text, const std::filesystem
     robot.image_time_s = top.number("image_time_s", robot.image_time_s, 0.1, 600.0);
     top.has("rosi");           // the real RoSi's devices: read by read_robot_rosi (rosi_files.hpp)
     top.has("camera_device");  // the real camera: read_robot_camera_device (camera_device_files.hpp)
+    top.has("base_device");    // the real base: read_robot_base_device (base_device_files.hpp)
     top.finish();
     return robot;
 }

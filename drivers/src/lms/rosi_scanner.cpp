@@ -177,6 +177,9 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         started_ = true;
     }
     lms_.discard_pending();  // lines from before the request
+    // ... and those on their way, or whose sweep began before it (the robot may still have
+    // been moving): a line's first value was measured its passes' time before its last byte.
+    const double requested = host_now(), sweep_s = passes(config_.lms) / config_.mirror_hz;
     const clock::time_point deadline =
         clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(config_.image_timeout_s));
     std::vector<Arrival> arrivals;
@@ -197,6 +200,7 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         if (s == DeviceStatus::DeviceLost) return why = "the LMS200's line (" + config_.lms.port + ") is gone", s;
         if (s != DeviceStatus::Ok) continue;
         const double host = std::chrono::duration<double>(line.received - epoch_).count();
+        if (host - serial_time_s(line.bytes, lms_.baud()) - config_.line_latency_s - sweep_s < requested) continue;
         arrivals.push_back({std::move(line), host, lms_.dropped().bad_checksums + lms_.dropped().bad_lengths});
         if (!fit_times(arrivals, fit)) continue;
         const std::size_t mid = static_cast<std::size_t>(sweep_.values / 2);

@@ -187,4 +187,22 @@ void Localizer::restore(const MissionCheckpoint& c, const Pose2& odometry) {
     turned_since_anchor_rad_ = c.turned_since_anchor_rad;
 }
 
+void move_checkpoint(MissionCheckpoint& c, const Pose2& delta, const OdometryNoise& noise) {
+    const double distance = delta.translation().norm();
+    const double bearing = distance > 1e-9 ? std::atan2(delta.y_m, delta.x_m) : 0.0;
+    const double turn_after = wrap_angle(delta.yaw_rad - bearing);
+    for (Eigen::Matrix3d* covariance : {&c.uncertainty, &c.since_image}) {
+        OdometryUncertainty u(noise);
+        u.restore(*covariance);
+        u.rotate(bearing);
+        u.translate(c.estimate.yaw_rad + bearing, distance);
+        u.rotate(turn_after);
+        *covariance = u.covariance();
+    }
+    c.estimate = c.estimate * delta;
+    c.odometry_since_image = c.odometry_since_image * delta;
+    c.driven_since_anchor_m += distance;
+    c.turned_since_anchor_rad += std::abs(bearing) + std::abs(turn_after);
+}
+
 }  // namespace nbv

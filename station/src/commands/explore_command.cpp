@@ -10,6 +10,7 @@
 #include "cli_support.hpp"
 #include "commands/command_files.hpp"
 #include "commands/explore_resume.hpp"
+#include "commands/explore_rig.hpp"
 #include "exploration_summary.hpp"
 #include "live_session.hpp"
 #include "run_options.hpp"
@@ -49,6 +50,7 @@ struct ExploreArguments {
     std::string robot;  ///< --robot: the robot file
     std::string resume;  ///< --resume SESSION: go on with an unfinished session
     double sim_pace = 0.0;  ///< --sim-pace: wall seconds per simulated second (0: as fast as it goes)
+    bool devices = false;   ///< --devices: the robot file's devices instead of a simulated world
 };
 
 /// Where the robot starts when --start is not given: room A of the built-in building, else the
@@ -116,41 +118,60 @@ std::unique_ptr<ExplorationPlanner> make_planner(const RunOptions& options) {
     return std::make_unique<NbvPlanner>(p);
 }
 
-MissionParams mission_params(const RunOptions& options, const drivers::WorldMesh& world) {
+/// `floor_z_m`: the floor's height in the map frame (the world's floor, or 0 on devices: the map
+/// frame is then the base's odometry frame, on the floor it stands on).
+MissionParams mission_params(const RunOptions& options, double floor_z_m) {
     MissionParams params;
     params.max_scans = options.max_scans;
     params.max_mission_time_s = 60.0 * options.max_mission_time_min;
-    params.grid.floor_z_m = world.floor_z();  // the map frame is the world's: the start pose's
+    params.grid.floor_z_m = floor_z_m;
     params.loop_closing = options.loop_closing == "pose-graph" ? LoopClosingMethod::PoseGraph : LoopClosingMethod::Slerp;
     return params;
 }
 
-/// The simulated robot, the planner and the mission, fresh or resumed from `resume`.
+/// The robot (simulated in `world`, or the devices; world null), the planner and the mission,
+/// fresh or resumed from `resume`. `robot` takes a camera device's intrinsics.
 struct MissionRig {
-    std::unique_ptr<drivers::SimulatedRobot> sim;
+    std::unique_ptr<ExploreRig> robot;
     std::unique_ptr<ExplorationPlanner> planner;
     std::unique_ptr<Mission> mission;
 };
 
-MissionRig make_rig(const ExploreArguments& args, const RunOptions& options, const RobotDescription& robot,
-                    const drivers::WorldMesh& world, const std::filesystem::path& partial, std::optional<ResumePoint>& resume) {
-    MissionRig rig;
+std::unique_ptr<ExploreRig> open_robot(const ExploreArguments& args, const RunOptions& options, RobotDescription& robot,
+                                       const drivers::WorldMesh* world, const std::optional<ResumePoint>& resume) {
+    if (options.on_devices()) {
+        return device_rig(options.devices_robot_file, resume ? resume->checkpoint.estimate : options.start, robot,
+                          resume ? resume->base_reading : std::nullopt);
+    }
     drivers::SimulationConfig config = drivers::simulation_for(robot, options.seed);
     if (resume) config.counters = resume->counters;
     config.pace = args.sim_pace;
     try {
-        rig.sim = std::make_unique<drivers::SimulatedRobot>(world, resume ? resume->true_pose : options.start, robot, config);
+        return simulated_rig(*world, resume ? resume->true_pose : options.start, robot, config);
     } catch (const std::invalid_argument& e) {
-        if (!resume) std::filesystem::remove_all(partial);
         throw InputError(std::string(resume ? "resume.json's true pose: " : "--start: ") + e.what());
     }
-    rig.planner = make_planner(options);
-    const MissionParams params = mission_params(options, world);
-    drivers::SimulatedRobot& sim = *rig.sim;
+}
+
+MissionRig make_rig(const ExploreArguments& args, const RunOptions& options, RobotDescription& robot,
+                    const drivers::WorldMesh* world, const std::filesystem::path& partial, std::optional<ResumePoint>& resume) {
+    MissionRig rig;
     try {
-        rig.mission = resume ? std::make_unique<Mission>(sim.scanner(), sim.camera(), sim.base(), robot, *rig.planner, params,
+        rig.robot = open_robot(args, options, robot, world, resume);
+    } catch (const InputError&) {
+        if (!resume) std::filesystem::remove_all(partial);  // nothing was begun
+        throw;
+    }
+    // A robot on devices may have moved after the checkpoint (its base counted it): the
+    // estimate moves on by that.
+    if (resume) move_checkpoint(resume->checkpoint, rig.robot->moved_since_checkpoint(), robot.odometry);
+    rig.planner = make_planner(options);
+    const MissionParams params = mission_params(options, world ? world->floor_z() : 0.0);
+    ExploreRig& r = *rig.robot;
+    try {
+        rig.mission = resume ? std::make_unique<Mission>(r.scanner(), r.camera(), r.base(), robot, *rig.planner, params,
                                                          resume->checkpoint, std::move(resume->clouds))
-                             : std::make_unique<Mission>(sim.scanner(), sim.camera(), sim.base(), robot, *rig.planner, params);
+                             : std::make_unique<Mission>(r.scanner(), r.camera(), r.base(), robot, *rig.planner, params);
     } catch (const std::invalid_argument& e) {
         throw InputError(std::string("cannot resume: ") + e.what());
     }
@@ -173,20 +194,21 @@ void print_end(const nlohmann::json& summary, const Mission& mission, double com
 
 /// One exploration, fresh or resumed, to its end: the mission with its session written as it
 /// goes, driven by itself or through the web station; the session moved into place at the end.
-int explore(const ExploreArguments& args, const RunOptions& options, const RobotDescription& robot,
-            const drivers::WorldMesh& world, const std::filesystem::path& partial, std::unique_ptr<SignalWatch> signals,
+int explore(const ExploreArguments& args, const RunOptions& options, RobotDescription robot,
+            const drivers::WorldMesh* world, const std::filesystem::path& partial, std::unique_ptr<SignalWatch> signals,
             std::optional<ResumePoint> resume) {
     const auto begin = std::chrono::steady_clock::now();
     const MissionRig rig = make_rig(args, options, robot, world, partial, resume);
     Mission& mission = *rig.mission;
-    const drivers::SimulatedRobot& sim = *rig.sim;
+    const ExploreRig& on = *rig.robot;
     std::function<void(const TakenImage&)> web_images;  // the web station's copy, when there is one
-    // The session on disk as the mission goes (live_session.hpp); the simulator's truth beside
-    // it for evaluation tools only.
+    // The session on disk as the mission goes (live_session.hpp); a simulator's truth beside it
+    // for evaluation tools only.
     LiveSession session = resume ? LiveSession(partial, resume->truth, mission.map().size())
                                  : LiveSession(partial, run_options_json(options), robot);
     RunFacts facts;
-    facts.world = options.world.path.empty() ? "built-in building" : options.world.path;
+    facts.world = options.on_devices() ? "the devices of " + options.devices_robot_file
+                  : options.world.path.empty() ? "built-in building" : options.world.path;
     facts.start = options.start;
     facts.seed = options.seed;
     facts.robot = robot.name;
@@ -195,12 +217,13 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
         return earlier_compute_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     };
     mission.on_image([&](const TakenImage& image) {
-        session.add_image(mission, image, sim.true_pose(), simulator_json(sim));
+        session.add_image(mission, image, on.true_pose(), on.checkpoint_state());
         if (web_images) web_images(image);
     });
-    spdlog::info("{} with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), seed {}, {}, at most {:.0f} min of mission time{}",
+    spdlog::info("{} with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), {}, {}, at most {:.0f} min of mission time{}",
                  resume ? "resuming the exploration" : "exploring", rig.planner->name(), options.start.x_m, options.start.y_m,
-                 rad_to_deg(options.start.yaw_rad), options.seed,
+                 rad_to_deg(options.start.yaw_rad),
+                 options.on_devices() ? "on the robot's devices" : "seed " + std::to_string(options.seed),
                  options.max_scans > 0 ? "at most " + std::to_string(options.max_scans) + " images" : "no image limit",
                  options.max_mission_time_min,
                  args.web.empty() ? "" : args.auto_approve ? ", watched on the web" : ", supervised on the web");
@@ -211,7 +234,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, const Robot
                      o.completed ? "" : " -- FAILED: " + o.failure);
         spdlog::debug("  now at ({:.2f}, {:.2f}, {:.0f} deg)", at.x_m, at.y_m, rad_to_deg(at.yaw_rad));
         facts.compute_time_s = compute_time_s();
-        session.step(mission, facts, simulator_json(sim));
+        session.step(mission, facts, on.checkpoint_state());
     };
     std::unique_ptr<WebStation> web;
     if (args.web.empty()) {
@@ -247,31 +270,41 @@ int run_explore(const ExploreArguments& args) {
     std::unique_ptr<SignalWatch> signals = watch_signals(args);
     if (!args.resume.empty()) {
         ResumePoint resume = read_resume_point(args.resume);
-        WorldArguments world_args = resume.options.world;
-        world_args.start_xy = resume.options.start.translation();
-        const drivers::WorldMesh world = load_world_from(world_args);
         const RunOptions options = resume.options;
         const RobotDescription robot = resume.robot;
         const std::filesystem::path partial = resume.partial;
-        return explore(args, options, robot, world, partial, std::move(signals), std::move(resume));
+        if (options.on_devices()) return explore(args, options, robot, nullptr, partial, std::move(signals), std::move(resume));
+        WorldArguments world_args = resume.options.world;
+        world_args.start_xy = resume.options.start.translation();
+        const drivers::WorldMesh world = load_world_from(world_args);
+        return explore(args, options, robot, &world, partial, std::move(signals), std::move(resume));
+    }
+    if (args.devices && args.robot.empty()) {
+        throw InputError("--devices needs --robot: the robot file that names the devices (docs/ROBOT.md)");
     }
     const RobotDescription robot = load_robot(args.robot);  // a bad file fails before the session is begun
     const std::filesystem::path partial = begin_session(args.out, args.force);
     std::optional<Pose2> given_start;
     if (!args.start.empty()) given_start = parse_pose2(args.start, "--start");
-    WorldArguments world_args = args.world;
-    if (given_start) world_args.start_xy = given_start->translation();
-    const drivers::WorldMesh world = load_world_from(world_args);
     RunOptions options;
-    options.world = args.world;
-    options.start = given_start ? *given_start : default_start(args.world, world, robot);
+    std::optional<drivers::WorldMesh> world;
+    if (args.devices) {
+        options.devices_robot_file = std::filesystem::absolute(args.robot).string();
+        options.start = given_start.value_or(Pose2{});  // the map frame: where the robot stands
+    } else {
+        WorldArguments world_args = args.world;
+        if (given_start) world_args.start_xy = given_start->translation();
+        world = load_world_from(world_args);
+        options.world = args.world;
+        options.start = given_start ? *given_start : default_start(args.world, *world, robot);
+    }
     options.planner = args.planner;
     options.seed = args.seed;
     options.max_scans = args.max_scans;
     options.max_mission_time_min = args.max_mission_time_min;
     options.ring_images = args.ring_images;
     options.loop_closing = args.loop_closing;
-    return explore(args, options, robot, world, partial, std::move(signals), std::nullopt);
+    return explore(args, options, robot, world ? &*world : nullptr, partial, std::move(signals), std::nullopt);
 }
 
 }  // namespace
@@ -279,8 +312,9 @@ int run_explore(const ExploreArguments& args) {
 void register_explore_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<ExploreArguments>();
     CLI::App* cmd = app.add_subcommand(
-        "explore", "Explore a simulated world autonomously to Finished and write the session: every "
-                   "depth image with its estimated pose, grid.png + grid.yaml, summary.json");
+        "explore", "Explore a simulated world (or, with --devices, the building around the real robot) "
+                   "autonomously to Finished and write the session: every depth image with its estimated pose, "
+                   "grid.png + grid.yaml, summary.json");
     add_world_options(*cmd, args->world);
     add_robot_option(*cmd, args->robot);
     cmd->add_option("--start", args->start,
@@ -309,7 +343,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                                         "as the mission goes, in OUT.partial until it ends (see --resume)");
     cmd->add_option("--resume", args->resume,
                     "Go on with the unfinished session SESSION (SESSION.partial: a mission whose process was killed or "
-                    "died; or a session stopped by the operator, Ctrl-C or a device fault) from its last checkpoint, with the world, robot, seed and options it was started with, "
+                    "died; or a session stopped by the operator, Ctrl-C or a device fault) from its last checkpoint, with the world (or the robot file's devices), robot, seed and options it was started with, "
                     "to its end; only --web, --web-name, --auto, --exit-when-done and --sim-pace may be given with it");
     cmd->add_flag("--force", args->force, "Replace an existing session in --out (never a folder that holds anything else)");
     cmd->add_option("--web", args->web,
@@ -322,12 +356,25 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                     "computer goes, 1 in real time (a 10 s image takes 10 s, as on the robot: for watching, "
                     "and to rehearse the operator's stop and Ctrl-C, which cut a scan or drive short)")
         ->check(CLI::Range(0.0, 100.0));
+    cmd->add_flag("--devices", args->devices,
+                  "Explore with the robot file's devices instead of a simulated world: its rosi: section (the "
+                  "LMS200 on its rotation unit), base_device: (a base speaking docs/BASE_PROTOCOL.md) and "
+                  "camera_device: where it names one (docs/ROBOT.md). The map frame is where the robot stands "
+                  "(--start, default 0,0,0); the session holds no truth");
     cmd->add_flag("--auto", args->auto_approve, "With --web: approve every proposal without waiting (watch only)");
     cmd->add_flag("--exit-when-done", args->exit_when_done,
                   "With --web: exit once the session is written instead of serving it until Ctrl-C");
     cmd->callback([&run, args, cmd] {
         run = [args, cmd] {
             if (args->resume.empty() == args->out.empty()) throw InputError("explore: give --out OUT, or --resume SESSION");
+            if (args->devices) {
+                for (const char* name : {"--world", "--up", "--scale", "--add-floor", "--ceiling", "--floor-z", "--seed", "--sim-pace"}) {
+                    if (cmd->count(name) > 0) {
+                        throw InputError(std::string("explore --devices explores with the robot's devices, not a "
+                                                     "simulated world: ") + name + " cannot be given with it");
+                    }
+                }
+            }
             if (!args->resume.empty()) {
                 for (const CLI::Option* o : cmd->get_options()) {
                     const std::string name = o->get_name();

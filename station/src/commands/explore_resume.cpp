@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
 #include "checkpoint_json.hpp"
 #include "cli_support.hpp"
 #include "json_numbers.hpp"
@@ -49,6 +51,40 @@ bool reopen_stopped(const fs::path& session, const fs::path& partial) {
     fs::rename(session, partial, ec);
     if (ec) throw InputError("cannot reopen '" + session.string() + "' to resume it: " + ec.message());
     return true;
+}
+
+/// resume.json's simulator state: where the simulated robot truly stood, its counters, the
+/// truth so far.
+void read_simulator_state(const json& j, const fs::path& file, ResumePoint& r) {
+    try {
+        const json& sim = j.at("simulator");
+        const json& p = sim.at("true_pose");
+        r.true_pose = {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()};
+        const json& c = sim.at("counters");
+        r.counters = {c.at("clock_s").get<double>(), json_integer<std::uint64_t>(c.at("images")),
+                      json_integer<std::uint64_t>(c.at("frames")), json_integer<std::uint64_t>(c.at("motions"))};
+        r.truth = sim.at("truth");
+        if (!r.truth.is_array()) throw std::invalid_argument("\"truth\" must be a list");
+    } catch (const std::exception& e) {
+        throw InputError(file.string() + ": no simulator state (" + e.what() + ")");
+    }
+}
+
+/// resume.json's device state: the base's last report, where it had given one.
+void read_device_state(const json& j, const fs::path& file, ResumePoint& r) {
+    try {
+        const json& base = j.at("devices").value("base", json());
+        if (base.is_null()) return;
+        r.base_reading = drivers::BaseReading{
+            {base.at("x").get<double>(), base.at("y").get<double>(), base.at("yaw_rad").get<double>()},
+            base.at("clock_s").get<double>()};
+        if (!r.base_reading->pose.translation().allFinite() || !std::isfinite(r.base_reading->pose.yaw_rad) ||
+            !std::isfinite(r.base_reading->clock_s)) {
+            throw std::invalid_argument("the base's reading must be finite");
+        }
+    } catch (const std::exception& e) {
+        throw InputError(file.string() + ": no device state (" + e.what() + ")");
+    }
 }
 
 }  // namespace
@@ -112,17 +148,10 @@ ResumePoint read_resume_point(const fs::path& session) {
     }
     if (!j) throw InputError("nothing to resume: '" + file.string() + "' is missing (killed before its first image?)");
     r.checkpoint = checkpoint_from_json(j->at("mission"), file);
-    try {
-        const json& sim = j->at("simulator");
-        const json& p = sim.at("true_pose");
-        r.true_pose = {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()};
-        const json& c = sim.at("counters");
-        r.counters = {c.at("clock_s").get<double>(), json_integer<std::uint64_t>(c.at("images")),
-                      json_integer<std::uint64_t>(c.at("frames")), json_integer<std::uint64_t>(c.at("motions"))};
-        r.truth = sim.at("truth");
-        if (!r.truth.is_array()) throw std::invalid_argument("\"truth\" must be a list");
-    } catch (const std::exception& e) {
-        throw InputError(file.string() + ": no simulator state (" + e.what() + ")");
+    if (r.options.on_devices()) {
+        read_device_state(*j, file, r);
+    } else {
+        read_simulator_state(*j, file, r);
     }
     for (const MappedScanRecord& image : r.checkpoint.images) {
         try {

@@ -2,12 +2,14 @@
 // `explore --resume SESSION`: what an unfinished session (SESSION.partial, left by a mission
 // whose process died) holds to go on: the run's options from journal.jsonl's begin record, the
 // robot from robot.yaml, and from resume.json the mission's checkpoint with each image's points
-// read back from images/, and the simulator's state.
+// read back from images/, and the simulator's state (on devices: the base's odometry report at
+// the checkpoint, so that a motion after it, which the base counted, is not lost).
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
+#include "nbv/drivers/base/line_base.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/exploration/mission_checkpoint.hpp"
 #include "nbv/engine/robot_description.hpp"
@@ -21,9 +23,11 @@ struct ResumePoint {
     RobotDescription robot;
     MissionCheckpoint checkpoint;
     std::vector<SurfelCloud> clouds;  ///< one per checkpoint image
-    Pose2 true_pose{};
-    drivers::SimulationCounters counters;
-    nlohmann::json truth;  ///< truth.json's images so far
+    Pose2 true_pose{};                    ///< the simulator's (not on devices)
+    drivers::SimulationCounters counters;  ///< the simulator's (not on devices)
+    /// On devices: the base's odometry report when the checkpoint was taken.
+    std::optional<drivers::BaseReading> base_reading;
+    nlohmann::json truth = nlohmann::json::array();  ///< truth.json's images so far (none on devices)
     double compute_time_s = 0.0;  ///< what the runs before spent (summary.json's, where there is one)
 };
 

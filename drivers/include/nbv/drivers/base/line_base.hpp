@@ -19,6 +19,12 @@
 
 namespace nbv::drivers {
 
+/// The base's own odometry report ("O"): its pose from its own zero and its clock.
+struct BaseReading {
+    Pose2 pose;
+    double clock_s = 0.0;
+};
+
 struct LineBaseConfig {
     std::string port;                 ///< the base's serial line
     int baud = 115200;
@@ -39,6 +45,9 @@ public:
     MotionResult rotate(double angle_rad) override;
     MotionResult translate(double distance_m) override;
     Pose2 odometry() const override;
+    /// The base's last report as it gave it (nullopt before the first): what a resumed mission
+    /// measures the motion since its checkpoint by.
+    std::optional<BaseReading> reading() const;
     double time_s() const override;
     void interrupt() override { interrupted_.store(true); }
     int lines_refused() const;
@@ -59,6 +68,7 @@ private:
     std::atomic<bool> interrupted_{false}, quit_{false}, lost_{false};
     mutable std::mutex mutex_;
     std::optional<Pose2> first_odometry_, last_odometry_;
+    double last_clock_s_ = 0.0;  ///< the last report's
     std::deque<Reply> replies_;
     int refused_ = 0;
     std::thread thread_;

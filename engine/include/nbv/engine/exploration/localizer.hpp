@@ -123,6 +123,12 @@ private:
     Pose2 odometry_at_image_{};        ///< the base's odometry when the last image was taken
 };
 
+/// The robot moved by `delta` (in its own frame, as its base's odometry counted it) after the
+/// checkpoint `c` was taken, while the station was down: the estimate and the odometry since the
+/// last image move on by it, and their uncertainty grows as for a turn towards it, the drive and
+/// the turn to its heading with `noise`.
+void move_checkpoint(MissionCheckpoint& c, const Pose2& delta, const OdometryNoise& noise);
+
 /// The robot's planar pose from an image's pose (the scanner's mount removed, projected).
 Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot);
 

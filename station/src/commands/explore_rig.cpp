@@ -1,0 +1,142 @@
+#include "commands/explore_rig.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
+
+#include "cli_support.hpp"
+#include "commands/explore_resume.hpp"
+#include "nbv/drivers/base/line_base.hpp"
+#include "nbv/drivers/camera/video_camera.hpp"
+#include "nbv/drivers/io/base_device_files.hpp"
+#include "nbv/drivers/io/camera_device_files.hpp"
+#include "nbv/drivers/io/rosi_files.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
+#include "nbv/drivers/lms/rosi_scanner.hpp"
+#include "nbv/engine/math/angles.hpp"
+
+namespace nbv::station {
+namespace {
+
+class SimulatedRig final : public ExploreRig {
+public:
+    SimulatedRig(const drivers::WorldMesh& world, const Pose2& start, const RobotDescription& robot,
+                 const drivers::SimulationConfig& config)
+        : sim_(world, start, robot, config) {}
+    DepthScanner& scanner() override { return sim_.scanner(); }
+    nbv::Camera& camera() override { return sim_.camera(); }
+    MobileBase& base() override { return sim_.base(); }
+    std::optional<Pose2> true_pose() const override { return sim_.true_pose(); }
+    nlohmann::json checkpoint_state() const override { return {{"simulator", simulator_json(sim_)}}; }
+
+private:
+    drivers::SimulatedRobot sim_;
+};
+
+/// A robot without a camera device: no image, so the scans stay uncoloured (as a camera that
+/// gave none leaves them).
+class NoCamera final : public nbv::Camera {
+public:
+    explicit NoCamera(PinholeCamera intrinsics) : intrinsics_(intrinsics) {}
+    const PinholeCamera& intrinsics() const override { return intrinsics_; }
+    RgbImage capture() override { return {}; }
+
+private:
+    PinholeCamera intrinsics_;
+};
+
+class DeviceRig final : public ExploreRig {
+public:
+    DeviceRig(std::unique_ptr<DepthScanner> scanner, std::unique_ptr<nbv::Camera> camera, std::unique_ptr<drivers::LineBase> base)
+        : scanner_(std::move(scanner)), camera_(std::move(camera)), base_(std::move(base)) {}
+    DepthScanner& scanner() override { return *scanner_; }
+    nbv::Camera& camera() override { return *camera_; }
+    MobileBase& base() override { return *base_; }
+    std::optional<Pose2> true_pose() const override { return std::nullopt; }
+    nlohmann::json checkpoint_state() const override {
+        nlohmann::json devices = nlohmann::json::object();
+        if (const std::optional<drivers::BaseReading> r = base_->reading()) {
+            devices["base"] = {{"x", r->pose.x_m}, {"y", r->pose.y_m}, {"yaw_rad", r->pose.yaw_rad}, {"clock_s", r->clock_s}};
+        }
+        return {{"devices", devices}};
+    }
+    Pose2 moved_since_checkpoint() const override { return moved_; }
+
+    /// The motion the base counted since its report `then`, from its first report (waited for up
+    /// to `wait_s`).
+    void measure_motion_since(const drivers::BaseReading& then, double wait_s) {
+        std::optional<drivers::BaseReading> now;
+        for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+             !(now = base_->reading()) && std::chrono::steady_clock::now() < until;) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        if (!now) return spdlog::warn("the base reports no odometry yet: the motion since the checkpoint is not known");
+        if (now->clock_s < then.clock_s) {
+            return spdlog::warn("the base's clock went back since the checkpoint (it restarted): the robot is taken to "
+                                "stand where the checkpoint's estimate put it");
+        }
+        moved_ = then.pose.inverse() * now->pose;
+        spdlog::info("the base moved {:.3f} m and turned {:.1f} deg after the checkpoint", moved_.translation().norm(),
+                     rad_to_deg(moved_.yaw_rad));
+    }
+
+private:
+    std::unique_ptr<DepthScanner> scanner_;
+    std::unique_ptr<nbv::Camera> camera_;
+    std::unique_ptr<drivers::LineBase> base_;
+    Pose2 moved_{};
+};
+
+template <typename Open>
+auto opened(const std::string& what, Open&& open) {
+    try {
+        return open();
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    } catch (const std::exception& e) {  // SerialError, std::runtime_error, std::invalid_argument
+        throw InputError(what + ": " + e.what());
+    }
+}
+
+}  // namespace
+
+std::unique_ptr<ExploreRig> simulated_rig(const drivers::WorldMesh& world, const Pose2& start, const RobotDescription& robot,
+                                          const drivers::SimulationConfig& config) {
+    return std::make_unique<SimulatedRig>(world, start, robot, config);
+}
+
+std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose2& start, RobotDescription& robot,
+                                       const std::optional<drivers::BaseReading>& checkpoint_reading) {
+    if (robot_file.empty()) throw InputError("--devices needs --robot: the robot file that names the devices (docs/ROBOT.md)");
+    const auto rosi = opened("the robot file", [&] { return drivers::read_robot_rosi(robot_file); });
+    if (!rosi) throw InputError(robot_file + ": no rosi: section, so no scanner to explore with (docs/ROBOT.md)");
+    const auto base_device = opened("the robot file", [&] { return drivers::read_robot_base_device(robot_file); });
+    if (!base_device) throw InputError(robot_file + ": no base_device: section, so no base to drive (docs/ROBOT.md)");
+    const auto camera_device = opened("the robot file", [&] { return drivers::read_robot_camera_device(robot_file); });
+    if (!rosi->calibrated) {
+        spdlog::warn("RoSi: no calibration ({}); the mount is taken as ideal (station calibrate-rosi)",
+                     rosi->calibration_file ? rosi->calibration_file->string() : "none named");
+    }
+    std::unique_ptr<nbv::Camera> camera;
+    if (camera_device) {
+        camera = opened("the camera device", [&] {
+            return std::make_unique<drivers::VideoCamera>(camera_device->source, camera_device->intrinsics);
+        });
+        robot.camera = camera_device->intrinsics.pinhole;  // the device's own, its lens removed
+    } else {
+        spdlog::warn("{} names no camera_device: the images stay uncoloured", robot_file);
+        camera = std::make_unique<NoCamera>(robot.camera);
+    }
+    spdlog::info("devices: the LMS200 on {}, the rotation unit on {}, the base on {}{}", rosi->scanner.lms.port,
+                 rosi->scanner.unit.port, base_device->port, camera_device ? ", the camera " + camera_device->source : "");
+    auto scanner = opened("the RoSi", [&] { return std::make_unique<drivers::RosiScanner>(rosi->scanner); });
+    auto base = opened("the base", [&] {
+        return std::make_unique<drivers::LineBase>(drivers::line_base_config(*base_device, robot, start));
+    });
+    auto rig = std::make_unique<DeviceRig>(std::move(scanner), std::move(camera), std::move(base));
+    if (checkpoint_reading) rig->measure_motion_since(*checkpoint_reading, base_device->answer_margin_s);
+    return rig;
+}
+
+}  // namespace nbv::station

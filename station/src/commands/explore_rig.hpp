@@ -1,0 +1,48 @@
+#pragma once
+// What `station explore` runs a mission on: the simulated robot in a world (its truth kept for
+// evaluation), or the robot file's real devices (`--devices`: the RoSi, the camera where the file
+// names one, the serial base), which know no truth. The mission sees the same interfaces either way.
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "nbv/drivers/base/line_base.hpp"
+#include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/engine/robot_description.hpp"
+#include "nbv/engine/sensors.hpp"
+
+namespace nbv::station {
+
+class ExploreRig {
+public:
+    virtual ~ExploreRig() = default;
+    virtual DepthScanner& scanner() = 0;
+    virtual nbv::Camera& camera() = 0;  // (station has a render Camera of its own)
+    virtual MobileBase& base() = 0;
+    /// The robot's true pose now: the simulator's; nullopt on real devices.
+    virtual std::optional<Pose2> true_pose() const = 0;
+    /// What resume.json keeps of the robot beside the mission's checkpoint: {"simulator":
+    /// {"true_pose": [x, y, yaw_rad], "counters": {...}}}, or on devices {"devices": {"base":
+    /// {"x", "y", "yaw_rad", "clock_s"}}}, the base's own last report (its odometry goes on counting
+    /// while the station restarts).
+    virtual nlohmann::json checkpoint_state() const = 0;
+    /// How far the robot moved after the checkpoint it was resumed from, in its own frame (the
+    /// base's odometry went on counting while the station was down); identity where not known.
+    virtual Pose2 moved_since_checkpoint() const { return {}; }
+};
+
+/// The simulated robot placed at `start` in `world` (std::invalid_argument where it cannot stand).
+std::unique_ptr<ExploreRig> simulated_rig(const drivers::WorldMesh& world, const Pose2& start, const RobotDescription& robot,
+                                          const drivers::SimulationConfig& config);
+
+/// The devices `robot_file` names: its rosi: section (needed), camera_device (optional: without
+/// one the images stay uncoloured) and base_device (needed), the base's odometry starting at
+/// `start`. Resumed, `checkpoint_reading` is the base's report the checkpoint kept: the rig
+/// waits for the base's first report and measures the motion since (moved_since_checkpoint;
+/// none where the base's clock went back: it restarted too). `robot`'s camera takes the camera
+/// device's intrinsics. InputError naming the file, the section or the device that cannot be opened.
+std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose2& start, RobotDescription& robot,
+                                       const std::optional<drivers::BaseReading>& checkpoint_reading = std::nullopt);
+
+}  // namespace nbv::station
