@@ -12,6 +12,7 @@ endif()
 
 option(NBV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NBV_BUILD_BENCHMARKS "Build the Google Benchmarks" ON)
+option(NBV_WITH_ROS "Build the ROS 1 bridge (drivers/ros, station sim-robot --ros) where roscpp is found" ON)
 
 add_compile_options(-Wall -Wextra)
 

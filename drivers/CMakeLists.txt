@@ -50,3 +50,15 @@ target_include_directories(nbv_drivers SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(nbv_drivers
   PUBLIC nbv::engine ${OpenCV_LIBS}
   PRIVATE embree assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
+
+# The ROS 1 bridge, where roscpp and tf2_ros are installed (scripts/setup.sh installs them).
+if(NBV_WITH_ROS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(NBV_ROS QUIET IMPORTED_TARGET GLOBAL roscpp tf2_ros)
+  if(NBV_ROS_FOUND)
+    message(STATUS "ROS 1: roscpp ${NBV_ROS_roscpp_VERSION}: building drivers/ros")
+    add_subdirectory(ros)
+  else()
+    message(STATUS "ROS 1: roscpp not found: drivers/ros is not built (scripts/setup.sh installs it)")
+  endif()
+endif()

@@ -19,6 +19,9 @@ packages=(
   libegl-dev libgles-dev libgl-dev libegl-mesa0 libgl1-mesa-dri libgbm-dev
   libcpp-httplib-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev
+  # ROS 1 (Debian's): the bridge in drivers/ros, station sim-robot --ros, and roscore for its tests
+  ros-core libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libstd-msgs-dev
 )
 # Installs those of the given Debian packages that are not installed yet.
 install_missing() {

@@ -57,6 +57,7 @@ add_library(nbv_station_cli STATIC
   src/commands/explore_command.cpp
   src/commands/explore_resume.cpp
   src/commands/explore_rig.cpp
+  src/commands/sim_robot_command.cpp
   src/commands/session_commands.cpp
   src/commands/render_command.cpp
   src/commands/export_command.cpp
@@ -76,6 +77,11 @@ target_compile_definitions(nbv_station_cli PUBLIC
   NBV_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_link_libraries(nbv_station_cli PUBLIC nbv::drivers nbv_render nbv_web CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json nbv_building_plan)
+
+if(TARGET nbv_ros)
+  target_link_libraries(nbv_station_cli PUBLIC nbv::ros)
+  target_compile_definitions(nbv_station_cli PUBLIC NBV_HAVE_ROS)
+endif()
 
 add_executable(station src/main.cpp)
 target_link_libraries(station PRIVATE nbv_station_cli)

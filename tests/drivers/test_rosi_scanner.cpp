@@ -19,7 +19,6 @@ namespace {
 
 using clock = std::chrono::steady_clock;
 using testing::PtyRosi;
-constexpr double kPi = std::numbers::pi;
 double deg(double d) { return d * kPi / 180.0; }
 
 Eigen::Isometry3d scanner_in(const Pose2& pose) { return pose.to_isometry() * RobotDescription{}.T_robot_scanner; }

@@ -14,7 +14,6 @@
 namespace nbv {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 /// A box room around the scanner (scanner frame: z forward, x up), walls at these distances.
 struct BoxRoom {

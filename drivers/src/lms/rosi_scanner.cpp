@@ -13,7 +13,6 @@ namespace nbv::drivers {
 namespace {
 
 using clock = std::chrono::steady_clock;
-constexpr double kPi = std::numbers::pi;
 
 RosiGeometry geometry_of(const RosiScannerConfig& c) {
     RosiGeometry g;

@@ -9,7 +9,6 @@
 namespace nbv {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 /// An angle's difference brought into [-pi, pi] (differences here stay within a few turns).
 double wrap(double angle) {

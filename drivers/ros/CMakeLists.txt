@@ -1,0 +1,13 @@
+# drivers/ros: the ROS 1 bridge (roscpp from Debian 12's packages, found by pkg-config; the
+# messages are header-only). Built only where drivers/CMakeLists.txt found roscpp.
+add_library(nbv_ros
+  src/ros_node.cpp
+  src/ros_base.cpp
+  src/sim_robot_node.cpp
+)
+add_library(nbv::ros ALIAS nbv_ros)
+target_include_directories(nbv_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(nbv_ros PUBLIC nbv::drivers PRIVATE PkgConfig::NBV_ROS)
+# ROS 1's generated message headers rebind std::allocator<void>, which C++20 removed: the files
+# that include them are C++17 (the bridge's headers include none, so its users stay C++20).
+set_target_properties(nbv_ros PROPERTIES CXX_STANDARD 17)

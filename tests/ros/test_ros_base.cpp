@@ -1,0 +1,107 @@
+// The ROS 1 bridge's base: RosBase drives `station sim-robot --ros` (another process, on a master
+// of this test's) by cmd_vel, closed on its odom: turns and drives end where the odometry says,
+// a wall stops a drive and it is reported blocked, the e-stop refuses motions while it holds,
+// and a robot whose odometry stops coming is lost.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+
+#include <cmath>
+#include <thread>
+
+#include "nbv/drivers/ros/ros_base.hpp"
+#include "nbv/engine/math/angles.hpp"
+#include "ros_master.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path two_rooms() { return fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj"; }
+
+/// Waits up to `s` for `done()`.
+template <typename Done>
+bool within(double s, Done done) {
+    for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(s);
+         std::chrono::steady_clock::now() < until;) {
+        if (done()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return done();
+}
+
+TEST(RosBase, DrivesTheSimulatedRosRobotByItsOdometry) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-base");
+    // Its topics remapped as a robot's often are, into a namespace of their own.
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,0", "--remap",
+                                   "cmd_vel:=robot/cmd_vel", "--remap", "odom:=robot/odom"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_test_base");
+    drivers::RosBaseConfig config;
+    config.start = {2.0, 2.0, 0.0};
+    config.cmd_vel_topic = "robot/cmd_vel", config.odom_topic = "robot/odom";
+    drivers::RosBase base(node, config);
+    ASSERT_TRUE(within(20.0, [&] { return base.reported().has_value(); })) << testing::read_file(dir / "sim-robot.log");
+    ros::Publisher e_stop = node->handle().advertise<std_msgs::Bool>("e_stop", 1, /*latch=*/true);
+
+    // A quarter turn to the left, then 1 m: to (2, 3) facing +y.
+    MotionResult r = base.rotate(deg_to_rad(90.0));
+    EXPECT_TRUE(r.completed) << r.reason;
+    EXPECT_NEAR(rad_to_deg(base.odometry().yaw_rad), 90.0, 0.5);
+    r = base.translate(1.0);
+    EXPECT_TRUE(r.completed) << r.reason;
+    EXPECT_NEAR(r.moved_m, 1.0, 0.005);
+    const Pose2 at = base.odometry();
+    EXPECT_NEAR(at.x_m, 2.0, 0.05);
+    EXPECT_NEAR(at.y_m, 3.0, 0.05);
+    std::printf("ROS base: turned to %.2f deg, drove %.4f m in %.2f s\n", rad_to_deg(at.yaw_rad), r.moved_m, r.duration_s);
+
+    // The room's wall at y = 4: a 3 m drive stops at the footprint's 0.275 m before it, blocked.
+    r = base.translate(3.0);
+    EXPECT_FALSE(r.completed);
+    EXPECT_EQ(r.status, DeviceStatus::Ok) << r.reason;
+    EXPECT_NEAR(r.blocked_after_m, 0.725, 0.06) << r.reason;
+    EXPECT_NE(r.reason.find("stopped moving"), std::string::npos) << r.reason;
+
+    // The e-stop refuses a motion while it holds; released, the motion goes.
+    std_msgs::Bool on;
+    on.data = true;
+    e_stop.publish(on);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    r = base.translate(-0.5);
+    EXPECT_FALSE(r.completed);
+    EXPECT_NE(r.reason.find("e-stop"), std::string::npos) << r.reason;
+    on.data = false;
+    e_stop.publish(on);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    r = base.translate(-0.5);
+    EXPECT_TRUE(r.completed) << r.reason;
+
+    // The robot's process gone: its odometry stops, the next motion finds the base lost.
+    EXPECT_EQ(robot.stop(), 0);  // SIGINT: a clean end
+    std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+    r = base.rotate(0.5);
+    EXPECT_EQ(r.status, DeviceStatus::DeviceLost) << r.reason;
+    EXPECT_NE(r.reason.find("no odometry on robot/odom"), std::string::npos) << r.reason;
+}
+
+TEST(RosBase, BadConfigurationsAreRefusedByName) {
+    drivers::RosBaseConfig c;
+    c.min_speed_mps = 2.0;
+    EXPECT_THROW(c.validate(), std::invalid_argument);
+    c = {};
+    c.odom_topic.clear();
+    try {
+        c.validate();
+        FAIL() << "accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("odom_topic"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace nbv
