@@ -26,6 +26,8 @@ nlohmann::json run_options_json(const RunOptions& o) {
             {"loop_closing", o.loop_closing}};
     if (o.on_devices()) {
         out["devices"] = {{"robot_file", std::filesystem::absolute(o.devices_robot_file).string()}};
+    } else if (o.ros) {
+        out["ros"] = json::object();
     } else {
         out["world"] = world;
     }
@@ -40,7 +42,8 @@ RunOptions run_options_from(const json& j) {
         o.devices_robot_file = j.at("devices").at("robot_file").get<std::string>();
         if (o.devices_robot_file.empty()) throw std::invalid_argument("\"robot_file\" must name the robot file");
     }
-    const json& w = o.on_devices() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
+    o.ros = j.contains("ros") && !o.on_devices();
+    const json& w = o.on_robot() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
     o.world.path = w.at("path").get<std::string>();
     o.world.up = w.at("up").get<std::string>();
     o.world.scale = w.at("scale").get<double>();

@@ -28,6 +28,9 @@ struct RunOptions {
     /// and there is no world.
     std::string devices_robot_file;
     bool on_devices() const { return !devices_robot_file.empty(); }
+    /// The mission ran on a ROS 1 robot (`explore --ros`), and there is no world.
+    bool ros = false;
+    bool on_robot() const { return on_devices() || ros; }
 };
 
 /// The begin record's "options" (the world's path made absolute; "devices" instead of "world"

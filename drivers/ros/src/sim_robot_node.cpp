@@ -4,12 +4,21 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
+#include <random>
 #include <stdexcept>
+#include <thread>
+
+#include "nbv/drivers/sim/ray_caster.hpp"
+#include "nbv/engine/acquisition/rosi_assembly.hpp"
+#include "nbv/engine/math/angles.hpp"
 
 namespace nbv::drivers {
 namespace {
@@ -34,15 +43,26 @@ nav_msgs::Odometry odometry_message(const Pose2& p, const std::string& frame, co
 
 struct SimRobotNode::Ros {
     ros::Subscriber cmd_vel;
-    ros::Publisher odom, truth;
+    ros::Publisher odom, truth, scan, joint;
     tf2_ros::TransformBroadcaster tf;
     std::mutex mutex;
+    std::mutex moving;  ///< the base's motion against the RoSi's reading of the true pose
     double v = 0.0, w = 0.0, command_s = -1e9;  ///< the last command and when it came
     double applied_v = 0.0, applied_w = 0.0;
 };
 
-SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, SimRobotNodeConfig config)
-    : node_(std::move(node)), sim_(sim), config_(std::move(config)), ros_(std::make_unique<Ros>()) {
+SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, const WorldMesh& world,
+                           const RobotDescription& robot, SimRobotNodeConfig config)
+    : node_(std::move(node)),
+      sim_(sim),
+      world_(world),
+      T_robot_scanner_(robot.T_robot_scanner),
+      config_(std::move(config)),
+      ros_(std::make_unique<Ros>()) {
+    if (!(config_.line_hz >= 1 && config_.line_hz <= 200) || !(config_.turn_period_s > 0) ||
+        !(config_.range_noise_m >= 0) || !(config_.max_range_m > 0)) {
+        throw std::invalid_argument("simulated ROS robot: line_hz must be in [1, 200], turn_period_s and max_range_m > 0");
+    }
     if (!(config_.rate_hz >= 1 && config_.rate_hz <= 1000) || !(config_.command_timeout_s > 0) ||
         !(config_.max_speed_mps > 0) || !(config_.max_turn_rate_rad_s > 0)) {
         throw std::invalid_argument("simulated ROS robot: rate_hz must be in [1, 1000], command_timeout_s and the speeds > 0");
@@ -56,6 +76,8 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, S
     });
     ros_->odom = nh.advertise<nav_msgs::Odometry>(config_.odom_topic, 20);
     ros_->truth = nh.advertise<nav_msgs::Odometry>(config_.truth_topic, 20);
+    ros_->scan = nh.advertise<sensor_msgs::LaserScan>(config_.scan_topic, 200);
+    ros_->joint = nh.advertise<sensor_msgs::JointState>(config_.joint_topic, 200);
 }
 
 SimRobotNode::~SimRobotNode() = default;
@@ -69,6 +91,7 @@ void SimRobotNode::tick(double dt) {
     // The robot's own limits: faster commands are driven at its top speed.
     v = std::clamp(v, -config_.max_speed_mps, config_.max_speed_mps);
     w = std::clamp(w, -config_.max_turn_rate_rad_s, config_.max_turn_rate_rad_s);
+    const std::lock_guard<std::mutex> moving(ros_->moving);
     ros_->applied_v = ros_->applied_w = 0.0;
     if (w != 0.0 && sim_.base().rotate(w * dt).completed) ros_->applied_w = w;
     if (v != 0.0) {
@@ -93,7 +116,54 @@ void SimRobotNode::publish() {
     ros_->tf.sendTransform(tf);
 }
 
+void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
+    const RayCaster caster(world_);
+    std::mt19937_64 rng(config_.seed);
+    std::normal_distribution<double> noise(0.0, config_.range_noise_m);
+    constexpr int kValues = 181;  // -90 .. +90 deg at 1 deg
+    const double line_s = 1.0 / config_.line_hz;
+    const double value_s = line_s / 360.0;  // the mirror turns a degree in 1/360 of its turn
+    const double t0 = ros::Time::now().toSec();
+    const auto beta_at = [&](double t) { return 2.0 * kPi * (t - t0) / config_.turn_period_s; };
+    ros::WallRate rate(config_.line_hz);
+    sensor_msgs::LaserScan line;
+    line.header.frame_id = config_.laser_frame;
+    line.angle_min = static_cast<float>(-0.5 * kPi), line.angle_max = static_cast<float>(0.5 * kPi);
+    line.angle_increment = static_cast<float>(deg_to_rad(1.0));
+    line.time_increment = static_cast<float>(value_s), line.scan_time = static_cast<float>(line_s);
+    line.range_min = 0.1f, line.range_max = static_cast<float>(config_.max_range_m);
+    line.ranges.resize(kValues), line.intensities.resize(kValues);
+    sensor_msgs::JointState joint;
+    joint.name = {config_.joint_name};
+    joint.position = {0.0};
+    while (!stop.load() && node_->ok()) {
+        // The line just measured: its first value a line's time ago.
+        const double start = ros::Time::now().toSec() - line_s;
+        Eigen::Isometry3d T;
+        {
+            const std::lock_guard<std::mutex> moving(ros_->moving);
+            T = sim_.true_pose().to_isometry(world_.floor_z()) * T_robot_scanner_;
+        }
+        for (int j = 0; j < kValues; ++j) {
+            const double a = j * deg_to_rad(1.0), beta = beta_at(start + j * value_s);  // the LMS's angle: 0 .. 180 deg
+            const Eigen::Vector3d o = mounted_point(RosiMount{}, a, beta, 0.0);
+            const Eigen::Vector3d d = (mounted_point(RosiMount{}, a, beta, 1.0) - o).normalized();
+            const auto hit = caster.cast((T * o).cast<float>(), (T.linear() * d).cast<float>(), static_cast<float>(config_.max_range_m));
+            line.ranges[j] = hit ? static_cast<float>(std::round((hit->distance_m + noise(rng)) * 1000.0) / 1000.0)
+                                 : std::numeric_limits<float>::infinity();
+            line.intensities[j] = hit ? std::clamp(caster.remission(*hit), 0.0f, 1.0f) : 0.0f;
+        }
+        line.header.stamp = joint.header.stamp = ros::Time(start);
+        joint.position[0] = std::fmod(beta_at(start), 2.0 * kPi);  // a revolute joint's angle, wrapping
+        ros_->joint.publish(joint);
+        ros_->scan.publish(line);
+        ++line.header.seq;
+        rate.sleep();
+    }
+}
+
 void SimRobotNode::run(const std::atomic<bool>& stop) {
+    std::thread rosi([&] { scan_lines(stop); });
     ros::WallRate rate(config_.rate_hz);
     const double dt = 1.0 / config_.rate_hz;
     while (!stop.load() && node_->ok()) {
@@ -101,6 +171,7 @@ void SimRobotNode::run(const std::atomic<bool>& stop) {
         publish();
         rate.sleep();
     }
+    rosi.join();
 }
 
 }  // namespace nbv::drivers

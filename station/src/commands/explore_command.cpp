@@ -51,6 +51,7 @@ struct ExploreArguments {
     std::string resume;  ///< --resume SESSION: go on with an unfinished session
     double sim_pace = 0.0;  ///< --sim-pace: wall seconds per simulated second (0: as fast as it goes)
     bool devices = false;   ///< --devices: the robot file's devices instead of a simulated world
+    bool ros = false;       ///< --ros: a ROS 1 robot instead of a simulated world
 };
 
 /// Where the robot starts when --start is not given: room A of the built-in building, else the
@@ -139,6 +140,7 @@ struct MissionRig {
 
 std::unique_ptr<ExploreRig> open_robot(const ExploreArguments& args, const RunOptions& options, RobotDescription& robot,
                                        const drivers::WorldMesh* world, const std::optional<ResumePoint>& resume) {
+    if (options.ros) return ros_rig(resume ? resume->checkpoint.estimate : options.start, robot, resume ? resume->ros_odometry : std::nullopt);
     if (options.on_devices()) {
         return device_rig(options.devices_robot_file, resume ? resume->checkpoint.estimate : options.start, robot,
                           resume ? resume->base_reading : std::nullopt);
@@ -158,7 +160,7 @@ MissionRig make_rig(const ExploreArguments& args, const RunOptions& options, Rob
     MissionRig rig;
     try {
         rig.robot = open_robot(args, options, robot, world, resume);
-    } catch (const InputError&) {
+    } catch (const std::exception&) {
         if (!resume) std::filesystem::remove_all(partial);  // nothing was begun
         throw;
     }
@@ -208,6 +210,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, RobotDescri
                                  : LiveSession(partial, run_options_json(options), robot);
     RunFacts facts;
     facts.world = options.on_devices() ? "the devices of " + options.devices_robot_file
+                  : options.ros               ? "a ROS robot"
                   : options.world.path.empty() ? "built-in building" : options.world.path;
     facts.start = options.start;
     facts.seed = options.seed;
@@ -223,7 +226,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, RobotDescri
     spdlog::info("{} with the {} planner from ({:.2f}, {:.2f}, {:.0f} deg), {}, {}, at most {:.0f} min of mission time{}",
                  resume ? "resuming the exploration" : "exploring", rig.planner->name(), options.start.x_m, options.start.y_m,
                  rad_to_deg(options.start.yaw_rad),
-                 options.on_devices() ? "on the robot's devices" : "seed " + std::to_string(options.seed),
+                 options.on_devices() ? "on the robot's devices" : options.ros ? "on the ROS robot" : "seed " + std::to_string(options.seed),
                  options.max_scans > 0 ? "at most " + std::to_string(options.max_scans) + " images" : "no image limit",
                  options.max_mission_time_min,
                  args.web.empty() ? "" : args.auto_approve ? ", watched on the web" : ", supervised on the web");
@@ -273,7 +276,7 @@ int run_explore(const ExploreArguments& args) {
         const RunOptions options = resume.options;
         const RobotDescription robot = resume.robot;
         const std::filesystem::path partial = resume.partial;
-        if (options.on_devices()) return explore(args, options, robot, nullptr, partial, std::move(signals), std::move(resume));
+        if (options.on_robot()) return explore(args, options, robot, nullptr, partial, std::move(signals), std::move(resume));
         WorldArguments world_args = resume.options.world;
         world_args.start_xy = resume.options.start.translation();
         const drivers::WorldMesh world = load_world_from(world_args);
@@ -288,8 +291,9 @@ int run_explore(const ExploreArguments& args) {
     if (!args.start.empty()) given_start = parse_pose2(args.start, "--start");
     RunOptions options;
     std::optional<drivers::WorldMesh> world;
-    if (args.devices) {
-        options.devices_robot_file = std::filesystem::absolute(args.robot).string();
+    if (args.devices || args.ros) {
+        if (args.devices) options.devices_robot_file = std::filesystem::absolute(args.robot).string();
+        options.ros = args.ros;
         options.start = given_start.value_or(Pose2{});  // the map frame: where the robot stands
     } else {
         WorldArguments world_args = args.world;
@@ -361,17 +365,23 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                   "LMS200 on its rotation unit), base_device: (a base speaking docs/BASE_PROTOCOL.md) and "
                   "camera_device: where it names one (docs/ROBOT.md). The map frame is where the robot stands "
                   "(--start, default 0,0,0); the session holds no truth");
+    cmd->add_flag("--ros", args->ros,
+                  "Explore with a ROS 1 robot (the master ROS_MASTER_URI names; docs/ROS.md): its RoSi's LaserScan "
+                  "lines on scan and turn on joint_states, its base by cmd_vel and odom, at the robot file's speeds. "
+                  "The map frame is where the robot stands (--start, default 0,0,0); the session holds no truth");
     cmd->add_flag("--auto", args->auto_approve, "With --web: approve every proposal without waiting (watch only)");
     cmd->add_flag("--exit-when-done", args->exit_when_done,
                   "With --web: exit once the session is written instead of serving it until Ctrl-C");
     cmd->callback([&run, args, cmd] {
         run = [args, cmd] {
             if (args->resume.empty() == args->out.empty()) throw InputError("explore: give --out OUT, or --resume SESSION");
-            if (args->devices) {
+            if (args->devices && args->ros) throw InputError("explore: --devices or --ros, not both");
+            if (args->devices || args->ros) {
+                const std::string which = args->devices ? "--devices" : "--ros";
                 for (const char* name : {"--world", "--up", "--scale", "--add-floor", "--ceiling", "--floor-z", "--seed", "--sim-pace"}) {
                     if (cmd->count(name) > 0) {
-                        throw InputError(std::string("explore --devices explores with the robot's devices, not a "
-                                                     "simulated world: ") + name + " cannot be given with it");
+                        throw InputError("explore " + which + " explores with a real robot, not a simulated world: " + name +
+                                         " cannot be given with it");
                     }
                 }
             }

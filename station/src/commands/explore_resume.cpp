@@ -87,6 +87,20 @@ void read_device_state(const json& j, const fs::path& file, ResumePoint& r) {
     }
 }
 
+/// resume.json's ROS state: the robot's odometry pose, where it had reported one.
+void read_ros_state(const json& j, const fs::path& file, ResumePoint& r) {
+    try {
+        const json& odom = j.at("ros").value("odom", json());
+        if (odom.is_null()) return;
+        r.ros_odometry = Pose2{odom.at("x").get<double>(), odom.at("y").get<double>(), odom.at("yaw_rad").get<double>()};
+        if (!r.ros_odometry->translation().allFinite() || !std::isfinite(r.ros_odometry->yaw_rad)) {
+            throw std::invalid_argument("the odometry must be finite");
+        }
+    } catch (const std::exception& e) {
+        throw InputError(file.string() + ": no ROS state (" + e.what() + ")");
+    }
+}
+
 }  // namespace
 
 SurfelCloud read_image_cloud(const fs::path& ply) {
@@ -150,6 +164,8 @@ ResumePoint read_resume_point(const fs::path& session) {
     r.checkpoint = checkpoint_from_json(j->at("mission"), file);
     if (r.options.on_devices()) {
         read_device_state(*j, file, r);
+    } else if (r.options.ros) {
+        read_ros_state(*j, file, r);
     } else {
         read_simulator_state(*j, file, r);
     }

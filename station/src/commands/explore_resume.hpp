@@ -27,6 +27,8 @@ struct ResumePoint {
     drivers::SimulationCounters counters;  ///< the simulator's (not on devices)
     /// On devices: the base's odometry report when the checkpoint was taken.
     std::optional<drivers::BaseReading> base_reading;
+    /// On a ROS robot: its odometry's pose when the checkpoint was taken.
+    std::optional<Pose2> ros_odometry;
     nlohmann::json truth = nlohmann::json::array();  ///< truth.json's images so far (none on devices)
     double compute_time_s = 0.0;  ///< what the runs before spent (summary.json's, where there is one)
 };

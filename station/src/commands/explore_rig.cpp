@@ -15,6 +15,10 @@
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/lms/rosi_scanner.hpp"
 #include "nbv/engine/math/angles.hpp"
+#ifdef NBV_HAVE_ROS
+#include "nbv/drivers/ros/ros_base.hpp"
+#include "nbv/drivers/ros/ros_scanner.hpp"
+#endif
 
 namespace nbv::station {
 namespace {
@@ -88,6 +92,48 @@ private:
     Pose2 moved_{};
 };
 
+#ifdef NBV_HAVE_ROS
+class RosRig final : public ExploreRig {
+public:
+    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, const RobotDescription& robot)
+        : node_(std::move(node)), scanner_(node_, {}), camera_(robot.camera), base_(node_, [&] {
+              drivers::RosBaseConfig c;
+              c.start = start, c.max_speed_mps = robot.max_speed_mps, c.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
+              return c;
+          }()) {}
+    DepthScanner& scanner() override { return scanner_; }
+    nbv::Camera& camera() override { return camera_; }
+    MobileBase& base() override { return base_; }
+    std::optional<Pose2> true_pose() const override { return std::nullopt; }
+    nlohmann::json checkpoint_state() const override {
+        nlohmann::json ros = nlohmann::json::object();
+        if (const std::optional<Pose2> p = base_.reported()) ros["odom"] = {{"x", p->x_m}, {"y", p->y_m}, {"yaw_rad", p->yaw_rad}};
+        return {{"ros", ros}};
+    }
+    Pose2 moved_since_checkpoint() const override { return moved_; }
+
+    /// The motion the robot's odometry counted since it reported `then`.
+    void measure_motion_since(const Pose2& then, double wait_s) {
+        std::optional<Pose2> now;
+        for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+             !(now = base_.reported()) && std::chrono::steady_clock::now() < until;) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        if (!now) return spdlog::warn("the robot reports no odometry yet: the motion since the checkpoint is not known");
+        moved_ = then.inverse() * *now;
+        spdlog::info("the robot moved {:.3f} m and turned {:.1f} deg after the checkpoint", moved_.translation().norm(),
+                     rad_to_deg(moved_.yaw_rad));
+    }
+
+private:
+    std::shared_ptr<drivers::RosNode> node_;
+    drivers::RosScanner scanner_;
+    NoCamera camera_;
+    drivers::RosBase base_;
+    Pose2 moved_{};
+};
+#endif
+
 template <typename Open>
 auto opened(const std::string& what, Open&& open) {
     try {
@@ -137,6 +183,19 @@ std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose
     auto rig = std::make_unique<DeviceRig>(std::move(scanner), std::move(camera), std::move(base));
     if (checkpoint_reading) rig->measure_motion_since(*checkpoint_reading, base_device->answer_margin_s);
     return rig;
+}
+
+std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, const RobotDescription& robot,
+                                    const std::optional<Pose2>& checkpoint_odometry) {
+#ifdef NBV_HAVE_ROS
+    auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot);
+    spdlog::info("ROS: the RoSi on scan and joint_states, the base on cmd_vel and odom (no camera yet)");
+    if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
+    return rig;
+#else
+    (void)start, (void)robot, (void)checkpoint_odometry;
+    throw InputError("--ros: this station was built without ROS 1 (roscpp not found; scripts/setup.sh installs it)");
+#endif
 }
 
 }  // namespace nbv::station

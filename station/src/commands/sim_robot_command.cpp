@@ -62,10 +62,12 @@ int run_sim_robot(const SimRobotArguments& args) {
     config.rate_hz = args.rate_hz;
     config.max_speed_mps = robot.max_speed_mps;
     config.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
-    drivers::SimRobotNode robot_node(node, *sim, config);
+    config.seed = args.seed;
+    drivers::SimRobotNode robot_node(node, *sim, world, robot, config);
     std::atomic<bool> stop{false};
     signals.on_signal([&] { stop.store(true); });
-    spdlog::info("the simulated robot '{}' is ROS node '{}' at ({:.2f}, {:.2f}, {:.0f} deg): cmd_vel in; odom, tf and truth out",
+    spdlog::info("the simulated robot '{}' is ROS node '{}' at ({:.2f}, {:.2f}, {:.0f} deg): cmd_vel in; odom, tf, the "
+                 "RoSi's scan and joint_states, and truth out",
                  robot.name, args.node_name, start.x_m, start.y_m, rad_to_deg(start.yaw_rad));
     robot_node.run(stop);
     spdlog::info("stopped: {} ticks stopped by a contact", robot_node.contacts());
@@ -81,12 +83,13 @@ void register_sim_robot_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<SimRobotArguments>();
     CLI::App* cmd = app.add_subcommand(
         "sim-robot", "Run the simulated robot in a world as a ROS 1 robot (--ros) until Ctrl-C: it obeys cmd_vel "
-                     "(geometry_msgs/Twist) and publishes odom (nav_msgs/Odometry), tf odom -> base_link and, for "
+                     "(geometry_msgs/Twist) and publishes odom (nav_msgs/Odometry), tf odom -> base_link, its RoSi's "
+                     "lines (sensor_msgs/LaserScan on scan) and turn (sensor_msgs/JointState on joint_states) and, for "
                      "evaluation only, its true pose on truth (docs/ROS.md)");
     add_world_options(*cmd, args->world);
     add_robot_option(*cmd, args->robot);
     cmd->add_option("--start", args->start, "Start pose X,Y,YAW (m, m, deg; default 0,0,0)");
-    cmd->add_option("--seed", args->seed, "Seed of the odometry noise (default 1)");
+    cmd->add_option("--seed", args->seed, "Seed of the odometry and range noise (default 1)");
     cmd->add_flag("--ros", args->ros, "Speak ROS 1 (the master from ROS_MASTER_URI)");
     cmd->add_option("--node-name", args->node_name, "The ROS node's name (default nbv_sim_robot)");
     cmd->add_option("--rate", args->rate_hz, "Control and odometry rate in Hz (default 50)")->check(CLI::Range(1.0, 1000.0));

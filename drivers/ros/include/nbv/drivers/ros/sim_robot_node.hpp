@@ -1,17 +1,23 @@
 #pragma once
-// The simulated robot as a ROS robot (its base so far): it obeys velocity commands
+// The simulated robot as a ROS robot. Its base obeys velocity commands
 // (geometry_msgs/Twist on `cmd_vel`; a command older than command_timeout_s counts as zero, as a
 // base's watchdog does), moves the simulator's base by them at rate_hz with its collision check
 // (a contact stops it where it touches), and publishes its odometry (nav_msgs/Odometry on `odom`
 // and tf odom -> base_link, REP 105). Its truth is published only on `truth` (nav_msgs/Odometry
 // in the world's frame), for evaluation. The odometry's noise is the simulator's per motion, and
 // each tick is one motion: it drifts less over a drive than one motion of the same length does.
+// Its RoSi publishes what a SICK LMS200 on a turning unit does on ROS: sensor_msgs/LaserScan
+// lines on `scan` (frame `laser`, -90 to +90 deg at 1 deg, 75 lines a second, each value's time
+// by time_increment, ranges with the sensor's noise, no echo as +inf, remission as intensities)
+// and the unit's angle as sensor_msgs/JointState on `joint_states` (joint `rosi_joint`, one
+// state at each line's first value), cast into the world from where the robot truly stands.
 #include <atomic>
 #include <memory>
 #include <string>
 
 #include "nbv/drivers/ros/ros_node.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/drivers/world/world_mesh.hpp"
 
 namespace nbv::drivers {
 
@@ -26,16 +32,28 @@ struct SimRobotNodeConfig {
     double command_timeout_s = 0.5;
     double max_speed_mps = 1.0;         ///< faster commands are driven at this (the robot file's)
     double max_turn_rate_rad_s = 1.5708;
+    // The RoSi:
+    std::string scan_topic = "scan";
+    std::string joint_topic = "joint_states";
+    std::string joint_name = "rosi_joint";
+    std::string laser_frame = "laser";
+    double line_hz = 75.0;              ///< the LMS200's lines at 1 deg
+    double turn_period_s = 9.6;         ///< a full turn of the unit: at 75 lines a second, a line per 0.5 deg
+    double range_noise_m = 0.01;        ///< sigma, then the LMS's 1 mm steps
+    double max_range_m = 8.0;
+    std::uint64_t seed = 1;
 };
 
 class SimRobotNode {
 public:
-    SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, SimRobotNodeConfig config = {});
+    /// `world` and `robot` as `sim` was made with (the RoSi's rays, the scanner's mount).
+    SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, const WorldMesh& world, const RobotDescription& robot,
+                 SimRobotNodeConfig config = {});
     ~SimRobotNode();
     SimRobotNode(const SimRobotNode&) = delete;
     SimRobotNode& operator=(const SimRobotNode&) = delete;
 
-    /// Runs the base until `stop` is set or ROS shuts down.
+    /// Runs the base and the RoSi until `stop` is set or ROS shuts down.
     void run(const std::atomic<bool>& stop);
     /// Ticks in which the collision check stopped a commanded drive (so far).
     long contacts() const { return contacts_.load(); }
@@ -44,9 +62,12 @@ private:
     struct Ros;
     void tick(double dt_s);
     void publish();
+    void scan_lines(const std::atomic<bool>& stop);  ///< the RoSi's thread
 
     std::shared_ptr<RosNode> node_;
     SimulatedRobot& sim_;
+    const WorldMesh& world_;
+    Eigen::Isometry3d T_robot_scanner_;
     SimRobotNodeConfig config_;
     std::unique_ptr<Ros> ros_;
     std::atomic<long> contacts_{0};

@@ -1,0 +1,60 @@
+#pragma once
+// A rotating 2D scanner on ROS behind the engine's DepthScanner (the paper's RoSi as ROS users
+// have one: a SICK LMS200 on a slip ring or servo): sensor_msgs/LaserScan lines on `scan` and the
+// unit's angle as sensor_msgs/JointState on `joint_states` (the joint `joint_name`). Each value's
+// time is its line's stamp plus its index times time_increment; its axis angle the joint's,
+// interpolated between the states around that time (unwrapped across turns); the LMS's angle is
+// the LaserScan's plus 90 deg (a 180 deg line from -90 to +90 deg, as ROS's SICK drivers publish
+// it). An image takes the lines whose first value came after it was asked for, until the unit
+// has turned a half turn and a row, and is assembled with the mount (assemble_rosi_image, as
+// RosiScanner does). Ranges beyond range_max, NaN or inf are no echo; intensities, where the
+// line has them, are the remission (taken as [0, 1]).
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "nbv/drivers/ros/ros_node.hpp"
+#include "nbv/engine/acquisition/rosi_assembly.hpp"
+#include "nbv/engine/sensors.hpp"
+
+namespace nbv::drivers {
+
+struct RosScannerConfig {
+    std::string scan_topic = "scan";
+    std::string joint_topic = "joint_states";
+    std::string joint_name = "rosi_joint";
+    RosiGeometry geometry = [] {
+        RosiGeometry g;
+        g.alpha_step_rad = 0.017453292519943295;  // the lines' 1 deg
+        return g;
+    }();
+    RosiMount mount;               ///< from a calibration (station calibrate-rosi's)
+    double image_timeout_s = 30.0; ///< the longest an image may take
+
+    void validate() const;  ///< std::invalid_argument naming the first bad value
+};
+
+class RosScanner final : public DepthScanner {
+public:
+    RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config);
+    ~RosScanner() override;
+    RosScanner(const RosScanner&) = delete;
+    RosScanner& operator=(const RosScanner&) = delete;
+
+    const RosiGeometry& geometry() const override { return config_.geometry; }
+    Acquisition acquire() override;
+    void interrupt() override { interrupted_.store(true); }
+
+    /// Lines refused so far (a value count that is not the geometry's, angles that do not fit).
+    int lines_refused() const;
+
+private:
+    struct Ros;
+    std::shared_ptr<RosNode> node_;
+    RosScannerConfig config_;
+    std::unique_ptr<Ros> ros_;
+    std::atomic<bool> interrupted_{false};
+};
+
+}  // namespace nbv::drivers

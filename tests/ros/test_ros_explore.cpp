@@ -1,0 +1,90 @@
+// `station explore --ros`: a mission on a ROS robot, here `station sim-robot --ros` (another
+// process) on this test's master: the images come from its RoSi's LaserScan lines and turn, the
+// motions go by cmd_vel and odom. The session holds no truth; the robot's true pose, which it
+// publishes on `truth` for evaluation, is what the images' poses are checked against.
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "nbv/drivers/ros/ros_node.hpp"
+#include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/math/pose2.hpp"
+#include "nbv/engine/robot_description.hpp"
+#include "ros_master.hpp"
+#include "station_runner.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path two_rooms() { return fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj"; }
+
+double yaw_of(const geometry_msgs::Quaternion& q) {
+    return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+TEST(StationRos, ExploresTheSimulatedRosRobot) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-explore"), session = dir / "session";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,0"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    // The truth, as the simulated robot publishes it for evaluation.
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_test_truth");
+    std::mutex mutex;
+    std::optional<Pose2> truth;
+    ros::Subscriber sub = node->handle().subscribe<nav_msgs::Odometry>("truth", 10, [&](const nav_msgs::Odometry::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        truth = Pose2{m->pose.pose.position.x, m->pose.pose.position.y, yaw_of(m->pose.pose.orientation)};
+    });
+
+    const testing::CliRun run = testing::station("explore --ros --start 2,2,0 --max-scans 4 --out " + session.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
+    EXPECT_NE(run.output.find("on the ROS robot"), std::string::npos) << run.output;
+    EXPECT_FALSE(fs::exists(session / "truth.json"));
+    std::ifstream journal(session / "journal.jsonl");
+    std::string begin;
+    std::getline(journal, begin);
+    EXPECT_TRUE(nlohmann::json::parse(begin)["options"].contains("ros")) << begin;
+
+    // Every image registered; the mission's last estimate (after its last drive, through the
+    // door) where the robot truly stands.
+    const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));
+    ASSERT_EQ(poses["scans"].size(), 4u);
+    for (const nlohmann::json& s : poses["scans"]) EXPECT_TRUE(s["registered"].get<bool>()) << s.dump();
+    const nlohmann::json end = nlohmann::json::parse(std::ifstream(session / "summary.json"))["final_pose"];
+    const Pose2 last{end["x"].get<double>(), end["y"].get<double>(), deg_to_rad(end["yaw_deg"].get<double>())};
+    Pose2 now;
+    {
+        const std::lock_guard<std::mutex> lock(mutex);
+        ASSERT_TRUE(truth.has_value());
+        now = *truth;
+    }
+    EXPECT_GT(now.x_m, 5.1);  // in the second room
+    const double error_m = (last.translation() - now.translation()).norm();
+    const double error_deg = std::abs(rad_to_deg(wrap_angle(last.yaw_rad - now.yaw_rad)));
+    std::printf("explored over ROS: 4 images, the final estimate %.1f cm / %.2f deg from the robot's true pose\n", 100 * error_m, error_deg);
+    EXPECT_LT(error_m, 0.05);
+    EXPECT_LT(error_deg, 1.0);
+}
+
+TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
+    const fs::path dir = testing::temp_dir("ros-explore-no-master");
+    const testing::CliRun run = testing::station("explore --ros --out " + (dir / "s").string(), true,
+                                                 "ROS_MASTER_URI=http://127.0.0.1:9 ROS_HOME=" + dir.string());
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_NE(run.output.find("no master answers at http://127.0.0.1:9"), std::string::npos) << run.output;
+    EXPECT_FALSE(fs::exists(dir / "s.partial"));
+    const testing::CliRun both = testing::station("explore --ros --devices --out " + (dir / "t").string());
+    EXPECT_EQ(both.exit_code, 2);
+    EXPECT_NE(both.output.find("--devices or --ros, not both"), std::string::npos) << both.output;
+}
+
+}  // namespace
+}  // namespace nbv
