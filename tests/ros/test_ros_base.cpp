@@ -40,7 +40,7 @@ TEST(RosBase, DrivesTheSimulatedRosRobotByItsOdometry) {
                                    "cmd_vel:=robot/cmd_vel", "--remap", "odom:=robot/odom"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
-    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_test_base");
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
     drivers::RosBaseConfig config;
     config.start = {2.0, 2.0, 0.0};
     config.cmd_vel_topic = "robot/cmd_vel", config.odom_topic = "robot/odom";

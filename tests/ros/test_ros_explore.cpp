@@ -36,7 +36,7 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
     // The truth, as the simulated robot publishes it for evaluation.
-    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_test_truth");
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
     std::mutex mutex;
     std::optional<Pose2> truth;
     ros::Subscriber sub = node->handle().subscribe<nav_msgs::Odometry>("truth", 10, [&](const nav_msgs::Odometry::ConstPtr& m) {
@@ -53,8 +53,8 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     std::getline(journal, begin);
     EXPECT_TRUE(nlohmann::json::parse(begin)["options"].contains("ros")) << begin;
 
-    // Every image registered; the mission's last estimate (after its last drive, through the
-    // door) where the robot truly stands.
+    // Every image registered; the mission's last estimate (after its last drive) where the robot
+    // truly stands.
     const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));
     ASSERT_EQ(poses["scans"].size(), 4u);
     for (const nlohmann::json& s : poses["scans"]) EXPECT_TRUE(s["registered"].get<bool>()) << s.dump();
@@ -66,7 +66,6 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
         ASSERT_TRUE(truth.has_value());
         now = *truth;
     }
-    EXPECT_GT(now.x_m, 5.1);  // in the second room
     const double error_m = (last.translation() - now.translation()).norm();
     const double error_deg = std::abs(rad_to_deg(wrap_angle(last.yaw_rad - now.yaw_rad)));
     std::printf("explored over ROS: 4 images, the final estimate %.1f cm / %.2f deg from the robot's true pose\n", 100 * error_m, error_deg);

@@ -1,12 +1,15 @@
 // The ROS 1 bridge's scanner: RosScanner assembles the depth image from `station sim-robot
 // --ros`'s RoSi (LaserScan lines and the unit's JointState, another process): its cells are the
 // world seen from where the robot stands, along their own angles, within the sensor's noise; a
-// scanner that sends nothing ends the image as a Timeout with the words.
+// scanner that sends nothing ends the image as a Timeout with the words. RosCamera takes its
+// camera's image and CameraInfo: the picture the simulator's camera takes there.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
+#include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/sim/ray_caster.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/robot_description.hpp"
@@ -26,7 +29,7 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
     testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,30"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
-    drivers::RosScanner scanner(drivers::RosNode::start("nbv_test_scanner"), {});
+    drivers::RosScanner scanner(drivers::RosNode::start("nbv_tests"), {});
     const Acquisition a = scanner.acquire();
     ASSERT_TRUE(a.ok()) << a.detail << "\n" << testing::read_file(dir / "sim-robot.log");
     EXPECT_EQ(a.image.rows, 180);
@@ -48,6 +51,13 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
         within += hit && std::abs(hit->distance_m - a.image.range_m[i]) < 0.03;  // 3 sigma of the range noise
         remission += hit && std::abs(caster.remission(*hit) - a.image.remission[i]) < 0.01f;
     }
+    int empty_rows = 0;
+    for (int row = 0; row < a.image.rows; ++row) {
+        bool any = false;
+        for (int c = 0; c < a.image.cols; ++c) any = any || a.image.valid(row * a.image.cols + c);
+        empty_rows += !any;
+    }
+    EXPECT_EQ(empty_rows, 0);  // every row's line came
     std::printf("ROS RoSi image: %d valid cells, %.2f%% within 3 cm of the world along their angles, %.2f%% with its remission\n",
                 valid, 100.0 * within / valid, 100.0 * remission / valid);
     EXPECT_GT(valid, 25000);  // of 32400: a closed room, the door's view beyond the range aside
@@ -58,10 +68,47 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
     EXPECT_EQ(robot.stop(), 0);
     drivers::RosScannerConfig quick;
     quick.image_timeout_s = 1.0;
-    drivers::RosScanner silent(drivers::RosNode::start("nbv_test_scanner"), quick);
+    drivers::RosScanner silent(drivers::RosNode::start("nbv_tests"), quick);
     const Acquisition none = silent.acquire();
     EXPECT_EQ(none.status, DeviceStatus::Timeout);
     EXPECT_NE(none.detail.find("no half turn within 1 s (0 lines"), std::string::npos) << none.detail;
+}
+
+TEST(RosCamera, TakesTheSimulatedRosRobotsPictureWithItsIntrinsics) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-camera");
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,30"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    drivers::RosCamera camera(drivers::RosNode::start("nbv_tests"), {});
+    const std::optional<PinholeCamera> pinhole = camera.wait_for_info(20.0);
+    ASSERT_TRUE(pinhole) << testing::read_file(dir / "sim-robot.log");
+    const RobotDescription robot_description;
+    EXPECT_EQ(pinhole->width_px, robot_description.camera.width_px);
+    EXPECT_NEAR(pinhole->fx_px, robot_description.camera.fx_px, 1e-9);
+    EXPECT_NEAR(pinhole->cy_px, robot_description.camera.cy_px, 1e-9);
+    const RgbImage picture = camera.capture();
+    ASSERT_FALSE(picture.empty()) << camera.last_error();
+    // The simulator's own camera at the same place (another seed of pixel noise).
+    drivers::WorldOptions options;
+    options.start_xy = Eigen::Vector2d(2.0, 2.0);
+    const drivers::WorldMesh world = drivers::load_world(two_rooms(), options);
+    drivers::SimulatedRobot sim(world, {2.0, 2.0, deg_to_rad(30.0)}, robot_description, drivers::simulation_for(robot_description, 9));
+    const RgbImage truth = sim.camera().capture();
+    ASSERT_EQ(picture.rgb.size(), truth.rgb.size());
+    double difference = 0.0;
+    for (std::size_t i = 0; i < truth.rgb.size(); ++i) difference += std::abs(int(picture.rgb[i]) - int(truth.rgb[i]));
+    difference /= static_cast<double>(truth.rgb.size());
+    std::printf("ROS camera: %d x %d, mean difference from the simulator's picture %.2f of 255\n", picture.width,
+                picture.height, difference);
+    EXPECT_LT(difference, 4.0);  // two draws of 2/255 pixel noise
+
+    EXPECT_EQ(robot.stop(), 0);
+    drivers::RosCameraConfig quick;
+    quick.frame_timeout_s = 0.5;
+    drivers::RosCamera silent(drivers::RosNode::start("nbv_tests"), quick);
+    EXPECT_TRUE(silent.capture().empty());
+    EXPECT_NE(silent.last_error().find("no image on camera/image_rect_color"), std::string::npos) << silent.last_error();
 }
 
 }  // namespace

@@ -115,7 +115,11 @@ Acquisition RosScanner::acquire() {
                 const double t0 = m.header.stamp.toSec(), dt = m.time_increment;
                 const double t_last = t0 + dt * (static_cast<double>(m.ranges.size()) - 1.0);
                 if (q.empty() || q.back().t_s < t_last) break;  // the joint has not reported past it yet
-                const bool fits = static_cast<int>(m.ranges.size()) == sweep.values && q.front().t_s <= t0 &&
+                if (q.front().t_s > t0) {  // from before the joint's first state here: no angle to give it
+                    ros_->lines.pop_front();
+                    continue;
+                }
+                const bool fits = static_cast<int>(m.ranges.size()) == sweep.values &&
                                   std::abs(m.angle_increment - sweep.step_rad) < 1e-4 &&
                                   std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
                 if (!fits) {

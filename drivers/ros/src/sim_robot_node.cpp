@@ -4,6 +4,8 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/transform_broadcaster.h>
@@ -43,10 +45,12 @@ nav_msgs::Odometry odometry_message(const Pose2& p, const std::string& frame, co
 
 struct SimRobotNode::Ros {
     ros::Subscriber cmd_vel;
-    ros::Publisher odom, truth, scan, joint;
+    ros::Publisher odom, truth, scan, joint, image, info;
     tf2_ros::TransformBroadcaster tf;
     std::mutex mutex;
-    std::mutex moving;  ///< the base's motion against the RoSi's reading of the true pose
+    std::mutex moving;  ///< the base's motion against the camera's picture (which reads the true pose)
+    std::mutex pose_mutex;
+    Pose2 true_pose;    ///< as the last tick left it, for the RoSi's lines (which must not wait)
     double v = 0.0, w = 0.0, command_s = -1e9;  ///< the last command and when it came
     double applied_v = 0.0, applied_w = 0.0;
 };
@@ -57,10 +61,11 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
       sim_(sim),
       world_(world),
       T_robot_scanner_(robot.T_robot_scanner),
+      camera_(robot.camera),
       config_(std::move(config)),
       ros_(std::make_unique<Ros>()) {
     if (!(config_.line_hz >= 1 && config_.line_hz <= 200) || !(config_.turn_period_s > 0) ||
-        !(config_.range_noise_m >= 0) || !(config_.max_range_m > 0)) {
+        !(config_.range_noise_m >= 0) || !(config_.max_range_m > 0) || !(config_.camera_hz >= 0 && config_.camera_hz <= 30)) {
         throw std::invalid_argument("simulated ROS robot: line_hz must be in [1, 200], turn_period_s and max_range_m > 0");
     }
     if (!(config_.rate_hz >= 1 && config_.rate_hz <= 1000) || !(config_.command_timeout_s > 0) ||
@@ -78,6 +83,9 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
     ros_->truth = nh.advertise<nav_msgs::Odometry>(config_.truth_topic, 20);
     ros_->scan = nh.advertise<sensor_msgs::LaserScan>(config_.scan_topic, 200);
     ros_->joint = nh.advertise<sensor_msgs::JointState>(config_.joint_topic, 200);
+    ros_->true_pose = sim_.true_pose();
+    ros_->image = nh.advertise<sensor_msgs::Image>(config_.image_topic, 2);
+    ros_->info = nh.advertise<sensor_msgs::CameraInfo>(config_.info_topic, 2);
 }
 
 SimRobotNode::~SimRobotNode() = default;
@@ -102,6 +110,8 @@ void SimRobotNode::tick(double dt) {
             contacts_.fetch_add(1);
         }
     }
+    const std::lock_guard<std::mutex> lock(ros_->pose_mutex);
+    ros_->true_pose = sim_.true_pose();
 }
 
 void SimRobotNode::publish() {
@@ -125,7 +135,6 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
     const double value_s = line_s / 360.0;  // the mirror turns a degree in 1/360 of its turn
     const double t0 = ros::Time::now().toSec();
     const auto beta_at = [&](double t) { return 2.0 * kPi * (t - t0) / config_.turn_period_s; };
-    ros::WallRate rate(config_.line_hz);
     sensor_msgs::LaserScan line;
     line.header.frame_id = config_.laser_frame;
     line.angle_min = static_cast<float>(-0.5 * kPi), line.angle_max = static_cast<float>(0.5 * kPi);
@@ -136,13 +145,15 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
     sensor_msgs::JointState joint;
     joint.name = {config_.joint_name};
     joint.position = {0.0};
-    while (!stop.load() && node_->ok()) {
-        // The line just measured: its first value a line's time ago.
-        const double start = ros::Time::now().toSec() - line_s;
+    // Every line of the mirror's turns, each at its own time: a late thread sends the ones it owes
+    // (the LMS never skips a line), none is lost to a busy machine.
+    for (double start = t0; !stop.load() && node_->ok(); start += line_s) {
+        const double wait_s = start + line_s - ros::Time::now().toSec();
+        if (wait_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
         Eigen::Isometry3d T;
         {
-            const std::lock_guard<std::mutex> moving(ros_->moving);
-            T = sim_.true_pose().to_isometry(world_.floor_z()) * T_robot_scanner_;
+            const std::lock_guard<std::mutex> lock(ros_->pose_mutex);
+            T = ros_->true_pose.to_isometry(world_.floor_z()) * T_robot_scanner_;
         }
         for (int j = 0; j < kValues; ++j) {
             const double a = j * deg_to_rad(1.0), beta = beta_at(start + j * value_s);  // the LMS's angle: 0 .. 180 deg
@@ -158,12 +169,44 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
         ros_->joint.publish(joint);
         ros_->scan.publish(line);
         ++line.header.seq;
+    }
+}
+
+void SimRobotNode::take_pictures(const std::atomic<bool>& stop) {
+    sensor_msgs::CameraInfo info;
+    info.header.frame_id = config_.camera_frame;
+    info.width = static_cast<std::uint32_t>(camera_.width_px), info.height = static_cast<std::uint32_t>(camera_.height_px);
+    info.distortion_model = "plumb_bob";
+    info.D = {0.0, 0.0, 0.0, 0.0, 0.0};
+    info.K = {camera_.fx_px, 0.0, camera_.cx_px, 0.0, camera_.fy_px, camera_.cy_px, 0.0, 0.0, 1.0};
+    info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+    info.P = {camera_.fx_px, 0.0, camera_.cx_px, 0.0, 0.0, camera_.fy_px, camera_.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0};
+    sensor_msgs::Image image;
+    image.header.frame_id = config_.camera_frame;
+    image.encoding = "rgb8";
+    ros::WallRate rate(config_.camera_hz);
+    while (!stop.load() && node_->ok()) {
+        RgbImage picture;
+        ros::Time taken;
+        {
+            const std::lock_guard<std::mutex> moving(ros_->moving);
+            taken = ros::Time::now();
+            picture = sim_.camera().capture();
+        }
+        image.header.stamp = info.header.stamp = taken;
+        image.width = static_cast<std::uint32_t>(picture.width), image.height = static_cast<std::uint32_t>(picture.height);
+        image.step = 3u * image.width;
+        image.data = std::move(picture.rgb);
+        ros_->info.publish(info);
+        ros_->image.publish(image);
         rate.sleep();
     }
 }
 
 void SimRobotNode::run(const std::atomic<bool>& stop) {
     std::thread rosi([&] { scan_lines(stop); });
+    std::thread camera;
+    if (config_.camera_hz > 0) camera = std::thread([&] { take_pictures(stop); });
     ros::WallRate rate(config_.rate_hz);
     const double dt = 1.0 / config_.rate_hz;
     while (!stop.load() && node_->ok()) {
@@ -172,6 +215,7 @@ void SimRobotNode::run(const std::atomic<bool>& stop) {
         rate.sleep();
     }
     rosi.join();
+    if (camera.joinable()) camera.join();
 }
 
 }  // namespace nbv::drivers

@@ -17,6 +17,7 @@
 #include "nbv/engine/math/angles.hpp"
 #ifdef NBV_HAVE_ROS
 #include "nbv/drivers/ros/ros_base.hpp"
+#include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
 #endif
 
@@ -95,14 +96,14 @@ private:
 #ifdef NBV_HAVE_ROS
 class RosRig final : public ExploreRig {
 public:
-    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, const RobotDescription& robot)
-        : node_(std::move(node)), scanner_(node_, {}), camera_(robot.camera), base_(node_, [&] {
+    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot)
+        : node_(std::move(node)), scanner_(node_, {}), camera_(camera_of(node_, robot)), base_(node_, [&] {
               drivers::RosBaseConfig c;
               c.start = start, c.max_speed_mps = robot.max_speed_mps, c.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
               return c;
           }()) {}
     DepthScanner& scanner() override { return scanner_; }
-    nbv::Camera& camera() override { return camera_; }
+    nbv::Camera& camera() override { return *camera_; }
     MobileBase& base() override { return base_; }
     std::optional<Pose2> true_pose() const override { return std::nullopt; }
     nlohmann::json checkpoint_state() const override {
@@ -126,9 +127,19 @@ public:
     }
 
 private:
+    /// The robot's camera where its CameraInfo comes (`robot` takes its intrinsics), else none.
+    static std::unique_ptr<nbv::Camera> camera_of(const std::shared_ptr<drivers::RosNode>& node, RobotDescription& robot) {
+        auto camera = std::make_unique<drivers::RosCamera>(node, drivers::RosCameraConfig{});
+        if (const std::optional<PinholeCamera> pinhole = camera->wait_for_info(3.0)) {
+            robot.camera = *pinhole;
+            return camera;
+        }
+        spdlog::warn("ROS: no CameraInfo on camera/camera_info within 3 s: the images stay uncoloured");
+        return std::make_unique<NoCamera>(robot.camera);
+    }
     std::shared_ptr<drivers::RosNode> node_;
     drivers::RosScanner scanner_;
-    NoCamera camera_;
+    std::unique_ptr<nbv::Camera> camera_;
     drivers::RosBase base_;
     Pose2 moved_{};
 };
@@ -185,11 +196,11 @@ std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose
     return rig;
 }
 
-std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, const RobotDescription& robot,
+std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
                                     const std::optional<Pose2>& checkpoint_odometry) {
 #ifdef NBV_HAVE_ROS
     auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot);
-    spdlog::info("ROS: the RoSi on scan and joint_states, the base on cmd_vel and odom (no camera yet)");
+    spdlog::info("ROS: the RoSi on scan and joint_states, the camera on camera/image_rect_color, the base on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;
 #else

@@ -11,6 +11,8 @@
 // by time_increment, ranges with the sensor's noise, no echo as +inf, remission as intensities)
 // and the unit's angle as sensor_msgs/JointState on `joint_states` (joint `rosi_joint`, one
 // state at each line's first value), cast into the world from where the robot truly stands.
+// Its camera publishes sensor_msgs/Image (rgb8, an ideal pinhole: as rectified) on
+// `camera/image_rect_color` with its sensor_msgs/CameraInfo on `camera/camera_info`.
 #include <atomic>
 #include <memory>
 #include <string>
@@ -41,6 +43,11 @@ struct SimRobotNodeConfig {
     double turn_period_s = 9.6;         ///< a full turn of the unit: at 75 lines a second, a line per 0.5 deg
     double range_noise_m = 0.01;        ///< sigma, then the LMS's 1 mm steps
     double max_range_m = 8.0;
+    // The camera:
+    std::string image_topic = "camera/image_rect_color";
+    std::string info_topic = "camera/camera_info";
+    std::string camera_frame = "camera";
+    double camera_hz = 2.0;             ///< images a second (0: no camera)
     std::uint64_t seed = 1;
 };
 
@@ -63,11 +70,13 @@ private:
     void tick(double dt_s);
     void publish();
     void scan_lines(const std::atomic<bool>& stop);  ///< the RoSi's thread
+    void take_pictures(const std::atomic<bool>& stop);  ///< the camera's thread
 
     std::shared_ptr<RosNode> node_;
     SimulatedRobot& sim_;
     const WorldMesh& world_;
     Eigen::Isometry3d T_robot_scanner_;
+    PinholeCamera camera_;
     SimRobotNodeConfig config_;
     std::unique_ptr<Ros> ros_;
     std::atomic<long> contacts_{0};
