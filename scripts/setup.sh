@@ -21,7 +21,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   # ROS 1 (Debian's): the bridge in drivers/ros, station sim-robot --ros, and roscore for its tests
   ros-core libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
-  libstd-msgs-dev
+  libstd-msgs-dev libvisualization-msgs-dev
 )
 # Installs those of the given Debian packages that are not installed yet.
 install_missing() {

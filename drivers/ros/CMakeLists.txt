@@ -6,6 +6,7 @@ add_library(nbv_ros
   src/sim_robot_node.cpp
   src/ros_scanner.cpp
   src/ros_camera.cpp
+  src/mission_publisher.cpp
 )
 add_library(nbv::ros ALIAS nbv_ros)
 target_include_directories(nbv_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

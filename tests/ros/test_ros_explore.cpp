@@ -1,10 +1,15 @@
 // `station explore --ros`: a mission on a ROS robot, here `station sim-robot --ros` (another
 // process) on this test's master: the images come from its RoSi's LaserScan lines and turn, the
 // motions go by cmd_vel and odom. The session holds no truth; the robot's true pose, which it
-// publishes on `truth` for evaluation, is what the images' poses are checked against.
+// publishes on `truth` for evaluation, is what the images' poses are checked against. The mission
+// shows itself on ROS: the model, the grid, the markers and its events.
 #include <gtest/gtest.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <fstream>
 #include <mutex>
@@ -44,6 +49,29 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
         truth = Pose2{m->pose.pose.position.x, m->pose.pose.position.y, yaw_of(m->pose.pose.orientation)};
     });
 
+    // What the mission shows.
+    std::size_t model_points = 0, markers = 0;
+    std::vector<std::string> events;
+    int free_cells = 0, obstacle_cells = 0;
+    ros::Subscriber model_sub = node->handle().subscribe<sensor_msgs::PointCloud2>("model", 1, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        model_points = static_cast<std::size_t>(m->width) * m->height;
+    });
+    ros::Subscriber grid_sub = node->handle().subscribe<nav_msgs::OccupancyGrid>("grid", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        free_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 0));
+        obstacle_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 100));
+    });
+    ros::Subscriber marker_sub = node->handle().subscribe<visualization_msgs::MarkerArray>(
+        "mission_markers", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
+            const std::lock_guard<std::mutex> lock(mutex);
+            markers = m->markers.size();
+        });
+    ros::Subscriber event_sub = node->handle().subscribe<std_msgs::String>("mission_events", 100, [&](const std_msgs::String::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        events.push_back(m->data);
+    });
+
     const testing::CliRun run = testing::station("explore --ros --start 2,2,0 --max-scans 4 --out " + session.string());
     ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
     EXPECT_NE(run.output.find("on the ROS robot"), std::string::npos) << run.output;
@@ -71,6 +99,17 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     std::printf("explored over ROS: 4 images, the final estimate %.1f cm / %.2f deg from the robot's true pose\n", 100 * error_m, error_deg);
     EXPECT_LT(error_m, 0.05);
     EXPECT_LT(error_deg, 1.0);
+
+    const std::lock_guard<std::mutex> lock(mutex);
+    std::printf("shown on ROS: a model of %zu points, a grid of %d free and %d obstacle cells, %zu markers, %zu events\n",
+                model_points, free_cells, obstacle_cells, markers, events.size());
+    EXPECT_GT(model_points, 10000u);
+    EXPECT_GT(free_cells, 1000);
+    EXPECT_GT(obstacle_cells, 100);
+    EXPECT_GE(markers, 3u);  // the clearing, the proposal's goal and path, the doors, the robot's path
+    ASSERT_FALSE(events.empty());
+    const nlohmann::json first = nlohmann::json::parse(events.front());
+    EXPECT_EQ(first["event"], "proposal") << events.front();
 }
 
 TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
@@ -83,6 +122,13 @@ TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
     const testing::CliRun both = testing::station("explore --ros --devices --out " + (dir / "t").string());
     EXPECT_EQ(both.exit_code, 2);
     EXPECT_NE(both.output.find("--devices or --ros, not both"), std::string::npos) << both.output;
+}
+
+TEST(StationRos, TheRvizConfigShowsWhatTheMissionPublishes) {
+    const std::string rviz = testing::read_file(fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "rviz" / "nbv_station.rviz");
+    for (const char* shown : {"Topic: /model", "Topic: /grid", "Marker Topic: /mission_markers", "Fixed Frame: map"}) {
+        EXPECT_NE(rviz.find(shown), std::string::npos) << shown;
+    }
 }
 
 }  // namespace

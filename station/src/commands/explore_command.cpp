@@ -238,6 +238,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, RobotDescri
         spdlog::debug("  now at ({:.2f}, {:.2f}, {:.0f} deg)", at.x_m, at.y_m, rad_to_deg(at.yaw_rad));
         facts.compute_time_s = compute_time_s();
         session.step(mission, facts, on.checkpoint_state());
+        rig.robot->show(mission);
     };
     std::unique_ptr<WebStation> web;
     if (args.web.empty()) {

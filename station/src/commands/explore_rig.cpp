@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "cli_support.hpp"
+#include "exploration_summary.hpp"
 #include "commands/explore_resume.hpp"
 #include "nbv/drivers/base/line_base.hpp"
 #include "nbv/drivers/camera/video_camera.hpp"
@@ -17,6 +18,7 @@
 #include "nbv/engine/math/angles.hpp"
 #ifdef NBV_HAVE_ROS
 #include "nbv/drivers/ros/ros_base.hpp"
+#include "nbv/drivers/ros/mission_publisher.hpp"
 #include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
 #endif
@@ -112,6 +114,7 @@ public:
         return {{"ros", ros}};
     }
     Pose2 moved_since_checkpoint() const override { return moved_; }
+    void show(const Mission& mission) override;
 
     /// The motion the robot's odometry counted since it reported `then`.
     void measure_motion_since(const Pose2& then, double wait_s) {
@@ -142,7 +145,44 @@ private:
     std::unique_ptr<nbv::Camera> camera_;
     drivers::RosBase base_;
     Pose2 moved_{};
+    drivers::MissionPublisher publisher_{node_};
+    std::size_t events_shown_ = 0;
 };
+
+/// The grid's cells as an occupancy grid: an obstacle 100, ground 0, unexplored -1, else 50.
+drivers::OccupancyLayer occupancy_of(const AttributedGrid& grid) {
+    drivers::OccupancyLayer layer;
+    layer.cols = grid.cols(), layer.rows = grid.rows(), layer.cell_m = grid.config().cell_m, layer.origin = grid.origin();
+    layer.cells.resize(static_cast<std::size_t>(layer.cols) * layer.rows);
+    for (int r = 0; r < layer.rows; ++r) {
+        for (int c = 0; c < layer.cols; ++c) {
+            const GridCell& cell = grid.at(c, r);
+            layer.cells[static_cast<std::size_t>(r) * layer.cols + c] =
+                !cell.is_explored() ? -1 : grid.has_low_obstacle(c, r) || grid.has_high_obstacle(c, r) ? 100 : cell.is_ground ? 0 : 50;
+        }
+    }
+    return layer;
+}
+
+void RosRig::show(const Mission& mission) {
+    const SurfelCloud& model = mission.map().model();
+    publisher_.model(model.points, model.color);
+    publisher_.grid(occupancy_of(mission.grid()));
+    drivers::MissionMarkers markers;
+    const std::vector<LogEntry>& log = mission.log();
+    for (auto e = log.rbegin(); e != log.rend(); ++e) {
+        if (e->event != MissionEvent::Proposal) continue;
+        markers.has_proposal = true, markers.goal = e->goal, markers.path = e->waypoints;
+        break;
+    }
+    for (const Door& d : mission.planner().doors().doors()) markers.doors.push_back({d.center, d.crossing_yaw_rad, d.width_m, d.used});
+    for (std::size_t i = 0; i < mission.map().size(); ++i) {
+        markers.robot_path.push_back(mission.map().scan(static_cast<int>(i)).T_map_scan.translation().head<2>());
+    }
+    publisher_.markers(markers);
+    for (; events_shown_ < log.size(); ++events_shown_) publisher_.event(to_json(log[events_shown_]).dump());
+    if (const std::optional<Pose2> odom = base_.reported()) publisher_.map_to_odom(mission.pose(), *odom);
+}
 #endif
 
 template <typename Open>

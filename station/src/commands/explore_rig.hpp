@@ -9,6 +9,7 @@
 
 #include "nbv/drivers/base/line_base.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
+#include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/robot_description.hpp"
 #include "nbv/engine/sensors.hpp"
 
@@ -30,6 +31,9 @@ public:
     /// How far the robot moved after the checkpoint it was resumed from, in its own frame (the
     /// base's odometry went on counting while the station was down); identity where not known.
     virtual Pose2 moved_since_checkpoint() const { return {}; }
+    /// After each executed step: shows the mission where the robot's world can see it (a ROS
+    /// robot publishes the model, grid, markers, events and map -> odom); nothing elsewhere.
+    virtual void show(const Mission& mission) { (void)mission; }
 };
 
 /// The simulated robot placed at `start` in `world` (std::invalid_argument where it cannot stand).
