@@ -7,6 +7,7 @@ add_library(nbv_ros
   src/ros_scanner.cpp
   src/ros_camera.cpp
   src/mission_publisher.cpp
+  src/operator_topics.cpp
 )
 add_library(nbv::ros ALIAS nbv_ros)
 target_include_directories(nbv_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,6 +8,8 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <std_msgs/Empty.h>
 #include <std_msgs/String.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -17,6 +19,7 @@
 
 #include "nbv/drivers/ros/ros_node.hpp"
 #include "nbv/engine/math/angles.hpp"
+#include "nbv/engine/exploration/localizer.hpp"
 #include "nbv/engine/math/pose2.hpp"
 #include "nbv/engine/robot_description.hpp"
 #include "ros_master.hpp"
@@ -122,6 +125,74 @@ TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
     const testing::CliRun both = testing::station("explore --ros --devices --out " + (dir / "t").string());
     EXPECT_EQ(both.exit_code, 2);
     EXPECT_NE(both.output.find("--devices or --ros, not both"), std::string::npos) << both.output;
+}
+
+TEST(StationRos, TheOperatorsCommandsComeFromTopicsToo) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-operator"), session = dir / "session";
+    const fs::path images = session.string() + ".partial/images";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,0"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
+    std::mutex mutex;
+    std::vector<nlohmann::json> answers;
+    ros::Subscriber sub = node->handle().subscribe<std_msgs::String>("operator/answers", 50, [&](const std_msgs::String::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        answers.push_back(nlohmann::json::parse(m->data));
+    });
+    ros::Publisher approve = node->handle().advertise<std_msgs::Empty>("operator/approve", 5);
+    ros::Publisher stop = node->handle().advertise<std_msgs::Empty>("operator/stop", 5);
+    ros::Publisher override_view = node->handle().advertise<geometry_msgs::PoseStamped>("operator/override", 5);
+    // Supervised on the web page, and from the topics.
+    testing::StationProcess station({"explore", "--ros", "--start", "2,2,0", "--web", "127.0.0.1:0", "--exit-when-done",
+                                     "--out", session.string()},
+                                    dir / "explore.log");
+    ASSERT_TRUE(station.started());
+    const auto answered = [&](const std::string& action, int status) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        return std::count_if(answers.begin(), answers.end(), [&](const nlohmann::json& a) {
+            return a["action"] == action && a["status"] == status;
+        });
+    };
+    // Until the first image: approve (409 while nothing waits for it).
+    for (int i = 0; i < 200 && !fs::exists(images / "scan000.ply"); ++i) {
+        approve.publish(std_msgs::Empty());
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    ASSERT_TRUE(fs::exists(images / "scan000.ply")) << testing::read_file(dir / "explore.log");
+    EXPECT_GE(answered("approve", 200), 1);
+    // The next view where the operator says: 1 m on, facing +y.
+    geometry_msgs::PoseStamped goal;
+    goal.header.frame_id = "map";
+    goal.pose.position.x = 3.0, goal.pose.position.y = 2.0;
+    goal.pose.orientation.z = std::sin(0.25 * M_PI), goal.pose.orientation.w = std::cos(0.25 * M_PI);
+    for (int i = 0; i < 100 && answered("override", 200) == 0; ++i) {
+        override_view.publish(goal);
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    EXPECT_EQ(answered("override", 200), 1) << testing::read_file(dir / "explore.log");
+    for (int i = 0; i < 200 && !fs::exists(images / "scan001.ply"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(fs::exists(images / "scan001.ply")) << testing::read_file(dir / "explore.log");
+    for (int i = 0; i < 100 && answered("stop", 200) == 0; ++i) {
+        stop.publish(std_msgs::Empty());
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    EXPECT_GE(answered("stop", 200), 1);
+    station.wait_exit(60.0);
+    // The image after the override stands where the operator put it.
+    const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));
+    ASSERT_GE(poses["scans"].size(), 2u);
+    Eigen::Matrix4d T;
+    for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = poses["scans"][1]["T_map_scan"].at(i).get<double>();
+    const Pose2 second = robot_pose_from_scan(Eigen::Isometry3d(T), RobotDescription{});
+    std::printf("operator over ROS: the overridden view's image at (%.3f, %.3f, %.1f deg)\n", second.x_m, second.y_m,
+                rad_to_deg(second.yaw_rad));
+    EXPECT_NEAR(second.x_m, 3.0, 0.05);
+    EXPECT_NEAR(second.y_m, 2.0, 0.05);
+    EXPECT_NEAR(rad_to_deg(second.yaw_rad), 90.0, 2.0);
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(session / "summary.json"));
+    EXPECT_EQ(summary["end"], "stopped");
 }
 
 TEST(StationRos, TheRvizConfigShowsWhatTheMissionPublishes) {

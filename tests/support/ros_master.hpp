@@ -127,6 +127,19 @@ public:
     StationProcess(const StationProcess&) = delete;
     StationProcess& operator=(const StationProcess&) = delete;
     bool started() const { return pid_ > 0; }
+    /// Waits up to `s` for it to end by itself; its exit status (-1: it did not, or was killed).
+    int wait_exit(double s) {
+        for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(s);
+             pid_ > 0 && std::chrono::steady_clock::now() < until;) {
+            int status = 0;
+            if (waitpid(pid_, &status, WNOHANG) == pid_) {
+                pid_ = -1;
+                return status_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        return pid_ > 0 ? -1 : status_;
+    }
     /// Stops it (SIGINT, then SIGKILL after 5 s); its exit status (-1: killed or never started).
     int stop() {
         if (pid_ <= 0) return status_;

@@ -241,6 +241,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, RobotDescri
         rig.robot->show(mission);
     };
     std::unique_ptr<WebStation> web;
+    std::shared_ptr<void> robot_commands;  // the robot's own command channel; let go before the web station
     if (args.web.empty()) {
         signals->on_signal([&] { mission.interrupt("interrupted by a signal (Ctrl-C or SIGTERM)"); });
         mission.run(on_step);
@@ -253,6 +254,7 @@ int explore(const ExploreArguments& args, const RunOptions& options, RobotDescri
             throw InputError(std::string("--web: ") + e.what());
         }
         web_images = [&](const TakenImage& image) { web->loop.add_image(image); };
+        robot_commands = rig.robot->take_commands(web->loop);
         web->loop.run(on_step);
     }
     facts.compute_time_s = compute_time_s();

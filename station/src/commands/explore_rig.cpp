@@ -19,6 +19,7 @@
 #ifdef NBV_HAVE_ROS
 #include "nbv/drivers/ros/ros_base.hpp"
 #include "nbv/drivers/ros/mission_publisher.hpp"
+#include "nbv/drivers/ros/operator_topics.hpp"
 #include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
 #endif
@@ -115,6 +116,19 @@ public:
     }
     Pose2 moved_since_checkpoint() const override { return moved_; }
     void show(const Mission& mission) override;
+    std::shared_ptr<void> take_commands(StationBackend& backend) override {
+        const auto answer = [](const ActionResult& r) { return drivers::OperatorAnswer{r.status, r.message}; };
+        drivers::OperatorCommands c;
+        c.approve = [&backend, answer] { return answer(backend.approve()); };
+        c.pause = [&backend, answer] { return answer(backend.pause()); };
+        c.resume = [&backend, answer] { return answer(backend.resume()); };
+        c.stop = [&backend, answer] { return answer(backend.stop()); };
+        c.override_view = [&backend, answer](const Pose2& goal) { return answer(backend.override_view(goal)); };
+        c.decide_door = [&backend, answer](int door, bool approve) { return answer(backend.decide_door(door, approve)); };
+        spdlog::info("ROS: the operator's commands also from operator/approve, override, door_approve, door_refuse, "
+                     "pause, resume and stop");
+        return std::make_shared<drivers::OperatorTopics>(node_, std::move(c));
+    }
 
     /// The motion the robot's odometry counted since it reported `then`.
     void measure_motion_since(const Pose2& then, double wait_s) {

@@ -11,6 +11,7 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/robot_description.hpp"
+#include "web/station_backend.hpp"
 #include "nbv/engine/sensors.hpp"
 
 namespace nbv::station {
@@ -34,6 +35,9 @@ public:
     /// After each executed step: shows the mission where the robot's world can see it (a ROS
     /// robot publishes the model, grid, markers, events and map -> odom); nothing elsewhere.
     virtual void show(const Mission& mission) { (void)mission; }
+    /// The operator's commands from the robot's world too (a ROS robot's operator/ topics), to
+    /// `backend` (the web station's loop) while the returned handle is held; null where none.
+    virtual std::shared_ptr<void> take_commands(StationBackend& backend) { (void)backend; return nullptr; }
 };
 
 /// The simulated robot placed at `start` in `world` (std::invalid_argument where it cannot stand).
