@@ -4,6 +4,7 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <sstream>
@@ -19,6 +20,27 @@ struct JointSample {
     double t_s = 0.0;
     double angle_rad = 0.0;  ///< unwrapped
 };
+
+/// The line's values with each one's axis angle, interpolated between the joint's states `q`
+/// (which surround the line's values: the caller checked).
+RosiLine with_angles(const sensor_msgs::LaserScan& m, const std::deque<JointSample>& q) {
+    RosiLine line;
+    line.range_m.resize(m.ranges.size());
+    line.axis_rad.resize(m.ranges.size());
+    if (m.intensities.size() == m.ranges.size()) line.remission.resize(m.ranges.size());
+    const double t0 = m.header.stamp.toSec(), dt = m.time_increment;
+    std::size_t k = 0;  // q[k].t_s <= t < q[k + 1].t_s
+    for (std::size_t j = 0; j < m.ranges.size(); ++j) {
+        const double t = t0 + dt * static_cast<double>(j);
+        while (k + 2 < q.size() && q[k + 1].t_s <= t) ++k;
+        const double span = q[k + 1].t_s - q[k].t_s, u = span > 0 ? (t - q[k].t_s) / span : 0.0;
+        line.axis_rad[j] = q[k].angle_rad + u * (q[k + 1].angle_rad - q[k].angle_rad);
+        const float r = m.ranges[j];
+        line.range_m[j] = std::isfinite(r) && r <= m.range_max && r >= m.range_min ? r : std::nanf("");
+        if (!line.remission.empty()) line.remission[j] = std::clamp(m.intensities[j], 0.0f, 1.0f);
+    }
+    return line;
+}
 
 }  // namespace
 
@@ -73,6 +95,27 @@ int RosScanner::lines_refused() const {
     return ros_->refused;
 }
 
+void RosScanner::take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines) {
+    // Each waiting line whose values the joint's states surround gets its angles.
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    const std::deque<JointSample>& q = ros_->joint_states;
+    while (!ros_->lines.empty()) {
+        const sensor_msgs::LaserScan& m = *ros_->lines.front();
+        const double t0 = m.header.stamp.toSec();
+        const double t_last = t0 + m.time_increment * (static_cast<double>(m.ranges.size()) - 1.0);
+        if (q.empty() || q.back().t_s < t_last) break;  // the joint has not reported past it yet
+        if (q.front().t_s > t0) {  // from before the joint's first state here: no angle to give it
+            ros_->lines.pop_front();
+            continue;
+        }
+        const bool fits = static_cast<int>(m.ranges.size()) == sweep.values && std::abs(m.angle_increment - sweep.step_rad) < 1e-4 &&
+                          std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
+        if (fits) lines.push_back(with_angles(m, q));
+        ros_->refused += !fits;
+        ros_->lines.pop_front();
+    }
+}
+
 Acquisition RosScanner::acquire() {
     Acquisition out;
     const auto fail = [&](DeviceStatus s, const std::string& why) {
@@ -92,7 +135,7 @@ Acquisition RosScanner::acquire() {
     const LmsSweep sweep = LmsSweep::for_geometry(config_.geometry);
     const double turn = kPi + config_.geometry.beta_step_rad;
     std::vector<RosiLine> lines;
-    double first_mid = 0.0;
+    double first_mid = 0.0;  // the first line's angle: the turn is counted from it
     while (true) {
         if (interrupted_.load()) return fail(DeviceStatus::Interrupted, "interrupted during the image: discarded");
         const double now = ros::Time::now().toSec();
@@ -106,46 +149,8 @@ Acquisition RosScanner::acquire() {
             out.status = DeviceStatus::Timeout, out.detail = w.str();
             return out;
         }
-        // Each waiting line whose values the joint's states surround gets its angles.
-        {
-            const std::lock_guard<std::mutex> lock(ros_->mutex);
-            const std::deque<JointSample>& q = ros_->joint_states;
-            while (!ros_->lines.empty()) {
-                const sensor_msgs::LaserScan& m = *ros_->lines.front();
-                const double t0 = m.header.stamp.toSec(), dt = m.time_increment;
-                const double t_last = t0 + dt * (static_cast<double>(m.ranges.size()) - 1.0);
-                if (q.empty() || q.back().t_s < t_last) break;  // the joint has not reported past it yet
-                if (q.front().t_s > t0) {  // from before the joint's first state here: no angle to give it
-                    ros_->lines.pop_front();
-                    continue;
-                }
-                const bool fits = static_cast<int>(m.ranges.size()) == sweep.values &&
-                                  std::abs(m.angle_increment - sweep.step_rad) < 1e-4 &&
-                                  std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
-                if (!fits) {
-                    ++ros_->refused;
-                    ros_->lines.pop_front();
-                    continue;
-                }
-                RosiLine line;
-                line.range_m.resize(m.ranges.size());
-                line.axis_rad.resize(m.ranges.size());
-                if (m.intensities.size() == m.ranges.size()) line.remission.resize(m.ranges.size());
-                std::size_t k = 0;  // q[k].t_s <= t < q[k + 1].t_s
-                for (std::size_t j = 0; j < m.ranges.size(); ++j) {
-                    const double t = t0 + dt * static_cast<double>(j);
-                    while (k + 2 < q.size() && q[k + 1].t_s <= t) ++k;
-                    const double span = q[k + 1].t_s - q[k].t_s, u = span > 0 ? (t - q[k].t_s) / span : 0.0;
-                    line.axis_rad[j] = q[k].angle_rad + u * (q[k + 1].angle_rad - q[k].angle_rad);
-                    const float r = m.ranges[j];
-                    line.range_m[j] = std::isfinite(r) && r <= m.range_max && r >= m.range_min ? r : std::nanf("");
-                    if (!line.remission.empty()) line.remission[j] = std::clamp(m.intensities[j], 0.0f, 1.0f);
-                }
-                ros_->lines.pop_front();
-                if (lines.empty()) first_mid = line.mid_axis_rad();
-                lines.push_back(std::move(line));
-            }
-        }
+        take_lines(sweep, lines);
+        if (!lines.empty()) first_mid = lines.front().mid_axis_rad();
         if (!lines.empty() && std::abs(lines.back().mid_axis_rad() - first_mid) >= turn) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }

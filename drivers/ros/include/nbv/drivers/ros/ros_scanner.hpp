@@ -51,6 +51,8 @@ public:
 
 private:
     struct Ros;
+    /// The waiting lines the joint's states now surround, with their angles, onto `lines`.
+    void take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines);
     std::shared_ptr<RosNode> node_;
     RosScannerConfig config_;
     std::unique_ptr<Ros> ros_;
