@@ -43,6 +43,7 @@ add_library(nbv_drivers
   src/sim/simulated_lms200.cpp
   src/sim/simulated_rotation_unit.cpp
   src/sim/simulated_line_base.cpp
+  src/sim/segment_odometry.cpp
 )
 add_library(nbv::drivers ALIAS nbv_drivers)
 target_include_directories(nbv_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -4,6 +4,7 @@
 // publishes on `truth` for evaluation, is what the images' poses are checked against. The mission
 // shows itself on ROS: the model, the grid, the markers and its events.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -46,10 +47,10 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     // The truth, as the simulated robot publishes it for evaluation.
     const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
     std::mutex mutex;
-    std::optional<Pose2> truth;
-    ros::Subscriber sub = node->handle().subscribe<nav_msgs::Odometry>("truth", 10, [&](const nav_msgs::Odometry::ConstPtr& m) {
+    std::vector<std::pair<double, Pose2>> truth;  // ROS time (the wall clock here), pose
+    ros::Subscriber sub = node->handle().subscribe<nav_msgs::Odometry>("truth", 100, [&](const nav_msgs::Odometry::ConstPtr& m) {
         const std::lock_guard<std::mutex> lock(mutex);
-        truth = Pose2{m->pose.pose.position.x, m->pose.pose.position.y, yaw_of(m->pose.pose.orientation)};
+        truth.push_back({m->header.stamp.toSec(), {m->pose.pose.position.x, m->pose.pose.position.y, yaw_of(m->pose.pose.orientation)}});
     });
 
     // What the mission shows.
@@ -84,24 +85,33 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     std::getline(journal, begin);
     EXPECT_TRUE(nlohmann::json::parse(begin)["options"].contains("ros")) << begin;
 
-    // Every image registered; the mission's last estimate (after its last drive) where the robot
-    // truly stands.
+    // Every image registered where the robot truly stood when it was written (it stands still
+    // from the image to its file; the truth's stamps and the files' times are the same clock).
     const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));
     ASSERT_EQ(poses["scans"].size(), 4u);
-    for (const nlohmann::json& s : poses["scans"]) EXPECT_TRUE(s["registered"].get<bool>()) << s.dump();
-    const nlohmann::json end = nlohmann::json::parse(std::ifstream(session / "summary.json"))["final_pose"];
-    const Pose2 last{end["x"].get<double>(), end["y"].get<double>(), deg_to_rad(end["yaw_deg"].get<double>())};
-    Pose2 now;
-    {
-        const std::lock_guard<std::mutex> lock(mutex);
-        ASSERT_TRUE(truth.has_value());
-        now = *truth;
+    double worst_m = 0.0, worst_deg = 0.0;
+    for (const nlohmann::json& scan : poses["scans"]) {
+        EXPECT_TRUE(scan["registered"].get<bool>()) << scan.dump();
+        Eigen::Matrix4d T;
+        for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = scan["T_map_scan"].at(i).get<double>();
+        const Pose2 estimate = robot_pose_from_scan(Eigen::Isometry3d(T), RobotDescription{});
+        struct stat file {};
+        ASSERT_EQ(stat((session / "images" / (scan["name"].get<std::string>() + ".ply")).c_str(), &file), 0);
+        const double t = static_cast<double>(file.st_mtim.tv_sec) + 1e-9 * static_cast<double>(file.st_mtim.tv_nsec);
+        Pose2 at;
+        {
+            const std::lock_guard<std::mutex> lock(mutex);
+            ASSERT_FALSE(truth.empty());
+            for (const auto& [stamp, pose] : truth) {
+                if (stamp <= t) at = pose;
+            }
+        }
+        worst_m = std::max(worst_m, (estimate.translation() - at.translation()).norm());
+        worst_deg = std::max(worst_deg, std::abs(rad_to_deg(wrap_angle(estimate.yaw_rad - at.yaw_rad))));
     }
-    const double error_m = (last.translation() - now.translation()).norm();
-    const double error_deg = std::abs(rad_to_deg(wrap_angle(last.yaw_rad - now.yaw_rad)));
-    std::printf("explored over ROS: 4 images, the final estimate %.1f cm / %.2f deg from the robot's true pose\n", 100 * error_m, error_deg);
-    EXPECT_LT(error_m, 0.05);
-    EXPECT_LT(error_deg, 1.0);
+    std::printf("explored over ROS: 4 images, the worst %.1f cm / %.2f deg from the robot's true pose\n", 100 * worst_m, worst_deg);
+    EXPECT_LT(worst_m, 0.05);
+    EXPECT_LT(worst_deg, 1.0);
 
     const std::lock_guard<std::mutex> lock(mutex);
     std::printf("shown on ROS: a model of %zu points, a grid of %d free and %d obstacle cells, %zu markers, %zu events\n",

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "nbv/drivers/sim/ray_caster.hpp"
+#include "nbv/drivers/sim/segment_odometry.hpp"
 #include "nbv/engine/acquisition/rosi_assembly.hpp"
 #include "nbv/engine/math/angles.hpp"
 
@@ -84,6 +85,7 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
     ros_->scan = nh.advertise<sensor_msgs::LaserScan>(config_.scan_topic, 200);
     ros_->joint = nh.advertise<sensor_msgs::JointState>(config_.joint_topic, 200);
     ros_->true_pose = sim_.true_pose();
+    odometry_ = std::make_unique<SegmentOdometry>(config_.odometry, sim_.base().odometry(), config_.seed);
     ros_->image = nh.advertise<sensor_msgs::Image>(config_.image_topic, 2);
     ros_->info = nh.advertise<sensor_msgs::CameraInfo>(config_.info_topic, 2);
 }
@@ -101,7 +103,8 @@ void SimRobotNode::tick(double dt) {
     w = std::clamp(w, -config_.max_turn_rate_rad_s, config_.max_turn_rate_rad_s);
     const std::lock_guard<std::mutex> moving(ros_->moving);
     ros_->applied_v = ros_->applied_w = 0.0;
-    if (w != 0.0 && sim_.base().rotate(w * dt).completed) ros_->applied_w = w;
+    double turned = 0.0, driven = 0.0;
+    if (w != 0.0 && sim_.base().rotate(w * dt).completed) ros_->applied_w = w, turned = w * dt;
     if (v != 0.0) {
         const MotionResult r = sim_.base().translate(v * dt);
         if (r.completed) {
@@ -109,14 +112,16 @@ void SimRobotNode::tick(double dt) {
         } else {
             contacts_.fetch_add(1);
         }
+        driven = std::copysign(r.moved_m, v);
     }
+    odometry_->step(driven, turned);  // neither: the segment ends
     const std::lock_guard<std::mutex> lock(ros_->pose_mutex);
     ros_->true_pose = sim_.true_pose();
 }
 
 void SimRobotNode::publish() {
     const ros::Time t = ros::Time::now();
-    const Pose2 odom = sim_.base().odometry();
+    const Pose2 odom = odometry_->pose();
     ros_->odom.publish(odometry_message(odom, config_.odom_frame, config_.base_frame, t, ros_->applied_v, ros_->applied_w));
     ros_->truth.publish(odometry_message(sim_.true_pose(), config_.world_frame, config_.base_frame, t, ros_->applied_v, ros_->applied_w));
     geometry_msgs::TransformStamped tf;

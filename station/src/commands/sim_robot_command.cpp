@@ -47,7 +47,10 @@ int run_sim_robot(const SimRobotArguments& args) {
     const drivers::WorldMesh world = load_world_from(world_args);
     std::unique_ptr<drivers::SimulatedRobot> sim;
     try {
-        sim = std::make_unique<drivers::SimulatedRobot>(world, start, robot, drivers::simulation_for(robot, args.seed));
+        // Its odometry drifts in the ROS node (per motion, SegmentOdometry), not per tick here.
+        drivers::SimulationConfig simulation = drivers::simulation_for(robot, args.seed);
+        simulation.base.distance_noise_per_m = simulation.base.heading_drift_rad_per_m = simulation.base.turn_noise = 0.0;
+        sim = std::make_unique<drivers::SimulatedRobot>(world, start, robot, simulation);
     } catch (const std::invalid_argument& e) {
         throw InputError(std::string("--start: ") + e.what());
     }
@@ -63,6 +66,7 @@ int run_sim_robot(const SimRobotArguments& args) {
     config.max_speed_mps = robot.max_speed_mps;
     config.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
     config.seed = args.seed;
+    config.odometry = robot.odometry;
     drivers::SimRobotNode robot_node(node, *sim, world, robot, config);
     std::atomic<bool> stop{false};
     signals.on_signal([&] { stop.store(true); });

@@ -4,8 +4,9 @@
 // base's watchdog does), moves the simulator's base by them at rate_hz with its collision check
 // (a contact stops it where it touches), and publishes its odometry (nav_msgs/Odometry on `odom`
 // and tf odom -> base_link, REP 105). Its truth is published only on `truth` (nav_msgs/Odometry
-// in the world's frame), for evaluation. The odometry's noise is the simulator's per motion, and
-// each tick is one motion: it drifts less over a drive than one motion of the same length does.
+// in the world's frame), for evaluation. Its odometry drifts as the in-process base's does per
+// motion (SegmentOdometry: each run of ticks of one kind is one motion's errors); `sim` should
+// have a noise-free odometry of its own.
 // Its RoSi publishes what a SICK LMS200 on a turning unit does on ROS: sensor_msgs/LaserScan
 // lines on `scan` (frame `laser`, -90 to +90 deg at 1 deg, 75 lines a second, each value's time
 // by time_increment, ranges with the sensor's noise, no echo as +inf, remission as intensities)
@@ -32,6 +33,7 @@ struct SimRobotNodeConfig {
     std::string world_frame = "world";  ///< the truth's
     double rate_hz = 50.0;
     double command_timeout_s = 0.5;
+    OdometryNoise odometry;             ///< the robot file's
     double max_speed_mps = 1.0;         ///< faster commands are driven at this (the robot file's)
     double max_turn_rate_rad_s = 1.5708;
     // The RoSi:
@@ -80,6 +82,7 @@ private:
     SimRobotNodeConfig config_;
     std::unique_ptr<Ros> ros_;
     std::atomic<long> contacts_{0};
+    std::unique_ptr<class SegmentOdometry> odometry_;  ///< what the base reports
 };
 
 }  // namespace nbv::drivers
