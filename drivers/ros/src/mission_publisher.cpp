@@ -13,14 +13,10 @@
 #include <cmath>
 #include <mutex>
 
+#include "ros_conversions.hpp"
+
 namespace nbv::drivers {
 namespace {
-
-geometry_msgs::Quaternion yaw_quaternion(double yaw) {
-    geometry_msgs::Quaternion q;
-    q.z = std::sin(0.5 * yaw), q.w = std::cos(0.5 * yaw);
-    return q;
-}
 
 geometry_msgs::Point point(const Eigen::Vector2d& xy, double z = 0.05) {
     geometry_msgs::Point p;

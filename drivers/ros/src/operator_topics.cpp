@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include "ros_conversions.hpp"
+
 namespace nbv::drivers {
 namespace {
 
@@ -51,9 +53,7 @@ OperatorTopics::OperatorTopics(std::shared_ptr<RosNode> node, OperatorCommands c
     simple("stop", &OperatorCommands::stop);
     ros_->subscribers.push_back(nh.subscribe<geometry_msgs::PoseStamped>(
         "operator/override", 5, [this, answer](const geometry_msgs::PoseStamped::ConstPtr& m) {
-            const geometry_msgs::Quaternion& q = m->pose.orientation;
-            const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-            const Pose2 goal{m->pose.position.x, m->pose.position.y, yaw};
+            const Pose2 goal{m->pose.position.x, m->pose.position.y, yaw_of(m->pose.orientation)};
             if (!m->header.frame_id.empty() && m->header.frame_id != "map" && m->header.frame_id != "/map") {
                 return answer("override", {422, "the goal must be in frame map, not '" + m->header.frame_id + "'"});
             }

@@ -10,13 +10,10 @@
 #include <thread>
 
 #include "nbv/engine/math/angles.hpp"
+#include "ros_conversions.hpp"
 
 namespace nbv::drivers {
 namespace {
-
-double yaw_of(const geometry_msgs::Quaternion& q) {
-    return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
 
 double now_s() { return ros::Time::now().toSec(); }
 

@@ -22,15 +22,10 @@
 #include "nbv/drivers/sim/segment_odometry.hpp"
 #include "nbv/engine/acquisition/rosi_assembly.hpp"
 #include "nbv/engine/math/angles.hpp"
+#include "ros_conversions.hpp"
 
 namespace nbv::drivers {
 namespace {
-
-geometry_msgs::Quaternion yaw_quaternion(double yaw) {
-    geometry_msgs::Quaternion q;
-    q.z = std::sin(0.5 * yaw), q.w = std::cos(0.5 * yaw);
-    return q;
-}
 
 nav_msgs::Odometry odometry_message(const Pose2& p, const std::string& frame, const std::string& child, const ros::Time& t,
                                     double v, double w) {
