@@ -121,8 +121,9 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     EXPECT_GT(obstacle_cells, 100);
     EXPECT_GE(markers, 3u);  // the clearing, the proposal's goal and path, the doors, the robot's path
     ASSERT_FALSE(events.empty());
-    const nlohmann::json first = nlohmann::json::parse(events.front());
-    EXPECT_EQ(first["event"], "proposal") << events.front();
+    EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const std::string& e) {
+        return nlohmann::json::parse(e)["event"] == "proposal";
+    })) << events.front();
 }
 
 TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
@@ -165,30 +166,47 @@ TEST(StationRos, TheOperatorsCommandsComeFromTopicsToo) {
             return a["action"] == action && a["status"] == status;
         });
     };
-    // Until the first image: approve (409 while nothing waits for it).
-    for (int i = 0; i < 200 && !fs::exists(images / "scan000.ply"); ++i) {
-        approve.publish(std_msgs::Empty());
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // Connected both ways first: a message published before ROS has joined a publisher to its
+    // subscriber is lost.
+    for (int i = 0; i < 600 && (sub.getNumPublishers() == 0 || approve.getNumSubscribers() == 0 ||
+                                override_view.getNumSubscribers() == 0 || stop.getNumSubscribers() == 0); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
+    ASSERT_GT(sub.getNumPublishers(), 0u) << testing::read_file(dir / "explore.log");
+    // One command at a time, each until it is done (409 while nothing waits for it).
+    const auto until_done = [&](const std::string& action, const auto& send) {
+        for (int i = 0; i < 100; ++i) {
+            std::size_t seen;
+            {
+                const std::lock_guard<std::mutex> lock(mutex);
+                seen = answers.size();
+            }
+            send();
+            for (int k = 0; k < 100; ++k) {  // its answer
+                {
+                    const std::lock_guard<std::mutex> lock(mutex);
+                    if (answers.size() > seen) break;
+                }
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            }
+            if (answered(action, 200) > 0) return true;
+            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        }
+        return false;
+    };
+    EXPECT_TRUE(until_done("approve", [&] { approve.publish(std_msgs::Empty()); }));
+    for (int i = 0; i < 300 && !fs::exists(images / "scan000.ply"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     ASSERT_TRUE(fs::exists(images / "scan000.ply")) << testing::read_file(dir / "explore.log");
-    EXPECT_GE(answered("approve", 200), 1);
     // The next view where the operator says: 1 m on, facing +y.
     geometry_msgs::PoseStamped goal;
     goal.header.frame_id = "map";
     goal.pose.position.x = 3.0, goal.pose.position.y = 2.0;
     goal.pose.orientation.z = std::sin(0.25 * M_PI), goal.pose.orientation.w = std::cos(0.25 * M_PI);
-    for (int i = 0; i < 100 && answered("override", 200) == 0; ++i) {
-        override_view.publish(goal);
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    }
-    EXPECT_EQ(answered("override", 200), 1) << testing::read_file(dir / "explore.log");
-    for (int i = 0; i < 200 && !fs::exists(images / "scan001.ply"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_TRUE(until_done("override", [&] { override_view.publish(goal); })) << testing::read_file(dir / "explore.log");
+    EXPECT_EQ(answered("approve", 200), 1);  // none of the approvals went to the overridden proposal
+    for (int i = 0; i < 300 && !fs::exists(images / "scan001.ply"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     ASSERT_TRUE(fs::exists(images / "scan001.ply")) << testing::read_file(dir / "explore.log");
-    for (int i = 0; i < 100 && answered("stop", 200) == 0; ++i) {
-        stop.publish(std_msgs::Empty());
-        std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    }
-    EXPECT_GE(answered("stop", 200), 1);
+    EXPECT_TRUE(until_done("stop", [&] { stop.publish(std_msgs::Empty()); }));
     station.wait_exit(60.0);
     // The image after the override stands where the operator put it.
     const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));

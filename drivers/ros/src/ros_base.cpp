@@ -102,6 +102,20 @@ MotionResult RosBase::move(bool turn, double amount) {
         if (now_s() > until) return end(DeviceStatus::Timeout, "the base reports no odometry on " + config_.odom_topic);
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    const auto lost = [&](double t) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return t - last_odometry_s_ > config_.odometry_timeout_s ? std::optional<double>(t - last_odometry_s_) : std::nullopt;
+    };
+    const auto lost_words = [&](double silent_s) {
+        return "no odometry on " + config_.odom_topic + " for " + std::to_string(silent_s) + " s: the base is gone";
+    };
+    if (const std::optional<double> silent = lost(now_s())) return end(DeviceStatus::DeviceLost, lost_words(*silent));
+    // ... and someone to obey the commands: one sent before ROS joins them is lost, and the base
+    // would look blocked.
+    for (const double until = now_s() + config_.odometry_timeout_s; ros_->cmd_vel.getNumSubscribers() == 0;) {
+        if (now_s() > until) return end(DeviceStatus::Timeout, "nobody takes the commands on " + config_.cmd_vel_topic);
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     const double speed = turn ? config_.max_turn_rate_rad_s : config_.max_speed_mps;
     const double slowest = turn ? config_.min_turn_rate_rad_s : config_.min_speed_mps;
     const double tolerance = turn ? config_.tolerance_rad : config_.tolerance_m;
@@ -129,10 +143,7 @@ MotionResult RosBase::move(bool turn, double amount) {
         }
         if (interrupted_.load()) return end(DeviceStatus::Interrupted, "interrupted: stopped");
         if (e_stop_.load()) return end(DeviceStatus::Ok, "the e-stop stopped the base (" + config_.e_stop_topic + ")");
-        if (t - seen_s > config_.odometry_timeout_s) {
-            return end(DeviceStatus::DeviceLost, "no odometry on " + config_.odom_topic + " for " +
-                                                      std::to_string(t - seen_s) + " s: the base is gone");
-        }
+        if (t - seen_s > config_.odometry_timeout_s) return end(DeviceStatus::DeviceLost, lost_words(t - seen_s));
         if (t > deadline) return end(DeviceStatus::Timeout, "the base did not get there in time: stopped");
         if (std::abs(progress - moving_mark) > stall_step) moving_mark = progress, mark_s = t;
         if (t - mark_s > config_.stall_s) {
