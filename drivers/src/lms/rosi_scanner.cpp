@@ -133,12 +133,16 @@ bool RosiScanner::fit_times(const std::vector<Arrival>& arrivals, LineTimes& fit
     return true;
 }
 
+double RosiScanner::sweep_end_s(double last_byte_s, std::size_t bytes) const {
+    // Its telegram's own size: a line with remission is half as long again on the line.
+    return last_byte_s - serial_time_s(bytes, lms_.baud()) - config_.line_latency_s;
+}
+
 std::optional<double> RosiScanner::value_angle(const LineTimes& fit, const std::vector<Arrival>& arrivals, std::size_t i,
                                                std::size_t j, bool& not_yet) const {
     const int n_passes = passes(config_.lms);
     const double turn_s = 1.0 / config_.mirror_hz, span = sweep_.step_rad * (sweep_.values - 1);
-    // Its last byte arrived its bytes' time after the sweep (a line with remission is longer).
-    const double end = fit.line_time(fit.k[i]) - serial_time_s(arrivals[i].line.bytes, lms_.baud()) - config_.line_latency_s;
+    const double end = sweep_end_s(fit.line_time(fit.k[i]), arrivals[i].line.bytes);
     // Value j: in pass j mod passes, at its angle's share of the mirror's sweep.
     const double t = end - (n_passes - 1 - static_cast<int>(j % n_passes)) * turn_s -
                      (span - static_cast<double>(j) * sweep_.step_rad) / (2.0 * kPi) * turn_s;
@@ -199,7 +203,7 @@ DeviceStatus RosiScanner::collect_lines(double turn_rad, std::vector<RosiLine>& 
         if (s == DeviceStatus::DeviceLost) return why = "the LMS200's line (" + config_.lms.port + ") is gone", s;
         if (s != DeviceStatus::Ok) continue;
         const double host = std::chrono::duration<double>(line.received - epoch_).count();
-        if (host - serial_time_s(line.bytes, lms_.baud()) - config_.line_latency_s - sweep_s < requested) continue;
+        if (sweep_end_s(host, line.bytes) - sweep_s < requested) continue;
         arrivals.push_back({std::move(line), host, lms_.dropped().bad_checksums + lms_.dropped().bad_lengths});
         if (!fit_times(arrivals, fit)) continue;
         const std::size_t mid = static_cast<std::size_t>(sweep_.values / 2);

@@ -96,6 +96,9 @@ private:
     bool fit_times(const std::vector<Arrival>& arrivals, LineTimes& fit) const;
     /// Value j of line i's axis angle; nullopt with not_yet where the unit has not reported past
     /// it, nullopt alone where it came before the unit's first report.
+    /// When a line's sweep ended (host clock), from when its last byte came: less its telegram's
+    /// `bytes` on the line and the LMS's latency.
+    double sweep_end_s(double last_byte_s, std::size_t bytes) const;
     std::optional<double> value_angle(const LineTimes& fit, const std::vector<Arrival>& arrivals, std::size_t i,
                                       std::size_t j, bool& not_yet) const;
     /// The lines with every value's angle (fallback_rad where the unit never reported near it).
