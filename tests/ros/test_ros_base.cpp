@@ -19,8 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path two_rooms() { return fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj"; }
-
 /// Waits up to `s` for `done()`.
 template <typename Done>
 bool within(double s, Done done) {
@@ -36,7 +34,7 @@ TEST(RosBase, DrivesTheSimulatedRosRobotByItsOdometry) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-base");
     // Its topics remapped as a robot's often are, into a namespace of their own.
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,0", "--remap",
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0", "--remap",
                                    "cmd_vel:=robot/cmd_vel", "--remap", "odom:=robot/odom"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());

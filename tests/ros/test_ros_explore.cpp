@@ -32,8 +32,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path two_rooms() { return fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj"; }
-
 double yaw_of(const geometry_msgs::Quaternion& q) {
     return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
@@ -41,7 +39,7 @@ double yaw_of(const geometry_msgs::Quaternion& q) {
 TEST(StationRos, ExploresTheSimulatedRosRobot) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-explore"), session = dir / "session";
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,0"},
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
     // The truth, as the simulated robot publishes it for evaluation.
@@ -142,7 +140,7 @@ TEST(StationRos, TheOperatorsCommandsComeFromTopicsToo) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-operator"), session = dir / "session";
     const fs::path images = session.string() + ".partial/images";
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,0"},
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
     const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");

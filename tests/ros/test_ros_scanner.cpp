@@ -21,12 +21,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path two_rooms() { return fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj"; }
-
 TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-scanner");
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,30"},
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,30"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
     drivers::RosScanner scanner(drivers::RosNode::start("nbv_tests"), {});
@@ -39,7 +37,7 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
     // The world as the robot's scanner sees it from the start pose (the robot does not move).
     drivers::WorldOptions options;
     options.start_xy = Eigen::Vector2d(2.0, 2.0);  // the floor under the robot, as the station finds it
-    const drivers::WorldMesh world = drivers::load_world(two_rooms(), options);
+    const drivers::WorldMesh world = drivers::load_world(testing::two_rooms_world_file(), options);
     const drivers::RayCaster caster(world);
     const Eigen::Isometry3d T = Pose2{2.0, 2.0, deg_to_rad(30.0)}.to_isometry(world.floor_z()) * RobotDescription{}.T_robot_scanner;
     int valid = 0, within = 0, remission = 0;
@@ -77,7 +75,7 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
 TEST(RosCamera, TakesTheSimulatedRosRobotsPictureWithItsIntrinsics) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-camera");
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", two_rooms().string(), "--start", "2,2,30"},
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,30"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
     drivers::RosCamera camera(drivers::RosNode::start("nbv_tests"), {});
@@ -92,7 +90,7 @@ TEST(RosCamera, TakesTheSimulatedRosRobotsPictureWithItsIntrinsics) {
     // The simulator's own camera at the same place (another seed of pixel noise).
     drivers::WorldOptions options;
     options.start_xy = Eigen::Vector2d(2.0, 2.0);
-    const drivers::WorldMesh world = drivers::load_world(two_rooms(), options);
+    const drivers::WorldMesh world = drivers::load_world(testing::two_rooms_world_file(), options);
     drivers::SimulatedRobot sim(world, {2.0, 2.0, deg_to_rad(30.0)}, robot_description, drivers::simulation_for(robot_description, 9));
     const RgbImage truth = sim.camera().capture();
     ASSERT_EQ(picture.rgb.size(), truth.rgb.size());

@@ -126,7 +126,7 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
 // session then resumes to Finished.
 TEST(StationExplore, CtrlCCutsARealTimeImageShortAndTheStoppedSessionResumes) {
     const fs::path session = testing::temp_dir("explore_sigint") / "session";
-    const fs::path world = fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj";
+    const fs::path world = testing::two_rooms_world_file();
     const pid_t pid = testing::spawn_station({"explore", "--world", world.string(), "--sim-pace", "1", "--out", session.string()});
     ASSERT_GT(pid, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the world loaded, the first image under way

@@ -103,7 +103,7 @@ int resume_kills() {
 // kill (the figures of docs/PERFORMANCE.md).
 TEST(StationJournal, KilledMissionsEachResumeToFinished) {
     const fs::path dir = testing::temp_dir("journal_resume");
-    const fs::path world = fs::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj";
+    const fs::path world = testing::two_rooms_world_file();
     const std::vector<std::string> options = {"--world", world.string(), "--seed", "3"};
     const auto started = std::chrono::steady_clock::now();
     const fs::path whole = dir / "whole";

@@ -122,6 +122,9 @@ std::filesystem::path shared_data_dir() { return NBV_SHARED_DATA_DIR; }
 std::filesystem::path builtin_world() {
     return std::filesystem::path(NBV_ASSETS_DIR_FOR_TESTS) / "worlds" / "building.obj";
 }
+std::filesystem::path two_rooms_world_file() {
+    return std::filesystem::path(NBV_ASSETS_DIR_FOR_TESTS).parent_path() / "tests" / "data" / "worlds" / "two_rooms.obj";
+}
 
 RobotDescription rosete_robot() {
     return drivers::read_robot_file(std::filesystem::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "rosete-0.8m.yaml");

@@ -37,6 +37,8 @@ std::string read_file(const std::filesystem::path& path);
 /// ../shared/data, the project's real test data.
 std::filesystem::path shared_data_dir();
 std::filesystem::path builtin_world();
+/// tests/data/worlds/two_rooms.obj: two rooms joined by a door as a world file (Y up), for stations run as processes.
+std::filesystem::path two_rooms_world_file();
 
 /// The paper's 0.8 m platform, from its shipped file (assets/robots/rosete-0.8m.yaml): for tests
 /// whose geometry is laid out around that footprint (2 cm to spare in a door).
