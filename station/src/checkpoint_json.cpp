@@ -11,6 +11,9 @@ namespace nbv::station {
 
 using nlohmann::json;
 
+json pose2_json(const Pose2& p) { return json::array({p.x_m, p.y_m, p.yaw_rad}); }
+Pose2 pose2_from_json(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
 namespace {
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -45,8 +48,6 @@ Eigen::Isometry3d isometry_from(const json& j) {
 }
 json xy(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
 Eigen::Vector2d xy_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
-json pose(const Pose2& p) { return json::array({p.x_m, p.y_m, p.yaw_rad}); }
-Pose2 pose_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 template <typename T, typename F>
 json list(const std::vector<T>& items, F&& f) {
@@ -124,7 +125,7 @@ MappedScanRecord image_from(const json& j) {
 json log_entry(const LogEntry& e) {
     const ViewRating& v = e.view;
     return {{"t_s", e.mission_time_s}, {"mode", to_string(e.mode)}, {"event", to_string(e.event)}, {"text", e.text},
-            {"completed", e.completed}, {"goal", pose(e.goal)}, {"path_length_m", e.path_length_m},
+            {"completed", e.completed}, {"goal", pose2_json(e.goal)}, {"path_length_m", e.path_length_m},
             {"waypoints", list(e.waypoints, xy)},
             {"view", {v.rating, v.gain, v.wall_hits, v.unknown_hits, v.window_beams, v.registrability, v.quality}}};
 }
@@ -135,7 +136,7 @@ LogEntry log_entry_from(const json& j) {
     e.event = enum_from<MissionEvent>(j.at("event"), static_cast<int>(MissionEvent::Device) + 1, "event");
     e.text = j.at("text").get<std::string>();
     e.completed = j.at("completed").get<bool>();
-    e.goal = pose_from(j.at("goal"));
+    e.goal = pose2_from_json(j.at("goal"));
     e.path_length_m = j.at("path_length_m").get<double>();
     e.waypoints = list_from<Eigen::Vector2d>(j.at("waypoints"), xy_from);
     const json& v = j.at("view");
@@ -222,9 +223,9 @@ json checkpoint_json(const MissionCheckpoint& c) {
                  return json::array({d.first.x(), d.first.y(), d.second.x(), d.second.y()});
              })},
             {"bumps", list(c.bumps, xy)},
-            {"estimate", pose(c.estimate)},
-            {"commanded", pose(c.commanded)},
-            {"odometry_since_image", pose(c.odometry_since_image)},
+            {"estimate", pose2_json(c.estimate)},
+            {"commanded", pose2_json(c.commanded)},
+            {"odometry_since_image", pose2_json(c.odometry_since_image)},
             {"uncertainty", matrix(c.uncertainty)},
             {"since_image", matrix(c.since_image)},
             {"driven_since_anchor_m", c.driven_since_anchor_m},
@@ -252,9 +253,9 @@ MissionCheckpoint checkpoint_from_json(const json& j, const std::filesystem::pat
                                   Eigen::Vector2d(d.at(2).get<double>(), d.at(3).get<double>()));
         });
         c.bumps = list_from<Eigen::Vector2d>(j.at("bumps"), xy_from);
-        c.estimate = pose_from(j.at("estimate"));
-        c.commanded = pose_from(j.at("commanded"));
-        c.odometry_since_image = pose_from(j.at("odometry_since_image"));
+        c.estimate = pose2_from_json(j.at("estimate"));
+        c.commanded = pose2_from_json(j.at("commanded"));
+        c.odometry_since_image = pose2_from_json(j.at("odometry_since_image"));
         matrix_from(j.at("uncertainty"), c.uncertainty);
         matrix_from(j.at("since_image"), c.since_image);
         c.driven_since_anchor_m = j.at("driven_since_anchor_m").get<double>();

@@ -9,6 +9,11 @@
 namespace nbv::station {
 
 nlohmann::json checkpoint_json(const MissionCheckpoint& checkpoint);
+
+/// A planar pose as resume.json keeps every pose: [x_m, y_m, yaw_rad]; and back (json's
+/// exceptions for anything else).
+nlohmann::json pose2_json(const Pose2& pose);
+Pose2 pose2_from_json(const nlohmann::json& j);
 nlohmann::json planner_json(const PlannerCheckpoint& planner);
 
 /// Throws InputError naming `file` and what is wrong where `j` is no checkpoint.

@@ -23,7 +23,8 @@
 // the robot's state: the simulator's, or on devices the base's last odometry report (no truth):
 // {"format": "nbv-session-checkpoint", "version": 1, "mission": {...},
 //  "simulator": {"true_pose": [x, y, yaw_rad], "counters": {...}, "truth": [as truth.json's]}}
-//  or ... "devices": {"base": {"x": .., "y": .., "yaw_rad": .., "clock_s": ..}}}.
+//  or ... "devices": {"base": {"pose": [x, y, yaw_rad], "clock_s": ..}}} (the serial base's last
+//  report), or ... "ros": {"odom": [x, y, yaw_rad]}} (a ROS robot's).
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -58,8 +58,7 @@ bool reopen_stopped(const fs::path& session, const fs::path& partial) {
 void read_simulator_state(const json& j, const fs::path& file, ResumePoint& r) {
     try {
         const json& sim = j.at("simulator");
-        const json& p = sim.at("true_pose");
-        r.true_pose = {p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()};
+        r.true_pose = pose2_from_json(sim.at("true_pose"));
         const json& c = sim.at("counters");
         r.counters = {c.at("clock_s").get<double>(), json_integer<std::uint64_t>(c.at("images")),
                       json_integer<std::uint64_t>(c.at("frames")), json_integer<std::uint64_t>(c.at("motions"))};
@@ -70,34 +69,29 @@ void read_simulator_state(const json& j, const fs::path& file, ResumePoint& r) {
     }
 }
 
-/// resume.json's device state: the base's last report, where it had given one.
-void read_device_state(const json& j, const fs::path& file, ResumePoint& r) {
-    try {
-        const json& base = j.at("devices").value("base", json());
-        if (base.is_null()) return;
-        r.base_reading = drivers::BaseReading{
-            {base.at("x").get<double>(), base.at("y").get<double>(), base.at("yaw_rad").get<double>()},
-            base.at("clock_s").get<double>()};
-        if (!r.base_reading->pose.translation().allFinite() || !std::isfinite(r.base_reading->pose.yaw_rad) ||
-            !std::isfinite(r.base_reading->clock_s)) {
-            throw std::invalid_argument("the base's reading must be finite");
-        }
-    } catch (const std::exception& e) {
-        throw InputError(file.string() + ": no device state (" + e.what() + ")");
-    }
+/// A robot's odometry pose as resume.json keeps it ([x, y, yaw]), finite.
+Pose2 odometry_pose(const json& j) {
+    const Pose2 p = pose2_from_json(j);
+    if (!p.translation().allFinite() || !std::isfinite(p.yaw_rad)) throw std::invalid_argument("the odometry must be finite");
+    return p;
 }
 
-/// resume.json's ROS state: the robot's odometry pose, where it had reported one.
-void read_ros_state(const json& j, const fs::path& file, ResumePoint& r) {
+/// resume.json's state of a real robot: its odometry's last report where it had given one, on
+/// the serial devices with the base's clock ("devices": {"base": {"pose", "clock_s"}}), on ROS
+/// alone ("ros": {"odom"}).
+void read_robot_state(const json& j, const fs::path& file, ResumePoint& r) {
+    const bool devices = r.options.on_devices();
     try {
-        const json& odom = j.at("ros").value("odom", json());
-        if (odom.is_null()) return;
-        r.ros_odometry = Pose2{odom.at("x").get<double>(), odom.at("y").get<double>(), odom.at("yaw_rad").get<double>()};
-        if (!r.ros_odometry->translation().allFinite() || !std::isfinite(r.ros_odometry->yaw_rad)) {
-            throw std::invalid_argument("the odometry must be finite");
+        const json& report = devices ? j.at("devices").value("base", json()) : j.at("ros").value("odom", json());
+        if (report.is_null()) return;
+        if (devices) {
+            r.base_reading = drivers::BaseReading{odometry_pose(report.at("pose")), report.at("clock_s").get<double>()};
+            if (!std::isfinite(r.base_reading->clock_s)) throw std::invalid_argument("the base's clock must be finite");
+        } else {
+            r.ros_odometry = odometry_pose(report);
         }
     } catch (const std::exception& e) {
-        throw InputError(file.string() + ": no ROS state (" + e.what() + ")");
+        throw InputError(file.string() + ": no " + (devices ? "device" : "ROS") + " state (" + e.what() + ")");
     }
 }
 
@@ -162,10 +156,8 @@ ResumePoint read_resume_point(const fs::path& session) {
     }
     if (!j) throw InputError("nothing to resume: '" + file.string() + "' is missing (killed before its first image?)");
     r.checkpoint = checkpoint_from_json(j->at("mission"), file);
-    if (r.options.on_devices()) {
-        read_device_state(*j, file, r);
-    } else if (r.options.ros) {
-        read_ros_state(*j, file, r);
+    if (r.options.on_robot()) {
+        read_robot_state(*j, file, r);
     } else {
         read_simulator_state(*j, file, r);
     }
@@ -194,7 +186,7 @@ ResumePoint read_resume_point(const fs::path& session) {
 nlohmann::json simulator_json(const drivers::SimulatedRobot& sim) {
     const Pose2 t = sim.true_pose();
     const drivers::SimulationCounters c = sim.counters();
-    return {{"true_pose", json::array({t.x_m, t.y_m, t.yaw_rad})},
+    return {{"true_pose", pose2_json(t)},
             {"counters", {{"clock_s", c.clock_s}, {"images", c.images}, {"frames", c.frames}, {"motions", c.motions}}}};
 }
 

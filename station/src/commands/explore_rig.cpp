@@ -5,14 +5,13 @@
 #include <chrono>
 #include <thread>
 
+#include "checkpoint_json.hpp"
 #include "cli_support.hpp"
 #include "exploration_summary.hpp"
 #include "commands/explore_resume.hpp"
+#include "commands/rosi_commands.hpp"
 #include "nbv/drivers/base/line_base.hpp"
-#include "nbv/drivers/camera/video_camera.hpp"
 #include "nbv/drivers/io/base_device_files.hpp"
-#include "nbv/drivers/io/camera_device_files.hpp"
-#include "nbv/drivers/io/rosi_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/drivers/lms/rosi_scanner.hpp"
 #include "nbv/engine/math/angles.hpp"
@@ -42,6 +41,28 @@ private:
     drivers::SimulatedRobot sim_;
 };
 
+/// Polls `read` (a base's odometry report, or none yet) until it gives one, for up to `wait_s`.
+template <typename Read>
+auto first_report(Read read, double wait_s) {
+    auto report = read();
+    for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+         !report && std::chrono::steady_clock::now() < until; report = read()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return report;
+}
+
+/// The motion the robot's odometry counted from the report `then` to `now`, in the robot's frame
+/// (a resumed mission's estimate moves on by it).
+Pose2 motion_since_checkpoint(const Pose2& then, const Pose2& now) {
+    const Pose2 moved = then.inverse() * now;
+    spdlog::info("the robot's odometry counted {:.3f} m and {:.1f} deg after the checkpoint", moved.translation().norm(),
+                 rad_to_deg(moved.yaw_rad));
+    return moved;
+}
+
+constexpr const char* kNoReport = "the robot reports no odometry yet: the motion since the checkpoint is not known";
+
 /// A robot without a camera device: no image, so the scans stay uncoloured (as a camera that
 /// gave none leaves them).
 class NoCamera final : public nbv::Camera {
@@ -64,9 +85,7 @@ public:
     std::optional<Pose2> true_pose() const override { return std::nullopt; }
     nlohmann::json checkpoint_state() const override {
         nlohmann::json devices = nlohmann::json::object();
-        if (const std::optional<drivers::BaseReading> r = base_->reading()) {
-            devices["base"] = {{"x", r->pose.x_m}, {"y", r->pose.y_m}, {"yaw_rad", r->pose.yaw_rad}, {"clock_s", r->clock_s}};
-        }
+        if (const std::optional<drivers::BaseReading> r = base_->reading()) devices["base"] = {{"pose", pose2_json(r->pose)}, {"clock_s", r->clock_s}};
         return {{"devices", devices}};
     }
     Pose2 moved_since_checkpoint() const override { return moved_; }
@@ -74,19 +93,13 @@ public:
     /// The motion the base counted since its report `then`, from its first report (waited for up
     /// to `wait_s`).
     void measure_motion_since(const drivers::BaseReading& then, double wait_s) {
-        std::optional<drivers::BaseReading> now;
-        for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-             !(now = base_->reading()) && std::chrono::steady_clock::now() < until;) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-        if (!now) return spdlog::warn("the base reports no odometry yet: the motion since the checkpoint is not known");
+        const std::optional<drivers::BaseReading> now = first_report([this] { return base_->reading(); }, wait_s);
+        if (!now) return spdlog::warn(kNoReport);
         if (now->clock_s < then.clock_s) {
             return spdlog::warn("the base's clock went back since the checkpoint (it restarted): the robot is taken to "
                                 "stand where the checkpoint's estimate put it");
         }
-        moved_ = then.pose.inverse() * now->pose;
-        spdlog::info("the base moved {:.3f} m and turned {:.1f} deg after the checkpoint", moved_.translation().norm(),
-                     rad_to_deg(moved_.yaw_rad));
+        moved_ = motion_since_checkpoint(then.pose, now->pose);
     }
 
 private:
@@ -111,7 +124,7 @@ public:
     std::optional<Pose2> true_pose() const override { return std::nullopt; }
     nlohmann::json checkpoint_state() const override {
         nlohmann::json ros = nlohmann::json::object();
-        if (const std::optional<Pose2> p = base_.reported()) ros["odom"] = {{"x", p->x_m}, {"y", p->y_m}, {"yaw_rad", p->yaw_rad}};
+        if (const std::optional<Pose2> p = base_.reported()) ros["odom"] = pose2_json(*p);
         return {{"ros", ros}};
     }
     Pose2 moved_since_checkpoint() const override { return moved_; }
@@ -130,17 +143,11 @@ public:
         return std::make_shared<drivers::OperatorTopics>(node_, std::move(c));
     }
 
-    /// The motion the robot's odometry counted since it reported `then`.
+    /// The motion the robot's odometry counted since it reported `then` (waited for up to `wait_s`).
     void measure_motion_since(const Pose2& then, double wait_s) {
-        std::optional<Pose2> now;
-        for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-             !(now = base_.reported()) && std::chrono::steady_clock::now() < until;) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-        if (!now) return spdlog::warn("the robot reports no odometry yet: the motion since the checkpoint is not known");
-        moved_ = then.inverse() * *now;
-        spdlog::info("the robot moved {:.3f} m and turned {:.1f} deg after the checkpoint", moved_.translation().norm(),
-                     rad_to_deg(moved_.yaw_rad));
+        const std::optional<Pose2> now = first_report([this] { return base_.reported(); }, wait_s);
+        if (!now) return spdlog::warn(kNoReport);
+        moved_ = motion_since_checkpoint(then, *now);
     }
 
 private:
@@ -219,29 +226,21 @@ std::unique_ptr<ExploreRig> simulated_rig(const drivers::WorldMesh& world, const
 
 std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose2& start, RobotDescription& robot,
                                        const std::optional<drivers::BaseReading>& checkpoint_reading) {
-    if (robot_file.empty()) throw InputError("--devices needs --robot: the robot file that names the devices (docs/ROBOT.md)");
-    const auto rosi = opened("the robot file", [&] { return drivers::read_robot_rosi(robot_file); });
-    if (!rosi) throw InputError(robot_file + ": no rosi: section, so no scanner to explore with (docs/ROBOT.md)");
+    const drivers::RobotRosi rosi = robot_rosi(robot_file);
     const auto base_device = opened("the robot file", [&] { return drivers::read_robot_base_device(robot_file); });
     if (!base_device) throw InputError(robot_file + ": no base_device: section, so no base to drive (docs/ROBOT.md)");
-    const auto camera_device = opened("the robot file", [&] { return drivers::read_robot_camera_device(robot_file); });
-    if (!rosi->calibrated) {
-        spdlog::warn("RoSi: no calibration ({}); the mount is taken as ideal (station calibrate-rosi)",
-                     rosi->calibration_file ? rosi->calibration_file->string() : "none named");
-    }
+    OpenedCamera opened_camera = open_camera_device(robot_file);
     std::unique_ptr<nbv::Camera> camera;
-    if (camera_device) {
-        camera = opened("the camera device", [&] {
-            return std::make_unique<drivers::VideoCamera>(camera_device->source, camera_device->intrinsics);
-        });
-        robot.camera = camera_device->intrinsics.pinhole;  // the device's own, its lens removed
+    if (opened_camera.camera) {
+        robot.camera = opened_camera.device->intrinsics.pinhole;  // the device's own, its lens removed
+        spdlog::info("the camera {}", opened_camera.device->source);
+        camera = std::move(opened_camera.camera);
     } else {
         spdlog::warn("{} names no camera_device: the images stay uncoloured", robot_file);
         camera = std::make_unique<NoCamera>(robot.camera);
     }
-    spdlog::info("devices: the LMS200 on {}, the rotation unit on {}, the base on {}{}", rosi->scanner.lms.port,
-                 rosi->scanner.unit.port, base_device->port, camera_device ? ", the camera " + camera_device->source : "");
-    auto scanner = opened("the RoSi", [&] { return std::make_unique<drivers::RosiScanner>(rosi->scanner); });
+    std::unique_ptr<DepthScanner> scanner = open_image_scanner(rosi);
+    spdlog::info("the base on {}", base_device->port);
     auto base = opened("the base", [&] {
         return std::make_unique<drivers::LineBase>(drivers::line_base_config(*base_device, robot, start));
     });

@@ -26,8 +26,8 @@ public:
     virtual std::optional<Pose2> true_pose() const = 0;
     /// What resume.json keeps of the robot beside the mission's checkpoint: {"simulator":
     /// {"true_pose": [x, y, yaw_rad], "counters": {...}}}, or on devices {"devices": {"base":
-    /// {"x", "y", "yaw_rad", "clock_s"}}}, the base's own last report (its odometry goes on counting
-    /// while the station restarts).
+    /// {"pose": [x, y, yaw_rad], "clock_s"}}}, on ROS {"ros": {"odom": [x, y, yaw_rad]}}: the
+    /// robot's own last odometry report (it goes on counting while the station restarts).
     virtual nlohmann::json checkpoint_state() const = 0;
     /// How far the robot moved after the checkpoint it was resumed from, in its own frame (the
     /// base's odometry went on counting while the station was down); identity where not known.

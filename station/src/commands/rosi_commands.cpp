@@ -13,7 +13,6 @@
 #include "nbv/drivers/io/scan_files.hpp"
 
 namespace nbv::station {
-namespace {
 
 drivers::RobotRosi robot_rosi(const std::string& robot_file) {
     if (robot_file.empty()) throw InputError("--robot is needed: the robot file whose rosi: section names the devices");
@@ -37,6 +36,29 @@ std::unique_ptr<drivers::RosiScanner> open_scanner(const drivers::RobotRosi& ros
         throw InputError(e.what());
     }
 }
+
+std::unique_ptr<drivers::RosiScanner> open_image_scanner(const drivers::RobotRosi& rosi) {
+    if (!rosi.calibrated) {
+        spdlog::warn("RoSi: no calibration ({}); the mount is taken as ideal (station calibrate-rosi)",
+                     rosi.calibration_file ? rosi.calibration_file->string() : "none named");
+    }
+    return open_scanner(rosi);
+}
+
+OpenedCamera open_camera_device(const std::string& robot_file) {
+    OpenedCamera out;
+    try {
+        out.device = drivers::read_robot_camera_device(robot_file);
+        if (out.device) out.camera = std::make_unique<drivers::VideoCamera>(out.device->source, out.device->intrinsics);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    } catch (const std::runtime_error& e) {
+        throw InputError(e.what());
+    }
+    return out;
+}
+
+namespace {
 
 struct CalibrateArguments {
     std::string robot;
@@ -96,31 +118,18 @@ bool robot_has_camera_device(const std::string& robot_file) {
 
 DeviceImages take_device_images(const std::string& robot_file) {
     const drivers::RobotRosi rosi = robot_rosi(robot_file);
-    if (!rosi.calibrated) {
-        spdlog::warn("RoSi: no calibration ({}); the mount is taken as ideal (station calibrate-rosi)",
-                     rosi.calibration_file ? rosi.calibration_file->string() : "none named");
-    }
-    std::optional<drivers::RobotCameraDevice> camera_device;
-    std::unique_ptr<drivers::VideoCamera> camera;
-    try {
-        camera_device = drivers::read_robot_camera_device(robot_file);
-        if (camera_device) camera = std::make_unique<drivers::VideoCamera>(camera_device->source, camera_device->intrinsics);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    } catch (const std::runtime_error& e) {
-        throw InputError(e.what());
-    }
-    std::unique_ptr<drivers::RosiScanner> scanner = open_scanner(rosi);
+    const OpenedCamera camera = open_camera_device(robot_file);
+    std::unique_ptr<drivers::RosiScanner> scanner = open_image_scanner(rosi);
     DeviceImages out;
     out.depth = scanner->acquire();
     const drivers::RosiTiming& t = scanner->last_timing();
     if (!out.depth.ok()) return out;
     spdlog::info("RoSi: {} lines in {:.2f} s, ready {:.1f} ms after the last; {} rows missing; the unit's clock {:+.0f} ppm",
                  t.lines, t.duration_s, 1000 * t.latency_s, t.rows_missing, t.clock_drift_ppm);
-    if (camera) {
-        out.camera = camera->capture();
-        out.camera_intrinsics = camera_device->intrinsics.pinhole;
-        if (out.camera.empty()) spdlog::warn("{}: the scan stays uncoloured", camera->last_error());
+    if (camera.camera) {
+        out.camera = camera.camera->capture();
+        out.camera_intrinsics = camera.device->intrinsics.pinhole;
+        if (out.camera.empty()) spdlog::warn("{}: the scan stays uncoloured", camera.camera->last_error());
     }
     return out;
 }
