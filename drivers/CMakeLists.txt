@@ -52,14 +52,31 @@ target_link_libraries(nbv_drivers
   PUBLIC nbv::engine ${OpenCV_LIBS}
   PRIVATE embree assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 
-# The ROS 1 bridge, where roscpp and tf2_ros are installed (scripts/setup.sh installs them).
+# The ROS 1 bridge, where roscpp, tf2_ros and rosbag_storage are installed (scripts/setup.sh
+# installs them). Debian's rosbag_storage.pc requires a pluginlib.pc that Debian's (ROS 2)
+# pluginlib does not ship, so rosbag_storage is found by its library and headers: rosbag/bag.h
+# includes pluginlib, which includes class_loader, rcpputils, rcutils and ament_index_cpp, each
+# in ROS 2's /usr/include/NAME/NAME layout.
 if(NBV_WITH_ROS)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(NBV_ROS QUIET IMPORTED_TARGET GLOBAL roscpp tf2_ros)
-  if(NBV_ROS_FOUND)
-    message(STATUS "ROS 1: roscpp ${NBV_ROS_roscpp_VERSION}: building drivers/ros")
+  pkg_check_modules(NBV_ROS QUIET IMPORTED_TARGET GLOBAL roscpp tf2_ros roslz4)
+  find_library(NBV_ROSBAG_STORAGE_LIBRARY rosbag_storage)
+  find_path(NBV_ROSBAG_INCLUDE_DIR rosbag/bag.h)
+  set(NBV_ROSBAG_INCLUDE_DIRS)
+  foreach(header pluginlib/class_loader.hpp class_loader/multi_library_class_loader.hpp
+                 rcpputils/shared_library.hpp rcutils/allocator.h ament_index_cpp/get_package_prefix.hpp)
+    get_filename_component(part ${header} DIRECTORY)
+    find_path(NBV_${part}_INCLUDE_DIR ${header} PATHS /usr/include/${part} NO_DEFAULT_PATH)
+    if(NBV_${part}_INCLUDE_DIR)
+      list(APPEND NBV_ROSBAG_INCLUDE_DIRS ${NBV_${part}_INCLUDE_DIR})
+    else()
+      set(NBV_ROSBAG_STORAGE_LIBRARY NBV_ROSBAG_STORAGE_LIBRARY-NOTFOUND)
+    endif()
+  endforeach()
+  if(NBV_ROS_FOUND AND NBV_ROSBAG_STORAGE_LIBRARY AND NBV_ROSBAG_INCLUDE_DIR)
+    message(STATUS "ROS 1: roscpp ${NBV_ROS_roscpp_VERSION}, rosbag_storage: building drivers/ros")
     add_subdirectory(ros)
   else()
-    message(STATUS "ROS 1: roscpp not found: drivers/ros is not built (scripts/setup.sh installs it)")
+    message(STATUS "ROS 1: roscpp, tf2_ros or rosbag_storage not found: drivers/ros is not built (scripts/setup.sh installs them)")
   endif()
 endif()

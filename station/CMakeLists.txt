@@ -54,7 +54,9 @@ add_library(nbv_station_cli STATIC
   src/commands/camera_commands.cpp
   src/commands/register_command.cpp
   src/commands/replay_command.cpp
+  src/commands/replay_bag.cpp
   src/commands/explore_command.cpp
+  src/commands/explore_run.cpp
   src/commands/explore_resume.cpp
   src/commands/explore_rig.cpp
   src/commands/sim_robot_command.cpp

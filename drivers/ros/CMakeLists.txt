@@ -8,10 +8,14 @@ add_library(nbv_ros
   src/ros_camera.cpp
   src/mission_publisher.cpp
   src/operator_topics.cpp
+  src/rosi_lines.cpp
+  src/session_bag.cpp
 )
 add_library(nbv::ros ALIAS nbv_ros)
 target_include_directories(nbv_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(nbv_ros PUBLIC nbv::drivers PRIVATE PkgConfig::NBV_ROS)
+target_link_libraries(nbv_ros PUBLIC nbv::drivers
+  PRIVATE PkgConfig::NBV_ROS ${NBV_ROSBAG_STORAGE_LIBRARY} console_bridge boost_filesystem nlohmann_json::nlohmann_json)
+target_include_directories(nbv_ros SYSTEM PRIVATE ${NBV_ROSBAG_INCLUDE_DIRS})
 # ROS 1's generated message headers rebind std::allocator<void>, which C++20 removed: the files
 # that include them are C++17 (the bridge's headers include none, so its users stay C++20).
 set_target_properties(nbv_ros PROPERTIES CXX_STANDARD 17)

@@ -12,37 +12,9 @@
 #include <thread>
 
 #include "nbv/engine/math/angles.hpp"
+#include "rosi_lines.hpp"
 
 namespace nbv::drivers {
-namespace {
-
-struct JointSample {
-    double t_s = 0.0;
-    double angle_rad = 0.0;  ///< unwrapped
-};
-
-/// The line's values with each one's axis angle, interpolated between the joint's states `q`
-/// (which surround the line's values: the caller checked).
-RosiLine with_angles(const sensor_msgs::LaserScan& m, const std::deque<JointSample>& q) {
-    RosiLine line;
-    line.range_m.resize(m.ranges.size());
-    line.axis_rad.resize(m.ranges.size());
-    if (m.intensities.size() == m.ranges.size()) line.remission.resize(m.ranges.size());
-    const double t0 = m.header.stamp.toSec(), dt = m.time_increment;
-    std::size_t k = 0;  // q[k].t_s <= t < q[k + 1].t_s
-    for (std::size_t j = 0; j < m.ranges.size(); ++j) {
-        const double t = t0 + dt * static_cast<double>(j);
-        while (k + 2 < q.size() && q[k + 1].t_s <= t) ++k;
-        const double span = q[k + 1].t_s - q[k].t_s, u = span > 0 ? (t - q[k].t_s) / span : 0.0;
-        line.axis_rad[j] = q[k].angle_rad + u * (q[k + 1].angle_rad - q[k].angle_rad);
-        const float r = m.ranges[j];
-        line.range_m[j] = std::isfinite(r) && r <= m.range_max && r >= m.range_min ? r : std::nanf("");
-        if (!line.remission.empty()) line.remission[j] = std::clamp(m.intensities[j], 0.0f, 1.0f);
-    }
-    return line;
-}
-
-}  // namespace
 
 void RosScannerConfig::validate() const {
     const auto bad = [](const std::string& what) { throw std::invalid_argument("ROS scanner: " + what); };
@@ -57,11 +29,12 @@ struct RosScanner::Ros {
     ros::Subscriber scan, joint;
     std::mutex mutex;
     std::deque<sensor_msgs::LaserScan::ConstPtr> lines;  ///< since the image was asked for
-    std::deque<JointSample> joint_states;                ///< the last seconds'
+    JointTrack joint_states;                             ///< the last minute's
     bool collecting = false;
     double since_s = 0.0;  ///< lines whose first value is later than this
     double last_line_s = -1.0;
     int refused = 0;
+    RosImageWindow window;  ///< of the image under way, then of the last one
 };
 
 RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
@@ -74,21 +47,17 @@ RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
         if (ros_->collecting && m->header.stamp.toSec() >= ros_->since_s) ros_->lines.push_back(m);
     });
     ros_->joint = nh.subscribe<sensor_msgs::JointState>(config_.joint_topic, 400, [this](const sensor_msgs::JointState::ConstPtr& m) {
-        for (std::size_t i = 0; i < m->name.size() && i < m->position.size(); ++i) {
-            if (m->name[i] != config_.joint_name || !std::isfinite(m->position[i])) continue;
-            const std::lock_guard<std::mutex> lock(ros_->mutex);
-            std::deque<JointSample>& q = ros_->joint_states;
-            const double t = m->header.stamp.toSec();
-            if (!q.empty() && t <= q.back().t_s) return;  // out of order: dropped
-            const double angle = q.empty() ? m->position[i] : q.back().angle_rad + wrap_angle(m->position[i] - q.back().angle_rad);
-            q.push_back({t, angle});
-            while (q.size() > 2 && q.front().t_s < t - 60.0) q.pop_front();
-            return;
-        }
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        if (ros_->joint_states.add(*m, config_.joint_name)) ros_->joint_states.forget_before(60.0);
     });
 }
 
 RosScanner::~RosScanner() = default;
+
+RosImageWindow RosScanner::last_window() const {
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    return ros_->window;
+}
 
 int RosScanner::lines_refused() const {
     const std::lock_guard<std::mutex> lock(ros_->mutex);
@@ -98,19 +67,20 @@ int RosScanner::lines_refused() const {
 void RosScanner::take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines) {
     // Each waiting line whose values the joint's states surround gets its angles.
     const std::lock_guard<std::mutex> lock(ros_->mutex);
-    const std::deque<JointSample>& q = ros_->joint_states;
+    const JointTrack& q = ros_->joint_states;
     while (!ros_->lines.empty()) {
         const sensor_msgs::LaserScan& m = *ros_->lines.front();
-        const double t0 = m.header.stamp.toSec();
-        const double t_last = t0 + m.time_increment * (static_cast<double>(m.ranges.size()) - 1.0);
-        if (q.empty() || q.back().t_s < t_last) break;  // the joint has not reported past it yet
-        if (q.front().t_s > t0) {  // from before the joint's first state here: no angle to give it
+        if (!q.reaches(m)) break;  // the joint has not reported past it yet
+        if (q.began_after(m)) {  // from before the joint's first state here: no angle to give it
             ros_->lines.pop_front();
             continue;
         }
-        const bool fits = static_cast<int>(m.ranges.size()) == sweep.values && std::abs(m.angle_increment - sweep.step_rad) < 1e-4 &&
-                          std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
-        if (fits) lines.push_back(with_angles(m, q));
+        const bool fits = line_fits(m, sweep);
+        if (fits) {
+            lines.push_back(q.with_angles(m));
+            if (lines.size() == 1) ros_->window.first_line_s = m.header.stamp.toSec();
+            ros_->window.last_line_s = m.header.stamp.toSec();
+        }
         ros_->refused += !fits;
         ros_->lines.pop_front();
     }
@@ -131,6 +101,7 @@ Acquisition RosScanner::acquire() {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         ros_->lines.clear();
         ros_->collecting = true, ros_->since_s = began;
+        ros_->window = {};
     }
     const LmsSweep sweep = LmsSweep::for_geometry(config_.geometry);
     const double turn = kPi + config_.geometry.beta_step_rad;

@@ -18,6 +18,7 @@
 #ifdef NBV_HAVE_ROS
 #include "nbv/drivers/ros/ros_base.hpp"
 #include "nbv/drivers/ros/mission_publisher.hpp"
+#include "nbv/drivers/ros/session_bag.hpp"
 #include "nbv/drivers/ros/operator_topics.hpp"
 #include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
@@ -129,6 +130,18 @@ public:
     }
     Pose2 moved_since_checkpoint() const override { return moved_; }
     void show(const Mission& mission) override;
+    void image_taken(const TakenImage& image) override {
+        if (recorder_) recorder_->image(image.name, scanner_.last_window());
+    }
+    /// Records the session into `bag` from now on.
+    void record(const std::string& bag) {
+        try {
+            recorder_ = std::make_unique<drivers::SessionBagRecorder>(node_, bag);
+        } catch (const drivers::BagError& e) {
+            throw InputError(std::string("--record: ") + e.what());
+        }
+        spdlog::info("ROS: recording the session into {}", bag);
+    }
     std::shared_ptr<void> take_commands(StationBackend& backend) override {
         const auto answer = [](const ActionResult& r) { return drivers::OperatorAnswer{r.status, r.message}; };
         drivers::OperatorCommands c;
@@ -168,6 +181,7 @@ private:
     Pose2 moved_{};
     drivers::MissionPublisher publisher_{node_};
     std::size_t events_shown_ = 0;
+    std::unique_ptr<drivers::SessionBagRecorder> recorder_;  ///< last member: it stops writing first
 };
 
 /// The grid's cells as an occupancy grid: an obstacle 100, ground 0, unexplored -1, else 50.
@@ -250,14 +264,15 @@ std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose
 }
 
 std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
-                                    const std::optional<Pose2>& checkpoint_odometry) {
+                                    const std::optional<Pose2>& checkpoint_odometry, const std::string& record_bag) {
 #ifdef NBV_HAVE_ROS
     auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot);
+    if (!record_bag.empty()) rig->record(record_bag);
     spdlog::info("ROS: the RoSi on scan and joint_states, the camera on camera/image_rect_color, the base on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;
 #else
-    (void)start, (void)robot, (void)checkpoint_odometry;
+    (void)start, (void)robot, (void)checkpoint_odometry, (void)record_bag;
     throw InputError("--ros: this station was built without ROS 1 (roscpp not found; scripts/setup.sh installs it)");
 #endif
 }

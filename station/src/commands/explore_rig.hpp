@@ -35,6 +35,8 @@ public:
     /// After each executed step: shows the mission where the robot's world can see it (a ROS
     /// robot publishes the model, grid, markers, events and map -> odom); nothing elsewhere.
     virtual void show(const Mission& mission) { (void)mission; }
+    /// Each image the mission registered (a ROS robot's recorder marks the lines it took).
+    virtual void image_taken(const TakenImage& image) { (void)image; }
     /// The operator's commands from the robot's world too (a ROS robot's operator/ topics), to
     /// `backend` (the web station's loop) while the returned handle is held; null where none.
     virtual std::shared_ptr<void> take_commands(StationBackend& backend) { (void)backend; return nullptr; }
@@ -59,7 +61,10 @@ std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose
 /// at `robot`'s speeds, the odometry starting at `start`. Resumed, `checkpoint_odometry` is the
 /// base's odom pose the checkpoint kept (the motion since is measured as on devices). InputError
 /// where the station was built without ROS; the master not answering is a runtime_error naming it.
+/// With `record_bag`, the session is recorded there too (session_bag.hpp; InputError where it
+/// cannot be written).
 std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
-                                    const std::optional<Pose2>& checkpoint_odometry = std::nullopt);
+                                    const std::optional<Pose2>& checkpoint_odometry = std::nullopt,
+                                    const std::string& record_bag = "");
 
 }  // namespace nbv::station

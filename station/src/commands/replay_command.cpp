@@ -10,13 +10,18 @@
 #include "nbv/drivers/io/session_files.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "nbv/engine/registration/map_loop_closing.hpp"
+#include "commands/replay_bag.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
 #include "registration_options.hpp"
+#include "robot_options.hpp"
 
 namespace nbv::station {
 namespace {
 
 struct ReplayArguments {
     std::string dir, format, out;
+    BagReplayOptions bag;   ///< --format rosbag: the bag's topics
+    std::string robot;      ///< --robot: the mount and body (rosbag)
     std::string loop_closing = "pose-graph";
     double loop_distance_m = 1.0;
     int loop_min_gap = 3;
@@ -52,7 +57,8 @@ std::vector<std::optional<Eigen::Isometry3d>> initial_poses(
     return poses;
 }
 
-int run_replay(const ReplayArguments& args) {
+// The scans of DIR in --format's files, with their initial poses.
+ReplayInput load_files(const ReplayArguments& args, const NormalEstimationParams& normal_params) {
     const drivers::RecordedFormat format = [&] {
         try {
             return drivers::recorded_format_from_name(args.format);
@@ -60,6 +66,26 @@ int run_replay(const ReplayArguments& args) {
             throw InputError(std::string("--format: ") + e.what());
         }
     }();
+    if (!std::filesystem::is_directory(args.dir)) throw InputError(args.dir + ": not a folder of scans");
+    std::vector<std::filesystem::path> files;
+    try {
+        files = drivers::list_recorded_scans(args.dir, format);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    spdlog::info("replaying {} scans from {}", files.size(), args.dir);
+    std::vector<drivers::RecordedScan> scans(files.size());
+    ReplayInput in;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        spdlog::info("reading {}/{}: {}", i + 1, files.size(), files[i].filename().string());
+        in.clouds.push_back(load_surfels(files[i], format, normal_params, &scans[i]));
+        in.names.push_back(scans[i].name);
+    }
+    in.initial = initial_poses(args.dir, scans);
+    return in;
+}
+
+int run_replay(const ReplayArguments& args) {
     const std::filesystem::path out = args.out;
     if (std::filesystem::exists(out / "poses.json") && !args.overwrite) {
         throw InputError(out.string() + " already holds a session (poses.json); use --overwrite to replace it");
@@ -73,28 +99,16 @@ int run_replay(const ReplayArguments& args) {
     ScanMapParams map_params;
     map_params.icp = icp_params_from(args.registration);
     map_params.overlap_distance_m = args.overlap_distance_m;
-    const NormalEstimationParams normal_params = normal_params_from(args.registration);
-
-    std::vector<std::filesystem::path> files;
-    try {
-        files = drivers::list_recorded_scans(args.dir, format);
-    } catch (const drivers::FileError& e) {
-        throw InputError(e.what());
-    }
-    spdlog::info("replaying {} scans from {}", files.size(), args.dir);
-    std::vector<drivers::RecordedScan> scans(files.size());
-    std::vector<SurfelCloud> clouds;
-    for (std::size_t i = 0; i < files.size(); ++i) {
-        spdlog::info("reading {}/{}: {}", i + 1, files.size(), files[i].filename().string());
-        clouds.push_back(load_surfels(files[i], format, normal_params, &scans[i]));
-    }
-    const auto initial = initial_poses(args.dir, scans);
+    ReplayInput in = args.format == "rosbag" ? load_bag(args.dir, args.bag, args.robot)
+                                             : load_files(args, normal_params_from(args.registration));
+    const std::vector<std::optional<Eigen::Isometry3d>>& initial = in.initial;
+    const std::size_t count = in.clouds.size();
 
     const auto start = std::chrono::steady_clock::now();
     ScanMap map(map_params);
     const LoopClosingMethod method =
         args.loop_closing == "slerp" ? LoopClosingMethod::Slerp : LoopClosingMethod::PoseGraph;
-    for (std::size_t i = 0; i < scans.size(); ++i) {
+    for (std::size_t i = 0; i < count; ++i) {
         // The odometry step from the previous image, applied to its registered pose.
         Eigen::Isometry3d guess = initial[i].value_or(Eigen::Isometry3d::Identity());
         if (i > 0) {
@@ -103,20 +117,20 @@ int run_replay(const ReplayArguments& args) {
                                              : Eigen::Isometry3d::Identity();
             guess = map.scan(static_cast<int>(i) - 1).T_map_scan * step;
         }
-        const int index = map.add_scan(scans[i].name, std::move(clouds[i]), guess);
+        const int index = map.add_scan(in.names[i], std::move(in.clouds[i]), guess);
         const MappedScan& s = map.scan(index);
         const Eigen::Isometry3d correction = guess.inverse() * s.T_map_scan;
         if (i == 0) {
-            spdlog::info("scan {}/{} {}: defines the map frame", i + 1, scans.size(), s.name);
+            spdlog::info("scan {}/{} {}: defines the map frame", i + 1, count, s.name);
         } else if (s.registered) {
             spdlog::info("scan {}/{} {}: registered against {} images, {} iterations, rms {:.2f} cm, "
                          "correction {:.2f} cm {:.2f} deg",
-                         i + 1, scans.size(), s.name, s.model_images.size(), s.registration.iterations,
+                         i + 1, count, s.name, s.model_images.size(), s.registration.iterations,
                          100 * s.registration.rms_m, 100 * correction.translation().norm(),
                          rotation_deg(correction));
         } else {
             spdlog::warn("scan {}/{} {}: registration failed ({}); keeping its initial pose",
-                         i + 1, scans.size(), s.name, s.failure);
+                         i + 1, count, s.name, s.failure);
         }
         if (args.loop_closing == "none") continue;
         for (int j : loop_candidates(map, index, args.loop_distance_m, args.loop_min_gap)) {
@@ -146,6 +160,10 @@ int run_replay(const ReplayArguments& args) {
         std::filesystem::create_directories(out);
         drivers::write_surfels(out / "model.ply", map.model());
         drivers::write_poses_json(out / "poses.json", poses);
+        if (!in.meshes.empty()) std::filesystem::create_directories(out / "images");
+        for (std::size_t i = 0; i < in.meshes.size(); ++i) {
+            drivers::write_scan(out / "images" / (in.names[i] + ".ply"), in.meshes[i], Eigen::Isometry3d::Identity());
+        }
     } catch (const std::filesystem::filesystem_error& e) {
         throw InputError(std::string("--out: ") + e.what());
     } catch (const drivers::FileError& e) {
@@ -163,13 +181,17 @@ void register_replay_command(CLI::App& app, std::function<int()>& run) {
     CLI::App* cmd = app.add_subcommand(
         "replay",
         "Register a recorded sequence (one file per scan in DIR, in name order) from its initial "
-        "poses (DIR/poses.json, else the files' own, e.g. 3DTK .pose), close loops, and write "
-        "a session: SESSION/poses.json (corrected T_map_scan) and SESSION/model.ply. Exit 0 "
-        "when every scan registered, 1 when some kept their initial pose");
-    cmd->add_option("DIR", args->dir, "Folder of scans")->required()->check(CLI::ExistingDirectory);
-    cmd->add_option("--format", args->format, "Scan files: 3dtk (scanNNN.3d + .pose), pcd or ply")
+        "poses (DIR/poses.json, else the files' own, e.g. 3DTK .pose), or the depth images of a ROS "
+        "bag (--format rosbag: a rotating scanner's LaserScan lines and JointState, the odometry as "
+        "the guesses; docs/ROS.md), close loops, and write a session: SESSION/poses.json (corrected "
+        "T_map_scan) and SESSION/model.ply (and SESSION/images/ from a bag). Exit 0 when every scan "
+        "registered, 1 when some kept their initial pose");
+    cmd->add_option("DIR", args->dir, "Folder of scans, or with --format rosbag the bag")->required()->check(CLI::ExistingPath);
+    cmd->add_option("--format", args->format, "Scan files: 3dtk (scanNNN.3d + .pose), pcd or ply; or rosbag (DIR is a .bag)")
         ->required()
-        ->check(CLI::IsMember({"3dtk", "pcd", "ply"}));
+        ->check(CLI::IsMember({"3dtk", "pcd", "ply", "rosbag"}));
+    add_bag_replay_options(*cmd, args->bag);
+    add_robot_option(*cmd, args->robot);
     cmd->add_option("--out", args->out, "Session folder to write")->required();
     cmd->add_option("--loop-closing", args->loop_closing,
                     "How loops are closed: pose-graph (default; Ceres over all constraints), "

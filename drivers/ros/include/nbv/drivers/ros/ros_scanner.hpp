@@ -35,6 +35,13 @@ struct RosScannerConfig {
     void validate() const;  ///< std::invalid_argument naming the first bad value
 };
 
+/// Which lines an image took: the stamps of its first and last LaserScan (a bag's replay takes
+/// the same ones, session_bag.hpp).
+struct RosImageWindow {
+    double first_line_s = 0.0;
+    double last_line_s = 0.0;
+};
+
 class RosScanner final : public DepthScanner {
 public:
     RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config);
@@ -48,6 +55,8 @@ public:
 
     /// Lines refused so far (a value count that is not the geometry's, angles that do not fit).
     int lines_refused() const;
+    /// The lines the last image took.
+    RosImageWindow last_window() const;
 
 private:
     struct Ros;

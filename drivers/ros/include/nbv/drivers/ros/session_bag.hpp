@@ -1,0 +1,80 @@
+#pragma once
+// Sessions as ROS bags (rosbag_storage, no ROS master needed to read one):
+// - SessionBagRecorder writes what a mission on a ROS robot received (the RoSi's LaserScan lines
+//   and joint states, odometry, tf, the camera's images and CameraInfo) and what it published
+//   (the grid, its events), and on `nbv/images` one std_msgs/String per image: JSON
+//   {"name", "first_line_s", "last_line_s"}, the lines that image took.
+// - read_bag_images assembles the depth images of a bag: where it holds such markers, from
+//   exactly the lines each image took (the same image, bit for bit); else, as from any robot's
+//   bag, a half turn of the unit at a time while the odometry stood still. Each image comes with
+//   the odometry at its end, the guess a replay registers it from.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nbv/drivers/ros/ros_node.hpp"
+#include "nbv/drivers/ros/ros_scanner.hpp"
+#include "nbv/engine/acquisition/depth_image.hpp"
+#include "nbv/engine/acquisition/rosi_assembly.hpp"
+#include "nbv/engine/math/pose2.hpp"
+
+namespace nbv::drivers {
+
+/// A bag that cannot be read or written, or holds nothing to assemble: names the file and why.
+class BagError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Where a bag's RoSi and base are (the defaults: what `station sim-robot --ros` publishes and
+/// `station explore --ros` listens to).
+struct BagTopics {
+    std::string scan = "scan";
+    std::string joint = "joint_states";
+    std::string joint_name = "rosi_joint";
+    std::string odom = "odom";
+    std::string images = "nbv/images";
+};
+
+struct BagImage {
+    std::string name;
+    double stamp_s = 0.0;            ///< its last line's
+    DepthImage image;
+    std::optional<Pose2> odometry;   ///< the base's at stamp_s, where the bag has odometry
+    RosiAssemblyReport assembly;
+};
+
+struct BagReport {
+    int lines = 0, joint_states = 0, odometry = 0;
+    int lines_refused = 0;     ///< lines of another geometry, or without angles
+    bool from_markers = false; ///< the images are the ones nbv/images names
+};
+
+/// The images of `bag` for `geometry` and `mount`. Throws BagError where the file is not a bag,
+/// holds no lines or joint states on the topics named, or no image could be assembled.
+std::vector<BagImage> read_bag_images(const std::filesystem::path& bag, const BagTopics& topics,
+                                      const RosiGeometry& geometry, const RosiMount& mount, BagReport* report = nullptr);
+
+class SessionBagRecorder {
+public:
+    /// Starts recording into `path` (replaced). Throws BagError where it cannot be opened.
+    SessionBagRecorder(std::shared_ptr<RosNode> node, const std::filesystem::path& path, BagTopics topics = {});
+    ~SessionBagRecorder();  ///< closes the bag
+    SessionBagRecorder(const SessionBagRecorder&) = delete;
+    SessionBagRecorder& operator=(const SessionBagRecorder&) = delete;
+
+    /// Marks image `name` as the lines of `window` (on topics.images).
+    void image(const std::string& name, const RosImageWindow& window);
+    /// Messages written so far.
+    std::size_t messages() const;
+
+private:
+    struct Ros;
+    std::shared_ptr<RosNode> node_;
+    std::unique_ptr<Ros> ros_;
+};
+
+}  // namespace nbv::drivers

@@ -1,0 +1,49 @@
+#pragma once
+// The RoSi's LaserScan lines with their axis angles from the unit's JointState (private to
+// drivers/ros): what the live scanner (ros_scanner.cpp) and a bag's replay (session_bag.cpp)
+// both do with a line. Each value's time is its line's stamp plus its index times
+// time_increment; its axis angle the joint's, interpolated between the states around that time
+// (unwrapped across turns); the LMS's angle is the LaserScan's plus 90 deg.
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
+
+#include <deque>
+#include <string>
+
+#include "nbv/engine/acquisition/rosi_assembly.hpp"
+
+namespace nbv::drivers {
+
+/// The unit's angle over time, unwrapped.
+class JointTrack {
+public:
+    /// Takes joint `name`'s position from `m`; false where `m` holds none, or comes out of order.
+    bool add(const sensor_msgs::JointState& m, const std::string& name);
+    /// Forgets states older than `keep_s` before the newest (two at least stay).
+    void forget_before(double keep_s);
+    bool empty() const { return states_.empty(); }
+    std::size_t size() const { return states_.size(); }
+    /// The states surround every value of `m` (so that with_angles can give it angles).
+    bool surrounds(const sensor_msgs::LaserScan& m) const;
+    /// The first state comes after `m` began: no angle can be given to it, now or later.
+    bool began_after(const sensor_msgs::LaserScan& m) const;
+    /// The newest state reports up to at least `m`'s last value.
+    bool reaches(const sensor_msgs::LaserScan& m) const;
+    /// `m` with each value's axis angle (surrounds(m) must hold); ranges beyond range_max, NaN or
+    /// inf as no echo; intensities, where the line has them, as remission in [0, 1].
+    RosiLine with_angles(const sensor_msgs::LaserScan& m) const;
+
+private:
+    struct Sample {
+        double t_s = 0.0;
+        double angle_rad = 0.0;
+    };
+    std::deque<Sample> states_;
+};
+
+/// The time of `m`'s last value.
+double line_end_s(const sensor_msgs::LaserScan& m);
+/// `m` has the values, step and first angle of `sweep` (a line of this geometry).
+bool line_fits(const sensor_msgs::LaserScan& m, const LmsSweep& sweep);
+
+}  // namespace nbv::drivers

@@ -1,0 +1,214 @@
+#include "nbv/drivers/ros/session_bag.hpp"
+
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "nbv/engine/math/angles.hpp"
+#include "ros_conversions.hpp"
+#include "rosi_lines.hpp"
+
+namespace nbv::drivers {
+namespace {
+
+struct Window {
+    std::string name;
+    double first_s = 0.0, last_s = 0.0;
+};
+
+struct BagContents {
+    std::vector<sensor_msgs::LaserScan::ConstPtr> lines;
+    std::vector<sensor_msgs::JointState::ConstPtr> joints;
+    std::vector<std::pair<double, Pose2>> odometry;  ///< stamp, pose
+    std::vector<Window> windows;
+};
+
+/// A topic as a bag names it: relative names are the root namespace's (a recorder's node's).
+std::string global(const std::string& topic) { return !topic.empty() && topic[0] == '/' ? topic : "/" + topic; }
+
+BagContents read_contents(const std::filesystem::path& path, const BagTopics& topics) {
+    BagContents c;
+    const std::string scan = global(topics.scan), joint = global(topics.joint), odom = global(topics.odom);
+    try {
+        rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
+        rosbag::View view(bag, rosbag::TopicQuery({scan, joint, odom, global(topics.images)}));
+        for (const rosbag::MessageInstance& m : view) {
+            if (m.getTopic() == scan) {
+                if (auto s = m.instantiate<sensor_msgs::LaserScan>()) c.lines.push_back(s);
+            } else if (m.getTopic() == joint) {
+                if (auto j = m.instantiate<sensor_msgs::JointState>()) c.joints.push_back(j);
+            } else if (m.getTopic() == odom) {
+                if (auto o = m.instantiate<nav_msgs::Odometry>()) {
+                    const auto& p = o->pose.pose;
+                    c.odometry.push_back({o->header.stamp.toSec(), {p.position.x, p.position.y, yaw_of(p.orientation)}});
+                }
+            } else if (auto s = m.instantiate<std_msgs::String>()) {
+                const nlohmann::json j = nlohmann::json::parse(s->data, nullptr, false);
+                if (j.is_object() && j.contains("name") && j.contains("first_line_s") && j.contains("last_line_s")) {
+                    c.windows.push_back({j["name"].get<std::string>(), j["first_line_s"].get<double>(), j["last_line_s"].get<double>()});
+                }
+            }
+        }
+    } catch (const rosbag::BagException& e) {
+        throw BagError(path.string() + ": not a readable bag (" + e.what() + ")");
+    } catch (const nlohmann::json::exception& e) {
+        throw BagError(path.string() + ": a malformed image marker on " + topics.images + " (" + e.what() + ")");
+    }
+    const auto by_stamp = [](const auto& a, const auto& b) { return a->header.stamp < b->header.stamp; };
+    std::stable_sort(c.lines.begin(), c.lines.end(), by_stamp);
+    std::stable_sort(c.joints.begin(), c.joints.end(), by_stamp);
+    std::stable_sort(c.odometry.begin(), c.odometry.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return c;
+}
+
+/// The odometry's last report at or before t_s.
+std::optional<Pose2> odometry_at(const std::vector<std::pair<double, Pose2>>& odometry, double t_s) {
+    const auto after = std::upper_bound(odometry.begin(), odometry.end(), t_s, [](double t, const auto& o) { return t < o.first; });
+    if (after == odometry.begin()) return std::nullopt;
+    return std::prev(after)->second;
+}
+
+/// Where the base stood still: false where the odometry moved between t0_s and t1_s.
+bool still(const std::vector<std::pair<double, Pose2>>& odometry, double t0_s, double t1_s) {
+    const std::optional<Pose2> a = odometry_at(odometry, t0_s), b = odometry_at(odometry, t1_s);
+    if (!a || !b) return true;  // no odometry: the bag says nothing of motion
+    return (a->translation() - b->translation()).norm() < 1e-3 && std::abs(wrap_angle(a->yaw_rad - b->yaw_rad)) < deg_to_rad(0.05);
+}
+
+}  // namespace
+
+std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const BagTopics& topics, const RosiGeometry& geometry,
+                                      const RosiMount& mount, BagReport* report) {
+    if (!std::filesystem::is_regular_file(path)) throw BagError(path.string() + ": no such file");
+    const BagContents c = read_contents(path, topics);
+    BagReport r;
+    r.lines = static_cast<int>(c.lines.size()), r.odometry = static_cast<int>(c.odometry.size());
+    if (c.lines.empty()) throw BagError(path.string() + ": no sensor_msgs/LaserScan on " + global(topics.scan));
+    JointTrack track;
+    for (const auto& j : c.joints) r.joint_states += track.add(*j, topics.joint_name);
+    if (track.size() < 2) {
+        throw BagError(path.string() + ": no states of joint '" + topics.joint_name + "' on " + global(topics.joint));
+    }
+    const LmsSweep sweep = LmsSweep::for_geometry(geometry);
+    std::vector<BagImage> images;
+    const auto assemble = [&](std::string name, const std::vector<RosiLine>& lines, double stamp_s) {
+        BagImage image;
+        image.name = std::move(name), image.stamp_s = stamp_s;
+        image.image = assemble_rosi_image(lines, geometry, mount, &image.assembly);
+        image.image.stamp_s = stamp_s;
+        image.odometry = odometry_at(c.odometry, stamp_s);
+        images.push_back(std::move(image));
+    };
+    const auto usable = [&](const sensor_msgs::LaserScan& m) {
+        const bool ok = line_fits(m, sweep) && track.surrounds(m);
+        r.lines_refused += !ok;
+        return ok;
+    };
+    if (!c.windows.empty()) {
+        r.from_markers = true;
+        for (const Window& w : c.windows) {
+            std::vector<RosiLine> lines;
+            for (const auto& m : c.lines) {
+                const double t = m->header.stamp.toSec();
+                if (t >= w.first_s && t <= w.last_s && usable(*m)) lines.push_back(track.with_angles(*m));
+            }
+            if (lines.empty()) throw BagError(path.string() + ": image " + w.name + " has no lines on " + topics.scan);
+            assemble(w.name, lines, w.last_s);
+        }
+    } else {
+        // A half turn and a row at a time, from lines measured while the base stood still.
+        const double turn = kPi + geometry.beta_step_rad;
+        std::vector<RosiLine> lines;
+        double first_s = 0.0;
+        for (const auto& m : c.lines) {
+            if (!usable(*m)) continue;
+            const double t = m->header.stamp.toSec();
+            if (!lines.empty() && !still(c.odometry, first_s, line_end_s(*m))) lines.clear();
+            if (lines.empty()) first_s = t;
+            lines.push_back(track.with_angles(*m));
+            if (std::abs(lines.back().mid_axis_rad() - lines.front().mid_axis_rad()) >= turn) {
+                char name[32];
+                std::snprintf(name, sizeof name, "scan%03zu", images.size());
+                assemble(name, lines, line_end_s(*m));
+                lines.clear();
+            }
+        }
+    }
+    if (report) *report = r;
+    if (images.empty()) {
+        throw BagError(path.string() + ": no half turn of the unit while the base stood still (" + std::to_string(r.lines) +
+                       " lines, " + std::to_string(r.lines_refused) + " refused)");
+    }
+    return images;
+}
+
+struct SessionBagRecorder::Ros {
+    std::mutex mutex;
+    rosbag::Bag bag;
+    std::size_t messages = 0;
+    std::string images_topic;
+    std::vector<ros::Subscriber> subscribers;
+
+    template <typename M>
+    void write(const std::string& topic, const M& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        bag.write(topic, ros::Time::now(), m);
+        ++messages;
+    }
+    template <typename M>
+    void record(ros::NodeHandle& nh, const std::string& topic) {
+        const std::string resolved = nh.resolveName(topic);
+        subscribers.push_back(nh.subscribe<M>(topic, 400, [this, resolved](const typename M::ConstPtr& m) { write(resolved, *m); }));
+    }
+};
+
+SessionBagRecorder::SessionBagRecorder(std::shared_ptr<RosNode> node, const std::filesystem::path& path, BagTopics topics)
+    : node_(std::move(node)), ros_(std::make_unique<Ros>()) {
+    try {
+        ros_->bag.open(path.string(), rosbag::bagmode::Write);
+    } catch (const rosbag::BagException& e) {
+        throw BagError(path.string() + ": cannot write the bag (" + e.what() + ")");
+    }
+    ros::NodeHandle& nh = node_->handle();
+    ros_->images_topic = nh.resolveName(topics.images);
+    // The raw inputs, as the robot published them ...
+    ros_->record<sensor_msgs::LaserScan>(nh, topics.scan);
+    ros_->record<sensor_msgs::JointState>(nh, topics.joint);
+    ros_->record<nav_msgs::Odometry>(nh, topics.odom);
+    ros_->record<tf2_msgs::TFMessage>(nh, "/tf");
+    ros_->record<sensor_msgs::Image>(nh, "camera/image_rect_color");
+    ros_->record<sensor_msgs::CameraInfo>(nh, "camera/camera_info");
+    // ... and what the mission made of them.
+    ros_->record<nav_msgs::OccupancyGrid>(nh, "grid");
+    ros_->record<std_msgs::String>(nh, "mission_events");
+}
+
+SessionBagRecorder::~SessionBagRecorder() {
+    ros_->subscribers.clear();  // no callback writes after this
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    ros_->bag.close();
+}
+
+void SessionBagRecorder::image(const std::string& name, const RosImageWindow& window) {
+    std_msgs::String m;
+    m.data = nlohmann::json{{"name", name}, {"first_line_s", window.first_line_s}, {"last_line_s", window.last_line_s}}.dump();
+    ros_->write(ros_->images_topic, m);
+}
+
+std::size_t SessionBagRecorder::messages() const {
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    return ros_->messages;
+}
+
+}  // namespace nbv::drivers

@@ -1,0 +1,86 @@
+// Sessions as bags: `station explore --ros --record BAG` records what the mission received from
+// the robot (here `station sim-robot --ros`, another process) and which lines each image took;
+// `station replay BAG --format rosbag` builds the same images from it and registers them again.
+// A file that is not a bag is refused by name.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "nbv/drivers/io/session_files.hpp"
+#include "nbv/engine/math/angles.hpp"
+#include "ros_master.hpp"
+#include "station_runner.hpp"
+#include "test_worlds.hpp"
+
+namespace nbv {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-bag"), session = dir / "session", bag = dir / "session.bag";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const testing::CliRun run =
+        testing::station("explore --ros --start 2,2,0 --max-scans 3 --out " + session.string() + " --record " + bag.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
+    EXPECT_NE(run.output.find("recording the session into"), std::string::npos) << run.output;
+    ASSERT_TRUE(fs::exists(bag));
+
+    const fs::path replayed = dir / "replayed";
+    const testing::CliRun replay = testing::station("replay " + bag.string() + " --format rosbag --out " + replayed.string());
+    ASSERT_EQ(replay.exit_code, 0) << replay.output;  // every image registered
+    EXPECT_NE(replay.output.find("as nbv/images marked them"), std::string::npos) << replay.output;
+
+    const std::vector<drivers::SessionImage> live = drivers::read_session_images(session);
+    const std::vector<drivers::SessionImage> again = drivers::read_session_images(replayed);
+    ASSERT_EQ(live.size(), 3u);
+    ASSERT_EQ(again.size(), live.size());
+    double worst_point_m = 0.0, worst_pose_m = 0.0, worst_pose_deg = 0.0;
+    for (std::size_t i = 0; i < live.size(); ++i) {
+        EXPECT_EQ(again[i].pose.name, live[i].pose.name);
+        // The same lines make the same image: point for point in the scanner's frame.
+        ASSERT_EQ(again[i].scan.points.size(), live[i].scan.points.size()) << live[i].pose.name;
+        for (std::size_t k = 0; k < live[i].scan.points.size(); ++k) {
+            worst_point_m = std::max(worst_point_m, static_cast<double>((again[i].scan.points[k] - live[i].scan.points[k]).norm()));
+        }
+        // Registered again from the recorded odometry (without the mission's pose graph).
+        const Eigen::Isometry3d d = live[i].pose.T_map_scan.inverse() * again[i].pose.T_map_scan;
+        worst_pose_m = std::max(worst_pose_m, d.translation().norm());
+        worst_pose_deg = std::max(worst_pose_deg, rad_to_deg(Eigen::AngleAxisd(d.linear()).angle()));
+    }
+    std::printf("replayed from the bag (%.1f MB): %zu images, points within %.3f mm, poses within %.2f cm / %.3f deg\n",
+                static_cast<double>(fs::file_size(bag)) / 1e6, live.size(), 1000 * worst_point_m, 100 * worst_pose_m,
+                worst_pose_deg);
+    EXPECT_LT(worst_point_m, 1e-3);
+    EXPECT_LT(worst_pose_m, 0.01);
+    EXPECT_LT(worst_pose_deg, 0.2);
+
+    // As any robot's bag, without the markers: a half turn of the unit at each stop.
+    const fs::path split = dir / "split";
+    const testing::CliRun halves =
+        testing::station("replay " + bag.string() + " --format rosbag --images-topic none --out " + split.string());
+    EXPECT_NE(halves.output.find("a half turn at each stop"), std::string::npos) << halves.output;
+    const std::vector<drivers::SessionImage> stops = drivers::read_session_images(split);
+    ASSERT_GE(stops.size(), live.size()) << halves.output;  // and more where the robot stood on at the end
+    for (std::size_t i = 0; i < live.size(); ++i) {
+        const Eigen::Isometry3d d = live[i].pose.T_map_scan.inverse() * stops[i].pose.T_map_scan;
+        EXPECT_LT(d.translation().norm(), 0.02) << i;
+        EXPECT_LT(rad_to_deg(Eigen::AngleAxisd(d.linear()).angle()), 0.5) << i;
+    }
+    std::printf("split by half turns: %zu images, the first %zu where the mission's were\n", stops.size(), live.size());
+
+    // Not a bag: refused, naming the file.
+    const fs::path garbage = dir / "garbage.bag";
+    std::ofstream(garbage) << "#ROSBAG V2.0\nnot really";
+    const testing::CliRun bad = testing::station("replay " + garbage.string() + " --format rosbag --out " + (dir / "bad").string());
+    EXPECT_EQ(bad.exit_code, 2) << bad.output;
+    EXPECT_NE(bad.output.find("garbage.bag: not a readable bag"), std::string::npos) << bad.output;
+    EXPECT_FALSE(fs::exists(dir / "bad" / "poses.json"));
+}
+
+}  // namespace
+}  // namespace nbv
