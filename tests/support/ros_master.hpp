@@ -123,6 +123,9 @@ class StationProcess {
 public:
     StationProcess(std::vector<std::string> args, const std::filesystem::path& log)
         : pid_(spawn_in_own_group(NBV_STATION_EXE, std::move(args), log, /*search_path=*/false)) {}
+    /// Any `exe ARGS...` (found on PATH) the same way, e.g. `ip netns exec NS env ... station ...`.
+    StationProcess(const std::string& exe, std::vector<std::string> args, const std::filesystem::path& log)
+        : pid_(spawn_in_own_group(exe, std::move(args), log, /*search_path=*/true)) {}
     ~StationProcess() { stop(); }
     StationProcess(const StationProcess&) = delete;
     StationProcess& operator=(const StationProcess&) = delete;
