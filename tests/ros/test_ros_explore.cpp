@@ -54,7 +54,7 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     // What the mission shows.
     std::size_t model_points = 0, markers = 0;
     std::vector<std::string> events;
-    int free_cells = 0, obstacle_cells = 0;
+    int free_cells = 0, obstacle_cells = 0, wall_cells = 0, ground_cells = 0;
     ros::Subscriber model_sub = node->handle().subscribe<sensor_msgs::PointCloud2>("model", 1, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
         const std::lock_guard<std::mutex> lock(mutex);
         model_points = static_cast<std::size_t>(m->width) * m->height;
@@ -63,6 +63,15 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
         const std::lock_guard<std::mutex> lock(mutex);
         free_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 0));
         obstacle_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 100));
+    });
+    // One grid per attribute as well.
+    ros::Subscriber wall_sub = node->handle().subscribe<nav_msgs::OccupancyGrid>("grid/wall", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        wall_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 100));
+    });
+    ros::Subscriber ground_sub = node->handle().subscribe<nav_msgs::OccupancyGrid>("grid/ground", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        ground_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 100));
     });
     ros::Subscriber marker_sub = node->handle().subscribe<visualization_msgs::MarkerArray>(
         "mission_markers", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
@@ -117,6 +126,9 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
     EXPECT_GT(model_points, 10000u);
     EXPECT_GT(free_cells, 1000);
     EXPECT_GT(obstacle_cells, 100);
+    std::printf("and per attribute: %d wall cells, %d ground cells\n", wall_cells, ground_cells);
+    EXPECT_GT(wall_cells, 100);
+    EXPECT_GT(ground_cells, 1000);
     EXPECT_GE(markers, 3u);  // the clearing, the proposal's goal and path, the doors, the robot's path
     ASSERT_FALSE(events.empty());
     EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const std::string& e) {

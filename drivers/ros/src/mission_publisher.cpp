@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
 
 #include "ros_conversions.hpp"
@@ -38,6 +39,7 @@ visualization_msgs::Marker marker(const std::string& ns, int id, int type, doubl
 
 struct MissionPublisher::Ros {
     ros::Publisher model, grid, markers, events;
+    std::map<std::string, ros::Publisher> layers;  ///< grid/NAME
     tf2_ros::TransformBroadcaster tf;
     ros::WallTimer timer;
     std::mutex mutex;
@@ -78,7 +80,9 @@ void MissionPublisher::model(const std::vector<Eigen::Vector3f>& points, const s
     ros_->model.publish(cloud);
 }
 
-void MissionPublisher::grid(const OccupancyLayer& layer) {
+namespace {
+
+nav_msgs::OccupancyGrid occupancy_grid(const OccupancyLayer& layer) {
     nav_msgs::OccupancyGrid g;
     g.header.frame_id = "map", g.header.stamp = ros::Time::now();
     g.info.map_load_time = g.header.stamp;
@@ -87,7 +91,19 @@ void MissionPublisher::grid(const OccupancyLayer& layer) {
     g.info.origin.position.x = layer.origin.x(), g.info.origin.position.y = layer.origin.y();
     g.info.origin.orientation.w = 1.0;
     g.data = layer.cells;
-    ros_->grid.publish(g);
+    return g;
+}
+
+}  // namespace
+
+void MissionPublisher::grid(const OccupancyLayer& layer) { ros_->grid.publish(occupancy_grid(layer)); }
+
+void MissionPublisher::grid_layer(const std::string& name, const OccupancyLayer& layer) {
+    auto it = ros_->layers.find(name);
+    if (it == ros_->layers.end()) {
+        it = ros_->layers.emplace(name, node_->handle().advertise<nav_msgs::OccupancyGrid>("grid/" + name, 1, /*latch=*/true)).first;
+    }
+    it->second.publish(occupancy_grid(layer));
 }
 
 void MissionPublisher::markers(const MissionMarkers& in) {

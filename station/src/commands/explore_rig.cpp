@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <functional>
 #include <thread>
 
 #include "checkpoint_json.hpp"
@@ -184,25 +185,51 @@ private:
     std::unique_ptr<drivers::SessionBagRecorder> recorder_;  ///< last member: it stops writing first
 };
 
-/// The grid's cells as an occupancy grid: an obstacle 100, ground 0, unexplored -1, else 50.
-drivers::OccupancyLayer occupancy_of(const AttributedGrid& grid) {
+/// The grid's cells as an occupancy grid, each cell's value `value(col, row)`.
+template <typename Value>
+drivers::OccupancyLayer layer_of(const AttributedGrid& grid, Value&& value) {
     drivers::OccupancyLayer layer;
     layer.cols = grid.cols(), layer.rows = grid.rows(), layer.cell_m = grid.config().cell_m, layer.origin = grid.origin();
     layer.cells.resize(static_cast<std::size_t>(layer.cols) * layer.rows);
     for (int r = 0; r < layer.rows; ++r) {
-        for (int c = 0; c < layer.cols; ++c) {
-            const GridCell& cell = grid.at(c, r);
-            layer.cells[static_cast<std::size_t>(r) * layer.cols + c] =
-                !cell.is_explored() ? -1 : grid.has_low_obstacle(c, r) || grid.has_high_obstacle(c, r) ? 100 : cell.is_ground ? 0 : 50;
-        }
+        for (int c = 0; c < layer.cols; ++c) layer.cells[static_cast<std::size_t>(r) * layer.cols + c] = value(c, r);
     }
     return layer;
+}
+
+/// The grid as one occupancy grid: an obstacle 100, ground 0, unexplored -1, else 50.
+drivers::OccupancyLayer occupancy_of(const AttributedGrid& grid) {
+    return layer_of(grid, [&](int c, int r) -> std::int8_t {
+        const GridCell& cell = grid.at(c, r);
+        return !cell.is_explored() ? -1 : grid.has_low_obstacle(c, r) || grid.has_high_obstacle(c, r) ? 100 : cell.is_ground ? 0 : 50;
+    });
+}
+
+/// Each of the grid's attributes (paper, section III) as a layer of its own: 100 where it holds, 0
+/// where the cell is explored and it does not, -1 unexplored (explored itself: 100 or 0).
+void publish_attributes(drivers::MissionPublisher& publisher, const AttributedGrid& grid) {
+    const std::pair<const char*, std::function<bool(int, int)>> attributes[] = {
+        {"explored", [&](int c, int r) { return grid.at(c, r).is_explored(); }},
+        {"ground", [&](int c, int r) { return grid.at(c, r).is_ground; }},
+        {"wall", [&](int c, int r) { return grid.at(c, r).is_wall; }},
+        {"low_obstacle", [&](int c, int r) { return grid.has_low_obstacle(c, r); }},
+        {"high_obstacle", [&](int c, int r) { return grid.has_high_obstacle(c, r); }},
+        {"near_obstacle", [&](int c, int r) { return grid.at(c, r).is_near_obstacle; }},
+    };
+    for (const auto& [name, holds] : attributes) {
+        const bool explored_layer = std::string(name) == "explored";
+        publisher.grid_layer(name, layer_of(grid, [&](int c, int r) -> std::int8_t {
+            if (holds(c, r)) return 100;
+            return explored_layer || grid.at(c, r).is_explored() ? 0 : -1;
+        }));
+    }
 }
 
 void RosRig::show(const Mission& mission) {
     const SurfelCloud& model = mission.map().model();
     publisher_.model(model.points, model.color);
     publisher_.grid(occupancy_of(mission.grid()));
+    publish_attributes(publisher_, mission.grid());
     drivers::MissionMarkers markers;
     const std::vector<LogEntry>& log = mission.log();
     for (auto e = log.rbegin(); e != log.rend(); ++e) {

@@ -2,7 +2,9 @@
 // What a mission shows on ROS, for RViz (assets/rviz/nbv_station.rviz) or Foxglove: the model
 // (sensor_msgs/PointCloud2 on `model`, x y z rgb, latched), the attributed grid as an occupancy
 // grid (nav_msgs/OccupancyGrid on `grid`, latched: 100 an obstacle, 0 ground, -1 unexplored,
-// 50 explored otherwise), the proposal, the doors and the robot's path
+// 50 explored otherwise) and one grid per attribute (`grid/NAME`, latched: 100 where the attribute
+// holds, 0 where the cell is explored and it does not, -1 unexplored), the proposal, the doors and
+// the robot's path
 // (visualization_msgs/MarkerArray on `mission_markers`), the mission's events (std_msgs/String on
 // `mission_events`, one JSON object each, as summary.json's log entries) and tf map -> odom
 // (from the mission's estimate and the robot's odometry, sent 10 times a second). All in frame
@@ -48,6 +50,8 @@ public:
 
     void model(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& colors);
     void grid(const OccupancyLayer& layer);
+    /// One attribute's layer on `grid/NAME` (its publisher advertised on first use).
+    void grid_layer(const std::string& name, const OccupancyLayer& layer);
     void markers(const MissionMarkers& markers);
     void event(const std::string& json);
     /// The mission's estimate where the robot's odometry (its odom frame) read `odometry`.
