@@ -1,6 +1,7 @@
 // Sessions as bags: `station explore --ros --record BAG` records what the mission received from
 // the robot (here `station sim-robot --ros`, another process) and which lines each image took;
-// `station replay BAG --format rosbag` builds the same images from it and registers them again.
+// `station replay BAG --format rosbag` builds the same images from it (coloured by the same
+// pictures) and registers them again.
 // A file that is not a bag is refused by name.
 #include <gtest/gtest.h>
 
@@ -40,6 +41,7 @@ TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
     ASSERT_EQ(live.size(), 3u);
     ASSERT_EQ(again.size(), live.size());
     double worst_point_m = 0.0, worst_pose_m = 0.0, worst_pose_deg = 0.0;
+    int worst_color = 0;
     for (std::size_t i = 0; i < live.size(); ++i) {
         EXPECT_EQ(again[i].pose.name, live[i].pose.name);
         // The same lines make the same image: point for point in the scanner's frame.
@@ -47,15 +49,22 @@ TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
         for (std::size_t k = 0; k < live[i].scan.points.size(); ++k) {
             worst_point_m = std::max(worst_point_m, static_cast<double>((again[i].scan.points[k] - live[i].scan.points[k]).norm()));
         }
+        // Coloured by the same picture of the camera.
+        ASSERT_EQ(again[i].scan.colors.size(), live[i].scan.colors.size()) << live[i].pose.name;
+        for (std::size_t k = 0; k < live[i].scan.colors.size(); ++k) {
+            for (int ch = 0; ch < 3; ++ch) worst_color = std::max(worst_color, std::abs(again[i].scan.colors[k][ch] - live[i].scan.colors[k][ch]));
+        }
         // Registered again from the recorded odometry (without the mission's pose graph).
         const Eigen::Isometry3d d = live[i].pose.T_map_scan.inverse() * again[i].pose.T_map_scan;
         worst_pose_m = std::max(worst_pose_m, d.translation().norm());
         worst_pose_deg = std::max(worst_pose_deg, rad_to_deg(Eigen::AngleAxisd(d.linear()).angle()));
     }
-    std::printf("replayed from the bag (%.1f MB): %zu images, points within %.3f mm, poses within %.2f cm / %.3f deg\n",
-                static_cast<double>(fs::file_size(bag)) / 1e6, live.size(), 1000 * worst_point_m, 100 * worst_pose_m,
+    std::printf("replayed from the bag (%.1f MB): %zu images, points within %.3f mm, colours within %d of 255, poses within "
+                "%.2f cm / %.3f deg\n",
+                static_cast<double>(fs::file_size(bag)) / 1e6, live.size(), 1000 * worst_point_m, worst_color, 100 * worst_pose_m,
                 worst_pose_deg);
     EXPECT_LT(worst_point_m, 1e-3);
+    EXPECT_EQ(worst_color, 0);
     EXPECT_LT(worst_pose_m, 0.01);
     EXPECT_LT(worst_pose_deg, 0.2);
 

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "nbv/engine/math/angles.hpp"
+#include "camera_conversions.hpp"
 #include "ros_conversions.hpp"
 #include "rosi_lines.hpp"
 
@@ -25,6 +26,7 @@ namespace {
 struct Window {
     std::string name;
     double first_s = 0.0, last_s = 0.0;
+    double picture_s = 0.0;  ///< 0: none marked
 };
 
 struct BagContents {
@@ -56,7 +58,8 @@ BagContents read_contents(const std::filesystem::path& path, const BagTopics& to
             } else if (auto s = m.instantiate<std_msgs::String>()) {
                 const nlohmann::json j = nlohmann::json::parse(s->data, nullptr, false);
                 if (j.is_object() && j.contains("name") && j.contains("first_line_s") && j.contains("last_line_s")) {
-                    c.windows.push_back({j["name"].get<std::string>(), j["first_line_s"].get<double>(), j["last_line_s"].get<double>()});
+                    c.windows.push_back({j["name"].get<std::string>(), j["first_line_s"].get<double>(), j["last_line_s"].get<double>(),
+                                         j.value("picture_s", 0.0)});
                 }
             }
         }
@@ -84,6 +87,37 @@ bool still(const std::vector<std::pair<double, Pose2>>& odometry, double t0_s, d
     const std::optional<Pose2> a = odometry_at(odometry, t0_s), b = odometry_at(odometry, t1_s);
     if (!a || !b) return true;  // no odometry: the bag says nothing of motion
     return (a->translation() - b->translation()).norm() < 1e-3 && std::abs(wrap_angle(a->yaw_rad - b->yaw_rad)) < deg_to_rad(0.05);
+}
+
+/// The camera's pictures for `images` (in stamp order) and its CameraInfo, in one pass over the
+/// bag's camera topics: image i takes the picture stamped `wanted[i]`, or where that is 0 the first
+/// stamped at or after the image's last line. Each picture is read once and kept only where taken.
+void add_pictures(const std::filesystem::path& path, const BagTopics& topics, const std::vector<double>& wanted,
+                  std::vector<BagImage>& images, BagReport& r) {
+    try {
+        rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
+        const std::string camera = global(topics.camera), info = global(topics.camera_info);
+        rosbag::View view(bag, rosbag::TopicQuery({camera, info}));
+        std::size_t next = 0;  // the first image still waiting for the first picture after it
+        for (const rosbag::MessageInstance& m : view) {
+            if (m.getTopic() == info) {
+                if (auto ci = m.instantiate<sensor_msgs::CameraInfo>(); ci && !r.camera) r.camera = pinhole_of(*ci);
+                continue;
+            }
+            const sensor_msgs::Image::ConstPtr picture = m.instantiate<sensor_msgs::Image>();
+            if (!picture) continue;
+            const double t = picture->header.stamp.toSec();
+            std::string why;
+            for (std::size_t i = 0; i < images.size(); ++i) {
+                const bool marked = wanted[i] > 0 && t == wanted[i];
+                const bool first_after = wanted[i] <= 0 && i >= next && images[i].picture.empty() && t >= images[i].stamp_s;
+                if (marked || first_after) images[i].picture = rgb_of(*picture, why);
+            }
+            while (next < images.size() && (wanted[next] > 0 || !images[next].picture.empty())) ++next;
+        }
+    } catch (const rosbag::BagException& e) {
+        throw BagError(path.string() + ": not a readable bag (" + e.what() + ")");
+    }
 }
 
 }  // namespace
@@ -145,6 +179,9 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
             }
         }
     }
+    std::vector<double> wanted(images.size(), 0.0);
+    for (std::size_t i = 0; i < images.size() && r.from_markers; ++i) wanted[i] = c.windows[i].picture_s;
+    if (!images.empty()) add_pictures(path, topics, wanted, images, r);
     if (report) *report = r;
     if (images.empty()) {
         throw BagError(path.string() + ": no half turn of the unit while the base stood still (" + std::to_string(r.lines) +
@@ -200,9 +237,11 @@ SessionBagRecorder::~SessionBagRecorder() {
     ros_->bag.close();
 }
 
-void SessionBagRecorder::image(const std::string& name, const RosImageWindow& window) {
+void SessionBagRecorder::image(const std::string& name, const RosImageWindow& window, double picture_s) {
+    nlohmann::json marker{{"name", name}, {"first_line_s", window.first_line_s}, {"last_line_s", window.last_line_s}};
+    if (picture_s > 0) marker["picture_s"] = picture_s;
     std_msgs::String m;
-    m.data = nlohmann::json{{"name", name}, {"first_line_s", window.first_line_s}, {"last_line_s", window.last_line_s}}.dump();
+    m.data = marker.dump();
     ros_->write(ros_->images_topic, m);
 }
 

@@ -132,7 +132,9 @@ public:
     Pose2 moved_since_checkpoint() const override { return moved_; }
     void show(const Mission& mission) override;
     void image_taken(const TakenImage& image) override {
-        if (recorder_) recorder_->image(image.name, scanner_.last_window());
+        // The camera's picture that coloured it, where the camera is the robot's.
+        const auto* camera = dynamic_cast<const drivers::RosCamera*>(camera_.get());
+        if (recorder_) recorder_->image(image.name, scanner_.last_window(), camera ? camera->last_stamp_s() : 0.0);
     }
     /// Records the session into `bag` from now on.
     void record(const std::string& bag) {

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "cli_support.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 #include "robot_options.hpp"
@@ -24,7 +26,7 @@ void add_bag_replay_options(CLI::App& command, BagReplayOptions& options) {
 
 ReplayInput load_bag(const std::string& bag, const BagReplayOptions& options, const std::string& robot_file) {
 #ifdef NBV_HAVE_ROS
-    const RobotDescription robot = load_robot(robot_file);
+    RobotDescription robot = load_robot(robot_file);
     drivers::BagTopics topics;
     topics.scan = options.scan_topic, topics.joint = options.joint_topic, topics.joint_name = options.joint_name;
     topics.odom = options.odom_topic, topics.images = options.images_topic;
@@ -36,13 +38,15 @@ ReplayInput load_bag(const std::string& bag, const BagReplayOptions& options, co
     } catch (const drivers::BagError& e) {
         throw InputError(e.what());
     }
-    spdlog::info("{}: {} images from {} lines ({} refused), {} joint states, {} odometry reports{}", bag, images.size(),
-                 report.lines, report.lines_refused, report.joint_states, report.odometry,
+    const auto pictures = std::count_if(images.begin(), images.end(), [](const drivers::BagImage& i) { return !i.picture.empty(); });
+    spdlog::info("{}: {} images ({} coloured by the camera) from {} lines ({} refused), {} joint states, {} odometry reports{}",
+                 bag, images.size(), pictures, report.lines, report.lines_refused, report.joint_states, report.odometry,
                  report.from_markers ? "; the images' lines as nbv/images marked them" : "; a half turn at each stop");
+    if (report.camera) robot.camera = *report.camera;  // its pictures colour the images as in the mission
     const MissionParams mission;  // the acquisition as a mission's
     ReplayInput in;
     for (drivers::BagImage& image : images) {
-        ProcessedScan scan = process_depth_image(std::move(image.image), RgbImage{}, robot, mission.acquisition);
+        ProcessedScan scan = process_depth_image(std::move(image.image), image.picture, robot, mission.acquisition);
         in.clouds.push_back(surfels_from_mesh(scan.mesh));
         in.meshes.push_back(std::move(scan.mesh));
         in.names.push_back(image.name);

@@ -31,6 +31,8 @@ public:
     const PinholeCamera& intrinsics() const override { return intrinsics_; }
     RgbImage capture() override;
     const std::string& last_error() const { return error_; }
+    /// The stamp of the last picture capture() gave (0 before any).
+    double last_stamp_s() const { return last_stamp_s_; }
 
 private:
     struct Ros;
@@ -39,6 +41,7 @@ private:
     std::unique_ptr<Ros> ros_;
     PinholeCamera intrinsics_;
     std::string error_;
+    double last_stamp_s_ = 0.0;
 };
 
 }  // namespace nbv::drivers

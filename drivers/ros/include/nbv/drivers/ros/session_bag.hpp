@@ -3,11 +3,13 @@
 // - SessionBagRecorder writes what a mission on a ROS robot received (the RoSi's LaserScan lines
 //   and joint states, odometry, tf, the camera's images and CameraInfo) and what it published
 //   (the grid, its events), and on `nbv/images` one std_msgs/String per image: JSON
-//   {"name", "first_line_s", "last_line_s"}, the lines that image took.
+//   {"name", "first_line_s", "last_line_s", "picture_s"}, the lines that image took and the stamp of
+//   the camera's picture that coloured it (where there was one).
 // - read_bag_images assembles the depth images of a bag: where it holds such markers, from
 //   exactly the lines each image took (the same image, bit for bit); else, as from any robot's
 //   bag, a half turn of the unit at a time while the odometry stood still. Each image comes with
-//   the odometry at its end, the guess a replay registers it from.
+//   the odometry at its end, the guess a replay registers it from, and the camera's picture: the
+//   marked one, else the first stamped at or after the image's last line (as a mission takes it).
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -17,6 +19,7 @@
 
 #include "nbv/drivers/ros/ros_node.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
+#include "nbv/engine/acquisition/camera_model.hpp"
 #include "nbv/engine/acquisition/depth_image.hpp"
 #include "nbv/engine/acquisition/rosi_assembly.hpp"
 #include "nbv/engine/math/pose2.hpp"
@@ -37,6 +40,8 @@ struct BagTopics {
     std::string joint_name = "rosi_joint";
     std::string odom = "odom";
     std::string images = "nbv/images";
+    std::string camera = "camera/image_rect_color";
+    std::string camera_info = "camera/camera_info";
 };
 
 struct BagImage {
@@ -44,6 +49,7 @@ struct BagImage {
     double stamp_s = 0.0;            ///< its last line's
     DepthImage image;
     std::optional<Pose2> odometry;   ///< the base's at stamp_s, where the bag has odometry
+    RgbImage picture;                ///< empty where the bag has none for it
     RosiAssemblyReport assembly;
 };
 
@@ -51,6 +57,7 @@ struct BagReport {
     int lines = 0, joint_states = 0, odometry = 0;
     int lines_refused = 0;     ///< lines of another geometry, or without angles
     bool from_markers = false; ///< the images are the ones nbv/images names
+    std::optional<PinholeCamera> camera;  ///< from the bag's first CameraInfo
 };
 
 /// The images of `bag` for `geometry` and `mount`. Throws BagError where the file is not a bag,
@@ -66,8 +73,9 @@ public:
     SessionBagRecorder(const SessionBagRecorder&) = delete;
     SessionBagRecorder& operator=(const SessionBagRecorder&) = delete;
 
-    /// Marks image `name` as the lines of `window` (on topics.images).
-    void image(const std::string& name, const RosImageWindow& window);
+    /// Marks image `name` as the lines of `window`, coloured by the picture stamped `picture_s`
+    /// (0: none), on topics.images.
+    void image(const std::string& name, const RosImageWindow& window, double picture_s = 0.0);
     /// Messages written so far.
     std::size_t messages() const;
 
