@@ -53,4 +53,6 @@ add_library(nbv_engine
 )
 add_library(nbv::engine ALIAS nbv_engine)
 target_include_directories(nbv_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Private headers shared by the engine's folders (fixed_text.hpp).
+target_include_directories(nbv_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(nbv_engine PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres)

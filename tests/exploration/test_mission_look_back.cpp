@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <string>
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/exploration/mission.hpp"
@@ -21,7 +23,21 @@ struct CorridorDrive {
     int left_to_odometry = 0;       ///< the forward image's unconstrained directions
     bool looked_back = false;
     std::size_t images = 0;
+    int most_decimals = 0;          ///< of any number in the mission's log texts
+    std::string most_decimals_text;
 };
+
+// The most digits after a decimal point in `text`'s numbers.
+int most_decimals(const std::string& text) {
+    int most = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] != '.' || i == 0 || !std::isdigit(static_cast<unsigned char>(text[i - 1]))) continue;
+        int n = 0;
+        while (i + 1 + n < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1 + n]))) ++n;
+        most = std::max(most, n);
+    }
+    return most;
+}
 
 // From a ring at the corridor's closed west end, one view 4 m east, facing east.
 CorridorDrive drive_into_the_corridor(bool look_back) {
@@ -57,6 +73,9 @@ CorridorDrive drive_into_the_corridor(bool look_back) {
     d.left_to_odometry = s.registration.degenerate_directions;
     d.odometry_error_m = sim.base().odometry().x_m - sim.true_pose().x_m;
     d.image_error_m = robot_pose_from_scan(s.T_map_scan, robot).x_m - sim.true_pose().x_m;
+    for (const LogEntry& e : mission.log()) {
+        if (most_decimals(e.text) > d.most_decimals) d.most_decimals = most_decimals(e.text), d.most_decimals_text = e.text;
+    }
     d.looked_back = std::any_of(mission.log().begin(), mission.log().end(),
                                 [](const LogEntry& e) { return e.event == MissionEvent::LookBack; });
     return d;
@@ -77,6 +96,8 @@ TEST(MissionLookBack, AnImageLeftAlongAPlainCorridorsAxisIsMovedByALookBack) {
     EXPECT_TRUE(with.looked_back);
     EXPECT_EQ(with.images, 2u) << "the view's image and the look back";
     EXPECT_LT(std::abs(with.image_error_m), 0.02);
+    // Numbers for people, rounded to what they mean (issue 27): "corrected by 4.8 cm", not 4.75721.
+    EXPECT_LE(with.most_decimals, 4) << with.most_decimals_text;
 }
 
 }  // namespace

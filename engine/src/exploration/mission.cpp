@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "nbv/engine/planning/grid_path.hpp"
+#include "fixed_text.hpp"
 
 namespace nbv {
 namespace {
@@ -187,7 +188,7 @@ Outcome Mission::execute(const Proposal& proposal) {
                 text << map_.scan(i).name << ": "
                      << (ok ? (was ? "registered again against the whole ring, moved " : "registered on a second try, against the whole ring, moved ")
                             : "not registered against the whole ring (" + map_.scan(i).failure + ")");
-                if (ok) text << 100.0 * moved.translation().norm() << " cm";
+                if (ok) text << fixed(100.0 * moved.translation().norm(), 1) << " cm";
                 log(MissionEvent::Image, text.str());
             }
             grid_.update(map_);
@@ -197,8 +198,8 @@ Outcome Mission::execute(const Proposal& proposal) {
             std::ostringstream text;
             if (loop.closed) {
                 text << "ring " << first << ".." << outcome.images.back() << " closed: error "
-                     << 100.0 * loop.error_before.translation().norm() << " cm before, "
-                     << 100.0 * loop.error_after.translation().norm() << " cm after";
+                     << fixed(100.0 * loop.error_before.translation().norm(), 1) << " cm before, "
+                     << fixed(100.0 * loop.error_after.translation().norm(), 1) << " cm after";
                 if (params_.map.graph.enabled) {
                     map_.optimise();
                     log_graph();

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "nbv/engine/exploration/mission.hpp"
+#include "fixed_text.hpp"
 
 namespace nbv {
 namespace {
@@ -53,9 +54,9 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
     } else if (s.registered) {
         const Eigen::Isometry3d correction = guess.inverse() * s.T_map_scan;
         text << "registered against " << s.model_images.size() << " images, rms "
-             << 100.0 * s.registration.rms_m << " cm, odometry corrected by "
-             << 100.0 * correction.translation().norm() << " cm";
-        if (s.free_space.checked > 0) text << ", " << 100.0 * s.free_space.share() << "% in seen-through space";
+             << fixed(100.0 * s.registration.rms_m, 2) << " cm, odometry corrected by "
+             << fixed(100.0 * correction.translation().norm(), 1) << " cm";
+        if (s.free_space.checked > 0) text << ", " << fixed(100.0 * s.free_space.share(), 2) << "% in seen-through space";
     } else {
         text << "registration failed (" << s.failure << "); the odometry pose is kept";
     }
@@ -108,7 +109,7 @@ void Mission::look_back(int index) {
     if (params_.map.graph.enabled) {
         // The graph holds both images (the odometry's edge between them is a turn on the spot):
         // solving it moved the first with the second's registration.
-        text << name << " moved by the graph, " << 100.0 * (map_.scan(index).T_map_scan.translation() - before).norm() << " cm";
+        text << name << " moved by the graph, " << fixed(100.0 * (map_.scan(index).T_map_scan.translation() - before).norm(), 1) << " cm";
         log(MissionEvent::LookBack, text.str());
         return;
     }
@@ -118,7 +119,7 @@ void Mission::look_back(int index) {
     poses[index].translation() += shift;
     map_.set_poses(poses);
     grid_.update(map_);
-    text << name << " moved with its correction, " << 100.0 * shift.norm() << " cm";
+    text << name << " moved with its correction, " << fixed(100.0 * shift.norm(), 1) << " cm";
     log(MissionEvent::LookBack, text.str());
 }
 
@@ -147,10 +148,10 @@ void Mission::register_skipped_images(int index) {
         text << s.name << ": ";
         if (t.registered) {
             text << "registered on a second try, after " << map_.scan(index).name << ", moved "
-                 << 100.0 * t.moved_m << " cm";
+                 << fixed(100.0 * t.moved_m, 1) << " cm";
         } else {
             text << "not registered on a second try (" << s.failure << "); its guess moved "
-                 << 100.0 * t.moved_m << " cm with " << map_.scan(index).name << "'s correction";
+                 << fixed(100.0 * t.moved_m, 1) << " cm with " << map_.scan(index).name << "'s correction";
         }
         log(MissionEvent::Image, text.str());
     }

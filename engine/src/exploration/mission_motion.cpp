@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "nbv/engine/exploration/mission.hpp"
+#include "fixed_text.hpp"
 
 namespace nbv {
 
@@ -130,7 +131,7 @@ void Mission::back_off(const Contact& contact) {
     Outcome moved;
     const bool done = drive({now.translation(), to}, away, moved);
     std::ostringstream text;
-    text << "backed off " << 100.0 * params_.back_off_m << " cm from the contact"
+    text << "backed off " << fixed(100.0 * params_.back_off_m, 1) << " cm from the contact"
          << (done ? "" : " (" + moved.failure + ")");
     log(MissionEvent::BackOff, text.str());
     if (!done && params_.mark_refusals && refused_contact_) mark_refusal(*refused_contact_);

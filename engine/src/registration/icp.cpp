@@ -10,6 +10,7 @@
 #include "nbv/engine/math/parallel.hpp"
 #include "icp_information.hpp"
 #include "remission_gradients.hpp"
+#include "fixed_text.hpp"
 
 namespace nbv {
 namespace {
@@ -221,15 +222,15 @@ void judge(const RegistrationTarget& target, const SurfelCloud& source, const Ic
     if (!finest_converged) {
         result.rejection = Rejection::NotConverged;
         why << "did not converge in " << params.max_iterations_per_level
-            << " iterations at the finest level (last step " << last_step_m * 1000.0 << " mm, "
-            << last_step_rad * 180.0 / M_PI << " deg)";
+            << " iterations at the finest level (last step " << fixed(last_step_m * 1000.0, 2) << " mm, "
+            << fixed(last_step_rad * 180.0 / M_PI, 4) << " deg)";
     } else if (result.overlap < params.min_overlap) {
         result.rejection = Rejection::TooLittleOverlap;
-        why << "too little overlap: " << result.overlap << " < " << params.min_overlap;
+        why << "too little overlap: " << fixed(result.overlap, 3) << " < " << params.min_overlap;
     } else if (result.rms_m > params.max_rms_noise_ratio * result.noise_m) {
         result.rejection = Rejection::ResidualTooLarge;
-        why << "residual too large: rms " << result.rms_m << " m > " << params.max_rms_noise_ratio
-            << " x the clouds' noise " << result.noise_m << " m";
+        why << "residual too large: rms " << fixed(result.rms_m, 4) << " m > " << params.max_rms_noise_ratio
+            << " x the clouds' noise " << fixed(result.noise_m, 4) << " m";
     } else if (eig.eigenvalues().minCoeff() < params.min_information) {
         int degenerate = 0;
         const double floor = params.keep_guess_in_degenerate_directions ? params.degenerate_direction_information : params.min_information;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fixed_text.hpp"
 #include "nbv/engine/registration/scan_map.hpp"
 
 namespace nbv {
@@ -33,23 +34,23 @@ void ScanMap::judge(IcpResult& r, FreeSpaceViolation& free_space, const SurfelCl
             (r.T_target_source.linear() * guess.linear().transpose())(2, 2), -1.0, 1.0));
         if (tilt > limit->tilt_rad) {
             r.rejection = Rejection::Tilted;
-            r.failure = "the registration tilted the image " + std::to_string(tilt * 180.0 / M_PI) +
+            r.failure = "the registration tilted the image " + fixed(tilt * 180.0 / M_PI, 2) +
                         " deg from its guess's vertical, more than the floor allows (" +
-                        std::to_string(limit->tilt_rad * 180.0 / M_PI) + " deg)";
+                        fixed(limit->tilt_rad * 180.0 / M_PI, 2) + " deg)";
         } else if (moved > limit->translation_m || turned > limit->rotation_rad) {
             r.rejection = Rejection::CorrectionTooLarge;
-            r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
-                        std::to_string(turned * 180.0 / M_PI) + " deg from its guess, more than its "
-                        "uncertainty allows (" + std::to_string(limit->translation_m) + " m, " +
-                        std::to_string(limit->rotation_rad * 180.0 / M_PI) + " deg)";
+            r.failure = "the registration moved the image " + fixed(moved, 3) + " m, " +
+                        fixed(turned * 180.0 / M_PI, 2) + " deg from its guess, more than its "
+                        "uncertainty allows (" + fixed(limit->translation_m, 3) + " m, " +
+                        fixed(limit->rotation_rad * 180.0 / M_PI, 2) + " deg)";
         } else if (limit->max_planar_sigmas > 0) {
             const double sigmas = planar_correction_sigmas(guess, r.T_target_source, limit->planar_covariance);
             if (sigmas > limit->max_planar_sigmas) {
                 r.rejection = Rejection::CorrectionImprobable;
-                r.failure = "the registration moved the image " + std::to_string(moved) + " m, " +
-                            std::to_string(turned * 180.0 / M_PI) + " deg from its guess: " +
-                            std::to_string(sigmas) + " sigma of the odometry's uncertainty (at most " +
-                            std::to_string(limit->max_planar_sigmas) + ")";
+                r.failure = "the registration moved the image " + fixed(moved, 3) + " m, " +
+                            fixed(turned * 180.0 / M_PI, 2) + " deg from its guess: " +
+                            fixed(sigmas, 1) + " sigma of the odometry's uncertainty (at most " +
+                            fixed(limit->max_planar_sigmas, 1) + ")";
             }
         }
     }
@@ -57,9 +58,9 @@ void ScanMap::judge(IcpResult& r, FreeSpaceViolation& free_space, const SurfelCl
         free_space = free_space_violation(cloud, r.T_target_source, references, params_.free_space);
         if (free_space.share() > params_.free_space.max_violation_share) {
             r.rejection = Rejection::SeenThrough;
-            r.failure = "the registration puts " + std::to_string(100.0 * free_space.share()) +
+            r.failure = "the registration puts " + fixed(100.0 * free_space.share(), 2) +
                         "% of the image's points where the model's images saw through (at most " +
-                        std::to_string(100.0 * params_.free_space.max_violation_share) + "%)";
+                        fixed(100.0 * params_.free_space.max_violation_share, 1) + "%)";
         }
     }
 }
