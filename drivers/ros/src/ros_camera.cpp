@@ -57,13 +57,13 @@ RgbImage RosCamera::capture() {
         }
         if (m && m->header.stamp >= asked) {
             error_.clear();
-            last_stamp_s_ = m->header.stamp.toSec();
             RgbImage out = rgb_of(*m, error_);
             if (!out.empty() && (out.width != intrinsics_.width_px || out.height != intrinsics_.height_px)) {
                 error_ = "the image is " + std::to_string(out.width) + " x " + std::to_string(out.height) +
                          ", its CameraInfo " + std::to_string(intrinsics_.width_px) + " x " + std::to_string(intrinsics_.height_px);
                 return {};
             }
+            if (!out.empty()) last_stamp_s_ = m->header.stamp.toSec();  // the picture given
             return out;
         }
         if (std::chrono::steady_clock::now() > until) {

@@ -89,16 +89,15 @@ bool still(const std::vector<std::pair<double, Pose2>>& odometry, double t0_s, d
     return (a->translation() - b->translation()).norm() < 1e-3 && std::abs(wrap_angle(a->yaw_rad - b->yaw_rad)) < deg_to_rad(0.05);
 }
 
-/// The camera's pictures for `images` (in stamp order) and its CameraInfo, in one pass over the
-/// bag's camera topics: image i takes the picture stamped `wanted[i]`, or where that is 0 the first
-/// stamped at or after the image's last line. Each picture is read once and kept only where taken.
+/// The camera's pictures for `images` and its CameraInfo, in one pass over the bag's camera topics:
+/// image i takes the picture stamped `wanted[i]`, or where that is 0 the first stamped at or after
+/// the image's last line. Each picture is read once and kept only where taken.
 void add_pictures(const std::filesystem::path& path, const BagTopics& topics, const std::vector<double>& wanted,
                   std::vector<BagImage>& images, BagReport& r) {
     try {
         rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
         const std::string camera = global(topics.camera), info = global(topics.camera_info);
         rosbag::View view(bag, rosbag::TopicQuery({camera, info}));
-        std::size_t next = 0;  // the first image still waiting for the first picture after it
         for (const rosbag::MessageInstance& m : view) {
             if (m.getTopic() == info) {
                 if (auto ci = m.instantiate<sensor_msgs::CameraInfo>(); ci && !r.camera) r.camera = pinhole_of(*ci);
@@ -110,10 +109,9 @@ void add_pictures(const std::filesystem::path& path, const BagTopics& topics, co
             std::string why;
             for (std::size_t i = 0; i < images.size(); ++i) {
                 const bool marked = wanted[i] > 0 && t == wanted[i];
-                const bool first_after = wanted[i] <= 0 && i >= next && images[i].picture.empty() && t >= images[i].stamp_s;
+                const bool first_after = wanted[i] <= 0 && images[i].picture.empty() && t >= images[i].image.stamp_s;
                 if (marked || first_after) images[i].picture = rgb_of(*picture, why);
             }
-            while (next < images.size() && (wanted[next] > 0 || !images[next].picture.empty())) ++next;
         }
     } catch (const rosbag::BagException& e) {
         throw BagError(path.string() + ": not a readable bag (" + e.what() + ")");
@@ -138,7 +136,7 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
     std::vector<BagImage> images;
     const auto assemble = [&](std::string name, const std::vector<RosiLine>& lines, double stamp_s) {
         BagImage image;
-        image.name = std::move(name), image.stamp_s = stamp_s;
+        image.name = std::move(name);
         image.image = assemble_rosi_image(lines, geometry, mount, &image.assembly);
         image.image.stamp_s = stamp_s;
         image.odometry = odometry_at(c.odometry, stamp_s);
@@ -157,7 +155,7 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
                 const double t = m->header.stamp.toSec();
                 if (t >= w.first_s && t <= w.last_s && usable(*m)) lines.push_back(track.with_angles(*m));
             }
-            if (lines.empty()) throw BagError(path.string() + ": image " + w.name + " has no lines on " + topics.scan);
+            if (lines.empty()) throw BagError(path.string() + ": image " + w.name + " has no lines on " + global(topics.scan));
             assemble(w.name, lines, w.last_s);
         }
     } else {
@@ -224,8 +222,8 @@ SessionBagRecorder::SessionBagRecorder(std::shared_ptr<RosNode> node, const std:
     ros_->record<sensor_msgs::JointState>(nh, topics.joint);
     ros_->record<nav_msgs::Odometry>(nh, topics.odom);
     ros_->record<tf2_msgs::TFMessage>(nh, "/tf");
-    ros_->record<sensor_msgs::Image>(nh, "camera/image_rect_color");
-    ros_->record<sensor_msgs::CameraInfo>(nh, "camera/camera_info");
+    ros_->record<sensor_msgs::Image>(nh, topics.camera);
+    ros_->record<sensor_msgs::CameraInfo>(nh, topics.camera_info);
     // ... and what the mission made of them.
     ros_->record<nav_msgs::OccupancyGrid>(nh, "grid");
     ros_->record<std_msgs::String>(nh, "mission_events");

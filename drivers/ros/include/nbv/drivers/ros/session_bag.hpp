@@ -46,8 +46,7 @@ struct BagTopics {
 
 struct BagImage {
     std::string name;
-    double stamp_s = 0.0;            ///< its last line's
-    DepthImage image;
+    DepthImage image;                ///< stamped with its last line's time
     std::optional<Pose2> odometry;   ///< the base's at stamp_s, where the bag has odometry
     RgbImage picture;                ///< empty where the bag has none for it
     RosiAssemblyReport assembly;
