@@ -160,6 +160,12 @@ TEST(StationExplore, BadInputIsNamedWithExitCode2) {
     const auto outside = station("explore --start 40,40,0 --out " + (dir / "s").string());
     EXPECT_EQ(outside.exit_code, 2);
 
+    // --record records a ROS robot's session only.
+    const auto record = station("explore --record " + (dir / "s.bag").string() + " --out " + (dir / "s").string());
+    EXPECT_EQ(record.exit_code, 2);
+    EXPECT_NE(record.output.find("--record records a ROS robot's session"), std::string::npos) << record.output;
+    EXPECT_FALSE(fs::exists(dir / "s.bag"));
+
     const auto missing = station("explore --out " + (dir / "no/such/folder").string());
     EXPECT_EQ(missing.exit_code, 2);
     EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
