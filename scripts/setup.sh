@@ -22,7 +22,7 @@ packages=(
   # ROS 1 (Debian's): the bridge in drivers/ros, station sim-robot --ros, roscore for its tests,
   # and rosbag_storage for sessions as bags
   ros-core libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
-  libstd-msgs-dev libvisualization-msgs-dev libtf2-msgs-dev librosbag-storage-dev libroslz4-dev
+  libstd-msgs-dev libvisualization-msgs-dev libtf2-msgs-dev libactionlib-msgs-dev librosbag-storage-dev libroslz4-dev
   libconsole-bridge-dev pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
 )
 # Installs those of the given Debian packages that are not installed yet.

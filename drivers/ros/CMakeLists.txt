@@ -4,6 +4,7 @@ add_library(nbv_ros
   src/ros_node.cpp
   src/ros_base.cpp
   src/sim_robot_node.cpp
+  src/goal_follower.cpp
   src/ros_scanner.cpp
   src/ros_camera.cpp
   src/mission_publisher.cpp

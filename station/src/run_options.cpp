@@ -27,7 +27,7 @@ nlohmann::json run_options_json(const RunOptions& o) {
     if (o.on_devices()) {
         out["devices"] = {{"robot_file", std::filesystem::absolute(o.devices_robot_file).string()}};
     } else if (o.ros) {
-        out["ros"] = json::object();
+        out["ros"] = {{"base", o.ros_goals ? "goals" : "velocity"}};
     } else {
         out["world"] = world;
     }
@@ -43,6 +43,11 @@ RunOptions run_options_from(const json& j) {
         if (o.devices_robot_file.empty()) throw std::invalid_argument("\"robot_file\" must name the robot file");
     }
     o.ros = j.contains("ros") && !o.on_devices();
+    if (o.ros) {
+        const std::string base = j.at("ros").value("base", "velocity");
+        if (base != "velocity" && base != "goals") throw std::invalid_argument("\"base\" must be velocity or goals");
+        o.ros_goals = base == "goals";
+    }
     const json& w = o.on_robot() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
     o.world.path = w.at("path").get<std::string>();
     o.world.up = w.at("up").get<std::string>();

@@ -30,6 +30,8 @@ struct RunOptions {
     bool on_devices() const { return !devices_robot_file.empty(); }
     /// The mission ran on a ROS 1 robot (`explore --ros`), and there is no world.
     bool ros = false;
+    /// ... whose base took its motions as navigation goals (`--ros-base goals`).
+    bool ros_goals = false;
     bool on_robot() const { return on_devices() || ros; }
 };
 

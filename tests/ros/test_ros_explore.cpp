@@ -1,6 +1,7 @@
 // `station explore --ros`: a mission on a ROS robot, here `station sim-robot --ros` (another
 // process) on this test's master: the images come from its RoSi's LaserScan lines and turn, the
-// motions go by cmd_vel and odom. The session holds no truth; the robot's true pose, which it
+// motions go as navigation goals (move_base_simple/goal, move_base/status), as on a robot that
+// runs move_base (by cmd_vel and odom in test_ros_mission.cpp). The session holds no truth; the robot's true pose, which it
 // publishes on `truth` for evaluation, is what the images' poses are checked against. The mission
 // shows itself on ROS: the model, the grid, the markers and its events.
 #include <gtest/gtest.h>
@@ -14,6 +15,7 @@
 #include <std_msgs/String.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <atomic>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -36,20 +38,62 @@ double yaw_of(const geometry_msgs::Quaternion& q) {
     return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
-TEST(StationRos, ExploresTheSimulatedRosRobot) {
+/// The truth, as the simulated robot publishes it for evaluation: ROS time (the wall clock
+/// here) and pose.
+struct TruthListener {
+    std::mutex mutex;
+    std::vector<std::pair<double, Pose2>> truth;
+    ros::Subscriber sub;
+
+    explicit TruthListener(ros::NodeHandle& nh) {
+        sub = nh.subscribe<nav_msgs::Odometry>("truth", 100, [this](const nav_msgs::Odometry::ConstPtr& m) {
+            const std::lock_guard<std::mutex> lock(mutex);
+            truth.push_back({m->header.stamp.toSec(), {m->pose.pose.position.x, m->pose.pose.position.y, yaw_of(m->pose.pose.orientation)}});
+        });
+    }
+
+    /// The worst distance and heading error (m, deg) of the session's images from where the robot
+    /// truly stood when each was written (it stands still from the image to its file; the truth's
+    /// stamps and the files' times are the same clock); every image must be registered.
+    std::pair<double, double> worst_image_error(const fs::path& session, std::size_t images) {
+        const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));
+        EXPECT_EQ(poses["scans"].size(), images);
+        double worst_m = 0.0, worst_deg = 0.0;
+        for (const nlohmann::json& scan : poses["scans"]) {
+            EXPECT_TRUE(scan["registered"].get<bool>()) << scan.dump();
+            Eigen::Matrix4d T;
+            for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = scan["T_map_scan"].at(i).get<double>();
+            const Pose2 estimate = robot_pose_from_scan(Eigen::Isometry3d(T), RobotDescription{});
+            struct stat file {};
+            EXPECT_EQ(stat((session / "images" / (scan["name"].get<std::string>() + ".ply")).c_str(), &file), 0);
+            const double t = static_cast<double>(file.st_mtim.tv_sec) + 1e-9 * static_cast<double>(file.st_mtim.tv_nsec);
+            Pose2 at;
+            {
+                const std::lock_guard<std::mutex> lock(mutex);
+                EXPECT_FALSE(truth.empty());
+                for (const auto& [stamp, pose] : truth) {
+                    if (stamp <= t) at = pose;
+                }
+            }
+            worst_m = std::max(worst_m, (estimate.translation() - at.translation()).norm());
+            worst_deg = std::max(worst_deg, std::abs(rad_to_deg(wrap_angle(estimate.yaw_rad - at.yaw_rad))));
+        }
+        return {worst_m, worst_deg};
+    }
+};
+
+TEST(StationRos, ExploresTheSimulatedRosRobotByNavigationGoals) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-explore"), session = dir / "session";
     testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
                                   dir / "sim-robot.log");
     ASSERT_TRUE(robot.started());
-    // The truth, as the simulated robot publishes it for evaluation.
     const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
+    TruthListener truth(node->handle());
+    std::atomic<std::size_t> goals{0};
+    ros::Subscriber goal_sub = node->handle().subscribe<geometry_msgs::PoseStamped>(
+        "move_base_simple/goal", 100, [&](const geometry_msgs::PoseStamped::ConstPtr&) { ++goals; });
     std::mutex mutex;
-    std::vector<std::pair<double, Pose2>> truth;  // ROS time (the wall clock here), pose
-    ros::Subscriber sub = node->handle().subscribe<nav_msgs::Odometry>("truth", 100, [&](const nav_msgs::Odometry::ConstPtr& m) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        truth.push_back({m->header.stamp.toSec(), {m->pose.pose.position.x, m->pose.pose.position.y, yaw_of(m->pose.pose.orientation)}});
-    });
 
     // What the mission shows.
     std::size_t model_points = 0, markers = 0;
@@ -83,40 +127,23 @@ TEST(StationRos, ExploresTheSimulatedRosRobot) {
         events.push_back(m->data);
     });
 
-    const testing::CliRun run = testing::station("explore --ros --start 2,2,0 --max-scans 4 --out " + session.string());
+    const testing::CliRun run =
+        testing::station("explore --ros --ros-base goals --start 2,2,0 --max-scans 6 --out " + session.string());
     ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
     EXPECT_NE(run.output.find("on the ROS robot"), std::string::npos) << run.output;
     EXPECT_FALSE(fs::exists(session / "truth.json"));
     std::ifstream journal(session / "journal.jsonl");
     std::string begin;
     std::getline(journal, begin);
-    EXPECT_TRUE(nlohmann::json::parse(begin)["options"].contains("ros")) << begin;
+    EXPECT_EQ(nlohmann::json::parse(begin)["options"]["ros"]["base"], "goals") << begin;
 
-    // Every image registered where the robot truly stood when it was written (it stands still
-    // from the image to its file; the truth's stamps and the files' times are the same clock).
-    const nlohmann::json poses = nlohmann::json::parse(std::ifstream(session / "poses.json"));
-    ASSERT_EQ(poses["scans"].size(), 4u);
-    double worst_m = 0.0, worst_deg = 0.0;
-    for (const nlohmann::json& scan : poses["scans"]) {
-        EXPECT_TRUE(scan["registered"].get<bool>()) << scan.dump();
-        Eigen::Matrix4d T;
-        for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = scan["T_map_scan"].at(i).get<double>();
-        const Pose2 estimate = robot_pose_from_scan(Eigen::Isometry3d(T), RobotDescription{});
-        struct stat file {};
-        ASSERT_EQ(stat((session / "images" / (scan["name"].get<std::string>() + ".ply")).c_str(), &file), 0);
-        const double t = static_cast<double>(file.st_mtim.tv_sec) + 1e-9 * static_cast<double>(file.st_mtim.tv_nsec);
-        Pose2 at;
-        {
-            const std::lock_guard<std::mutex> lock(mutex);
-            ASSERT_FALSE(truth.empty());
-            for (const auto& [stamp, pose] : truth) {
-                if (stamp <= t) at = pose;
-            }
-        }
-        worst_m = std::max(worst_m, (estimate.translation() - at.translation()).norm());
-        worst_deg = std::max(worst_deg, std::abs(rad_to_deg(wrap_angle(estimate.yaw_rad - at.yaw_rad))));
-    }
-    std::printf("explored over ROS: 4 images, the worst %.1f cm / %.2f deg from the robot's true pose\n", 100 * worst_m, worst_deg);
+    // Every image registered where the robot truly stood, the door crossed by goals.
+    const auto [worst_m, worst_deg] = truth.worst_image_error(session, 6);
+    const double path_m = nlohmann::json::parse(std::ifstream(session / "summary.json"))["path_length_m"].get<double>();
+    std::printf("explored over ROS by %zu goals: 6 images, %.1f m, the worst %.1f cm / %.2f deg from the robot's true pose\n",
+                goals.load(), path_m, 100 * worst_m, worst_deg);
+    EXPECT_GT(path_m, 3.0);  // through the door at x = 5
+    EXPECT_GT(goals.load(), 6u);
     EXPECT_LT(worst_m, 0.05);
     EXPECT_LT(worst_deg, 1.0);
 

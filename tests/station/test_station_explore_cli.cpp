@@ -165,6 +165,10 @@ TEST(StationExplore, BadInputIsNamedWithExitCode2) {
     EXPECT_EQ(record.exit_code, 2);
     EXPECT_NE(record.output.find("--record records a ROS robot's session"), std::string::npos) << record.output;
     EXPECT_FALSE(fs::exists(dir / "s.bag"));
+    const auto ros_base = station("explore --ros-base goals --out " + (dir / "s").string());
+    EXPECT_EQ(ros_base.exit_code, 2);
+    EXPECT_NE(ros_base.output.find("--ros-base drives a ROS robot's base"), std::string::npos) << ros_base.output;
+    EXPECT_EQ(station("explore --ros --ros-base teleport --out " + (dir / "s").string()).exit_code, 2);
 
     const auto missing = station("explore --out " + (dir / "no/such/folder").string());
     EXPECT_EQ(missing.exit_code, 2);

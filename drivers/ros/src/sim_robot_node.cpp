@@ -1,5 +1,8 @@
 #include "nbv/drivers/ros/sim_robot_node.hpp"
 
+#include <actionlib_msgs/GoalID.h>
+#include <actionlib_msgs/GoalStatusArray.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
@@ -14,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -21,6 +25,7 @@
 #include "nbv/drivers/sim/ray_caster.hpp"
 #include "nbv/drivers/sim/segment_odometry.hpp"
 #include "nbv/engine/acquisition/rosi_assembly.hpp"
+#include "goal_follower.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "ros_conversions.hpp"
 
@@ -40,8 +45,8 @@ nav_msgs::Odometry odometry_message(const Pose2& p, const std::string& frame, co
 }  // namespace
 
 struct SimRobotNode::Ros {
-    ros::Subscriber cmd_vel;
-    ros::Publisher odom, truth, scan, joint, image, info;
+    ros::Subscriber cmd_vel, goal, cancel;
+    ros::Publisher odom, truth, scan, joint, image, info, goal_status;
     tf2_ros::TransformBroadcaster tf;
     std::mutex mutex;
     std::mutex moving;  ///< the base's motion against the camera's picture (which reads the true pose)
@@ -49,6 +54,38 @@ struct SimRobotNode::Ros {
     Pose2 true_pose;    ///< as the last tick left it, for the RoSi's lines (which must not wait)
     double v = 0.0, w = 0.0, command_s = -1e9;  ///< the last command and when it came
     double applied_v = 0.0, applied_w = 0.0;
+    // The navigation goal (under `mutex`): followed while `follower` holds one; `status` is the
+    // last goal's, as move_base reports it.
+    std::optional<GoalFollower> follower;
+    std::optional<actionlib_msgs::GoalStatus> status;
+    int goals = 0;
+    long ticks = 0;
+
+    void end_goal(std::uint8_t how, const std::string& text) {
+        follower.reset();
+        status->status = how, status->text = text;
+    }
+    /// A new goal (in the robot's odom frame, else rejected) replaces the one followed.
+    void take_goal(const geometry_msgs::PoseStamped& m, const SimRobotNodeConfig& config, const std::string& ns) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (follower) end_goal(actionlib_msgs::GoalStatus::PREEMPTED, "a newer goal came");
+        actionlib_msgs::GoalStatus s;
+        s.goal_id.stamp = ros::Time::now();
+        s.goal_id.id = ns + "/sim_goal_" + std::to_string(++goals);
+        status = s;
+        if (!m.header.frame_id.empty() && m.header.frame_id != config.odom_frame) {
+            return end_goal(actionlib_msgs::GoalStatus::REJECTED,
+                            "goal in frame '" + m.header.frame_id + "': this robot takes goals in '" + config.odom_frame + "'");
+        }
+        const Pose2 goal{m.pose.position.x, m.pose.position.y, yaw_of(m.pose.orientation)};
+        if (!goal.translation().allFinite() || !std::isfinite(goal.yaw_rad)) {
+            return end_goal(actionlib_msgs::GoalStatus::REJECTED, "the goal is not a finite pose");
+        }
+        GoalFollowerLimits limits;
+        limits.max_speed_mps = config.max_speed_mps, limits.max_turn_rate_rad_s = config.max_turn_rate_rad_s;
+        follower.emplace(goal, limits);
+        status->status = actionlib_msgs::GoalStatus::ACTIVE;
+    }
 };
 
 SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, const WorldMesh& world,
@@ -75,6 +112,17 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
         ros_->w = std::isfinite(m->angular.z) ? m->angular.z : 0.0;
         ros_->command_s = ros::Time::now().toSec();
     });
+    ros_->goal = nh.subscribe<geometry_msgs::PoseStamped>(config_.goal_topic, 5, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        ros_->take_goal(*m, config_, node_->handle().getNamespace());
+    });
+    ros_->cancel = nh.subscribe<actionlib_msgs::GoalID>(config_.goal_cancel_topic, 5, [this](const actionlib_msgs::GoalID::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        // An empty id cancels every goal (actionlib's convention), else only the one it names.
+        if (ros_->follower && (m->id.empty() || m->id == ros_->status->goal_id.id)) {
+            ros_->end_goal(actionlib_msgs::GoalStatus::PREEMPTED, "cancelled");
+        }
+    });
+    ros_->goal_status = nh.advertise<actionlib_msgs::GoalStatusArray>(config_.goal_status_topic, 5);
     ros_->odom = nh.advertise<nav_msgs::Odometry>(config_.odom_topic, 20);
     ros_->truth = nh.advertise<nav_msgs::Odometry>(config_.truth_topic, 20);
     ros_->scan = nh.advertise<sensor_msgs::LaserScan>(config_.scan_topic, 200);
@@ -89,9 +137,16 @@ SimRobotNode::~SimRobotNode() = default;
 
 void SimRobotNode::tick(double dt) {
     double v = 0.0, w = 0.0;
+    bool following = false;
     {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
-        if (ros::Time::now().toSec() - ros_->command_s <= config_.command_timeout_s) v = ros_->v, w = ros_->w;
+        if (ros::Time::now().toSec() - ros_->command_s <= config_.command_timeout_s) {
+            v = ros_->v, w = ros_->w;
+        } else if (ros_->follower) {
+            const GoalCommand c = ros_->follower->step(odometry_->pose(), dt);
+            if (c.arrived) ros_->end_goal(actionlib_msgs::GoalStatus::SUCCEEDED, "arrived");
+            v = c.v_mps, w = c.w_rad_s, following = !c.arrived;
+        }
     }
     // The robot's own limits: faster commands are driven at its top speed.
     v = std::clamp(v, -config_.max_speed_mps, config_.max_speed_mps);
@@ -106,6 +161,8 @@ void SimRobotNode::tick(double dt) {
             ros_->applied_v = v;
         } else {
             contacts_.fetch_add(1);
+            const std::lock_guard<std::mutex> lock(ros_->mutex);
+            if (following && ros_->follower) ros_->end_goal(actionlib_msgs::GoalStatus::ABORTED, "blocked: a contact");
         }
         driven = std::copysign(r.moved_m, v);
     }
@@ -124,6 +181,15 @@ void SimRobotNode::publish() {
     tf.transform.translation.x = odom.x_m, tf.transform.translation.y = odom.y_m;
     tf.transform.rotation = yaw_quaternion(odom.yaw_rad);
     ros_->tf.sendTransform(tf);
+    // The goal's status ten times a second, as move_base's action server sends it.
+    if (ros_->ticks++ % std::max(1L, std::lround(config_.rate_hz / 10.0)) != 0) return;
+    actionlib_msgs::GoalStatusArray statuses;
+    statuses.header.stamp = t;
+    {
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        if (ros_->status) statuses.status_list.push_back(*ros_->status);
+    }
+    ros_->goal_status.publish(statuses);
 }
 
 void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {

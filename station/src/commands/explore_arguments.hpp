@@ -30,6 +30,7 @@ struct ExploreArguments {
     bool devices = false;   ///< --devices: the robot file's devices instead of a simulated world
     bool ros = false;       ///< --ros: a ROS 1 robot instead of a simulated world
     std::string record;     ///< --record BAG: with --ros, the session as a ROS bag too
+    std::string ros_base = "velocity";  ///< --ros-base: with --ros, velocity (cmd_vel) or goals (move_base)
 };
 
 /// Explores as `args` say: a fresh session, or one resumed. Returns the exit code.

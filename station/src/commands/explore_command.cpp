@@ -66,6 +66,12 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                   "Explore with a ROS 1 robot (the master ROS_MASTER_URI names; docs/ROS.md): its RoSi's LaserScan "
                   "lines on scan and turn on joint_states, its base by cmd_vel and odom, at the robot file's speeds. "
                   "The map frame is where the robot stands (--start, default 0,0,0); the session holds no truth");
+    cmd->add_option("--ros-base", args->ros_base,
+                    "With --ros: how the base is driven. velocity (default): each turn and drive by "
+                    "geometry_msgs/Twist on cmd_vel, closed on odom. goals: each motion's end as a "
+                    "geometry_msgs/PoseStamped in odom on move_base_simple/goal, for a robot whose navigation stack "
+                    "(move_base) drives it, ended by its actionlib status on move_base/status")
+        ->check(CLI::IsMember({"velocity", "goals"}));
     cmd->add_option("--record", args->record,
                     "With --ros: record the session as a ROS bag too (the robot's scan lines, joint states, odometry, "
                     "tf and camera, the grid and events, and each image's lines on nbv/images; `station replay BAG "
@@ -78,6 +84,7 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
             if (args->resume.empty() == args->out.empty()) throw InputError("explore: give --out OUT, or --resume SESSION");
             if (args->devices && args->ros) throw InputError("explore: --devices or --ros, not both");
             if (!args->record.empty() && !args->ros) throw InputError("explore: --record records a ROS robot's session: give it with --ros");
+            if (args->ros_base != "velocity" && !args->ros) throw InputError("explore: --ros-base drives a ROS robot's base: give it with --ros");
             if (args->devices || args->ros) {
                 const std::string which = args->devices ? "--devices" : "--ros";
                 for (const char* name : {"--world", "--up", "--scale", "--add-floor", "--ceiling", "--floor-z", "--seed", "--sim-pace"}) {

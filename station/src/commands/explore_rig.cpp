@@ -114,10 +114,11 @@ private:
 #ifdef NBV_HAVE_ROS
 class RosRig final : public ExploreRig {
 public:
-    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot)
+    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot, bool goals)
         : node_(std::move(node)), scanner_(node_, {}), camera_(camera_of(node_, robot)), base_(node_, [&] {
               drivers::RosBaseConfig c;
               c.start = start, c.max_speed_mps = robot.max_speed_mps, c.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
+              c.control = goals ? drivers::RosBaseControl::Goals : drivers::RosBaseControl::Velocity;
               return c;
           }()) {}
     DepthScanner& scanner() override { return scanner_; }
@@ -293,15 +294,16 @@ std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose
 }
 
 std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
-                                    const std::optional<Pose2>& checkpoint_odometry, const std::string& record_bag) {
+                                    const std::optional<Pose2>& checkpoint_odometry, const RosRigOptions& options) {
 #ifdef NBV_HAVE_ROS
-    auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot);
-    if (!record_bag.empty()) rig->record(record_bag);
-    spdlog::info("ROS: the RoSi on scan and joint_states, the camera on camera/image_rect_color, the base on cmd_vel and odom");
+    auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot, options.goals);
+    if (!options.record_bag.empty()) rig->record(options.record_bag);
+    spdlog::info("ROS: the RoSi on scan and joint_states, the camera on camera/image_rect_color, the base {}",
+                 options.goals ? "by goals on move_base_simple/goal, their ends on move_base/status" : "on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;
 #else
-    (void)start, (void)robot, (void)checkpoint_odometry, (void)record_bag;
+    (void)start, (void)robot, (void)checkpoint_odometry, (void)options;
     throw InputError("--ros: this station was built without ROS 1 (roscpp not found; scripts/setup.sh installs it)");
 #endif
 }

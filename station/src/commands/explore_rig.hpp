@@ -55,16 +55,24 @@ std::unique_ptr<ExploreRig> simulated_rig(const drivers::WorldMesh& world, const
 std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose2& start, RobotDescription& robot,
                                        const std::optional<drivers::BaseReading>& checkpoint_reading = std::nullopt);
 
+struct RosRigOptions {
+    /// Not empty: the session is recorded there too (session_bag.hpp; InputError where it cannot
+    /// be written).
+    std::string record_bag;
+    /// The base's motions as goals to the robot's navigation stack (move_base_simple/goal and
+    /// move_base/status) instead of cmd_vel.
+    bool goals = false;
+};
+
 /// A ROS 1 robot (docs/ROS.md): its RoSi's LaserScan lines and JointState on `scan` and
 /// `joint_states`, its camera on camera/image_rect_color with camera/camera_info (`robot`'s
 /// camera takes its intrinsics; none within 3 s: uncoloured images), its base by cmd_vel and odom
-/// at `robot`'s speeds, the odometry starting at `start`. Resumed, `checkpoint_odometry` is the
-/// base's odom pose the checkpoint kept (the motion since is measured as on devices). InputError
-/// where the station was built without ROS; the master not answering is a runtime_error naming it.
-/// With `record_bag`, the session is recorded there too (session_bag.hpp; InputError where it
-/// cannot be written).
+/// (or goals) at `robot`'s speeds, the odometry starting at `start`. Resumed, `checkpoint_odometry`
+/// is the base's odom pose the checkpoint kept (the motion since is measured as on devices).
+/// InputError where the station was built without ROS; the master not answering is a
+/// runtime_error naming it.
 std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
                                     const std::optional<Pose2>& checkpoint_odometry = std::nullopt,
-                                    const std::string& record_bag = "");
+                                    const RosRigOptions& options = {});
 
 }  // namespace nbv::station

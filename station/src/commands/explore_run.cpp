@@ -121,7 +121,7 @@ std::unique_ptr<ExploreRig> open_robot(const ExploreArguments& args, const RunOp
                                        const drivers::WorldMesh* world, const std::optional<ResumePoint>& resume) {
     if (options.ros) {
         return ros_rig(resume ? resume->checkpoint.estimate : options.start, robot, resume ? resume->ros_odometry : std::nullopt,
-                       args.record);
+                       {args.record, options.ros_goals});
     }
     if (options.on_devices()) {
         return device_rig(options.devices_robot_file, resume ? resume->checkpoint.estimate : options.start, robot,
@@ -282,6 +282,7 @@ int run_explore(const ExploreArguments& args) {
     if (args.devices || args.ros) {
         if (args.devices) options.devices_robot_file = std::filesystem::absolute(args.robot).string();
         options.ros = args.ros;
+        options.ros_goals = args.ros_base == "goals";
         options.start = given_start.value_or(Pose2{});  // the map frame: where the robot stands
     } else {
         WorldArguments world_args = args.world;

@@ -7,6 +7,12 @@
 // in the world's frame), for evaluation. Its odometry drifts as the in-process base's does per
 // motion (SegmentOdometry: each run of ticks of one kind is one motion's errors); `sim` should
 // have a noise-free odometry of its own.
+// It also takes navigation goals, as a robot running move_base does: geometry_msgs/PoseStamped
+// on `move_base_simple/goal` in its odom frame, reached by a turn, a straight drive and a turn
+// (goal_follower.hpp), their status as actionlib_msgs/GoalStatusArray on `move_base/status`
+// (ACTIVE, then SUCCEEDED, ABORTED where a contact stops it, PREEMPTED by a newer goal or an
+// actionlib_msgs/GoalID on `move_base/cancel`, REJECTED in another frame); a fresh cmd_vel
+// command overrides a goal while it comes.
 // Its RoSi publishes what a SICK LMS200 on a turning unit does on ROS: sensor_msgs/LaserScan
 // lines on `scan` (frame `laser`, -90 to +90 deg at 1 deg, 75 lines a second, each value's time
 // by time_increment, ranges with the sensor's noise, no echo as +inf, remission as intensities)
@@ -26,6 +32,9 @@ namespace nbv::drivers {
 
 struct SimRobotNodeConfig {
     std::string cmd_vel_topic = "cmd_vel";
+    std::string goal_topic = "move_base_simple/goal";
+    std::string goal_status_topic = "move_base/status";
+    std::string goal_cancel_topic = "move_base/cancel";
     std::string odom_topic = "odom";
     std::string truth_topic = "truth";
     std::string odom_frame = "odom";
