@@ -10,6 +10,7 @@ add_library(nbv_ros
   src/mission_publisher.cpp
   src/operator_topics.cpp
   src/rosi_lines.cpp
+  src/rosi_frames.cpp
   src/session_bag.cpp
 )
 add_library(nbv::ros ALIAS nbv_ros)

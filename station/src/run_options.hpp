@@ -32,6 +32,8 @@ struct RunOptions {
     bool ros = false;
     /// ... whose base took its motions as navigation goals (`--ros-base goals`).
     bool ros_goals = false;
+    /// ... whose RoSi's turn and mounts came from tf (`--ros-rosi-angle tf`).
+    bool ros_angles_from_tf = false;
     bool on_robot() const { return on_devices() || ros; }
 };
 

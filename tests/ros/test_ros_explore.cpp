@@ -1,6 +1,6 @@
 // `station explore --ros`: a mission on a ROS robot, here `station sim-robot --ros` (another
-// process) on this test's master: the images come from its RoSi's LaserScan lines and turn, the
-// motions go as navigation goals (move_base_simple/goal, move_base/status), as on a robot that
+// process) on this test's master: the images come from its RoSi's LaserScan lines and its turn
+// and mounts in tf (by joint_states in test_ros_mission.cpp), the motions go as navigation goals (move_base_simple/goal, move_base/status), as on a robot that
 // runs move_base (by cmd_vel and odom in test_ros_mission.cpp). The session holds no truth; the robot's true pose, which it
 // publishes on `truth` for evaluation, is what the images' poses are checked against. The mission
 // shows itself on ROS: the model, the grid, the markers and its events.
@@ -128,7 +128,7 @@ TEST(StationRos, ExploresTheSimulatedRosRobotByNavigationGoals) {
     });
 
     const testing::CliRun run =
-        testing::station("explore --ros --ros-base goals --start 2,2,0 --max-scans 6 --out " + session.string());
+        testing::station("explore --ros --ros-base goals --ros-rosi-angle tf --start 2,2,0 --max-scans 6 --out " + session.string());
     ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
     EXPECT_NE(run.output.find("on the ROS robot"), std::string::npos) << run.output;
     EXPECT_FALSE(fs::exists(session / "truth.json"));
@@ -136,6 +136,9 @@ TEST(StationRos, ExploresTheSimulatedRosRobotByNavigationGoals) {
     std::string begin;
     std::getline(journal, begin);
     EXPECT_EQ(nlohmann::json::parse(begin)["options"]["ros"]["base"], "goals") << begin;
+    EXPECT_EQ(nlohmann::json::parse(begin)["options"]["ros"]["rosi_angle"], "tf") << begin;
+    EXPECT_NE(run.output.find("the scanner's mount from tf"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("the camera's mount from tf (camera)"), std::string::npos) << run.output;
 
     // Every image registered where the robot truly stood, the door crossed by goals.
     const auto [worst_m, worst_deg] = truth.worst_image_error(session, 6);

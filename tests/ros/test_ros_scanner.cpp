@@ -21,6 +21,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The share of `image`'s valid cells within 3 cm of the two-room world along their angles (and
+/// with its remission within 0.01), seen from the robot at (2, 2, 30 deg) with `mount`; every row
+/// must hold a cell.
+std::pair<double, double> world_agreement(const DepthImage& image, const Eigen::Isometry3d& mount, int* valid_cells) {
+    drivers::WorldOptions options;
+    options.start_xy = Eigen::Vector2d(2.0, 2.0);  // the floor under the robot, as the station finds it
+    const drivers::WorldMesh world = drivers::load_world(testing::two_rooms_world_file(), options);
+    const drivers::RayCaster caster(world);
+    const Eigen::Isometry3d T = Pose2{2.0, 2.0, deg_to_rad(30.0)}.to_isometry(world.floor_z()) * mount;
+    int valid = 0, within = 0, remission = 0;
+    for (int i = 0; i < image.size(); ++i) {
+        if (!image.valid(i)) continue;
+        ++valid;
+        const Eigen::Vector3d d = T.linear() * rosi_direction(image.alpha_rad[i], image.beta_rad[i]);
+        const auto hit = caster.cast(T.translation().cast<float>(), d.cast<float>(), 8.5f);
+        within += hit && std::abs(hit->distance_m - image.range_m[i]) < 0.03;  // 3 sigma of the range noise
+        remission += hit && std::abs(caster.remission(*hit) - image.remission[i]) < 0.01f;
+    }
+    int empty_rows = 0;
+    for (int row = 0; row < image.rows; ++row) {
+        bool any = false;
+        for (int c = 0; c < image.cols; ++c) any = any || image.valid(row * image.cols + c);
+        empty_rows += !any;
+    }
+    EXPECT_EQ(empty_rows, 0);  // every row's line came
+    *valid_cells = valid;
+    return {static_cast<double>(within) / std::max(valid, 1), static_cast<double>(remission) / std::max(valid, 1)};
+}
+
 TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) {
     testing::ros_master();
     const fs::path dir = testing::temp_dir("ros-scanner");
@@ -35,32 +64,13 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
     EXPECT_EQ(scanner.lines_refused(), 0);
 
     // The world as the robot's scanner sees it from the start pose (the robot does not move).
-    drivers::WorldOptions options;
-    options.start_xy = Eigen::Vector2d(2.0, 2.0);  // the floor under the robot, as the station finds it
-    const drivers::WorldMesh world = drivers::load_world(testing::two_rooms_world_file(), options);
-    const drivers::RayCaster caster(world);
-    const Eigen::Isometry3d T = Pose2{2.0, 2.0, deg_to_rad(30.0)}.to_isometry(world.floor_z()) * RobotDescription{}.T_robot_scanner;
-    int valid = 0, within = 0, remission = 0;
-    for (int i = 0; i < a.image.size(); ++i) {
-        if (!a.image.valid(i)) continue;
-        ++valid;
-        const Eigen::Vector3d d = T.linear() * rosi_direction(a.image.alpha_rad[i], a.image.beta_rad[i]);
-        const auto hit = caster.cast(T.translation().cast<float>(), d.cast<float>(), 8.5f);
-        within += hit && std::abs(hit->distance_m - a.image.range_m[i]) < 0.03;  // 3 sigma of the range noise
-        remission += hit && std::abs(caster.remission(*hit) - a.image.remission[i]) < 0.01f;
-    }
-    int empty_rows = 0;
-    for (int row = 0; row < a.image.rows; ++row) {
-        bool any = false;
-        for (int c = 0; c < a.image.cols; ++c) any = any || a.image.valid(row * a.image.cols + c);
-        empty_rows += !any;
-    }
-    EXPECT_EQ(empty_rows, 0);  // every row's line came
+    int valid = 0;
+    const auto [within, remission] = world_agreement(a.image, RobotDescription{}.T_robot_scanner, &valid);
     std::printf("ROS RoSi image: %d valid cells, %.2f%% within 3 cm of the world along their angles, %.2f%% with its remission\n",
-                valid, 100.0 * within / valid, 100.0 * remission / valid);
+                valid, 100.0 * within, 100.0 * remission);
     EXPECT_GT(valid, 25000);  // of 32400: a closed room, the door's view beyond the range aside
-    EXPECT_GE(within, 0.99 * valid);
-    EXPECT_GE(remission, 0.97 * valid);
+    EXPECT_GE(within, 0.99);
+    EXPECT_GE(remission, 0.97);
 
     // The robot gone: the next image finds no lines and says so.
     EXPECT_EQ(robot.stop(), 0);
@@ -70,6 +80,35 @@ TEST(RosScanner, AnImageFromTheSimulatedRosRobotIsTheWorldSeenAtItsCellsAngles) 
     const Acquisition none = silent.acquire();
     EXPECT_EQ(none.status, DeviceStatus::Timeout);
     EXPECT_NE(none.detail.find("no half turn within 1 s (0 lines"), std::string::npos) << none.detail;
+}
+
+// The same RoSi read from tf, as from a robot's URDF: the laser frame's pose in base_link at each
+// line's time gives the unit's turn, and the scanner's and camera's mounts are the robot's.
+TEST(RosScanner, FromTfTheTurnAndTheMountsAreTheRobots) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-scanner-tf");
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,30"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    drivers::RosScannerConfig config;
+    config.angle_source = drivers::RosiAngleSource::Tf;
+    drivers::RosScanner scanner(drivers::RosNode::start("nbv_tests"), config);
+    const RobotDescription robot_file;
+    const Eigen::Isometry3d mount = scanner.mount_from_tf(10.0);
+    EXPECT_TRUE(mount.isApprox(robot_file.T_robot_scanner, 1e-6)) << mount.matrix();
+    const std::optional<Eigen::Isometry3d> camera = scanner.in_scanner_frame("camera", 2.0);
+    ASSERT_TRUE(camera);
+    EXPECT_TRUE(camera->isApprox(robot_file.T_scanner_camera, 1e-6)) << camera->matrix();
+
+    const Acquisition a = scanner.acquire();
+    ASSERT_TRUE(a.ok()) << a.detail << "\n" << testing::read_file(dir / "sim-robot.log");
+    EXPECT_EQ(scanner.lines_refused(), 0);
+    int valid = 0;
+    const auto [within, remission] = world_agreement(a.image, mount, &valid);
+    std::printf("ROS RoSi image from tf: %d valid cells, %.2f%% within 3 cm of the world along their angles\n", valid, 100.0 * within);
+    EXPECT_GT(valid, 25000);
+    EXPECT_GE(within, 0.99);
+    EXPECT_GE(remission, 0.97);
 }
 
 TEST(RosCamera, TakesTheSimulatedRosRobotsPictureWithItsIntrinsics) {

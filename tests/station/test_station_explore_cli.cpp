@@ -169,6 +169,9 @@ TEST(StationExplore, BadInputIsNamedWithExitCode2) {
     EXPECT_EQ(ros_base.exit_code, 2);
     EXPECT_NE(ros_base.output.find("--ros-base drives a ROS robot's base"), std::string::npos) << ros_base.output;
     EXPECT_EQ(station("explore --ros --ros-base teleport --out " + (dir / "s").string()).exit_code, 2);
+    const auto rosi_angle = station("explore --ros-rosi-angle tf --out " + (dir / "s").string());
+    EXPECT_EQ(rosi_angle.exit_code, 2);
+    EXPECT_NE(rosi_angle.output.find("--ros-rosi-angle reads a ROS robot's RoSi"), std::string::npos) << rosi_angle.output;
 
     const auto missing = station("explore --out " + (dir / "no/such/folder").string());
     EXPECT_EQ(missing.exit_code, 2);

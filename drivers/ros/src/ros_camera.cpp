@@ -17,6 +17,7 @@ struct RosCamera::Ros {
     std::mutex mutex;
     sensor_msgs::Image::ConstPtr last;
     std::optional<PinholeCamera> pinhole;
+    std::string frame;  ///< the CameraInfo's
 };
 
 RosCamera::RosCamera(std::shared_ptr<RosNode> node, RosCameraConfig config)
@@ -31,10 +32,16 @@ RosCamera::RosCamera(std::shared_ptr<RosNode> node, RosCameraConfig config)
         if (!c) return;
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         ros_->pinhole = c;
+        ros_->frame = m->header.frame_id;
     });
 }
 
 RosCamera::~RosCamera() = default;
+
+std::string RosCamera::frame() const {
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    return ros_->frame;
+}
 
 std::optional<PinholeCamera> RosCamera::wait_for_info(double wait_s) {
     for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);;) {

@@ -3,6 +3,8 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,13 +14,25 @@
 #include <thread>
 
 #include "nbv/engine/math/angles.hpp"
+#include "rosi_frames.hpp"
 #include "rosi_lines.hpp"
 
 namespace nbv::drivers {
+namespace {
+
+Eigen::Isometry3d isometry_of(const geometry_msgs::Transform& t) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+    return T;
+}
+
+}  // namespace
 
 void RosScannerConfig::validate() const {
     const auto bad = [](const std::string& what) { throw std::invalid_argument("ROS scanner: " + what); };
     if (scan_topic.empty() || joint_topic.empty() || joint_name.empty()) bad("scan_topic, joint_topic and joint_name must be named");
+    if (angle_source == RosiAngleSource::Tf && base_frame.empty()) bad("base_frame must be named");
     if (!(geometry.alpha_step_rad > 0) || !(geometry.beta_step_rad > 0) || !(geometry.cone_rad > 0)) {
         bad("the geometry's steps and cone must be > 0");
     }
@@ -35,6 +49,40 @@ struct RosScanner::Ros {
     double last_line_s = -1.0;
     int refused = 0;
     RosImageWindow window;  ///< of the image under way, then of the last one
+    // With RosiAngleSource::Tf:
+    std::unique_ptr<tf2_ros::Buffer> tf;
+    std::unique_ptr<tf2_ros::TransformListener> listener;
+    std::optional<Eigen::Isometry3d> scanner;  ///< the mount the images are assembled in
+    std::string laser_frame;                   ///< the first line's
+    std::string tf_error;                      ///< why the last line refused for tf was
+
+    /// The laser frame in `base` at `t`, where tf has it.
+    std::optional<Eigen::Isometry3d> laser_at(const std::string& base, const std::string& laser, const ros::Time& t, std::string* why) {
+        if (!tf->canTransform(base, laser, t, ros::Duration(0), why)) return std::nullopt;
+        return isometry_of(tf->lookupTransform(base, laser, t).transform);
+    }
+
+    /// The front line's angles from tf at its first and last value into joint_states; false
+    /// where tf does not reach its end yet (the line waits), true where the line was taken or
+    /// refused (`ok` says which).
+    bool track_from_tf(const sensor_msgs::LaserScan& m, const std::string& base, bool& ok) {
+        ok = false;
+        const ros::Time t0 = m.header.stamp, t1(line_end_s(m));
+        std::string why;
+        const std::optional<Eigen::Isometry3d> T1 = laser_at(base, m.header.frame_id, t1, &why);
+        if (!T1 && ros::Time::now().toSec() - t1.toSec() < 1.0) return false;  // tf may still come
+        const std::optional<Eigen::Isometry3d> T0 = T1 ? laser_at(base, m.header.frame_id, t0, &why) : std::nullopt;
+        if (!T0 || !T1) return tf_error = why, true;
+        if (!scanner) scanner = rosi_scanner_frame(*T0);
+        if (!scanner) return tf_error = "the laser's middle beam (x of " + m.header.frame_id + ") stands within 25 deg of vertical", true;
+        const std::optional<double> b0 = rosi_axis_angle(*scanner, *T0), b1 = rosi_axis_angle(*scanner, *T1);
+        if (!b0 || !b1) {
+            return tf_error = "the laser's middle beam is not the unit's axis (not a RoSi: a tilting unit is not handled yet)", true;
+        }
+        ok = joint_states.add(t0.toSec(), *b0) && joint_states.add(t1.toSec(), *b1);
+        if (!ok) tf_error = "the line came out of order";
+        return true;
+    }
 };
 
 RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
@@ -46,10 +94,49 @@ RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
         ros_->last_line_s = ros::Time::now().toSec();
         if (ros_->collecting && m->header.stamp.toSec() >= ros_->since_s) ros_->lines.push_back(m);
     });
+    if (config_.angle_source == RosiAngleSource::Tf) {
+        ros_->tf = std::make_unique<tf2_ros::Buffer>(ros::Duration(60.0));
+        ros_->listener = std::make_unique<tf2_ros::TransformListener>(*ros_->tf, nh);
+        return;
+    }
     ros_->joint = nh.subscribe<sensor_msgs::JointState>(config_.joint_topic, 400, [this](const sensor_msgs::JointState::ConstPtr& m) {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         if (ros_->joint_states.add(*m, config_.joint_name)) ros_->joint_states.forget_before(60.0);
     });
+}
+
+Eigen::Isometry3d RosScanner::mount_from_tf(double wait_s) {
+    if (config_.angle_source != RosiAngleSource::Tf) throw std::logic_error("ROS scanner: mount_from_tf without RosiAngleSource::Tf");
+    ros::NodeHandle& nh = node_->handle();
+    // The laser's frame is the lines' own.
+    ros::Subscriber first = nh.subscribe<sensor_msgs::LaserScan>(config_.scan_topic, 1, [this](const sensor_msgs::LaserScan::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        if (ros_->laser_frame.empty()) ros_->laser_frame = m->header.frame_id;
+    });
+    std::string why = "no line on " + config_.scan_topic;
+    for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+         std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        if (ros_->laser_frame.empty()) continue;
+        const std::optional<Eigen::Isometry3d> T = ros_->laser_at(config_.base_frame, ros_->laser_frame, ros::Time(0), &why);
+        if (!T) continue;
+        ros_->scanner = rosi_scanner_frame(*T);
+        if (!ros_->scanner) throw std::runtime_error("ROS scanner: the laser's middle beam (x of " + ros_->laser_frame +
+                                                     ") stands within 25 deg of vertical: not a RoSi on a robot");
+        return *ros_->scanner;
+    }
+    throw std::runtime_error("ROS scanner: no tf from " + config_.base_frame + " to the laser within " + std::to_string(wait_s) +
+                             " s (" + why + ")");
+}
+
+std::optional<Eigen::Isometry3d> RosScanner::in_scanner_frame(const std::string& frame, double wait_s) {
+    for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+         std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        if (!ros_->scanner) return std::nullopt;
+        if (const auto T = ros_->laser_at(config_.base_frame, frame, ros::Time(0), nullptr)) return ros_->scanner->inverse() * *T;
+    }
+    return std::nullopt;
 }
 
 RosScanner::~RosScanner() = default;
@@ -70,6 +157,16 @@ void RosScanner::take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines)
     const JointTrack& q = ros_->joint_states;
     while (!ros_->lines.empty()) {
         const sensor_msgs::LaserScan& m = *ros_->lines.front();
+        if (ros_->tf) {
+            bool ok = false;
+            if (!ros_->track_from_tf(m, config_.base_frame, ok)) break;  // tf has not reached its end yet
+            if (!ok) {
+                ++ros_->refused;
+                ros_->lines.pop_front();
+                continue;
+            }
+            ros_->joint_states.forget_before(60.0);
+        }
         if (!q.reaches(m)) break;  // the joint has not reported past it yet
         if (q.began_after(m)) {  // from before the joint's first state here: no angle to give it
             ros_->lines.pop_front();
@@ -114,8 +211,14 @@ Acquisition RosScanner::acquire() {
             std::ostringstream w;
             const std::lock_guard<std::mutex> lock(ros_->mutex);
             w << "no half turn within " << config_.image_timeout_s << " s (" << lines.size() << " lines with angles on "
-              << config_.scan_topic << ", " << ros_->joint_states.size() << " states of '" << config_.joint_name << "' on "
-              << config_.joint_topic << (ros_->refused ? ", " + std::to_string(ros_->refused) + " lines refused" : "") << ")";
+              << config_.scan_topic << ", ";
+            if (ros_->tf) {
+                w << "the angles from tf " << config_.base_frame << " -> the laser"
+                  << (ros_->tf_error.empty() ? "" : " (last refusal: " + ros_->tf_error + ")");
+            } else {
+                w << ros_->joint_states.size() << " states of '" << config_.joint_name << "' on " << config_.joint_topic;
+            }
+            w << (ros_->refused ? ", " + std::to_string(ros_->refused) + " lines refused" : "") << ")";
             ros_->collecting = false;
             out.status = DeviceStatus::Timeout, out.detail = w.str();
             return out;

@@ -9,14 +9,16 @@ namespace nbv::drivers {
 
 bool JointTrack::add(const sensor_msgs::JointState& m, const std::string& name) {
     for (std::size_t i = 0; i < m.name.size() && i < m.position.size(); ++i) {
-        if (m.name[i] != name || !std::isfinite(m.position[i])) continue;
-        const double t = m.header.stamp.toSec();
-        if (!states_.empty() && t <= states_.back().t_s) return false;  // out of order: dropped
-        const double angle = states_.empty() ? m.position[i] : states_.back().angle_rad + wrap_angle(m.position[i] - states_.back().angle_rad);
-        states_.push_back({t, angle});
-        return true;
+        if (m.name[i] == name) return add(m.header.stamp.toSec(), m.position[i]);
     }
     return false;
+}
+
+bool JointTrack::add(double t_s, double angle_rad) {
+    if (!std::isfinite(angle_rad) || (!states_.empty() && t_s <= states_.back().t_s)) return false;  // out of order: dropped
+    const double angle = states_.empty() ? angle_rad : states_.back().angle_rad + wrap_angle(angle_rad - states_.back().angle_rad);
+    states_.push_back({t_s, angle});
+    return true;
 }
 
 void JointTrack::forget_before(double keep_s) {

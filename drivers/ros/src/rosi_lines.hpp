@@ -1,5 +1,5 @@
 #pragma once
-// The RoSi's LaserScan lines with their axis angles from the unit's JointState (private to
+// The RoSi's LaserScan lines with their axis angles from the unit's JointState or tf (private to
 // drivers/ros): what the live scanner (ros_scanner.cpp) and a bag's replay (session_bag.cpp)
 // both do with a line. Each value's time is its line's stamp plus its index times
 // time_increment; its axis angle the joint's, interpolated between the states around that time
@@ -19,6 +19,8 @@ class JointTrack {
 public:
     /// Takes joint `name`'s position from `m`; false where `m` holds none, or comes out of order.
     bool add(const sensor_msgs::JointState& m, const std::string& name);
+    /// Takes the angle at `t_s` (wrapped or not); false where it is not finite or out of order.
+    bool add(double t_s, double angle_rad);
     /// Forgets states older than `keep_s` before the newest (two at least stay).
     void forget_before(double keep_s);
     bool empty() const { return states_.empty(); }

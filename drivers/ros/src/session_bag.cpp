@@ -222,6 +222,7 @@ SessionBagRecorder::SessionBagRecorder(std::shared_ptr<RosNode> node, const std:
     ros_->record<sensor_msgs::JointState>(nh, topics.joint);
     ros_->record<nav_msgs::Odometry>(nh, topics.odom);
     ros_->record<tf2_msgs::TFMessage>(nh, "/tf");
+    ros_->record<tf2_msgs::TFMessage>(nh, "/tf_static");  // latched: the mounts, once
     ros_->record<sensor_msgs::Image>(nh, topics.camera);
     ros_->record<sensor_msgs::CameraInfo>(nh, topics.camera_info);
     // ... and what the mission made of them.

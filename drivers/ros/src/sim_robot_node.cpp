@@ -11,6 +11,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <algorithm>
@@ -32,6 +33,27 @@
 namespace nbv::drivers {
 namespace {
 
+geometry_msgs::TransformStamped transform_message(const Eigen::Isometry3d& T, const std::string& parent, const std::string& child,
+                                                  const ros::Time& t) {
+    geometry_msgs::TransformStamped m;
+    m.header.stamp = t, m.header.frame_id = parent, m.child_frame_id = child;
+    m.transform.translation.x = T.translation().x(), m.transform.translation.y = T.translation().y();
+    m.transform.translation.z = T.translation().z();
+    const Eigen::Quaterniond q(T.linear());
+    m.transform.rotation.x = q.x(), m.transform.rotation.y = q.y(), m.transform.rotation.z = q.z(), m.transform.rotation.w = q.w();
+    return m;
+}
+
+/// The LaserScan's frame in the unit's turning frame (the engine's scanner frame at angle 0): its
+/// x the middle beam, along the axis (z); its -y the first value's direction (x, up at angle 0).
+Eigen::Isometry3d laser_in_turning_frame() {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear().col(0) = Eigen::Vector3d::UnitZ();
+    T.linear().col(1) = -Eigen::Vector3d::UnitX();
+    T.linear().col(2) = -Eigen::Vector3d::UnitY();
+    return T;
+}
+
 nav_msgs::Odometry odometry_message(const Pose2& p, const std::string& frame, const std::string& child, const ros::Time& t,
                                     double v, double w) {
     nav_msgs::Odometry m;
@@ -48,6 +70,7 @@ struct SimRobotNode::Ros {
     ros::Subscriber cmd_vel, goal, cancel;
     ros::Publisher odom, truth, scan, joint, image, info, goal_status;
     tf2_ros::TransformBroadcaster tf;
+    tf2_ros::StaticTransformBroadcaster static_tf;
     std::mutex mutex;
     std::mutex moving;  ///< the base's motion against the camera's picture (which reads the true pose)
     std::mutex pose_mutex;
@@ -131,6 +154,14 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
     odometry_ = std::make_unique<SegmentOdometry>(config_.odometry, sim_.base().odometry(), config_.seed);
     ros_->image = nh.advertise<sensor_msgs::Image>(config_.image_topic, 2);
     ros_->info = nh.advertise<sensor_msgs::CameraInfo>(config_.info_topic, 2);
+    // The sensors' mounts, as a robot's URDF gives them to robot_state_publisher: the unit on the
+    // base, the laser on the unit's turning frame (the turn itself goes on tf with each line), the
+    // camera on the unit.
+    const ros::Time now = ros::Time::now();
+    ros_->static_tf.sendTransform(std::vector<geometry_msgs::TransformStamped>{
+        transform_message(T_robot_scanner_, config_.base_frame, config_.rosi_base_frame, now),
+        transform_message(laser_in_turning_frame(), config_.rosi_link_frame, config_.laser_frame, now),
+        transform_message(robot.T_scanner_camera, config_.rosi_base_frame, config_.camera_frame, now)});
 }
 
 SimRobotNode::~SimRobotNode() = default;
@@ -233,6 +264,9 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
         line.header.stamp = joint.header.stamp = ros::Time(start);
         joint.position[0] = std::fmod(beta_at(start), 2.0 * kPi);  // a revolute joint's angle, wrapping
         ros_->joint.publish(joint);
+        // ... and the turn in tf, as robot_state_publisher sends a revolute joint's.
+        ros_->tf.sendTransform(transform_message(Eigen::Isometry3d(Eigen::AngleAxisd(joint.position[0], Eigen::Vector3d::UnitZ())),
+                                                 config_.rosi_base_frame, config_.rosi_link_frame, line.header.stamp));
         ros_->scan.publish(line);
         ++line.header.seq;
     }

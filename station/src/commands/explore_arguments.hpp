@@ -31,6 +31,7 @@ struct ExploreArguments {
     bool ros = false;       ///< --ros: a ROS 1 robot instead of a simulated world
     std::string record;     ///< --record BAG: with --ros, the session as a ROS bag too
     std::string ros_base = "velocity";  ///< --ros-base: with --ros, velocity (cmd_vel) or goals (move_base)
+    std::string ros_rosi_angle = "joint_states";  ///< --ros-rosi-angle: with --ros, joint_states or tf
 };
 
 /// Explores as `args` say: a fresh session, or one resumed. Returns the exit code.

@@ -72,6 +72,12 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                     "geometry_msgs/PoseStamped in odom on move_base_simple/goal, for a robot whose navigation stack "
                     "(move_base) drives it, ended by its actionlib status on move_base/status")
         ->check(CLI::IsMember({"velocity", "goals"}));
+    cmd->add_option("--ros-rosi-angle", args->ros_rosi_angle,
+                    "With --ros: where the RoSi's turn comes from. joint_states (default): the unit's joint "
+                    "(rosi_joint) on joint_states, the mounts the robot file's. tf: the laser frame's pose in "
+                    "base_link at each line's time, as robot_state_publisher gives it from the robot's URDF, and "
+                    "the scanner's and camera's mounts from tf too")
+        ->check(CLI::IsMember({"joint_states", "tf"}));
     cmd->add_option("--record", args->record,
                     "With --ros: record the session as a ROS bag too (the robot's scan lines, joint states, odometry, "
                     "tf and camera, the grid and events, and each image's lines on nbv/images; `station replay BAG "
@@ -85,6 +91,9 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
             if (args->devices && args->ros) throw InputError("explore: --devices or --ros, not both");
             if (!args->record.empty() && !args->ros) throw InputError("explore: --record records a ROS robot's session: give it with --ros");
             if (args->ros_base != "velocity" && !args->ros) throw InputError("explore: --ros-base drives a ROS robot's base: give it with --ros");
+            if (args->ros_rosi_angle != "joint_states" && !args->ros) {
+                throw InputError("explore: --ros-rosi-angle reads a ROS robot's RoSi: give it with --ros");
+            }
             if (args->devices || args->ros) {
                 const std::string which = args->devices ? "--devices" : "--ros";
                 for (const char* name : {"--world", "--up", "--scale", "--add-floor", "--ceiling", "--floor-z", "--seed", "--sim-pace"}) {

@@ -114,13 +114,23 @@ private:
 #ifdef NBV_HAVE_ROS
 class RosRig final : public ExploreRig {
 public:
-    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot, bool goals)
-        : node_(std::move(node)), scanner_(node_, {}), camera_(camera_of(node_, robot)), base_(node_, [&] {
+    RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot, const RosRigOptions& options)
+        : node_(std::move(node)),
+          scanner_(node_,
+                   [&] {
+                       drivers::RosScannerConfig c;
+                       if (options.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
+                       return c;
+                   }()),
+          camera_(camera_of(node_, robot)),
+          base_(node_, [&] {
               drivers::RosBaseConfig c;
               c.start = start, c.max_speed_mps = robot.max_speed_mps, c.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
-              c.control = goals ? drivers::RosBaseControl::Goals : drivers::RosBaseControl::Velocity;
+              c.control = options.goals ? drivers::RosBaseControl::Goals : drivers::RosBaseControl::Velocity;
               return c;
-          }()) {}
+          }()) {
+        if (options.angles_from_tf) mounts_from_tf(robot);
+    }
     DepthScanner& scanner() override { return scanner_; }
     nbv::Camera& camera() override { return *camera_; }
     MobileBase& base() override { return base_; }
@@ -169,6 +179,22 @@ public:
 
 private:
     /// The robot's camera where its CameraInfo comes (`robot` takes its intrinsics), else none.
+    /// The scanner's and the camera's mounts as tf gives them (the robot's URDF), instead of the
+    /// robot file's.
+    void mounts_from_tf(RobotDescription& robot) {
+        robot.T_robot_scanner = scanner_.mount_from_tf(5.0);
+        const Eigen::Vector3d at = robot.T_robot_scanner.translation();
+        spdlog::info("ROS: the scanner's mount from tf: at ({:.3f}, {:.3f}, {:.3f}) m in base_link", at.x(), at.y(), at.z());
+        const auto* camera = dynamic_cast<const drivers::RosCamera*>(camera_.get());
+        if (!camera) return;
+        const std::string frame = camera->frame();
+        if (const std::optional<Eigen::Isometry3d> T = frame.empty() ? std::nullopt : scanner_.in_scanner_frame(frame, 2.0)) {
+            robot.T_scanner_camera = *T;
+            spdlog::info("ROS: the camera's mount from tf ({})", frame);
+        } else {
+            spdlog::warn("ROS: no tf to the camera's frame '{}': the robot file's camera mount", frame);
+        }
+    }
     static std::unique_ptr<nbv::Camera> camera_of(const std::shared_ptr<drivers::RosNode>& node, RobotDescription& robot) {
         auto camera = std::make_unique<drivers::RosCamera>(node, drivers::RosCameraConfig{});
         if (const std::optional<PinholeCamera> pinhole = camera->wait_for_info(3.0)) {
@@ -296,9 +322,10 @@ std::unique_ptr<ExploreRig> device_rig(const std::string& robot_file, const Pose
 std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
                                     const std::optional<Pose2>& checkpoint_odometry, const RosRigOptions& options) {
 #ifdef NBV_HAVE_ROS
-    auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot, options.goals);
+    auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot, options);
     if (!options.record_bag.empty()) rig->record(options.record_bag);
-    spdlog::info("ROS: the RoSi on scan and joint_states, the camera on camera/image_rect_color, the base {}",
+    spdlog::info("ROS: the RoSi on scan and {}, the camera on camera/image_rect_color, the base {}",
+                 options.angles_from_tf ? "its turn from tf" : "joint_states",
                  options.goals ? "by goals on move_base_simple/goal, their ends on move_base/status" : "on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;

@@ -62,6 +62,9 @@ struct RosRigOptions {
     /// The base's motions as goals to the robot's navigation stack (move_base_simple/goal and
     /// move_base/status) instead of cmd_vel.
     bool goals = false;
+    /// The RoSi's turn from tf (the laser frame in base_link) instead of joint_states, and the
+    /// scanner's and camera's mounts from tf instead of the robot file's.
+    bool angles_from_tf = false;
 };
 
 /// A ROS 1 robot (docs/ROS.md): its RoSi's LaserScan lines and JointState on `scan` and

@@ -28,6 +28,8 @@ public:
 
     /// Waits up to `wait_s` for the first CameraInfo; its pinhole (nullopt: none came).
     std::optional<PinholeCamera> wait_for_info(double wait_s);
+    /// The camera's frame as its CameraInfo names it (empty before the first).
+    std::string frame() const;
     const PinholeCamera& intrinsics() const override { return intrinsics_; }
     RgbImage capture() override;
     const std::string& last_error() const { return error_; }

@@ -9,6 +9,12 @@
 // has turned a half turn and a row, and is assembled with the mount (assemble_rosi_image, as
 // RosiScanner does). Ranges beyond range_max, NaN or inf are no echo; intensities, where the
 // line has them, are the remission (taken as [0, 1]).
+// With RosiAngleSource::Tf the angles come from tf instead, as on a robot whose URDF holds the
+// unit (robot_state_publisher turning its joint): the laser frame's pose in `base_frame` at each
+// line's first and last value, whatever frames lie between, gives the unit's angle
+// (rosi_frames.hpp), and mount_from_tf() the scanner's mount; a line whose middle beam is not the
+// unit's axis is refused.
+#include <Eigen/Geometry>
 #include <atomic>
 #include <memory>
 #include <mutex>
@@ -20,7 +26,14 @@
 
 namespace nbv::drivers {
 
+enum class RosiAngleSource {
+    JointState,  ///< sensor_msgs/JointState of joint_name on joint_topic
+    Tf,          ///< the laser frame's pose in base_frame from tf
+};
+
 struct RosScannerConfig {
+    RosiAngleSource angle_source = RosiAngleSource::JointState;
+    std::string base_frame = "base_link";  ///< with Tf: the robot's frame (REP 105)
     std::string scan_topic = "scan";
     std::string joint_topic = "joint_states";
     std::string joint_name = "rosi_joint";
@@ -57,10 +70,17 @@ public:
     int lines_refused() const;
     /// The lines the last image took.
     RosImageWindow last_window() const;
+    /// With RosiAngleSource::Tf: the scanner's mount in `base_frame` (the engine's scanner frame,
+    /// rosi_frames.hpp) from the first line's frame, waited for up to `wait_s`; std::runtime_error
+    /// saying what did not come. The images are assembled in this frame from then on.
+    Eigen::Isometry3d mount_from_tf(double wait_s);
+    /// With Tf, after mount_from_tf: `frame`'s pose in the scanner frame (a camera's mount), waited
+    /// for up to `wait_s`; nullopt where tf does not connect them.
+    std::optional<Eigen::Isometry3d> in_scanner_frame(const std::string& frame, double wait_s);
 
 private:
     struct Ros;
-    /// The waiting lines the joint's states now surround, with their angles, onto `lines`.
+    /// The waiting lines the joint's states (or tf) now surround, with their angles, onto `lines`.
     void take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines);
     std::shared_ptr<RosNode> node_;
     RosScannerConfig config_;

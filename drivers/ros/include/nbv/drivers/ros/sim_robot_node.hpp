@@ -17,7 +17,9 @@
 // lines on `scan` (frame `laser`, -90 to +90 deg at 1 deg, 75 lines a second, each value's time
 // by time_increment, ranges with the sensor's noise, no echo as +inf, remission as intensities)
 // and the unit's angle as sensor_msgs/JointState on `joint_states` (joint `rosi_joint`, one
-// state at each line's first value), cast into the world from where the robot truly stands.
+// state at each line's first value, and as tf rosi_base -> rosi_link, the turn about z), cast
+// into the world from where the robot truly stands. Static tf holds the mounts: base_link ->
+// rosi_base (the robot's scanner mount), rosi_link -> laser, rosi_base -> camera.
 // Its camera publishes sensor_msgs/Image (rgb8, an ideal pinhole: as rectified) on
 // `camera/image_rect_color` with its sensor_msgs/CameraInfo on `camera/camera_info`.
 #include <atomic>
@@ -50,6 +52,8 @@ struct SimRobotNodeConfig {
     std::string joint_topic = "joint_states";
     std::string joint_name = "rosi_joint";
     std::string laser_frame = "laser";
+    std::string rosi_base_frame = "rosi_base";  ///< the unit on the base (the engine's scanner frame)
+    std::string rosi_link_frame = "rosi_link";  ///< the unit's turning frame: rosi_base turned about z
     double line_hz = 75.0;              ///< the LMS200's lines at 1 deg
     double turn_period_s = 9.6;         ///< a full turn of the unit: at 75 lines a second, a line per 0.5 deg
     double range_noise_m = 0.01;        ///< sigma, then the LMS's 1 mm steps
