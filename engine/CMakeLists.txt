@@ -15,6 +15,7 @@ add_library(nbv_engine
   src/acquisition/camera_calibration.cpp
   src/acquisition/pipeline.cpp
   src/acquisition/rosi_assembly.cpp
+  src/acquisition/cloud_image.cpp
   src/acquisition/rosi_calibration.cpp
   src/registration/surfel_cloud.cpp
   src/registration/voxel_hash.cpp

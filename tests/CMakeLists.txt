@@ -40,7 +40,8 @@ nbv_test(engine_tests
   engine/test_mean_filter.cpp
   engine/test_triangulation.cpp
   engine/test_colorize.cpp
-  engine/test_rosi_assembly.cpp)
+  engine/test_rosi_assembly.cpp
+  engine/test_cloud_image.cpp)
 
 nbv_test(drivers_tests
   drivers/test_world_loader.cpp

@@ -6,6 +6,7 @@ add_library(nbv_ros
   src/sim_robot_node.cpp
   src/goal_follower.cpp
   src/ros_scanner.cpp
+  src/ros_cloud_scanner.cpp
   src/ros_camera.cpp
   src/mission_publisher.cpp
   src/operator_topics.cpp

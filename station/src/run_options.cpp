@@ -28,6 +28,7 @@ nlohmann::json run_options_json(const RunOptions& o) {
         out["devices"] = {{"robot_file", std::filesystem::absolute(o.devices_robot_file).string()}};
     } else if (o.ros) {
         out["ros"] = {{"base", o.ros_goals ? "goals" : "velocity"}, {"rosi_angle", o.ros_angles_from_tf ? "tf" : "joint_states"}};
+        if (!o.ros_cloud_topic.empty()) out["ros"]["cloud"] = o.ros_cloud_topic;
     } else {
         out["world"] = world;
     }
@@ -50,6 +51,7 @@ RunOptions run_options_from(const json& j) {
         const std::string angle = j.at("ros").value("rosi_angle", "joint_states");
         if (angle != "joint_states" && angle != "tf") throw std::invalid_argument("\"rosi_angle\" must be joint_states or tf");
         o.ros_angles_from_tf = angle == "tf";
+        o.ros_cloud_topic = j.at("ros").value("cloud", "");
     }
     const json& w = o.on_robot() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
     o.world.path = w.at("path").get<std::string>();

@@ -34,6 +34,8 @@ struct RunOptions {
     bool ros_goals = false;
     /// ... whose RoSi's turn and mounts came from tf (`--ros-rosi-angle tf`).
     bool ros_angles_from_tf = false;
+    /// ... whose images came from the sweeps on this topic (`--ros-cloud`; empty: the RoSi's lines).
+    std::string ros_cloud_topic;
     bool on_robot() const { return on_devices() || ros; }
 };
 

@@ -166,6 +166,30 @@ TEST(StationRos, ExploresTheSimulatedRosRobotByNavigationGoals) {
     })) << events.front();
 }
 
+// The mission on an assembler's sweeps (PointCloud2) instead of the RoSi's lines: a ring of
+// three images, each registered where the robot truly stood.
+TEST(StationRos, ExploresOnAnAssemblersSweeps) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-explore-cloud"), session = dir / "session";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
+    TruthListener truth(node->handle());
+    const testing::CliRun run = testing::station("explore --ros --ros-cloud cloud --start 2,2,0 --max-scans 3 --out " + session.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
+    EXPECT_NE(run.output.find("the scanner's sweeps on cloud"), std::string::npos) << run.output;
+    std::ifstream journal(session / "journal.jsonl");
+    std::string begin;
+    std::getline(journal, begin);
+    EXPECT_EQ(nlohmann::json::parse(begin)["options"]["ros"]["cloud"], "cloud") << begin;
+    const auto [worst_m, worst_deg] = truth.worst_image_error(session, 3);
+    std::printf("explored over ROS on sweeps: 3 images, the worst %.1f cm / %.2f deg from the robot's true pose\n", 100 * worst_m,
+                worst_deg);
+    EXPECT_LT(worst_m, 0.05);
+    EXPECT_LT(worst_deg, 1.0);
+}
+
 TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
     const fs::path dir = testing::temp_dir("ros-explore-no-master");
     const testing::CliRun run = testing::station("explore --ros --out " + (dir / "s").string(), true,

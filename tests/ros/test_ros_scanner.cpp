@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "nbv/drivers/ros/ros_camera.hpp"
+#include "nbv/drivers/ros/ros_cloud_scanner.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/sim/ray_caster.hpp"
@@ -109,6 +110,36 @@ TEST(RosScanner, FromTfTheTurnAndTheMountsAreTheRobots) {
     EXPECT_GT(valid, 25000);
     EXPECT_GE(within, 0.99);
     EXPECT_GE(remission, 0.97);
+}
+
+// The same RoSi as an assembler's sweeps (PointCloud2 in base_link, a half turn each): the
+// image made of the first whole sweep after the request holds the world as the lines' does.
+TEST(RosCloudScanner, ASweepIsTheWorldSeenFromTheScanner) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-cloud");
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,30"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const Eigen::Isometry3d mount = RobotDescription{}.T_robot_scanner;
+    drivers::RosCloudScanner scanner(drivers::RosNode::start("nbv_tests"), {}, mount);
+    const Acquisition a = scanner.acquire();
+    ASSERT_TRUE(a.ok()) << a.detail << "\n" << testing::read_file(dir / "sim-robot.log");
+    const CloudImageReport report = scanner.last_report();
+    int valid = 0;
+    const auto [within, remission] = world_agreement(a.image, mount, &valid);
+    std::printf("ROS sweep image: %d points, %d cells (%d points behind the scanner), %.2f%% within 3 cm of the world\n",
+                report.points, report.cells, report.behind, 100.0 * within);
+    EXPECT_GT(valid, 25000);  // of 32400
+    EXPECT_GE(within, 0.99);
+    EXPECT_GE(remission, 0.97);
+
+    // A topic without sweeps: the image times out and says so.
+    drivers::RosCloudScannerConfig quick;
+    quick.cloud_topic = "no_cloud", quick.image_timeout_s = 1.0;
+    drivers::RosCloudScanner silent(drivers::RosNode::start("nbv_tests"), quick, mount);
+    const Acquisition none = silent.acquire();
+    EXPECT_EQ(none.status, DeviceStatus::Timeout);
+    EXPECT_NE(none.detail.find("no whole sweep within"), std::string::npos) << none.detail;
 }
 
 TEST(RosCamera, TakesTheSimulatedRosRobotsPictureWithItsIntrinsics) {

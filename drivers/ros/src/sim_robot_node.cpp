@@ -11,6 +11,8 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -68,7 +70,7 @@ nav_msgs::Odometry odometry_message(const Pose2& p, const std::string& frame, co
 
 struct SimRobotNode::Ros {
     ros::Subscriber cmd_vel, goal, cancel;
-    ros::Publisher odom, truth, scan, joint, image, info, goal_status;
+    ros::Publisher odom, truth, scan, joint, image, info, goal_status, cloud;
     tf2_ros::TransformBroadcaster tf;
     tf2_ros::StaticTransformBroadcaster static_tf;
     std::mutex mutex;
@@ -149,6 +151,7 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
     ros_->odom = nh.advertise<nav_msgs::Odometry>(config_.odom_topic, 20);
     ros_->truth = nh.advertise<nav_msgs::Odometry>(config_.truth_topic, 20);
     ros_->scan = nh.advertise<sensor_msgs::LaserScan>(config_.scan_topic, 200);
+    ros_->cloud = nh.advertise<sensor_msgs::PointCloud2>(config_.cloud_topic, 2);
     ros_->joint = nh.advertise<sensor_msgs::JointState>(config_.joint_topic, 200);
     ros_->true_pose = sim_.true_pose();
     odometry_ = std::make_unique<SegmentOdometry>(config_.odometry, sim_.base().odometry(), config_.seed);
@@ -242,6 +245,9 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
     sensor_msgs::JointState joint;
     joint.name = {config_.joint_name};
     joint.position = {0.0};
+    // Each half turn's points in base_link, as an assembler sends its sweep, stamped at its end.
+    std::vector<std::pair<Eigen::Vector3f, float>> sweep;
+    long half_turn = 0;
     // Every line of the mirror's turns, each at its own time: a late thread sends the ones it owes
     // (the LMS never skips a line), none is lost to a busy machine.
     for (double start = t0; !stop.load() && node_->ok(); start += line_s) {
@@ -260,6 +266,12 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
             line.ranges[j] = hit ? static_cast<float>(std::round((hit->distance_m + noise(rng)) * 1000.0) / 1000.0)
                                  : std::numeric_limits<float>::infinity();
             line.intensities[j] = hit ? std::clamp(caster.remission(*hit), 0.0f, 1.0f) : 0.0f;
+            if (hit) sweep.push_back({(T_robot_scanner_ * mounted_point(RosiMount{}, a, beta, line.ranges[j])).cast<float>(), line.intensities[j]});
+        }
+        if (const long turn = std::lround(std::floor(beta_at(start + line_s) / kPi)); turn != half_turn) {
+            half_turn = turn;
+            if (ros_->cloud.getNumSubscribers() > 0) publish_sweep(sweep, start + kValues * value_s);
+            sweep.clear();
         }
         line.header.stamp = joint.header.stamp = ros::Time(start);
         joint.position[0] = std::fmod(beta_at(start), 2.0 * kPi);  // a revolute joint's angle, wrapping
@@ -270,6 +282,18 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
         ros_->scan.publish(line);
         ++line.header.seq;
     }
+}
+
+void SimRobotNode::publish_sweep(const std::vector<std::pair<Eigen::Vector3f, float>>& points, double end_s) {
+    sensor_msgs::PointCloud2 cloud;
+    cloud.header.frame_id = config_.base_frame, cloud.header.stamp = ros::Time(end_s);
+    sensor_msgs::PointCloud2Modifier modifier(cloud);
+    modifier.setPointCloud2Fields(4, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32, "z", 1,
+                                  sensor_msgs::PointField::FLOAT32, "intensity", 1, sensor_msgs::PointField::FLOAT32);
+    modifier.resize(points.size());
+    sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z"), intensity(cloud, "intensity");
+    for (const auto& [p, r] : points) *x = p.x(), *y = p.y(), *z = p.z(), *intensity = r, ++x, ++y, ++z, ++intensity;
+    ros_->cloud.publish(cloud);
 }
 
 void SimRobotNode::take_pictures(const std::atomic<bool>& stop) {

@@ -32,6 +32,7 @@ struct ExploreArguments {
     std::string record;     ///< --record BAG: with --ros, the session as a ROS bag too
     std::string ros_base = "velocity";  ///< --ros-base: with --ros, velocity (cmd_vel) or goals (move_base)
     std::string ros_rosi_angle = "joint_states";  ///< --ros-rosi-angle: with --ros, joint_states or tf
+    std::string ros_cloud;  ///< --ros-cloud TOPIC: with --ros, the images from PointCloud2 sweeps
 };
 
 /// Explores as `args` say: a fresh session, or one resumed. Returns the exit code.

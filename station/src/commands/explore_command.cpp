@@ -78,6 +78,10 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                     "base_link at each line's time, as robot_state_publisher gives it from the robot's URDF, and "
                     "the scanner's and camera's mounts from tf too")
         ->check(CLI::IsMember({"joint_states", "tf"}));
+    cmd->add_option("--ros-cloud", args->ros_cloud,
+                    "With --ros: the images from whole sweeps (sensor_msgs/PointCloud2, x y z and intensity, from "
+                    "an assembler of a rotating or tilting scanner) on this topic instead of the RoSi's lines, about "
+                    "the robot file's scanner mount: the first sweep that began after the image was asked for");
     cmd->add_option("--record", args->record,
                     "With --ros: record the session as a ROS bag too (the robot's scan lines, joint states, odometry, "
                     "tf and camera, the grid and events, and each image's lines on nbv/images; `station replay BAG "
@@ -93,6 +97,11 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
             if (args->ros_base != "velocity" && !args->ros) throw InputError("explore: --ros-base drives a ROS robot's base: give it with --ros");
             if (args->ros_rosi_angle != "joint_states" && !args->ros) {
                 throw InputError("explore: --ros-rosi-angle reads a ROS robot's RoSi: give it with --ros");
+            }
+            if (!args->ros_cloud.empty() && !args->ros) throw InputError("explore: --ros-cloud reads a ROS robot's sweeps: give it with --ros");
+            if (!args->ros_cloud.empty() && (args->ros_rosi_angle != "joint_states" || !args->record.empty())) {
+                throw InputError("explore: --ros-cloud takes the images from sweeps: not with --ros-rosi-angle or --record "
+                                 "(a bag of sweeps is not replayed yet)");
             }
             if (args->devices || args->ros) {
                 const std::string which = args->devices ? "--devices" : "--ros";

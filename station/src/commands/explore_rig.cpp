@@ -23,6 +23,7 @@
 #include "nbv/drivers/ros/operator_topics.hpp"
 #include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
+#include "nbv/drivers/ros/ros_cloud_scanner.hpp"
 #endif
 
 namespace nbv::station {
@@ -116,12 +117,6 @@ class RosRig final : public ExploreRig {
 public:
     RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot, const RosRigOptions& options)
         : node_(std::move(node)),
-          scanner_(node_,
-                   [&] {
-                       drivers::RosScannerConfig c;
-                       if (options.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
-                       return c;
-                   }()),
           camera_(camera_of(node_, robot)),
           base_(node_, [&] {
               drivers::RosBaseConfig c;
@@ -129,9 +124,18 @@ public:
               c.control = options.goals ? drivers::RosBaseControl::Goals : drivers::RosBaseControl::Velocity;
               return c;
           }()) {
+        if (!options.cloud_topic.empty()) {
+            drivers::RosCloudScannerConfig c;
+            c.cloud_topic = options.cloud_topic;
+            sweeps_ = std::make_unique<drivers::RosCloudScanner>(node_, c, robot.T_robot_scanner);
+            return;
+        }
+        drivers::RosScannerConfig c;
+        if (options.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
+        lines_ = std::make_unique<drivers::RosScanner>(node_, c);
         if (options.angles_from_tf) mounts_from_tf(robot);
     }
-    DepthScanner& scanner() override { return scanner_; }
+    DepthScanner& scanner() override { return sweeps_ ? static_cast<DepthScanner&>(*sweeps_) : *lines_; }
     nbv::Camera& camera() override { return *camera_; }
     MobileBase& base() override { return base_; }
     std::optional<Pose2> true_pose() const override { return std::nullopt; }
@@ -145,7 +149,7 @@ public:
     void image_taken(const TakenImage& image) override {
         // The camera's picture that coloured it, where the camera is the robot's.
         const auto* camera = dynamic_cast<const drivers::RosCamera*>(camera_.get());
-        if (recorder_) recorder_->image(image.name, scanner_.last_window(), camera ? camera->last_stamp_s() : 0.0);
+        if (recorder_ && lines_) recorder_->image(image.name, lines_->last_window(), camera ? camera->last_stamp_s() : 0.0);
     }
     /// Records the session into `bag` from now on.
     void record(const std::string& bag) {
@@ -178,23 +182,23 @@ public:
     }
 
 private:
-    /// The robot's camera where its CameraInfo comes (`robot` takes its intrinsics), else none.
     /// The scanner's and the camera's mounts as tf gives them (the robot's URDF), instead of the
     /// robot file's.
     void mounts_from_tf(RobotDescription& robot) {
-        robot.T_robot_scanner = scanner_.mount_from_tf(5.0);
+        robot.T_robot_scanner = lines_->mount_from_tf(5.0);
         const Eigen::Vector3d at = robot.T_robot_scanner.translation();
         spdlog::info("ROS: the scanner's mount from tf: at ({:.3f}, {:.3f}, {:.3f}) m in base_link", at.x(), at.y(), at.z());
         const auto* camera = dynamic_cast<const drivers::RosCamera*>(camera_.get());
         if (!camera) return;
         const std::string frame = camera->frame();
-        if (const std::optional<Eigen::Isometry3d> T = frame.empty() ? std::nullopt : scanner_.in_scanner_frame(frame, 2.0)) {
+        if (const std::optional<Eigen::Isometry3d> T = frame.empty() ? std::nullopt : lines_->in_scanner_frame(frame, 2.0)) {
             robot.T_scanner_camera = *T;
             spdlog::info("ROS: the camera's mount from tf ({})", frame);
         } else {
             spdlog::warn("ROS: no tf to the camera's frame '{}': the robot file's camera mount", frame);
         }
     }
+    /// The robot's camera where its CameraInfo comes (`robot` takes its intrinsics), else none.
     static std::unique_ptr<nbv::Camera> camera_of(const std::shared_ptr<drivers::RosNode>& node, RobotDescription& robot) {
         auto camera = std::make_unique<drivers::RosCamera>(node, drivers::RosCameraConfig{});
         if (const std::optional<PinholeCamera> pinhole = camera->wait_for_info(3.0)) {
@@ -205,9 +209,10 @@ private:
         return std::make_unique<NoCamera>(robot.camera);
     }
     std::shared_ptr<drivers::RosNode> node_;
-    drivers::RosScanner scanner_;
     std::unique_ptr<nbv::Camera> camera_;
     drivers::RosBase base_;
+    std::unique_ptr<drivers::RosScanner> lines_;       ///< the RoSi's LaserScan lines, or ...
+    std::unique_ptr<drivers::RosCloudScanner> sweeps_;  ///< ... an assembler's sweeps
     Pose2 moved_{};
     drivers::MissionPublisher publisher_{node_};
     std::size_t events_shown_ = 0;
@@ -324,8 +329,10 @@ std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
 #ifdef NBV_HAVE_ROS
     auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot, options);
     if (!options.record_bag.empty()) rig->record(options.record_bag);
-    spdlog::info("ROS: the RoSi on scan and {}, the camera on camera/image_rect_color, the base {}",
-                 options.angles_from_tf ? "its turn from tf" : "joint_states",
+    spdlog::info("ROS: the {}, the camera on camera/image_rect_color, the base {}",
+                 !options.cloud_topic.empty() ? "scanner's sweeps on " + options.cloud_topic
+                 : options.angles_from_tf     ? std::string("RoSi on scan and its turn from tf")
+                                              : std::string("RoSi on scan and joint_states"),
                  options.goals ? "by goals on move_base_simple/goal, their ends on move_base/status" : "on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;

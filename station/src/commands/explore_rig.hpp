@@ -65,6 +65,9 @@ struct RosRigOptions {
     /// The RoSi's turn from tf (the laser frame in base_link) instead of joint_states, and the
     /// scanner's and camera's mounts from tf instead of the robot file's.
     bool angles_from_tf = false;
+    /// Not empty: the images from the sweeps (sensor_msgs/PointCloud2) on this topic instead of
+    /// the RoSi's lines, about the robot file's scanner mount.
+    std::string cloud_topic;
 };
 
 /// A ROS 1 robot (docs/ROS.md): its RoSi's LaserScan lines and JointState on `scan` and

@@ -19,12 +19,16 @@
 // and the unit's angle as sensor_msgs/JointState on `joint_states` (joint `rosi_joint`, one
 // state at each line's first value, and as tf rosi_base -> rosi_link, the turn about z), cast
 // into the world from where the robot truly stands. Static tf holds the mounts: base_link ->
-// rosi_base (the robot's scanner mount), rosi_link -> laser, rosi_base -> camera.
+// rosi_base (the robot's scanner mount), rosi_link -> laser, rosi_base -> camera. Each half
+// turn's points go on `cloud` too (sensor_msgs/PointCloud2, x y z intensity in base_link, stamped
+// at the sweep's end), as an assembler (laser_assembler) sends them, while anyone listens.
 // Its camera publishes sensor_msgs/Image (rgb8, an ideal pinhole: as rectified) on
 // `camera/image_rect_color` with its sensor_msgs/CameraInfo on `camera/camera_info`.
 #include <atomic>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "nbv/drivers/ros/ros_node.hpp"
 #include "nbv/drivers/sim/simulated_robot.hpp"
@@ -49,6 +53,7 @@ struct SimRobotNodeConfig {
     double max_turn_rate_rad_s = 1.5708;
     // The RoSi:
     std::string scan_topic = "scan";
+    std::string cloud_topic = "cloud";  ///< each half turn's points as an assembler's sweep
     std::string joint_topic = "joint_states";
     std::string joint_name = "rosi_joint";
     std::string laser_frame = "laser";
@@ -85,6 +90,7 @@ private:
     void tick(double dt_s);
     void publish();
     void scan_lines(const std::atomic<bool>& stop);  ///< the RoSi's thread
+    void publish_sweep(const std::vector<std::pair<Eigen::Vector3f, float>>& points, double end_s);
     void take_pictures(const std::atomic<bool>& stop);  ///< the camera's thread
 
     std::shared_ptr<RosNode> node_;
