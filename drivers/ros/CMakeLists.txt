@@ -12,6 +12,8 @@ add_library(nbv_ros
   src/operator_topics.cpp
   src/rosi_lines.cpp
   src/rosi_frames.cpp
+  src/cloud_conversions.cpp
+  src/camera_undistortion.cpp
   src/session_bag.cpp
 )
 add_library(nbv::ros ALIAS nbv_ros)

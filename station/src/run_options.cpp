@@ -29,6 +29,7 @@ nlohmann::json run_options_json(const RunOptions& o) {
     } else if (o.ros) {
         out["ros"] = {{"base", o.ros_goals ? "goals" : "velocity"}, {"rosi_angle", o.ros_angles_from_tf ? "tf" : "joint_states"}};
         if (!o.ros_cloud_topic.empty()) out["ros"]["cloud"] = o.ros_cloud_topic;
+        if (!o.ros_camera_raw_topic.empty()) out["ros"]["camera_raw"] = o.ros_camera_raw_topic;
     } else {
         out["world"] = world;
     }
@@ -52,6 +53,7 @@ RunOptions run_options_from(const json& j) {
         if (angle != "joint_states" && angle != "tf") throw std::invalid_argument("\"rosi_angle\" must be joint_states or tf");
         o.ros_angles_from_tf = angle == "tf";
         o.ros_cloud_topic = j.at("ros").value("cloud", "");
+        o.ros_camera_raw_topic = j.at("ros").value("camera_raw", "");
     }
     const json& w = o.on_robot() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
     o.world.path = w.at("path").get<std::string>();

@@ -36,6 +36,8 @@ struct RunOptions {
     bool ros_angles_from_tf = false;
     /// ... whose images came from the sweeps on this topic (`--ros-cloud`; empty: the RoSi's lines).
     std::string ros_cloud_topic;
+    /// ... whose camera's raw pictures came on this topic (`--ros-camera-raw`; empty: rectified ones).
+    std::string ros_camera_raw_topic;
     bool on_robot() const { return on_devices() || ros; }
 };
 

@@ -2,6 +2,7 @@
 // the robot (here `station sim-robot --ros`, another process) and which lines each image took;
 // `station replay BAG --format rosbag` builds the same images from it (coloured by the same
 // pictures) and registers them again.
+// The same from the bag's tf instead of its joint states, and a mission on an assembler's sweeps.
 // A file that is not a bag is refused by name.
 #include <gtest/gtest.h>
 
@@ -18,6 +19,34 @@ namespace nbv {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// How far a replay's images are from the mission's: point for point in the scanner's frame,
+/// colour for colour, and the registered poses.
+struct ReplayDifference {
+    double point_m = 0.0, pose_m = 0.0, pose_deg = 0.0;
+    int color = 0;
+};
+
+ReplayDifference difference(const std::vector<drivers::SessionImage>& live, const std::vector<drivers::SessionImage>& again) {
+    ReplayDifference d;
+    EXPECT_EQ(again.size(), live.size());
+    for (std::size_t i = 0; i < live.size() && i < again.size(); ++i) {
+        EXPECT_EQ(again[i].pose.name, live[i].pose.name);
+        EXPECT_EQ(again[i].scan.points.size(), live[i].scan.points.size()) << live[i].pose.name;
+        for (std::size_t k = 0; k < live[i].scan.points.size() && k < again[i].scan.points.size(); ++k) {
+            d.point_m = std::max(d.point_m, static_cast<double>((again[i].scan.points[k] - live[i].scan.points[k]).norm()));
+        }
+        EXPECT_EQ(again[i].scan.colors.size(), live[i].scan.colors.size()) << live[i].pose.name;
+        for (std::size_t k = 0; k < live[i].scan.colors.size() && k < again[i].scan.colors.size(); ++k) {
+            for (int ch = 0; ch < 3; ++ch) d.color = std::max(d.color, std::abs(again[i].scan.colors[k][ch] - live[i].scan.colors[k][ch]));
+        }
+        // Registered again from the recorded odometry (without the mission's pose graph).
+        const Eigen::Isometry3d e = live[i].pose.T_map_scan.inverse() * again[i].pose.T_map_scan;
+        d.pose_m = std::max(d.pose_m, e.translation().norm());
+        d.pose_deg = std::max(d.pose_deg, rad_to_deg(Eigen::AngleAxisd(e.linear()).angle()));
+    }
+    return d;
+}
 
 TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
     testing::ros_master();
@@ -37,36 +66,28 @@ TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
     EXPECT_NE(replay.output.find("as nbv/images marked them"), std::string::npos) << replay.output;
 
     const std::vector<drivers::SessionImage> live = drivers::read_session_images(session);
-    const std::vector<drivers::SessionImage> again = drivers::read_session_images(replayed);
     ASSERT_EQ(live.size(), 3u);
-    ASSERT_EQ(again.size(), live.size());
-    double worst_point_m = 0.0, worst_pose_m = 0.0, worst_pose_deg = 0.0;
-    int worst_color = 0;
-    for (std::size_t i = 0; i < live.size(); ++i) {
-        EXPECT_EQ(again[i].pose.name, live[i].pose.name);
-        // The same lines make the same image: point for point in the scanner's frame.
-        ASSERT_EQ(again[i].scan.points.size(), live[i].scan.points.size()) << live[i].pose.name;
-        for (std::size_t k = 0; k < live[i].scan.points.size(); ++k) {
-            worst_point_m = std::max(worst_point_m, static_cast<double>((again[i].scan.points[k] - live[i].scan.points[k]).norm()));
-        }
-        // Coloured by the same picture of the camera.
-        ASSERT_EQ(again[i].scan.colors.size(), live[i].scan.colors.size()) << live[i].pose.name;
-        for (std::size_t k = 0; k < live[i].scan.colors.size(); ++k) {
-            for (int ch = 0; ch < 3; ++ch) worst_color = std::max(worst_color, std::abs(again[i].scan.colors[k][ch] - live[i].scan.colors[k][ch]));
-        }
-        // Registered again from the recorded odometry (without the mission's pose graph).
-        const Eigen::Isometry3d d = live[i].pose.T_map_scan.inverse() * again[i].pose.T_map_scan;
-        worst_pose_m = std::max(worst_pose_m, d.translation().norm());
-        worst_pose_deg = std::max(worst_pose_deg, rad_to_deg(Eigen::AngleAxisd(d.linear()).angle()));
-    }
+    const ReplayDifference d = difference(live, drivers::read_session_images(replayed));
     std::printf("replayed from the bag (%.1f MB): %zu images, points within %.3f mm, colours within %d of 255, poses within "
                 "%.2f cm / %.3f deg\n",
-                static_cast<double>(fs::file_size(bag)) / 1e6, live.size(), 1000 * worst_point_m, worst_color, 100 * worst_pose_m,
-                worst_pose_deg);
-    EXPECT_LT(worst_point_m, 1e-3);
-    EXPECT_EQ(worst_color, 0);
-    EXPECT_LT(worst_pose_m, 0.01);
-    EXPECT_LT(worst_pose_deg, 0.2);
+                static_cast<double>(fs::file_size(bag)) / 1e6, live.size(), 1000 * d.point_m, d.color, 100 * d.pose_m, d.pose_deg);
+    EXPECT_LT(d.point_m, 1e-3);
+    EXPECT_EQ(d.color, 0);
+    EXPECT_LT(d.pose_m, 0.01);
+    EXPECT_LT(d.pose_deg, 0.2);
+
+    // The unit's turn and the mounts from the bag's tf instead of its joint states: the same images.
+    const fs::path from_tf = dir / "from-tf";
+    const testing::CliRun tf = testing::station("replay " + bag.string() + " --format rosbag --rosi-angle tf --out " + from_tf.string());
+    ASSERT_EQ(tf.exit_code, 0) << tf.output;
+    EXPECT_NE(tf.output.find("the angles from tf"), std::string::npos) << tf.output;
+    const ReplayDifference t = difference(live, drivers::read_session_images(from_tf));
+    std::printf("replayed with the angles from tf: points within %.3f mm, colours within %d, poses within %.2f cm / %.3f deg\n",
+                1000 * t.point_m, t.color, 100 * t.pose_m, t.pose_deg);
+    EXPECT_LT(t.point_m, 1e-3);
+    EXPECT_LE(t.color, 1);
+    EXPECT_LT(t.pose_m, 0.01);
+    EXPECT_LT(t.pose_deg, 0.2);
 
     // As any robot's bag, without the markers: a half turn of the unit at each stop.
     const fs::path split = dir / "split";
@@ -89,6 +110,32 @@ TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
     EXPECT_EQ(bad.exit_code, 2) << bad.output;
     EXPECT_NE(bad.output.find("garbage.bag: not a readable bag"), std::string::npos) << bad.output;
     EXPECT_FALSE(fs::exists(dir / "bad" / "poses.json"));
+}
+
+// A mission on an assembler's sweeps, recorded: its bag holds the sweeps and which one each image
+// was, and the replay makes the same images of them.
+TEST(StationRosBag, ASessionOnSweepsReplaysFromItsBag) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-bag-sweeps"), session = dir / "session", bag = dir / "session.bag";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const testing::CliRun run = testing::station("explore --ros --ros-cloud cloud --start 2,2,0 --max-scans 2 --out " + session.string() +
+                                                 " --record " + bag.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");
+    const fs::path replayed = dir / "replayed";
+    const testing::CliRun replay =
+        testing::station("replay " + bag.string() + " --format rosbag --cloud-topic cloud --out " + replayed.string());
+    ASSERT_EQ(replay.exit_code, 0) << replay.output;
+    const std::vector<drivers::SessionImage> live = drivers::read_session_images(session);
+    ASSERT_EQ(live.size(), 2u);
+    const ReplayDifference d = difference(live, drivers::read_session_images(replayed));
+    std::printf("sweeps replayed from the bag (%.1f MB): points within %.3f mm, colours within %d, poses within %.2f cm / %.3f deg\n",
+                static_cast<double>(fs::file_size(bag)) / 1e6, 1000 * d.point_m, d.color, 100 * d.pose_m, d.pose_deg);
+    EXPECT_LT(d.point_m, 1e-3);
+    EXPECT_EQ(d.color, 0);
+    EXPECT_LT(d.pose_m, 0.01);
+    EXPECT_LT(d.pose_deg, 0.2);
 }
 
 }  // namespace

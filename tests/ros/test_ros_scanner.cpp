@@ -171,6 +171,17 @@ TEST(RosCamera, TakesTheSimulatedRosRobotsPictureWithItsIntrinsics) {
                 picture.height, difference);
     EXPECT_LT(difference, 4.0);  // two draws of 2/255 pixel noise
 
+    // Taken as a raw camera: undistorted by its CameraInfo (a plumb_bob of zeros), the same picture.
+    drivers::RosCameraConfig raw_config;
+    raw_config.raw = true;
+    drivers::RosCamera raw(drivers::RosNode::start("nbv_tests"), raw_config);
+    ASSERT_TRUE(raw.wait_for_info(20.0));
+    const RgbImage undistorted = raw.capture();
+    ASSERT_EQ(undistorted.rgb.size(), truth.rgb.size()) << raw.last_error();
+    double raw_difference = 0.0;
+    for (std::size_t i = 0; i < truth.rgb.size(); ++i) raw_difference += std::abs(int(undistorted.rgb[i]) - int(truth.rgb[i]));
+    EXPECT_LT(raw_difference / static_cast<double>(truth.rgb.size()), 4.0);
+
     EXPECT_EQ(robot.stop(), 0);
     drivers::RosCameraConfig quick;
     quick.frame_timeout_s = 0.5;

@@ -174,7 +174,8 @@ TEST(StationExplore, BadInputIsNamedWithExitCode2) {
     EXPECT_NE(rosi_angle.output.find("--ros-rosi-angle reads a ROS robot's RoSi"), std::string::npos) << rosi_angle.output;
     const auto cloud = station("explore --ros --ros-cloud cloud --ros-rosi-angle tf --out " + (dir / "s").string());
     EXPECT_EQ(cloud.exit_code, 2);
-    EXPECT_NE(cloud.output.find("--ros-cloud takes the images from sweeps"), std::string::npos) << cloud.output;
+    EXPECT_NE(cloud.output.find("--ros-cloud takes the images from sweeps: not with --ros-rosi-angle"), std::string::npos)
+        << cloud.output;
 
     const auto missing = station("explore --out " + (dir / "no/such/folder").string());
     EXPECT_EQ(missing.exit_code, 2);

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "camera_conversions.hpp"
+#include "camera_undistortion.hpp"
 
 namespace nbv::drivers {
 
@@ -18,6 +19,8 @@ struct RosCamera::Ros {
     sensor_msgs::Image::ConstPtr last;
     std::optional<PinholeCamera> pinhole;
     std::string frame;  ///< the CameraInfo's
+    std::optional<Undistortion> undistortion;  ///< of a raw camera, from its first usable CameraInfo
+    std::string undistortion_error;
 };
 
 RosCamera::RosCamera(std::shared_ptr<RosNode> node, RosCameraConfig config)
@@ -33,6 +36,7 @@ RosCamera::RosCamera(std::shared_ptr<RosNode> node, RosCameraConfig config)
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         ros_->pinhole = c;
         ros_->frame = m->header.frame_id;
+        if (config_.raw && !ros_->undistortion) ros_->undistortion = Undistortion::of(*m, ros_->undistortion_error);
     });
 }
 
@@ -58,13 +62,20 @@ RgbImage RosCamera::capture() {
     const ros::Time asked = ros::Time::now();
     for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.frame_timeout_s);;) {
         sensor_msgs::Image::ConstPtr m;
+        std::optional<Undistortion> undistortion;
         {
             const std::lock_guard<std::mutex> lock(ros_->mutex);
             m = ros_->last;
+            if (config_.raw && !ros_->undistortion) {
+                error_ = "the raw camera's CameraInfo cannot undistort it: " + ros_->undistortion_error;
+                return {};
+            }
+            undistortion = ros_->undistortion;
         }
         if (m && m->header.stamp >= asked) {
             error_.clear();
             RgbImage out = rgb_of(*m, error_);
+            if (undistortion && !out.empty()) out = undistortion->apply(out);
             if (!out.empty() && (out.width != intrinsics_.width_px || out.height != intrinsics_.height_px)) {
                 error_ = "the image is " + std::to_string(out.width) + " x " + std::to_string(out.height) +
                          ", its CameraInfo " + std::to_string(intrinsics_.width_px) + " x " + std::to_string(intrinsics_.height_px);

@@ -2,7 +2,6 @@
 
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -11,25 +10,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cloud_conversions.hpp"
+#include "rosi_lines.hpp"
+
 namespace nbv::drivers {
-namespace {
-
-Eigen::Isometry3d isometry_of(const geometry_msgs::Transform& t) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
-    return T;
-}
-
-/// The field `name` as float32, or nullptr.
-const sensor_msgs::PointField* float_field(const sensor_msgs::PointCloud2& m, const std::string& name) {
-    for (const auto& f : m.fields) {
-        if (f.name == name) return f.datatype == sensor_msgs::PointField::FLOAT32 && f.count == 1 ? &f : nullptr;
-    }
-    return nullptr;
-}
-
-}  // namespace
 
 void RosCloudScannerConfig::validate() const {
     const auto bad = [](const std::string& what) { throw std::invalid_argument("ROS cloud scanner: " + what); };
@@ -101,9 +85,6 @@ Acquisition RosCloudScanner::acquire() {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         ros_->since_s = -1.0, ros_->taken.reset();
     }
-    const sensor_msgs::PointField *x = float_field(*m, "x"), *y = float_field(*m, "y"), *z = float_field(*m, "z");
-    // A sweep without points is not a scanner this driver can read: the mission must stop.
-    if (!x || !y || !z) return fail(DeviceStatus::DeviceLost, config_.cloud_topic + ": the sweep has no float32 fields x, y and z");
     Eigen::Isometry3d T_base_cloud = Eigen::Isometry3d::Identity();
     if (m->header.frame_id != config_.base_frame) {
         std::string why;
@@ -112,24 +93,15 @@ Acquisition RosCloudScanner::acquire() {
         }
         T_base_cloud = isometry_of(ros_->tf.lookupTransform(config_.base_frame, m->header.frame_id, m->header.stamp).transform);
     }
-    const Eigen::Affine3f T = (T_scanner_robot_ * T_base_cloud).cast<float>();
-    const std::size_t n = static_cast<std::size_t>(m->width) * m->height;
     std::vector<Eigen::Vector3f> points;
     std::vector<float> remission;
-    points.reserve(n);
-    sensor_msgs::PointCloud2ConstIterator<float> ix(*m, "x"), iy(*m, "y"), iz(*m, "z");
-    for (std::size_t k = 0; k < n; ++k, ++ix, ++iy, ++iz) points.push_back(T * Eigen::Vector3f(*ix, *iy, *iz));
-    if (float_field(*m, "intensity")) {
-        remission.reserve(n);
-        sensor_msgs::PointCloud2ConstIterator<float> ii(*m, "intensity");
-        for (std::size_t k = 0; k < n; ++k, ++ii) remission.push_back(std::isfinite(*ii) ? std::max(0.0f, *ii) : 0.0f);
-        const float top = remission.empty() ? 0.0f : *std::max_element(remission.begin(), remission.end());
-        if (top > 1.0f) {
-            for (float& r : remission) r /= top;
-        }
+    std::string why;
+    // A sweep without points is not a scanner this driver can read: the mission must stop.
+    if (!sweep_points(*m, T_scanner_robot_ * T_base_cloud, points, remission, why)) {
+        return fail(DeviceStatus::DeviceLost, config_.cloud_topic + ": " + why);
     }
     out.image = cloud_image(points, remission, config_.geometry, &report_);
-    out.image.stamp_s = m->header.stamp.toSec();
+    out.image.stamp_s = last_stamp_s_ = m->header.stamp.toSec();
     return out;
 }
 

@@ -18,16 +18,6 @@
 #include "rosi_lines.hpp"
 
 namespace nbv::drivers {
-namespace {
-
-Eigen::Isometry3d isometry_of(const geometry_msgs::Transform& t) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
-    return T;
-}
-
-}  // namespace
 
 void RosScannerConfig::validate() const {
     const auto bad = [](const std::string& what) { throw std::invalid_argument("ROS scanner: " + what); };
@@ -62,27 +52,6 @@ struct RosScanner::Ros {
         return isometry_of(tf->lookupTransform(base, laser, t).transform);
     }
 
-    /// The front line's angles from tf at its first and last value into joint_states; false
-    /// where tf does not reach its end yet (the line waits), true where the line was taken or
-    /// refused (`ok` says which).
-    bool track_from_tf(const sensor_msgs::LaserScan& m, const std::string& base, bool& ok) {
-        ok = false;
-        const ros::Time t0 = m.header.stamp, t1(line_end_s(m));
-        std::string why;
-        const std::optional<Eigen::Isometry3d> T1 = laser_at(base, m.header.frame_id, t1, &why);
-        if (!T1 && ros::Time::now().toSec() - t1.toSec() < 1.0) return false;  // tf may still come
-        const std::optional<Eigen::Isometry3d> T0 = T1 ? laser_at(base, m.header.frame_id, t0, &why) : std::nullopt;
-        if (!T0 || !T1) return tf_error = why, true;
-        if (!scanner) scanner = rosi_scanner_frame(*T0);
-        if (!scanner) return tf_error = "the laser's middle beam (x of " + m.header.frame_id + ") stands within 25 deg of vertical", true;
-        const std::optional<double> b0 = rosi_axis_angle(*scanner, *T0), b1 = rosi_axis_angle(*scanner, *T1);
-        if (!b0 || !b1) {
-            return tf_error = "the laser's middle beam is not the unit's axis (not a RoSi: a tilting unit is not handled yet)", true;
-        }
-        ok = joint_states.add(t0.toSec(), *b0) && joint_states.add(t1.toSec(), *b1);
-        if (!ok) tf_error = "the line came out of order";
-        return true;
-    }
 };
 
 RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
@@ -158,9 +127,10 @@ void RosScanner::take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines)
     while (!ros_->lines.empty()) {
         const sensor_msgs::LaserScan& m = *ros_->lines.front();
         if (ros_->tf) {
-            bool ok = false;
-            if (!ros_->track_from_tf(m, config_.base_frame, ok)) break;  // tf has not reached its end yet
-            if (!ok) {
+            const TfAngles taken = add_angles_from_tf(*ros_->tf, config_.base_frame, m, ros_->scanner, ros_->joint_states, ros_->tf_error);
+            // tf for the line's end may still come within a second.
+            if (taken == TfAngles::NotYet && ros::Time::now().toSec() - line_end_s(m) < 1.0) break;
+            if (taken != TfAngles::Taken) {
                 ++ros_->refused;
                 ros_->lines.pop_front();
                 continue;

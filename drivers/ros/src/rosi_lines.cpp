@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "nbv/engine/math/angles.hpp"
+#include "rosi_frames.hpp"
 
 namespace nbv::drivers {
 
@@ -61,6 +62,38 @@ RosiLine JointTrack::with_angles(const sensor_msgs::LaserScan& m) const {
 bool line_fits(const sensor_msgs::LaserScan& m, const LmsSweep& sweep) {
     return static_cast<int>(m.ranges.size()) == sweep.values && std::abs(m.angle_increment - sweep.step_rad) < 1e-4 &&
            std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
+}
+
+Eigen::Isometry3d isometry_of(const geometry_msgs::Transform& t) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+    return T;
+}
+
+TfAngles add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
+                            std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why) {
+    const ros::Time t0 = m.header.stamp, t1(line_end_s(m));
+    const std::string& laser = m.header.frame_id;
+    if (!tf.canTransform(base, laser, t1, &why)) return TfAngles::NotYet;
+    if (!tf.canTransform(base, laser, t0, &why)) return TfAngles::Refused;  // older than the buffer
+    const Eigen::Isometry3d T0 = isometry_of(tf.lookupTransform(base, laser, t0).transform);
+    const Eigen::Isometry3d T1 = isometry_of(tf.lookupTransform(base, laser, t1).transform);
+    if (!scanner) scanner = rosi_scanner_frame(T0);
+    if (!scanner) {
+        why = "the laser's middle beam (x of " + laser + ") stands within 25 deg of vertical";
+        return TfAngles::Refused;
+    }
+    const std::optional<double> b0 = rosi_axis_angle(*scanner, T0), b1 = rosi_axis_angle(*scanner, T1);
+    if (!b0 || !b1) {
+        why = "the laser's middle beam is not the unit's axis (not a RoSi: a tilting unit is not handled yet)";
+        return TfAngles::Refused;
+    }
+    if (!track.add(t0.toSec(), *b0) || !track.add(t1.toSec(), *b1)) {
+        why = "the line came out of order";
+        return TfAngles::Refused;
+    }
+    return TfAngles::Taken;
 }
 
 }  // namespace nbv::drivers

@@ -7,16 +7,21 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "nbv/engine/math/angles.hpp"
 #include "camera_conversions.hpp"
+#include "camera_undistortion.hpp"
+#include "cloud_conversions.hpp"
+#include "nbv/engine/acquisition/cloud_image.hpp"
 #include "ros_conversions.hpp"
 #include "rosi_lines.hpp"
 
@@ -34,19 +39,25 @@ struct BagContents {
     std::vector<sensor_msgs::JointState::ConstPtr> joints;
     std::vector<std::pair<double, Pose2>> odometry;  ///< stamp, pose
     std::vector<Window> windows;
+    tf2::BufferCore tf{ros::Duration(1e6)};  ///< the bag's /tf and /tf_static, all of it
+    int tf_messages = 0;
 };
 
 /// A topic as a bag names it: relative names are the root namespace's (a recorder's node's).
 std::string global(const std::string& topic) { return !topic.empty() && topic[0] == '/' ? topic : "/" + topic; }
 
-BagContents read_contents(const std::filesystem::path& path, const BagTopics& topics) {
-    BagContents c;
+void read_contents(const std::filesystem::path& path, const BagTopics& topics, BagContents& c) {
     const std::string scan = global(topics.scan), joint = global(topics.joint), odom = global(topics.odom);
     try {
         rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
-        rosbag::View view(bag, rosbag::TopicQuery({scan, joint, odom, global(topics.images)}));
+        rosbag::View view(bag, rosbag::TopicQuery({scan, joint, odom, global(topics.images), "/tf", "/tf_static"}));
         for (const rosbag::MessageInstance& m : view) {
-            if (m.getTopic() == scan) {
+            if (m.getTopic() == "/tf" || m.getTopic() == "/tf_static") {
+                if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
+                    for (const auto& t : tf->transforms) c.tf.setTransform(t, "bag", m.getTopic() == "/tf_static");
+                    ++c.tf_messages;
+                }
+            } else if (m.getTopic() == scan) {
                 if (auto s = m.instantiate<sensor_msgs::LaserScan>()) c.lines.push_back(s);
             } else if (m.getTopic() == joint) {
                 if (auto j = m.instantiate<sensor_msgs::JointState>()) c.joints.push_back(j);
@@ -72,7 +83,25 @@ BagContents read_contents(const std::filesystem::path& path, const BagTopics& to
     std::stable_sort(c.lines.begin(), c.lines.end(), by_stamp);
     std::stable_sort(c.joints.begin(), c.joints.end(), by_stamp);
     std::stable_sort(c.odometry.begin(), c.odometry.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    return c;
+}
+
+/// The unit's angles of the bag's lines from its tf into `track`; the lines without are left
+/// out of c.lines.
+void angles_from_tf(const std::filesystem::path& path, const BagTopics& topics, BagContents& c, JointTrack& track, BagReport& r) {
+    std::string why = "no /tf in the bag";
+    std::vector<sensor_msgs::LaserScan::ConstPtr> taken;
+    for (const auto& m : c.lines) {
+        if (add_angles_from_tf(c.tf, topics.base_frame, *m, r.scanner_mount, track, why) == TfAngles::Taken) {
+            taken.push_back(m);
+        } else {
+            ++r.lines_refused;
+        }
+    }
+    if (taken.empty()) {
+        throw BagError(path.string() + ": no line's angles from tf " + topics.base_frame + " -> " + c.lines.front()->header.frame_id +
+                       " (" + std::to_string(c.tf_messages) + " tf messages: " + why + ")");
+    }
+    c.lines = std::move(taken);
 }
 
 /// The odometry's last report at or before t_s.
@@ -98,19 +127,29 @@ void add_pictures(const std::filesystem::path& path, const BagTopics& topics, co
         rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
         const std::string camera = global(topics.camera), info = global(topics.camera_info);
         rosbag::View view(bag, rosbag::TopicQuery({camera, info}));
+        std::optional<Undistortion> undistortion;
+        std::string why;
         for (const rosbag::MessageInstance& m : view) {
             if (m.getTopic() == info) {
-                if (auto ci = m.instantiate<sensor_msgs::CameraInfo>(); ci && !r.camera) r.camera = pinhole_of(*ci);
+                if (auto ci = m.instantiate<sensor_msgs::CameraInfo>(); ci && !r.camera) {
+                    r.camera = pinhole_of(*ci);
+                    r.camera_frame = ci->header.frame_id;
+                    if (topics.camera_raw && !(undistortion = Undistortion::of(*ci, why))) {
+                        throw BagError(path.string() + ": the raw camera's CameraInfo cannot undistort it: " + why);
+                    }
+                }
                 continue;
             }
             const sensor_msgs::Image::ConstPtr picture = m.instantiate<sensor_msgs::Image>();
             if (!picture) continue;
             const double t = picture->header.stamp.toSec();
-            std::string why;
             for (std::size_t i = 0; i < images.size(); ++i) {
                 const bool marked = wanted[i] > 0 && t == wanted[i];
                 const bool first_after = wanted[i] <= 0 && images[i].picture.empty() && t >= images[i].image.stamp_s;
-                if (marked || first_after) images[i].picture = rgb_of(*picture, why);
+                if (!marked && !first_after) continue;
+                images[i].picture = rgb_of(*picture, why);
+                // A raw picture before its CameraInfo cannot be undistorted: none.
+                if (topics.camera_raw) images[i].picture = undistortion ? undistortion->apply(images[i].picture) : RgbImage{};
             }
         }
     } catch (const rosbag::BagException& e) {
@@ -123,14 +162,19 @@ void add_pictures(const std::filesystem::path& path, const BagTopics& topics, co
 std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const BagTopics& topics, const RosiGeometry& geometry,
                                       const RosiMount& mount, BagReport* report) {
     if (!std::filesystem::is_regular_file(path)) throw BagError(path.string() + ": no such file");
-    const BagContents c = read_contents(path, topics);
+    BagContents c;
+    read_contents(path, topics, c);
     BagReport r;
     r.lines = static_cast<int>(c.lines.size()), r.odometry = static_cast<int>(c.odometry.size());
     if (c.lines.empty()) throw BagError(path.string() + ": no sensor_msgs/LaserScan on " + global(topics.scan));
     JointTrack track;
-    for (const auto& j : c.joints) r.joint_states += track.add(*j, topics.joint_name);
-    if (track.size() < 2) {
-        throw BagError(path.string() + ": no states of joint '" + topics.joint_name + "' on " + global(topics.joint));
+    if (topics.angles_from_tf) {
+        angles_from_tf(path, topics, c, track, r);
+    } else {
+        for (const auto& j : c.joints) r.joint_states += track.add(*j, topics.joint_name);
+        if (track.size() < 2) {
+            throw BagError(path.string() + ": no states of joint '" + topics.joint_name + "' on " + global(topics.joint));
+        }
     }
     const LmsSweep sweep = LmsSweep::for_geometry(geometry);
     std::vector<BagImage> images;
@@ -180,11 +224,74 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
     std::vector<double> wanted(images.size(), 0.0);
     for (std::size_t i = 0; i < images.size() && r.from_markers; ++i) wanted[i] = c.windows[i].picture_s;
     if (!images.empty()) add_pictures(path, topics, wanted, images, r);
+    if (r.scanner_mount && !r.camera_frame.empty() && c.tf.canTransform(topics.base_frame, r.camera_frame, ros::Time(0))) {
+        r.camera_mount = r.scanner_mount->inverse() * isometry_of(c.tf.lookupTransform(topics.base_frame, r.camera_frame, ros::Time(0)).transform);
+    }
     if (report) *report = r;
     if (images.empty()) {
         throw BagError(path.string() + ": no half turn of the unit while the base stood still (" + std::to_string(r.lines) +
                        " lines, " + std::to_string(r.lines_refused) + " refused)");
     }
+    return images;
+}
+
+std::vector<BagImage> read_bag_sweeps(const std::filesystem::path& path, const BagTopics& topics, const RosiGeometry& geometry,
+                                      const Eigen::Isometry3d& T_robot_scanner, BagReport* report) {
+    if (!std::filesystem::is_regular_file(path)) throw BagError(path.string() + ": no such file");
+    BagContents c;
+    read_contents(path, topics, c);
+    BagReport r;
+    r.odometry = static_cast<int>(c.odometry.size());
+    if (topics.cloud.empty()) throw std::invalid_argument("read_bag_sweeps: name the sweeps' topic");
+    std::vector<BagImage> images;
+    std::vector<double> wanted;  // the marked pictures
+    const std::string cloud = global(topics.cloud);
+    try {
+        // One sweep at a time: a long bag's sweeps cost no memory.
+        rosbag::Bag bag(path.string(), rosbag::bagmode::Read);
+        rosbag::View view(bag, rosbag::TopicQuery({cloud}));
+        std::optional<double> previous_s;
+        r.from_markers = !c.windows.empty();
+        for (const rosbag::MessageInstance& message : view) {
+            const sensor_msgs::PointCloud2::ConstPtr m = message.instantiate<sensor_msgs::PointCloud2>();
+            if (!m) continue;
+            ++r.sweeps;
+            const double t = m->header.stamp.toSec();
+            const std::optional<double> began = std::exchange(previous_s, t);
+            const auto marked = std::find_if(c.windows.begin(), c.windows.end(), [t](const Window& w) { return w.last_s == t; });
+            if (!c.windows.empty() ? marked == c.windows.end() : !began || !still(c.odometry, *began, t)) {
+                continue;  // not an image the mission marked; or its beginning unknown, or the base moved
+            }
+            Eigen::Isometry3d T_base_cloud = Eigen::Isometry3d::Identity();
+            if (m->header.frame_id != topics.base_frame) {
+                if (!c.tf.canTransform(topics.base_frame, m->header.frame_id, m->header.stamp)) continue;
+                T_base_cloud = isometry_of(c.tf.lookupTransform(topics.base_frame, m->header.frame_id, m->header.stamp).transform);
+            }
+            std::vector<Eigen::Vector3f> points;
+            std::vector<float> remission;
+            std::string why;
+            if (!sweep_points(*m, T_robot_scanner.inverse() * T_base_cloud, points, remission, why)) {
+                throw BagError(path.string() + ": " + cloud + ": " + why);
+            }
+            BagImage image;
+            char name[32];
+            std::snprintf(name, sizeof name, "scan%03zu", images.size());
+            image.name = marked != c.windows.end() ? marked->name : name;
+            wanted.push_back(marked != c.windows.end() ? marked->picture_s : 0.0);
+            image.image = cloud_image(points, remission, geometry);
+            image.image.stamp_s = t;
+            image.odometry = odometry_at(c.odometry, t);
+            images.push_back(std::move(image));
+        }
+    } catch (const rosbag::BagException& e) {
+        throw BagError(path.string() + ": not a readable bag (" + e.what() + ")");
+    }
+    if (r.sweeps == 0) throw BagError(path.string() + ": no sensor_msgs/PointCloud2 on " + cloud);
+    if (images.empty()) {
+        throw BagError(path.string() + ": no whole sweep while the base stood still (" + std::to_string(r.sweeps) + " sweeps on " + cloud + ")");
+    }
+    add_pictures(path, topics, wanted, images, r);
+    if (report) *report = r;
     return images;
 }
 
@@ -225,6 +332,7 @@ SessionBagRecorder::SessionBagRecorder(std::shared_ptr<RosNode> node, const std:
     ros_->record<tf2_msgs::TFMessage>(nh, "/tf_static");  // latched: the mounts, once
     ros_->record<sensor_msgs::Image>(nh, topics.camera);
     ros_->record<sensor_msgs::CameraInfo>(nh, topics.camera_info);
+    if (!topics.cloud.empty()) ros_->record<sensor_msgs::PointCloud2>(nh, topics.cloud);
     // ... and what the mission made of them.
     ros_->record<nav_msgs::OccupancyGrid>(nh, "grid");
     ros_->record<std_msgs::String>(nh, "mission_events");

@@ -33,6 +33,7 @@ struct ExploreArguments {
     std::string ros_base = "velocity";  ///< --ros-base: with --ros, velocity (cmd_vel) or goals (move_base)
     std::string ros_rosi_angle = "joint_states";  ///< --ros-rosi-angle: with --ros, joint_states or tf
     std::string ros_cloud;  ///< --ros-cloud TOPIC: with --ros, the images from PointCloud2 sweeps
+    std::string ros_camera_raw;  ///< --ros-camera-raw TOPIC: with --ros, a raw camera undistorted here
 };
 
 /// Explores as `args` say: a fresh session, or one resumed. Returns the exit code.

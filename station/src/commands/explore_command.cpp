@@ -82,6 +82,10 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                     "With --ros: the images from whole sweeps (sensor_msgs/PointCloud2, x y z and intensity, from "
                     "an assembler of a rotating or tilting scanner) on this topic instead of the RoSi's lines, about "
                     "the robot file's scanner mount: the first sweep that began after the image was asked for");
+    cmd->add_option("--ros-camera-raw", args->ros_camera_raw,
+                    "With --ros: the camera's raw pictures (image_raw) on this topic, undistorted here by its "
+                    "CameraInfo's distortion (plumb_bob, rational_polynomial or equidistant) into the pinhole of its K, "
+                    "instead of the rectified camera/image_rect_color");
     cmd->add_option("--record", args->record,
                     "With --ros: record the session as a ROS bag too (the robot's scan lines, joint states, odometry, "
                     "tf and camera, the grid and events, and each image's lines on nbv/images; `station replay BAG "
@@ -99,9 +103,11 @@ void register_explore_command(CLI::App& app, std::function<int()>& run) {
                 throw InputError("explore: --ros-rosi-angle reads a ROS robot's RoSi: give it with --ros");
             }
             if (!args->ros_cloud.empty() && !args->ros) throw InputError("explore: --ros-cloud reads a ROS robot's sweeps: give it with --ros");
-            if (!args->ros_cloud.empty() && (args->ros_rosi_angle != "joint_states" || !args->record.empty())) {
-                throw InputError("explore: --ros-cloud takes the images from sweeps: not with --ros-rosi-angle or --record "
-                                 "(a bag of sweeps is not replayed yet)");
+            if (!args->ros_camera_raw.empty() && !args->ros) {
+                throw InputError("explore: --ros-camera-raw reads a ROS robot's camera: give it with --ros");
+            }
+            if (!args->ros_cloud.empty() && args->ros_rosi_angle != "joint_states") {
+                throw InputError("explore: --ros-cloud takes the images from sweeps: not with --ros-rosi-angle");
             }
             if (args->devices || args->ros) {
                 const std::string which = args->devices ? "--devices" : "--ros";

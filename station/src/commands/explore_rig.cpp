@@ -117,7 +117,7 @@ class RosRig final : public ExploreRig {
 public:
     RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot, const RosRigOptions& options)
         : node_(std::move(node)),
-          camera_(camera_of(node_, robot)),
+          camera_(camera_of(node_, robot, options.camera_raw_topic)),
           base_(node_, [&] {
               drivers::RosBaseConfig c;
               c.start = start, c.max_speed_mps = robot.max_speed_mps, c.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
@@ -149,12 +149,19 @@ public:
     void image_taken(const TakenImage& image) override {
         // The camera's picture that coloured it, where the camera is the robot's.
         const auto* camera = dynamic_cast<const drivers::RosCamera*>(camera_.get());
-        if (recorder_ && lines_) recorder_->image(image.name, lines_->last_window(), camera ? camera->last_stamp_s() : 0.0);
+        if (!recorder_) return;
+        const double picture_s = camera ? camera->last_stamp_s() : 0.0;
+        // A sweep's image is marked by the sweep's stamp.
+        recorder_->image(image.name, lines_ ? lines_->last_window() : drivers::RosImageWindow{sweeps_->last_stamp_s(), sweeps_->last_stamp_s()},
+                         picture_s);
     }
     /// Records the session into `bag` from now on.
-    void record(const std::string& bag) {
+    void record(const std::string& bag, const std::string& cloud_topic, const std::string& camera_raw_topic) {
         try {
-            recorder_ = std::make_unique<drivers::SessionBagRecorder>(node_, bag);
+            drivers::BagTopics topics;
+            topics.cloud = cloud_topic;
+            if (!camera_raw_topic.empty()) topics.camera = camera_raw_topic, topics.camera_raw = true;
+            recorder_ = std::make_unique<drivers::SessionBagRecorder>(node_, bag, topics);
         } catch (const drivers::BagError& e) {
             throw InputError(std::string("--record: ") + e.what());
         }
@@ -199,8 +206,11 @@ private:
         }
     }
     /// The robot's camera where its CameraInfo comes (`robot` takes its intrinsics), else none.
-    static std::unique_ptr<nbv::Camera> camera_of(const std::shared_ptr<drivers::RosNode>& node, RobotDescription& robot) {
-        auto camera = std::make_unique<drivers::RosCamera>(node, drivers::RosCameraConfig{});
+    static std::unique_ptr<nbv::Camera> camera_of(const std::shared_ptr<drivers::RosNode>& node, RobotDescription& robot,
+                                                  const std::string& raw_topic) {
+        drivers::RosCameraConfig config;
+        if (!raw_topic.empty()) config.image_topic = raw_topic, config.raw = true;
+        auto camera = std::make_unique<drivers::RosCamera>(node, config);
         if (const std::optional<PinholeCamera> pinhole = camera->wait_for_info(3.0)) {
             robot.camera = *pinhole;
             return camera;
@@ -328,11 +338,13 @@ std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
                                     const std::optional<Pose2>& checkpoint_odometry, const RosRigOptions& options) {
 #ifdef NBV_HAVE_ROS
     auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot, options);
-    if (!options.record_bag.empty()) rig->record(options.record_bag);
-    spdlog::info("ROS: the {}, the camera on camera/image_rect_color, the base {}",
+    if (!options.record_bag.empty()) rig->record(options.record_bag, options.cloud_topic, options.camera_raw_topic);
+    spdlog::info("ROS: the {}, the camera on {}, the base {}",
                  !options.cloud_topic.empty() ? "scanner's sweeps on " + options.cloud_topic
                  : options.angles_from_tf     ? std::string("RoSi on scan and its turn from tf")
                                               : std::string("RoSi on scan and joint_states"),
+                 options.camera_raw_topic.empty() ? std::string("camera/image_rect_color")
+                                                  : options.camera_raw_topic + " (raw: undistorted by its CameraInfo)",
                  options.goals ? "by goals on move_base_simple/goal, their ends on move_base/status" : "on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;

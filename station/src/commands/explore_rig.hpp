@@ -68,6 +68,9 @@ struct RosRigOptions {
     /// Not empty: the images from the sweeps (sensor_msgs/PointCloud2) on this topic instead of
     /// the RoSi's lines, about the robot file's scanner mount.
     std::string cloud_topic;
+    /// Not empty: the camera's raw pictures (image_raw) on this topic, undistorted by its
+    /// CameraInfo, instead of the rectified camera/image_rect_color.
+    std::string camera_raw_topic;
 };
 
 /// A ROS 1 robot (docs/ROS.md): its RoSi's LaserScan lines and JointState on `scan` and

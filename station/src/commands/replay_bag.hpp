@@ -26,6 +26,10 @@ struct ReplayInput {
 struct BagReplayOptions {
     std::string scan_topic = "scan", joint_topic = "joint_states", joint_name = "rosi_joint", odom_topic = "odom";
     std::string images_topic = "nbv/images";
+    std::string rosi_angle = "joint_states";  ///< or tf: the unit's turn and the mounts from /tf and /tf_static
+    std::string cloud_topic;                  ///< not empty: the images from the sweeps there instead of lines
+    std::string base_frame = "base_link";
+    std::string camera_raw_topic;             ///< not empty: the camera's raw pictures there, undistorted
 };
 void add_bag_replay_options(CLI::App& command, BagReplayOptions& options);
 

@@ -1,7 +1,8 @@
 #pragma once
 // A ROS camera behind the engine's Camera: sensor_msgs/Image on `image_topic` (rgb8, bgr8 or
-// mono8; a rectified image, as image_proc's image_rect_color: no distortion is removed) with its
-// sensor_msgs/CameraInfo on `info_topic` (K gives the pinhole). capture() takes the first image
+// mono8; a rectified image, as image_proc's image_rect_color, or with `raw` the camera's own,
+// undistorted here by the CameraInfo's D) with its sensor_msgs/CameraInfo on `info_topic` (K
+// gives the pinhole). capture() takes the first image
 // stamped after it was asked for (the robot stands still for the image), or none within
 // `frame_timeout_s` (an empty image: the scan stays uncoloured, last_error() says why).
 #include <memory>
@@ -16,6 +17,9 @@ namespace nbv::drivers {
 struct RosCameraConfig {
     std::string image_topic = "camera/image_rect_color";
     std::string info_topic = "camera/camera_info";
+    /// The images are the camera's raw ones (image_raw): undistorted here by their CameraInfo's D
+    /// (camera_undistortion.hpp) into the pinhole of its K.
+    bool raw = false;
     double frame_timeout_s = 3.0;
 };
 

@@ -48,6 +48,8 @@ public:
     void interrupt() override { interrupted_.store(true); }
     /// What the last image made of its sweep's points.
     CloudImageReport last_report() const { return report_; }
+    /// The stamp of the last image's sweep (0 before any).
+    double last_stamp_s() const { return last_stamp_s_; }
 
 private:
     struct Ros;
@@ -57,6 +59,7 @@ private:
     std::unique_ptr<Ros> ros_;
     std::atomic<bool> interrupted_{false};
     CloudImageReport report_;
+    double last_stamp_s_ = 0.0;
 };
 
 }  // namespace nbv::drivers

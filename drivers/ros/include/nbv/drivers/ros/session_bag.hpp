@@ -7,9 +7,14 @@
 //   the camera's picture that coloured it (where there was one).
 // - read_bag_images assembles the depth images of a bag: where it holds such markers, from
 //   exactly the lines each image took (the same image, bit for bit); else, as from any robot's
-//   bag, a half turn of the unit at a time while the odometry stood still. Each image comes with
-//   the odometry at its end, the guess a replay registers it from, and the camera's picture: the
-//   marked one, else the first stamped at or after the image's last line (as a mission takes it).
+//   bag, a half turn of the unit at a time while the odometry stood still. The unit's angles come
+//   from its joint states, or from the bag's /tf and /tf_static as RosScanner reads them live.
+//   Each image comes with the odometry at its end, the guess a replay registers it from, and the
+//   camera's picture: the marked one, else the first stamped at or after the image's last line
+//   (as a mission takes it).
+// - read_bag_sweeps makes one image of each whole sweep (sensor_msgs/PointCloud2) taken while
+//   the odometry stood still, as RosCloudScanner does live.
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -42,6 +47,13 @@ struct BagTopics {
     std::string images = "nbv/images";
     std::string camera = "camera/image_rect_color";
     std::string camera_info = "camera/camera_info";
+    bool camera_raw = false;  ///< the camera's pictures are raw: undistorted by its CameraInfo (as RosCamera's)
+    /// The unit's angles from the bag's /tf and /tf_static (the laser frame in base_frame)
+    /// instead of its joint states.
+    bool angles_from_tf = false;
+    std::string base_frame = "base_link";
+    /// Not empty: the sweeps' topic (sensor_msgs/PointCloud2), recorded, and read by read_bag_sweeps.
+    std::string cloud;
 };
 
 struct BagImage {
@@ -57,12 +69,25 @@ struct BagReport {
     int lines_refused = 0;     ///< lines of another geometry, or without angles
     bool from_markers = false; ///< the images are the ones nbv/images names
     std::optional<PinholeCamera> camera;  ///< from the bag's first CameraInfo
+    /// With angles from tf: the scanner's mount they are about (rosi_frames.hpp); the camera's
+    /// in it where tf has the CameraInfo's frame.
+    std::optional<Eigen::Isometry3d> scanner_mount, camera_mount;
+    std::string camera_frame;  ///< the first CameraInfo's
+    int sweeps = 0;            ///< read_bag_sweeps: on the topic
 };
 
 /// The images of `bag` for `geometry` and `mount`. Throws BagError where the file is not a bag,
 /// holds no lines or joint states on the topics named, or no image could be assembled.
 std::vector<BagImage> read_bag_images(const std::filesystem::path& bag, const BagTopics& topics,
                                       const RosiGeometry& geometry, const RosiMount& mount, BagReport* report = nullptr);
+
+/// The images of `bag`'s sweeps on topics.cloud for `geometry`, about the scanner mount
+/// `T_robot_scanner` (in topics.base_frame; a sweep in another frame is moved by the bag's tf):
+/// each sweep after which the odometry had stood still since the one before; where the bag has
+/// nbv/images markers, exactly the sweeps they name (stamped last_line_s). Throws BagError
+/// where the file is not a bag, holds no sweeps there, or none was taken standing still.
+std::vector<BagImage> read_bag_sweeps(const std::filesystem::path& bag, const BagTopics& topics, const RosiGeometry& geometry,
+                                      const Eigen::Isometry3d& T_robot_scanner, BagReport* report = nullptr);
 
 class SessionBagRecorder {
 public:
