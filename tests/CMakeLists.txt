@@ -48,7 +48,7 @@ nbv_test(drivers_tests
   drivers/test_world_formats.cpp
   drivers/test_simulated_scanner.cpp
   drivers/test_simulated_camera.cpp
-  drivers/test_simulated_base.cpp drivers/test_segment_odometry.cpp
+  drivers/test_simulated_base.cpp drivers/test_segment_odometry.cpp drivers/test_grid_picture.cpp
   drivers/test_simulated_faults.cpp
   drivers/test_model_evaluation.cpp
   drivers/test_builtin_building.cpp

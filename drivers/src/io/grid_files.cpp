@@ -36,6 +36,7 @@ const std::vector<GridLegendEntry>& grid_attribute_legend() {
     static const std::vector<GridLegendEntry> legend = {
         {GridAttributeColor::Unknown, "unknown", {128, 128, 128}},
         {GridAttributeColor::Ground, "ground", {255, 255, 255}},
+        {GridAttributeColor::SeenFree, "seen free", {190, 235, 245}},
         {GridAttributeColor::Driven, "driven over", {200, 255, 200}},
         {GridAttributeColor::NearObstacle, "near obstacle", {240, 210, 170}},
         {GridAttributeColor::Blocked, "blocked", {200, 120, 40}},
@@ -62,7 +63,8 @@ cv::Mat grid_attribute_image(const AttributedGrid& grid, int scale) {
             else if (grid.has_high_obstacle(c, r)) a = GridAttributeColor::HighObstacle;
             else if (cell.is_blocked) a = GridAttributeColor::Blocked;
             else if (cell.is_near_obstacle) a = GridAttributeColor::NearObstacle;
-            else if (cell.is_ground && cell.points == 0) a = GridAttributeColor::Driven;
+            else if (cell.is_ground && cell.driven) a = GridAttributeColor::Driven;
+            else if (cell.is_ground && cell.points == 0) a = GridAttributeColor::SeenFree;
             else if (cell.is_ground) a = GridAttributeColor::Ground;
             const int y = (grid.rows() - 1 - r) * scale, x = c * scale;
             image(cv::Rect(x, y, scale, scale)).setTo(color_of(a));

@@ -18,7 +18,7 @@ void write_grid_map(const std::filesystem::path& dir, const AttributedGrid& grid
                     const std::string& stem = "grid");
 
 /// The colors of grid_attribute_image, in the legend's order.
-enum class GridAttributeColor { Unknown, Ground, Driven, NearObstacle, Blocked, LowObstacle, HighObstacle, Wall };
+enum class GridAttributeColor { Unknown, Ground, SeenFree, Driven, NearObstacle, Blocked, LowObstacle, HighObstacle, Wall };
 struct GridLegendEntry {
     GridAttributeColor attribute;
     const char* name;
@@ -26,8 +26,10 @@ struct GridLegendEntry {
 };
 const std::vector<GridLegendEntry>& grid_attribute_legend();
 
-/// The attributes as colors, `scale` pixels per cell, north up: unknown grey, ground white,
-/// driven-over floor light green, near obstacle light blue, blocked (the centre cannot pass) blue,
+/// The attributes as colors, `scale` pixels per cell, north up: unknown grey, ground with floor
+/// points white, ground known free without a point of its own (a beam passed low over it on its
+/// way to the floor beyond, as through a door) pale yellow, floor the robot drove over light green,
+/// near obstacle light blue, blocked (the centre cannot pass) blue,
 /// low obstacle orange, high obstacle only (lintels, table tops above the platform) red, wall
 /// black. BGR, 8 bit.
 cv::Mat grid_attribute_image(const AttributedGrid& grid, int scale = 1);
