@@ -7,7 +7,7 @@
 const $ = (id) => document.getElementById(id);
 let state = null;
 let token = sessionStorage.getItem('nbv_token') || '';
-const camera = { yaw: 0, pitch: 0, zoom: 1 };
+const camera = { yaw: 0, pitch: 0, zoom: 1, panx: 0, pany: 0 };
 const grid = { image: null, heat: null, version: -1, loading: false, geometry: null, scale: 1, drag: null };
 
 // ---- the operator token: from the address (#token=...) or the field, kept for this tab ----
@@ -133,7 +133,10 @@ function connect() {
 }
 
 // ---- the 3D view ----
-function viewQuery() { return `yaw=${Math.round(camera.yaw)}&pitch=${Math.round(camera.pitch)}&zoom=${camera.zoom.toFixed(2)}&w=960&h=540`; }
+function viewQuery() {
+  return `yaw=${Math.round(camera.yaw)}&pitch=${Math.round(camera.pitch)}&zoom=${camera.zoom.toFixed(2)}` +
+    `&panx=${camera.panx.toFixed(2)}&pany=${camera.pany.toFixed(2)}&w=960&h=540`;
+}
 // One stream at a time: a new camera replaces it (the browser closes the old connection).
 let streaming = '';
 function startStream(force = false) {
@@ -148,12 +151,25 @@ $('view').addEventListener('error', () => {
   setTimeout(startStream, 3000);
 });
 $('view').addEventListener('load', () => { $('view-note').textContent = ''; });
+// Drag to orbit; shift-drag or right-drag to pan (the scene follows the mouse: 2 cm a pixel at
+// zoom 1, more when zoomed out).
 let orbit = null, frameTimer = null;
-$('view').addEventListener('mousedown', (e) => { orbit = { x: e.clientX, y: e.clientY, yaw: camera.yaw, pitch: camera.pitch }; e.preventDefault(); });
+$('view').addEventListener('contextmenu', (e) => e.preventDefault());
+$('view').addEventListener('mousedown', (e) => {
+  orbit = { x: e.clientX, y: e.clientY, yaw: camera.yaw, pitch: camera.pitch, panx: camera.panx, pany: camera.pany,
+            pan: e.shiftKey || e.button === 2 };
+  e.preventDefault();
+});
 window.addEventListener('mousemove', (e) => {
   if (!orbit) return;
-  camera.yaw = orbit.yaw - (e.clientX - orbit.x) * 0.4;
-  camera.pitch = Math.max(-60, Math.min(60, orbit.pitch + (e.clientY - orbit.y) * 0.3));
+  if (orbit.pan) {
+    const k = 0.02 * camera.zoom, clamp = (v) => Math.max(-200, Math.min(200, v));
+    camera.panx = clamp(orbit.panx - (e.clientX - orbit.x) * k);
+    camera.pany = clamp(orbit.pany + (e.clientY - orbit.y) * k);
+  } else {
+    camera.yaw = orbit.yaw - (e.clientX - orbit.x) * 0.4;
+    camera.pitch = Math.max(-60, Math.min(60, orbit.pitch + (e.clientY - orbit.y) * 0.3));
+  }
   if (!frameTimer) frameTimer = setTimeout(() => { frameTimer = null; streaming = ''; $('view').src = '/api/view.jpg?' + viewQuery(); }, 150);
 });
 window.addEventListener('mouseup', () => { if (orbit) { orbit = null; setTimeout(startStream, 200); } });
@@ -202,14 +218,22 @@ function exploredBox(image) {
   return { x: x0, y: y0, w: x1 - x0 + 1, h: y1 - y0 + 1 };
 }
 
-// map (x, y) <-> canvas pixels; north up, the drawn part of the picture from its crop's corner
+// map (x, y) <-> canvas pixels; north up, the drawn part of the picture from its crop's corner,
+// placed at grid.offset (centred where the canvas could not take the crop's shape)
 function toCanvas(x, y) {
-  const g = grid.geometry, c = grid.crop || { x: 0, y: 0 };
-  return [((x - g.origin[0]) / g.cell_m - c.x) * grid.scale, (g.rows - (y - g.origin[1]) / g.cell_m - c.y) * grid.scale];
+  const g = grid.geometry, c = grid.crop || { x: 0, y: 0 }, o = grid.offset || [0, 0];
+  return [o[0] + ((x - g.origin[0]) / g.cell_m - c.x) * grid.scale, o[1] + (g.rows - (y - g.origin[1]) / g.cell_m - c.y) * grid.scale];
 }
 function toMap(px, py) {
-  const g = grid.geometry, c = grid.crop || { x: 0, y: 0 };
-  return [g.origin[0] + (px / grid.scale + c.x) * g.cell_m, g.origin[1] + (g.rows - (py / grid.scale + c.y)) * g.cell_m];
+  const g = grid.geometry, c = grid.crop || { x: 0, y: 0 }, o = grid.offset || [0, 0];
+  return [g.origin[0] + ((px - o[0]) / grid.scale + c.x) * g.cell_m, g.origin[1] + (g.rows - ((py - o[1]) / grid.scale + c.y)) * g.cell_m];
+}
+
+// The canvas takes the map's shape (640 pixels wide, as tall as the map's part needs, within
+// 240 to 900), so no empty band lies beside the map.
+function fitCanvas(c) {
+  const canvas = $('grid'), height = Math.round(Math.max(240, Math.min(900, canvas.width * c.h / c.w)));
+  if (canvas.height !== height) canvas.height = height;
 }
 
 function arrow(ctx, x, y, yawDeg, length, color, width) {
@@ -225,14 +249,17 @@ function arrow(ctx, x, y, yawDeg, length, color, width) {
 function drawGrid() {
   const canvas = $('grid'), ctx = canvas.getContext('2d');
   const g = grid.geometry;
+  const c = grid.crop || (g && { x: 0, y: 0, w: g.cols, h: g.rows });
+  if (c && c.w > 0 && c.h > 0) fitCanvas(c);
   ctx.fillStyle = '#0c0d10'; ctx.fillRect(0, 0, canvas.width, canvas.height);
   if (!g || !grid.image || g.cols === 0) return;
-  const c = grid.crop || { x: 0, y: 0, w: g.cols, h: g.rows };
   grid.scale = Math.min(canvas.width / c.w, canvas.height / c.h);
+  grid.offset = [(canvas.width - c.w * grid.scale) / 2, (canvas.height - c.h * grid.scale) / 2];
+  const [ox, oy] = grid.offset;
   ctx.imageSmoothingEnabled = false;
-  ctx.drawImage(grid.image, c.x, c.y, c.w, c.h, 0, 0, c.w * grid.scale, c.h * grid.scale);
+  ctx.drawImage(grid.image, c.x, c.y, c.w, c.h, ox, oy, c.w * grid.scale, c.h * grid.scale);
   if (grid.heat && $('show-ratings').checked && grid.heat.width === grid.image.width) {
-    ctx.drawImage(grid.heat, c.x, c.y, c.w, c.h, 0, 0, c.w * grid.scale, c.h * grid.scale);
+    ctx.drawImage(grid.heat, c.x, c.y, c.w, c.h, ox, oy, c.w * grid.scale, c.h * grid.scale);
   }
   const s = state;
   ctx.lineWidth = 2;
@@ -258,7 +285,7 @@ function drawGrid() {
     arrow(ctx, gx, gy, p.goal.yaw_deg, 30, '#f2e21a', 3);
   }
   const [rx, ry] = toCanvas(s.robot.x, s.robot.y);
-  ctx.strokeStyle = '#2bc4c4'; ctx.lineWidth = 2; ctx.beginPath(); ctx.arc(rx, ry, 0.4 / g.cell_m * grid.scale, 0, 2 * Math.PI); ctx.stroke();
+  ctx.strokeStyle = '#2bc4c4'; ctx.lineWidth = 2; ctx.beginPath(); ctx.arc(rx, ry, s.robot.radius_m / g.cell_m * grid.scale, 0, 2 * Math.PI); ctx.stroke();
   arrow(ctx, rx, ry, s.robot.yaw_deg, 22, '#2bc4c4', 2);
   if (grid.drag) arrow(ctx, grid.drag.x, grid.drag.y, grid.drag.yaw, 34, '#ff4fd8', 3);
 }

@@ -2,7 +2,8 @@
 // End to end: the web station in headless Chromium (Debian's, driven by playwright-core).
 //   node e2e_station.js STATION_EXE WORLD OUT_DIR
 // Starts a supervised exploration of WORLD with --web on a free port, opens the page with the
-// operator token, sees the 3D stream and the grid, approves the first ring, overrides one view by
+// operator token, sees the 3D stream and the grid (the grid's canvas in the map's shape, the view
+// panned by a right-drag), approves the first ring, overrides one view by
 // clicking and dragging on the grid, approves a door transition, stops, and then checks in the
 // written session that the robot went where it was told. Writes OUT_DIR/page.png (a screenshot
 // while a decision waits) and OUT_DIR/session. Then restarts the station on the same address
@@ -98,6 +99,24 @@ async function main() {
     // The stream shows the model; the grid has its picture and heat map.
     await page.waitForFunction(() => { const v = document.getElementById('view'); return v.complete && v.naturalWidth === 960; }, null, { timeout: 120000 });
     await page.waitForFunction(() => grid.image && grid.image.width > 10, null, { timeout: 120000 });
+    // The grid's canvas takes the map's shape: the drawn map fills it, no empty band beside it.
+    const fit = await page.evaluate(() => {
+      const c = document.getElementById('grid');
+      return { w: c.width, h: c.height, drawnW: grid.crop.w * grid.scale, drawnH: grid.crop.h * grid.scale };
+    });
+    check(Math.abs(fit.drawnW - fit.w) <= 2 && Math.abs(fit.drawnH - fit.h) <= 2,
+          `the grid's map ${fit.drawnW.toFixed(0)} x ${fit.drawnH.toFixed(0)} px does not fill its canvas ${fit.w} x ${fit.h}`);
+    // The 3D view pans with a right-drag (and orbits with a left one): the next frame asks for it.
+    const view = await page.$eval('#view', (v) => { const r = v.getBoundingClientRect(); return { x: r.left + r.width / 2, y: r.top + r.height / 2 }; });
+    await page.mouse.move(view.x, view.y);
+    await page.mouse.down({ button: 'right' });
+    await page.mouse.move(view.x + 60, view.y + 20, { steps: 4 });
+    await page.mouse.up({ button: 'right' });
+    const panned = await page.evaluate(() => ({ panx: camera.panx, pany: camera.pany, yaw: camera.yaw }));
+    check(panned.panx < -1 && panned.pany > 0.3 && panned.yaw === 0, 'a right-drag did not pan the view: ' + JSON.stringify(panned));
+    await page.waitForFunction(() => { const v = document.getElementById('view'); return /panx=-1\.20/.test(v.src) && v.complete && v.naturalWidth === 960; },
+                               null, { timeout: 120000 });
+    console.log('the grid fills its canvas; the view panned to', JSON.stringify(panned));
 
     stepTo('override a view on the grid');
     // Override: press on the cell of the chosen view, drag towards +y (north, up on the grid).

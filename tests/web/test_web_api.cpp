@@ -3,6 +3,7 @@
 // (valid and refused), door decisions, pause and resume, stop, and malformed requests.
 #include <gtest/gtest.h>
 
+#include "nbv/engine/robot_description.hpp"
 #include "live_station.hpp"
 #include "web/review_backend.hpp"
 
@@ -63,6 +64,7 @@ TEST(WebApi, ApprovalExecutesTheProposalAndIsLogged) {
     const json s = api.state();
     EXPECT_GE(s["scans"].get<int>(), 1);
     EXPECT_EQ(s["mode"], "FastRoomScan");
+    EXPECT_DOUBLE_EQ(s["robot"]["radius_m"].get<double>(), RobotDescription{}.footprint_radius_m);  // the page draws it
     bool logged = false;
     for (const json& e : s["log"]) logged |= e["event"] == "operator" && e["text"].get<std::string>().rfind("approved", 0) == 0;
     EXPECT_TRUE(logged);
@@ -228,6 +230,13 @@ TEST(WebApi, ViewsStreamAndEventsArrive) {
     ASSERT_EQ(frame.status, 200) << frame.raw;
     EXPECT_EQ(static_cast<unsigned char>(frame.raw[0]), 0xFF);
     EXPECT_EQ(static_cast<unsigned char>(frame.raw[1]), 0xD8);
+    // Panned across the view, the same view shows another part of the model; beyond 200 m a 400.
+    const Answer panned = api.get("/api/view.jpg?yaw=30&pitch=10&zoom=1.2&panx=1.5&pany=-0.5&w=320&h=200");
+    ASSERT_EQ(panned.status, 200) << panned.raw;
+    EXPECT_NE(panned.raw, frame.raw);
+    const Answer far = api.get("/api/view.jpg?panx=250");
+    EXPECT_EQ(far.status, 400);
+    EXPECT_NE(far.raw.find("panx=250"), std::string::npos) << far.raw;
 
     // MJPEG: a multipart part with a JPEG in it.
     std::string stream;

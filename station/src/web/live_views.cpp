@@ -170,6 +170,7 @@ void LiveViews::render_loop() {
                 Camera view = iso_camera(scene.bounds());
                 view.orbit(camera.yaw_deg * M_PI / 180.0, camera.pitch_deg * M_PI / 180.0);
                 view.zoom(camera.zoom_percent / 100.0);
+                view.pan(camera.pan_right_cm / 100.0, camera.pan_up_cm / 100.0);
                 const cv::Mat picture = scene.bounds().isEmpty() ? cv::Mat(size.second, size.first, CV_8UC3, cv::Scalar(38, 33, 31))
                                                                  : renderer->render(view);
                 frame->jpeg = encode(".jpg", picture, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality});

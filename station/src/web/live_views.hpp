@@ -21,11 +21,14 @@ namespace nbv::station {
 void use_one_renderer_thread();
 
 /// A 3D view as the page asks for it: the iso view of the model, orbited about its target
-/// (degrees), zoomed (a factor on the distance), at a size in pixels.
+/// (degrees), zoomed (a factor on the distance), panned across the view (centimetres to the
+/// right and up), at a size in pixels.
 struct LiveCamera {
     int yaw_deg = 0;
     int pitch_deg = 0;
     int zoom_percent = 100;
+    int pan_right_cm = 0;
+    int pan_up_cm = 0;
     int width_px = 960;
     int height_px = 540;
     auto operator<=>(const LiveCamera&) const = default;

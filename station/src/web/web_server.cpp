@@ -17,7 +17,7 @@ namespace nbv::station {
 using nlohmann::json;
 namespace {
 
-// The 3D view's query: ?yaw=DEG&pitch=DEG&zoom=F&w=PX&h=PX, each checked.
+// The 3D view's query: ?yaw=DEG&pitch=DEG&zoom=F&panx=M&pany=M&w=PX&h=PX, each checked.
 LiveCamera camera_from_query(const httplib::Request& req) {
     const auto param = [&](const char* name, double fallback, double lo, double hi) {
         if (!req.has_param(name)) return fallback;
@@ -40,6 +40,8 @@ LiveCamera camera_from_query(const httplib::Request& req) {
     c.yaw_deg = static_cast<int>(std::lround(param("yaw", 0, -3600, 3600))) % 360;
     c.pitch_deg = static_cast<int>(std::lround(param("pitch", 0, -80, 80)));
     c.zoom_percent = static_cast<int>(std::lround(100.0 * param("zoom", 1.0, 0.05, 20.0)));
+    c.pan_right_cm = static_cast<int>(std::lround(100.0 * param("panx", 0.0, -200.0, 200.0)));
+    c.pan_up_cm = static_cast<int>(std::lround(100.0 * param("pany", 0.0, -200.0, 200.0)));
     c.width_px = static_cast<int>(param("w", 960, 64, 1920));
     c.height_px = static_cast<int>(param("h", 540, 64, 1080));
     return c;
