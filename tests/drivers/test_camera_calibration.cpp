@@ -57,7 +57,67 @@ TEST(CameraCalibration, RecoversTheMountFromAGuessOff3cmAnd2deg) {
         EXPECT_LT(r_error, 0.3) << "rotation error " << r_error << " deg";
         EXPECT_GT(result.ncc_final, result.ncc_initial);
         EXPECT_GT(result.points_used, 10000);
+        // The peak constrains every direction; its sigmas are of the errors' size or smaller (a lower bound).
+        EXPECT_TRUE(constrained(result)) << "weakest sigma " << result.weakest_sigma;
+        std::printf("calibrated: error %.1f mm / %.3f deg; sigma x %.2f y %.2f z %.2f mm, rotation %.3f %.3f %.3f deg\n",
+                    1000 * t_error, r_error, 1000 * result.sigma[0], 1000 * result.sigma[1], 1000 * result.sigma[2],
+                    rad_to_deg(result.sigma[3]), rad_to_deg(result.sigma[4]), rad_to_deg(result.sigma[5]));
+        EXPECT_LT(result.sigma.head<3>().maxCoeff(), 0.01);
+        EXPECT_LT(rad_to_deg(result.sigma.tail<3>().maxCoeff()), 0.5);
     }
+}
+
+/// A flat wall 2 m ahead of the scanner painted with `paint(up_m, right_m)`, as a triangulated
+/// scan and as the camera sees it through `mount`.
+template <typename Paint>
+CalibrationView painted_wall(const PinholeCamera& camera, const Eigen::Isometry3d& mount, Paint paint) {
+    CalibrationView view;
+    constexpr int rows = 120, cols = 160;  // 2.4 x 3.2 m at 2 cm
+    for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < cols; ++c) {
+            const float up = -1.2f + 0.02f * r, right = -1.6f + 0.02f * c;
+            view.mesh.vertices.emplace_back(up, right, 2.0f);
+            view.mesh.normals.emplace_back(0.0f, 0.0f, -1.0f);
+            view.mesh.remission.push_back(paint(up, right));
+            if (r + 1 < rows && c + 1 < cols) {
+                const auto i = static_cast<std::uint32_t>(r * cols + c);
+                view.mesh.triangles.push_back({i, i + 1, i + cols});
+                view.mesh.triangles.push_back({i + 1, i + cols + 1, i + cols});
+            }
+        }
+    }
+    view.image.width = camera.width_px, view.image.height = camera.height_px;
+    view.image.value.assign(static_cast<std::size_t>(camera.width_px) * camera.height_px, 0.0f);
+    for (int v = 0; v < camera.height_px; ++v) {
+        for (int u = 0; u < camera.width_px; ++u) {
+            const Eigen::Vector3d d = mount.linear() * Eigen::Vector3d((u - camera.cx_px) / camera.fx_px, (v - camera.cy_px) / camera.fy_px, 1.0);
+            const Eigen::Vector3d p = mount.translation() + (2.0 - mount.translation().z()) / d.z() * d;
+            view.image.value[static_cast<std::size_t>(v) * camera.width_px + u] = paint(static_cast<float>(p.x()), static_cast<float>(p.y()));
+        }
+    }
+    return view;
+}
+
+TEST(CameraCalibration, AWallThatDoesNotConstrainTheMountIsSaidToNotConstrainIt) {
+    const RobotDescription robot;
+    const Eigen::Isometry3d truth = robot.T_scanner_camera;
+    // Horizontal stripes only: nothing tells a sideways shift.
+    const auto stripes = [](float up, float) { return 0.5f + 0.4f * std::sin(up * 12.0f); };
+    const CameraCalibrationResult plain = calibrate_camera({painted_wall(robot.camera, truth, stripes)}, robot.camera, truth);
+    EXPECT_FALSE(constrained(plain)) << "weakest sigma " << plain.weakest_sigma;
+    std::printf("a striped wall: the weakest direction's sigma %.3g m (translation part %.2f %.2f %.2f)\n", plain.weakest_sigma,
+                plain.weakest_direction[0], plain.weakest_direction[1], plain.weakest_direction[2]);
+    // A checkerboard painted on it constrains more, but one wall at one depth cannot tell a shift from a turn.
+    const auto checks = [](float up, float right) {
+        return (static_cast<int>(std::floor(up / 0.1f)) + static_cast<int>(std::floor(right / 0.1f))) % 2 ? 0.8f : 0.2f;
+    };
+    const CameraCalibrationResult board = calibrate_camera({painted_wall(robot.camera, truth, checks)}, robot.camera, truth);
+    const Eigen::Matrix<double, 6, 1>& w = board.weakest_direction;
+    std::printf("a checkered wall: the weakest direction's sigma %.3g m, along (%.2f %.2f %.2f | %.2f %.2f %.2f)\n",
+                board.weakest_sigma, w[0], w[1], w[2], w[3], w[4], w[5]);
+    EXPECT_FALSE(constrained(board));
+    EXPECT_GT(w.head<3>().norm(), 0.2);  // a shift and a turn together
+    EXPECT_GT(w.tail<3>().norm(), 0.2);
 }
 
 }  // namespace

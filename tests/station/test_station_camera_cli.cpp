@@ -48,6 +48,34 @@ TEST(StationCamera, CalibrateFindsTheCameraMountFromScanAndImagePairs) {
     const double r_error = Eigen::AngleAxisd(found.T_scanner_camera.linear().transpose() * truth.T_scanner_camera.linear()).angle();
     EXPECT_LT(t_error, 0.01) << cal.output;
     EXPECT_LT(rad_to_deg(r_error), 0.3) << cal.output;
+    EXPECT_NE(cal.output.find("one sigma: "), std::string::npos) << cal.output;
+
+    // The same views as a folder of pairs, from a guess given on the command line (2 cm and about
+    // 0.8 deg off the truth).
+    const std::filesystem::path views = dir / "views";
+    std::filesystem::create_directories(views);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+        std::filesystem::copy_file(dir / ("scan" + std::to_string(k) + ".ply"), views / ("v" + std::to_string(k) + ".ply"));
+        std::filesystem::copy_file(dir / ("camera" + std::to_string(k) + ".png"), views / ("v" + std::to_string(k) + ".png"));
+    }
+    const CliRun folder = station("calibrate --images " + views.string() + " --guess 0.135,0.025,0.032,0.5,-0.5,0.3 --out " +
+                                  (dir / "camera2.yaml").string());
+    ASSERT_EQ(folder.exit_code, 0) << folder.output;
+    EXPECT_NE(folder.output.find("over 4 views"), std::string::npos) << folder.output;
+    EXPECT_NE(folder.output.find("from the guess"), std::string::npos) << folder.output;
+    std::ofstream(dir / "calibrated2.yaml") << "name: \"calibrated\"\n" << testing::read_file(dir / "camera2.yaml");
+    const RobotDescription found2 = drivers::read_robot_file(dir / "calibrated2.yaml");
+    EXPECT_LT((found2.T_scanner_camera.translation() - truth.T_scanner_camera.translation()).norm(), 0.01) << folder.output;
+
+    // Pictures without any texture (a plain wall's): nothing constrains the mount; refused, no file.
+    cv::imwrite((dir / "plain0.png").string(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(120)));
+    const CliRun plain = station("calibrate --pair " + (dir / "scan0.ply").string() + "," + (dir / "plain0.png").string() + " --out " +
+                                 (dir / "plain.yaml").string());
+    EXPECT_EQ(plain.exit_code, 1) << plain.output;
+    EXPECT_NE(plain.output.find("the views do not constrain the camera's mount"), std::string::npos) << plain.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "plain.yaml"));
+    EXPECT_EQ(station("calibrate --guess 1,2,3").exit_code, 2);
+    EXPECT_EQ(station("calibrate --images " + (dir / "nowhere").string()).exit_code, 2);
 
     // A scan in the world frame (nothing falls into the image), a missing image, an image of
     // another size: refused by name.

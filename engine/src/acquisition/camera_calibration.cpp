@@ -1,5 +1,7 @@
 #include "nbv/engine/acquisition/camera_calibration.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "nbv/engine/acquisition/colorize.hpp"
@@ -72,6 +74,38 @@ Eigen::Isometry3d perturbed(const Eigen::Isometry3d& base, const Eigen::VectorXd
     return T;
 }
 
+/// The result's sigma from the NCC's curvature at it (camera_calibration.hpp).
+void add_uncertainty(const std::vector<CalibrationView>& views, const PinholeCamera& camera, CameraCalibrationResult& r) {
+    if (r.points_used < 10) return;
+    std::vector<GrayImage> images;
+    for (const auto& view : views) images.push_back(view.image);
+    const std::vector<VisiblePoints> sets = visible_sets(views, images, camera, r.T_scanner_camera);
+    const auto f = [&](const Eigen::VectorXd& x) { return ncc_of(sets, camera, perturbed(r.T_scanner_camera, x), nullptr); };
+    // Steps of about a pixel's worth at a few metres: 2 mm, 0.05 deg.
+    const Eigen::Matrix<double, 6, 1> h = (Eigen::Matrix<double, 6, 1>() << 0.002, 0.002, 0.002, 0.00087, 0.00087, 0.00087).finished();
+    Eigen::Matrix<double, 6, 6> H;
+    const double f0 = f(Eigen::VectorXd::Zero(6));
+    for (int i = 0; i < 6; ++i) {
+        for (int j = i; j < 6; ++j) {
+            Eigen::VectorXd a = Eigen::VectorXd::Zero(6), b = a;
+            a[i] += h[i], b[j] += h[j];
+            H(i, j) = i == j ? (f(a) - 2.0 * f0 + f(-a)) / (h[i] * h[i])
+                             : (f(a + b) - f(a - b) - f(b - a) + f(-a - b)) / (4.0 * h[i] * h[j]);
+            H(j, i) = H(i, j);
+        }
+    }
+    const double se = (1.0 - f0 * f0) / std::sqrt(static_cast<double>(r.points_used) - 1.0);
+    // In units where a rotation is its displacement at 1 m, so directions compare.
+    const Eigen::Matrix<double, 6, 6> curvature = -H;  // rad and m alike at 1 m
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(curvature);
+    const double least = eig.eigenvalues()[0];
+    r.weakest_direction = eig.eigenvectors().col(0);
+    r.weakest_sigma = least > 0 ? std::sqrt(2.0 * se / least) : std::numeric_limits<double>::infinity();
+    if (least <= 0) return;
+    const Eigen::Matrix<double, 6, 6> covariance = 2.0 * se * curvature.inverse();
+    for (int i = 0; i < 6; ++i) r.sigma[i] = std::sqrt(std::max(0.0, covariance(i, i)));
+}
+
 }  // namespace
 
 GrayImage gaussian_blur(const GrayImage& image, double sigma_px) {
@@ -141,6 +175,7 @@ CameraCalibrationResult calibrate_camera(const std::vector<CalibrationView>& vie
     }
     result.ncc_final =
         remission_intensity_ncc(views, camera, result.T_scanner_camera, &result.points_used);
+    add_uncertainty(views, camera, result);
     return result;
 }
 

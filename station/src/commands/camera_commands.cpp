@@ -65,8 +65,40 @@ int run_intrinsics(const IntrinsicsArguments& args) {
 struct ExtrinsicArguments {
     std::string robot;
     std::vector<std::string> pairs;
+    std::string images;  ///< a folder of NAME.ply + NAME.png pairs
+    std::string guess;   ///< X,Y,Z,ROLL,PITCH,YAW
     std::string out;
 };
+
+/// The pairs of a folder: each NAME.ply with the NAME.png beside it, by name.
+std::vector<std::string> folder_pairs(const std::string& folder) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec)) throw InputError("--images: '" + folder + "' is not a folder");
+    std::vector<std::string> pairs;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        const std::filesystem::path p = entry.path();
+        if (p.extension() != ".ply") continue;
+        std::filesystem::path image = p;
+        image.replace_extension(".png");
+        if (std::filesystem::exists(image)) pairs.push_back(p.string() + "," + image.string());
+    }
+    std::sort(pairs.begin(), pairs.end());
+    if (pairs.empty()) throw InputError("--images: '" + folder + "' holds no SCAN.ply with its SCAN.png beside it");
+    return pairs;
+}
+
+/// --guess: the camera at X,Y,Z in the scanner frame (metres: up, right, forward), turned by ROLL
+/// about its optical axis, PITCH about its x (right) and YAW about its y (down), in degrees, from
+/// looking straight along the scanner's axis.
+Eigen::Isometry3d parse_guess(const std::string& text) {
+    const std::vector<double> v = parse_number_list(text, 6, "--guess (X,Y,Z,ROLL,PITCH,YAW: metres in the scanner frame, degrees)");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    T.linear() = camera_axes_in_scanner() * Eigen::AngleAxisd(deg_to_rad(v[3]), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                 Eigen::AngleAxisd(deg_to_rad(v[4]), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                 Eigen::AngleAxisd(deg_to_rad(v[5]), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    return T;
+}
 
 CalibrationView read_pair(const std::string& pair, const PinholeCamera& camera) {
     const std::size_t comma = pair.find(',');
@@ -104,11 +136,19 @@ CalibrationView read_pair(const std::string& pair, const PinholeCamera& camera) 
 }
 
 int run_extrinsic(const ExtrinsicArguments& args) {
-    const RobotDescription robot = load_robot(args.robot);
+    RobotDescription robot = load_robot(args.robot);
     if (!args.out.empty()) check_output_path(args.out);
+    if (args.pairs.empty() && args.images.empty()) throw InputError("calibrate: give --pair SCAN.ply,IMAGE.png or --images FOLDER");
+    std::vector<std::string> pairs = args.pairs;
+    if (!args.images.empty()) {
+        const std::vector<std::string> more = folder_pairs(args.images);
+        pairs.insert(pairs.end(), more.begin(), more.end());
+    }
+    if (!args.guess.empty()) robot.T_scanner_camera = parse_guess(args.guess);
     std::vector<CalibrationView> views;
-    for (const std::string& pair : args.pairs) views.push_back(read_pair(pair, robot.camera));
-    spdlog::info("calibrating the camera's mount over {} views from the robot file's as the guess", views.size());
+    for (const std::string& pair : pairs) views.push_back(read_pair(pair, robot.camera));
+    spdlog::info("calibrating the camera's mount over {} views from {} as the guess", views.size(),
+                 args.guess.empty() ? "the robot file's" : "--guess");
     const CameraCalibrationResult r = calibrate_camera(views, robot.camera, robot.T_scanner_camera);
     if (r.points_used < 1000) {
         spdlog::error("only {} points of the scans fall into the images under the robot file's camera mount: are the "
@@ -125,9 +165,25 @@ int run_extrinsic(const ExtrinsicArguments& args) {
     const Eigen::Vector3d moved = r.T_scanner_camera.translation() - robot.T_scanner_camera.translation();
     const double turned = Eigen::AngleAxisd(robot.T_scanner_camera.linear().transpose() * r.T_scanner_camera.linear()).angle();
     std::printf("camera mount over %zu views, %d points: remission / intensity correlation %.3f -> %.3f%s\n"
-                "  moved %.1f mm and turned %.2f deg from the robot file's\n%s",
+                "  moved %.1f mm and turned %.2f deg from the %s\n",
                 views.size(), r.points_used, r.ncc_initial, r.ncc_final, r.converged ? "" : " (not converged)",
-                1000 * moved.norm(), turned * 180 / 3.141592653589793, section.c_str());
+                1000 * moved.norm(), rad_to_deg(turned), args.guess.empty() ? "robot file's" : "guess");
+    if (!constrained(r)) {
+        // A plain wall, or one wall at one depth (a shift looks like a turn): no mount to write.
+        const Eigen::Matrix<double, 6, 1>& w = r.weakest_direction;
+        std::fprintf(stderr,
+                     "the views do not constrain the camera's mount: along a shift (%.2f, %.2f, %.2f) with a turn (%.2f, %.2f, "
+                     "%.2f) (scanner frame: up, right, forward; a turn as its displacement at 1 m) one sigma is %s; take views "
+                     "of textured corners at several depths\n",
+                     w[0], w[1], w[2], w[3], w[4], w[5],
+                     std::isfinite(r.weakest_sigma) ? (std::to_string(static_cast<int>(std::lround(1000 * r.weakest_sigma))) + " mm").c_str()
+                                                    : "unbounded");
+        return kExitFailure;
+    }
+    std::printf("  one sigma: %.1f, %.1f, %.1f mm (up, right, forward) and %.3f, %.3f, %.3f deg (a lower bound: pixels "
+                "counted as independent)\n%s",
+                1000 * r.sigma[0], 1000 * r.sigma[1], 1000 * r.sigma[2], rad_to_deg(r.sigma[3]), rad_to_deg(r.sigma[4]),
+                rad_to_deg(r.sigma[5]), section.c_str());
     if (!args.out.empty()) {
         drivers::write_file_atomically(args.out, "# station calibrate: the camera section for the robot file\n" + section);
         std::printf("wrote %s\n", args.out.c_str());
@@ -158,9 +214,14 @@ void register_camera_commands(CLI::App& app, std::function<int()>& run) {
     add_robot_option(*cmd, ex->robot);
     cmd->add_option("--pair", ex->pairs,
                     "A scan in the scanner's frame with intensity (station scan --frame sensor) and the camera image taken "
-                    "with it: SCAN.ply,IMAGE.png; repeat for more views (corners at several depths tell a shift from a turn)")
-        ->required();
-    cmd->add_option("--out", ex->out, "Also write the camera section to this file");
+                    "with it: SCAN.ply,IMAGE.png; repeat for more views (corners at several depths tell a shift from a turn)");
+    cmd->add_option("--images", ex->images, "A folder of such pairs: each SCAN.ply with its SCAN.png beside it");
+    cmd->add_option("--guess", ex->guess,
+                    "The mount to start from instead of the robot file's: X,Y,Z in metres in the scanner frame (up, right, "
+                    "forward), ROLL,PITCH,YAW in degrees about the camera's optical axis, its x (right) and its y (down), "
+                    "from looking along the scanner's axis");
+    cmd->add_option("--out", ex->out,
+                    "Also write the camera section to this file (not where the views do not constrain the mount: exit 1)");
     cmd->callback([&run, ex] { run = [ex] { return run_extrinsic(*ex); }; });
 }
 
