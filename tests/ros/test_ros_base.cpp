@@ -91,18 +91,34 @@ TEST(RosBase, DrivesTheSimulatedRosRobotByItsOdometry) {
     EXPECT_NE(r.reason.find("no odometry on robot/odom"), std::string::npos) << r.reason;
 }
 
+/// `station sim-robot --ros` in the two rooms at (2, 2, 0), and a RosBase that drives it by
+/// navigation goals in `goal_frame`, once its odometry came.
+struct GoalDrivenRobot {
+    fs::path dir;
+    bool master = (testing::ros_master(), true);  // before the robot's process
+    testing::StationProcess robot;
+    std::shared_ptr<drivers::RosNode> node;
+    std::unique_ptr<drivers::RosBase> base;
+
+    GoalDrivenRobot(const std::string& name, const std::string& goal_frame)
+        : dir(testing::temp_dir(name)),
+          robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"}, dir / "sim-robot.log") {
+        if (!robot.started()) return;
+        node = drivers::RosNode::start("nbv_tests");
+        drivers::RosBaseConfig config;
+        config.start = {2.0, 2.0, 0.0};
+        config.control = drivers::RosBaseControl::Goals;
+        config.goal_frame = goal_frame;
+        base = std::make_unique<drivers::RosBase>(node, config);
+        if (!within(20.0, [&] { return base->reported().has_value(); })) base.reset();
+    }
+};
+
 TEST(RosBase, DrivesTheSimulatedRosRobotByNavigationGoals) {
-    testing::ros_master();
-    const fs::path dir = testing::temp_dir("ros-base-goals");
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
-                                  dir / "sim-robot.log");
-    ASSERT_TRUE(robot.started());
-    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
-    drivers::RosBaseConfig config;
-    config.start = {2.0, 2.0, 0.0};
-    config.control = drivers::RosBaseControl::Goals;
-    drivers::RosBase base(node, config);
-    ASSERT_TRUE(within(20.0, [&] { return base.reported().has_value(); })) << testing::read_file(dir / "sim-robot.log");
+    GoalDrivenRobot rig("ros-base-goals", "odom");
+    ASSERT_TRUE(rig.base) << testing::read_file(rig.dir / "sim-robot.log");
+    drivers::RosBase& base = *rig.base;
+    const std::shared_ptr<drivers::RosNode>& node = rig.node;
     std::mutex mutex;
     std::vector<actionlib_msgs::GoalStatus> ended;  // each goal's last status, in the order they ended
     ros::Subscriber status = node->handle().subscribe<actionlib_msgs::GoalStatusArray>(
@@ -161,19 +177,9 @@ TEST(RosBase, DrivesTheSimulatedRosRobotByNavigationGoals) {
 }
 
 TEST(RosBase, TheSimulatedRobotRejectsAGoalInAFrameItDoesNotKnow) {
-    testing::ros_master();
-    const fs::path dir = testing::temp_dir("ros-base-frame");
-    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0"},
-                                  dir / "sim-robot.log");
-    ASSERT_TRUE(robot.started());
-    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
-    drivers::RosBaseConfig config;
-    config.start = {2.0, 2.0, 0.0};
-    config.control = drivers::RosBaseControl::Goals;
-    config.goal_frame = "map";
-    drivers::RosBase base(node, config);
-    ASSERT_TRUE(within(20.0, [&] { return base.reported().has_value(); })) << testing::read_file(dir / "sim-robot.log");
-    const MotionResult r = base.translate(0.5);
+    GoalDrivenRobot rig("ros-base-frame", "map");
+    ASSERT_TRUE(rig.base) << testing::read_file(rig.dir / "sim-robot.log");
+    const MotionResult r = rig.base->translate(0.5);
     EXPECT_FALSE(r.completed);
     EXPECT_NE(r.reason.find("goal in frame 'map': this robot takes goals in 'odom'"), std::string::npos) << r.reason;
     EXPECT_NEAR(r.moved_m, 0.0, 0.005);
