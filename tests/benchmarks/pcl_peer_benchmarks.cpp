@@ -1,11 +1,14 @@
 // Peers for the acquisition benchmarks, on the same simulated depth image as ours:
-//   PCL's OrganizedFastMesh (triangulation of an organized cloud through its grid), and
-//   PCL's FastBilateralFilter (edge-preserving smoothing of an organized cloud).
+//   PCL's OrganizedFastMesh (triangulation of an organized cloud through its grid),
+//   PCL's FastBilateralFilter (edge-preserving smoothing of an organized cloud), and
+//   PCL's RangeImage::createFromPointCloud (a cloud about one origin into a range image, as
+//   cloud_image does with a ROS robot's sweeps).
 // Kept apart from acquisition_benchmarks.cpp so that PCL's heavy headers compile once.
 #include <benchmark/benchmark.h>
 #include <pcl/filters/fast_bilateral.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/range_image/range_image.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/registration/gicp.h>
 #include <pcl/registration/icp.h>
@@ -15,6 +18,7 @@
 
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/drivers/world/world_loader.hpp"
+#include "nbv/engine/acquisition/cloud_image.hpp"
 #include "nbv/engine/acquisition/pipeline.hpp"
 #include "nbv/engine/registration/icp.hpp"
 #include "peer_ratios.hpp"
@@ -54,6 +58,37 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr organized_cloud() {
     }
     return cloud;
 }
+
+// The image's valid points as a sweep (unorganized, in line order).
+std::vector<Eigen::Vector3f> sweep_points() {
+    std::vector<Eigen::Vector3f> points;
+    for (int i = 0; i < grid().size(); ++i) {
+        if (grid().valid[i]) points.push_back(grid().xyz[i]);
+    }
+    return points;
+}
+
+void BM_Ours_CloudImage(benchmark::State& state) {
+    const std::vector<Eigen::Vector3f> points = sweep_points();
+    const RosiGeometry geometry;  // the image's own cells, 0.5 x 1 deg
+    for (auto _ : state) benchmark::DoNotOptimize(cloud_image(points, {}, geometry).range_m.data());
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(points.size()));
+}
+BENCHMARK(BM_Ours_CloudImage)->Unit(benchmark::kMillisecond);
+
+// The same points into PCL's spherical range image at 0.5 deg, the nearest point of a cell kept.
+void BM_Pcl_RangeImage(benchmark::State& state) {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    for (const Eigen::Vector3f& p : sweep_points()) cloud.push_back({p.x(), p.y(), p.z()});
+    pcl::RangeImage image;
+    for (auto _ : state) {
+        image.createFromPointCloud(cloud, pcl::deg2rad(0.5f), pcl::deg2rad(360.0f), pcl::deg2rad(180.0f), Eigen::Affine3f::Identity(),
+                                   pcl::RangeImage::LASER_FRAME, 0.0f, 0.0f, 0);
+        benchmark::DoNotOptimize(image.points.data());
+    }
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(cloud.size()));
+}
+BENCHMARK(BM_Pcl_RangeImage)->Unit(benchmark::kMillisecond);
 
 void BM_Ours_Triangulate(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(triangulate(grid()));
