@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "checkpoint_json.hpp"
 #include "cli_support.hpp"
@@ -95,10 +96,25 @@ void LiveSession::write_poses(const Mission& mission) {
     drivers::write_poses_json(folder_ / "poses.json", poses);
 }
 
+namespace {
+
+/// The camera's picture beside its image (JPEG, quality 95: for `station calibrate --session` and
+/// textures), written atomically.
+void write_picture(const fs::path& file, const RgbImage& picture) {
+    cv::Mat rgb(picture.height, picture.width, CV_8UC3, const_cast<std::uint8_t*>(picture.rgb.data())), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    std::vector<unsigned char> jpeg;
+    cv::imencode(".jpg", bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95});
+    drivers::write_file_atomically(file, std::string(jpeg.begin(), jpeg.end()));
+}
+
+}  // namespace
+
 void LiveSession::add_image(const Mission& mission, const TakenImage& image, const std::optional<Pose2>& truth,
                             const json& robot_state) {
     timed(write_s_, [&] {
         drivers::write_scan(folder_ / "images" / (image.name + ".ply"), image.scan->mesh, Eigen::Isometry3d::Identity());
+        if (image.picture && !image.picture->empty()) write_picture(folder_ / "images" / (image.name + ".jpg"), *image.picture);
         const MappedScan& s = mission.map().scan(image.index);
         json record = {{"kind", "image"}, {"index", image.index}, {"name", image.name}, {"t_s", mission.mission_time_s()},
                        {"registered", s.registered || image.index == 0}, {"T_map_scan", matrix_json(s.T_map_scan)}};

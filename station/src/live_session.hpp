@@ -3,7 +3,8 @@
 // killed at any moment (kill -9, a power cut) leaves a session that review, render, export and
 // evaluate read, and that `explore --resume` continues:
 //
-// - after every image: images/NAME.ply, then journal.jsonl's record of it, poses.json and
+// - after every image: images/NAME.ply (and images/NAME.jpg, the camera's picture that
+//   coloured it, where there was one), then journal.jsonl's record of it, poses.json and
 //   truth.json where the robot is simulated (each file replaced atomically, flushed to the disk
 //   before its rename);
 // - after every executed proposal: the mission log's new entries (proposals, outcomes, operator

@@ -93,6 +93,30 @@ TEST(StationCamera, CalibrateFindsTheCameraMountFromScanAndImagePairs) {
     EXPECT_NE(bad.output.find("100 x 100, the robot's camera is 640 x 480"), std::string::npos) << bad.output;
 }
 
+// A mission keeps each image's camera picture beside it (images/NAME.jpg): `calibrate --session`
+// finds the mount from them, from a robot file whose mount is off.
+TEST(StationCamera, CalibrateReadsAnExploredSessionsPictures) {
+    const std::filesystem::path dir = testing::temp_dir("camera-session"), session = dir / "session";
+    ASSERT_EQ(station("explore --max-scans 4 --out " + session.string()).exit_code, 3);
+    for (const char* name : {"scan000", "scan003"}) {
+        const cv::Mat picture = cv::imread((session / "images" / (std::string(name) + ".jpg")).string());
+        EXPECT_EQ(picture.cols, 640) << name;
+        EXPECT_EQ(picture.rows, 480) << name;
+    }
+    const RobotDescription truth;
+    RobotDescription off = truth;
+    off.T_scanner_camera.translation() += Eigen::Vector3d(0.012, 0.01, -0.008);
+    const std::filesystem::path robot = dir / "off.yaml";
+    std::ofstream(robot) << drivers::robot_file_text(off);
+    const std::filesystem::path out = dir / "camera.yaml";
+    const CliRun cal = station("calibrate --session " + session.string() + " --robot " + robot.string() + " --out " + out.string());
+    ASSERT_EQ(cal.exit_code, 0) << cal.output;
+    EXPECT_NE(cal.output.find("over 4 views"), std::string::npos) << cal.output;
+    std::ofstream(dir / "calibrated.yaml") << "name: \"calibrated\"\n" << testing::read_file(out);
+    const RobotDescription found = drivers::read_robot_file(dir / "calibrated.yaml");
+    EXPECT_LT((found.T_scanner_camera.translation() - truth.T_scanner_camera.translation()).norm(), 0.01) << cal.output;
+}
+
 TEST(StationCamera, CalibrateIntrinsicsRefusesABadBoardAndImagesWithoutOne) {
     const std::filesystem::path dir = testing::temp_dir("intrinsics-cli");
     for (int k = 0; k < 3; ++k) cv::imwrite((dir / ("grey" + std::to_string(k) + ".png")).string(), cv::Mat(480, 640, CV_8UC1, cv::Scalar(100)));

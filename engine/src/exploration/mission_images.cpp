@@ -29,7 +29,8 @@ std::optional<OdometryMeasurement> Mission::odometry_since_image() const {
 int Mission::take_image(double& unreflected_share, bool may_look_back, const CorrectionLimit* limit_override) {
     std::optional<DepthImage> image = acquire_image();
     if (!image) return -1;
-    ProcessedScan scan = process_depth_image(std::move(*image), camera_.capture(), robot_, params_.acquisition);
+    const RgbImage picture = camera_.capture();
+    ProcessedScan scan = process_depth_image(std::move(*image), picture, robot_, params_.acquisition);
     unreflected_share = scan.image.size() > 0 ? static_cast<double>(scan.unreflected_beams) / scan.image.size() : 0.0;
     const Eigen::Isometry3d T_map_robot = pose().to_isometry(params_.grid.floor_z_m);
     const Eigen::Isometry3d guess = T_map_robot * robot_.T_robot_scanner;
@@ -64,7 +65,7 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
     log_graph();
     if (s.registered && index > 0) register_skipped_images(index);
     grid_.update(map_);
-    if (on_image_) on_image_({index, s.name, &scan});
+    if (on_image_) on_image_({index, s.name, &scan, &picture});
     if (may_look_back) look_back(index);
     return index;
 }

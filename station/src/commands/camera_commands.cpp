@@ -65,12 +65,13 @@ int run_intrinsics(const IntrinsicsArguments& args) {
 struct ExtrinsicArguments {
     std::string robot;
     std::vector<std::string> pairs;
-    std::string images;  ///< a folder of NAME.ply + NAME.png pairs
+    std::string images;  ///< a folder of NAME.ply + NAME.png (or .jpg) pairs
+    std::string session; ///< a session: its images/ and the robot file it used
     std::string guess;   ///< X,Y,Z,ROLL,PITCH,YAW
     std::string out;
 };
 
-/// The pairs of a folder: each NAME.ply with the NAME.png beside it, by name.
+/// The pairs of a folder: each NAME.ply with the NAME.png (or NAME.jpg) beside it, by name.
 std::vector<std::string> folder_pairs(const std::string& folder) {
     std::error_code ec;
     if (!std::filesystem::is_directory(folder, ec)) throw InputError("--images: '" + folder + "' is not a folder");
@@ -78,12 +79,17 @@ std::vector<std::string> folder_pairs(const std::string& folder) {
     for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
         const std::filesystem::path p = entry.path();
         if (p.extension() != ".ply") continue;
-        std::filesystem::path image = p;
-        image.replace_extension(".png");
-        if (std::filesystem::exists(image)) pairs.push_back(p.string() + "," + image.string());
+        for (const char* extension : {".png", ".jpg"}) {
+            std::filesystem::path image = p;
+            image.replace_extension(extension);
+            if (std::filesystem::exists(image)) {
+                pairs.push_back(p.string() + "," + image.string());
+                break;
+            }
+        }
     }
     std::sort(pairs.begin(), pairs.end());
-    if (pairs.empty()) throw InputError("--images: '" + folder + "' holds no SCAN.ply with its SCAN.png beside it");
+    if (pairs.empty()) throw InputError("'" + folder + "' holds no SCAN.ply with its SCAN.png or SCAN.jpg beside it");
     return pairs;
 }
 
@@ -136,12 +142,17 @@ CalibrationView read_pair(const std::string& pair, const PinholeCamera& camera) 
 }
 
 int run_extrinsic(const ExtrinsicArguments& args) {
-    RobotDescription robot = load_robot(args.robot);
+    // A session's images with the robot file it used (--robot overrides it).
+    RobotDescription robot = args.session.empty() ? load_robot(args.robot) : session_robot(args.robot, args.session);
     if (!args.out.empty()) check_output_path(args.out);
-    if (args.pairs.empty() && args.images.empty()) throw InputError("calibrate: give --pair SCAN.ply,IMAGE.png or --images FOLDER");
+    if (args.pairs.empty() && args.images.empty() && args.session.empty()) {
+        throw InputError("calibrate: give --pair SCAN.ply,IMAGE.png, --images FOLDER or --session SESSION");
+    }
     std::vector<std::string> pairs = args.pairs;
-    if (!args.images.empty()) {
-        const std::vector<std::string> more = folder_pairs(args.images);
+    for (const std::string& folder :
+         {args.images, args.session.empty() ? std::string() : (std::filesystem::path(args.session) / "images").string()}) {
+        if (folder.empty()) continue;
+        const std::vector<std::string> more = folder_pairs(folder);
         pairs.insert(pairs.end(), more.begin(), more.end());
     }
     if (!args.guess.empty()) robot.T_scanner_camera = parse_guess(args.guess);
@@ -215,7 +226,10 @@ void register_camera_commands(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--pair", ex->pairs,
                     "A scan in the scanner's frame with intensity (station scan --frame sensor) and the camera image taken "
                     "with it: SCAN.ply,IMAGE.png; repeat for more views (corners at several depths tell a shift from a turn)");
-    cmd->add_option("--images", ex->images, "A folder of such pairs: each SCAN.ply with its SCAN.png beside it");
+    cmd->add_option("--images", ex->images, "A folder of such pairs: each SCAN.ply with its SCAN.png (or .jpg) beside it");
+    cmd->add_option("--session", ex->session,
+                    "An explored session's images (images/NAME.ply with the camera's picture NAME.jpg the mission keeps "
+                    "beside it), with the robot file the session used unless --robot is given");
     cmd->add_option("--guess", ex->guess,
                     "The mount to start from instead of the robot file's: X,Y,Z in metres in the scanner frame (up, right, "
                     "forward), ROLL,PITCH,YAW in degrees about the camera's optical axis, its x (right) and its y (down), "

@@ -124,6 +124,7 @@ struct TakenImage {
     int index = 0;
     std::string name;
     const ProcessedScan* scan = nullptr;
+    const RgbImage* picture = nullptr;  ///< the camera's picture that coloured it (empty: none)
 };
 
 class Mission {
