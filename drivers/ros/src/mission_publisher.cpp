@@ -145,10 +145,7 @@ void MissionPublisher::event(const std::string& json) {
 void MissionPublisher::map_to_odom(const Pose2& estimate, const Pose2& odometry) {
     const Pose2 T = estimate * odometry.inverse();
     const std::lock_guard<std::mutex> lock(ros_->mutex);
-    ros_->map_odom.header.frame_id = "map", ros_->map_odom.child_frame_id = "odom";
-    ros_->map_odom.header.stamp = ros::Time::now();
-    ros_->map_odom.transform.translation.x = T.x_m, ros_->map_odom.transform.translation.y = T.y_m;
-    ros_->map_odom.transform.rotation = yaw_quaternion(T.yaw_rad);
+    ros_->map_odom = transform_message(T.to_isometry(), "map", "odom", ros::Time::now());
     ros_->has_tf = true;
     ros_->tf.sendTransform(ros_->map_odom);
 }

@@ -271,6 +271,11 @@ MotionResult RosBase::follow_goal(bool turn, double amount, double began, const 
         if (!turn) out.blocked_after_m = std::abs(progress.value), out.contact_bearing_rad = amount < 0 ? M_PI : 0.0;
         return finish(out, began, DeviceStatus::Ok, why);
     };
+    // The stack ended the goal itself: nothing to cancel.
+    const auto ended_by_stack = [&] {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        ros_->goal_open = false;
+    };
     while (true) {
         double seen_s = 0.0;
         std::optional<std::pair<std::uint8_t, std::string>> verdict;
@@ -292,23 +297,18 @@ MotionResult RosBase::follow_goal(bool turn, double amount, double began, const 
         const bool there = (at.translation() - goal.translation()).norm() <= config_.goal_tolerance_m &&
                            std::abs(wrap_angle(at.yaw_rad - goal.yaw_rad)) <= config_.goal_tolerance_rad;
         if (state == GoalStatus::SUCCEEDED || (!status_seen && there)) {
+            ended_by_stack();
             out.completed = true;
-            const std::lock_guard<std::mutex> lock(mutex_);
-            ros_->goal_open = false;
-        } else if (state == GoalStatus::ABORTED || state == GoalStatus::REJECTED || state == GoalStatus::LOST) {
-            {
-                const std::lock_guard<std::mutex> lock(mutex_);
-                ros_->goal_open = false;
-            }
+            return finish(out, began, DeviceStatus::Ok, "");
+        }
+        if (state == GoalStatus::ABORTED || state == GoalStatus::REJECTED || state == GoalStatus::LOST) {
+            ended_by_stack();
             return blocked("the navigation stack gave up on the goal: " + verdict->second);
-        } else if (state == GoalStatus::PREEMPTED || state == GoalStatus::RECALLED) {
-            {
-                const std::lock_guard<std::mutex> lock(mutex_);
-                ros_->goal_open = false;
-            }
+        }
+        if (state == GoalStatus::PREEMPTED || state == GoalStatus::RECALLED) {
+            ended_by_stack();
             return finish(out, began, DeviceStatus::Ok, "the goal was cancelled on the robot: " + verdict->second);
         }
-        if (out.completed) return finish(out, began, DeviceStatus::Ok, "");
         if (interrupted_.load()) return finish(out, began, DeviceStatus::Interrupted, "interrupted: the goal cancelled");
         if (e_stop_.load()) return finish(out, began, DeviceStatus::Ok, "the e-stop stopped the base (" + config_.e_stop_topic + ")");
         if (t - seen_s > config_.odometry_timeout_s) return finish(out, began, DeviceStatus::DeviceLost, lost_words(t - seen_s));

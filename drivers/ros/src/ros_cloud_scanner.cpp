@@ -11,7 +11,6 @@
 #include <thread>
 
 #include "cloud_conversions.hpp"
-#include "rosi_lines.hpp"
 
 namespace nbv::drivers {
 
@@ -85,23 +84,18 @@ Acquisition RosCloudScanner::acquire() {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         ros_->since_s = -1.0, ros_->taken.reset();
     }
-    Eigen::Isometry3d T_base_cloud = Eigen::Isometry3d::Identity();
+    // The sweep's frame may reach tf a little after the sweep: wait for it (sweep_image says if not).
     if (m->header.frame_id != config_.base_frame) {
-        std::string why;
-        if (!ros_->tf.canTransform(config_.base_frame, m->header.frame_id, m->header.stamp, ros::Duration(config_.tf_wait_s), &why)) {
-            return fail(DeviceStatus::Timeout, "no tf from " + config_.base_frame + " to the sweep's frame '" + m->header.frame_id + "': " + why);
-        }
-        T_base_cloud = isometry_of(ros_->tf.lookupTransform(config_.base_frame, m->header.frame_id, m->header.stamp).transform);
+        (void)ros_->tf.canTransform(config_.base_frame, m->header.frame_id, m->header.stamp, ros::Duration(config_.tf_wait_s));
     }
-    std::vector<Eigen::Vector3f> points;
-    std::vector<float> remission;
     std::string why;
-    // A sweep without points is not a scanner this driver can read: the mission must stop.
-    if (!sweep_points(*m, T_scanner_robot_ * T_base_cloud, points, remission, why)) {
-        return fail(DeviceStatus::DeviceLost, config_.cloud_topic + ": " + why);
+    switch (sweep_image(*m, ros_->tf, config_.base_frame, T_scanner_robot_, config_.geometry, out.image, &report_, why)) {
+        case SweepProblem::NoTf: return fail(DeviceStatus::Timeout, why);
+        // A sweep without points is not a scanner this driver can read: the mission must stop.
+        case SweepProblem::NoPoints: return fail(DeviceStatus::DeviceLost, config_.cloud_topic + ": " + why);
+        case SweepProblem::None: break;
     }
-    out.image = cloud_image(points, remission, config_.geometry, &report_);
-    out.image.stamp_s = last_stamp_s_ = m->header.stamp.toSec();
+    last_stamp_s_ = out.image.stamp_s;
     return out;
 }
 

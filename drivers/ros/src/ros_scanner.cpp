@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "nbv/engine/math/angles.hpp"
+#include "ros_conversions.hpp"
 #include "rosi_frames.hpp"
 #include "rosi_lines.hpp"
 
@@ -45,13 +46,6 @@ struct RosScanner::Ros {
     std::optional<Eigen::Isometry3d> scanner;  ///< the mount the images are assembled in
     std::string laser_frame;                   ///< the first line's
     std::string tf_error;                      ///< why the last line refused for tf was
-
-    /// The laser frame in `base` at `t`, where tf has it.
-    std::optional<Eigen::Isometry3d> laser_at(const std::string& base, const std::string& laser, const ros::Time& t, std::string* why) {
-        if (!tf->canTransform(base, laser, t, ros::Duration(0), why)) return std::nullopt;
-        return isometry_of(tf->lookupTransform(base, laser, t).transform);
-    }
-
 };
 
 RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
@@ -87,7 +81,7 @@ Eigen::Isometry3d RosScanner::mount_from_tf(double wait_s) {
          std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         if (ros_->laser_frame.empty()) continue;
-        const std::optional<Eigen::Isometry3d> T = ros_->laser_at(config_.base_frame, ros_->laser_frame, ros::Time(0), &why);
+        const std::optional<Eigen::Isometry3d> T = transform_at(*ros_->tf, config_.base_frame, ros_->laser_frame, ros::Time(0), &why);
         if (!T) continue;
         ros_->scanner = rosi_scanner_frame(*T);
         if (!ros_->scanner) throw std::runtime_error("ROS scanner: the laser's middle beam (x of " + ros_->laser_frame +
@@ -103,7 +97,7 @@ std::optional<Eigen::Isometry3d> RosScanner::in_scanner_frame(const std::string&
          std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         if (!ros_->scanner) return std::nullopt;
-        if (const auto T = ros_->laser_at(config_.base_frame, frame, ros::Time(0), nullptr)) return ros_->scanner->inverse() * *T;
+        if (const auto T = transform_at(*ros_->tf, config_.base_frame, frame, ros::Time(0))) return ros_->scanner->inverse() * *T;
     }
     return std::nullopt;
 }

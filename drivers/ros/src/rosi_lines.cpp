@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "nbv/engine/math/angles.hpp"
+#include "ros_conversions.hpp"
 #include "rosi_frames.hpp"
 
 namespace nbv::drivers {
@@ -64,21 +65,15 @@ bool line_fits(const sensor_msgs::LaserScan& m, const LmsSweep& sweep) {
            std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
 }
 
-Eigen::Isometry3d isometry_of(const geometry_msgs::Transform& t) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
-    return T;
-}
-
 TfAngles add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
                             std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why) {
     const ros::Time t0 = m.header.stamp, t1(line_end_s(m));
     const std::string& laser = m.header.frame_id;
-    if (!tf.canTransform(base, laser, t1, &why)) return TfAngles::NotYet;
-    if (!tf.canTransform(base, laser, t0, &why)) return TfAngles::Refused;  // older than the buffer
-    const Eigen::Isometry3d T0 = isometry_of(tf.lookupTransform(base, laser, t0).transform);
-    const Eigen::Isometry3d T1 = isometry_of(tf.lookupTransform(base, laser, t1).transform);
+    const std::optional<Eigen::Isometry3d> end = transform_at(tf, base, laser, t1, &why);
+    if (!end) return TfAngles::NotYet;
+    const std::optional<Eigen::Isometry3d> begin = transform_at(tf, base, laser, t0, &why);
+    if (!begin) return TfAngles::Refused;  // older than the buffer
+    const Eigen::Isometry3d &T0 = *begin, &T1 = *end;
     if (!scanner) scanner = rosi_scanner_frame(T0);
     if (!scanner) {
         why = "the laser's middle beam (x of " + laser + ") stands within 25 deg of vertical";

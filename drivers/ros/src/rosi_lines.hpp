@@ -4,7 +4,6 @@
 // both do with a line. Each value's time is its line's stamp plus its index times
 // time_increment; its axis angle the joint's, interpolated between the states around that time
 // (unwrapped across turns); the LMS's angle is the LaserScan's plus 90 deg.
-#include <geometry_msgs/Transform.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2/buffer_core.h>
@@ -59,9 +58,6 @@ enum class TfAngles {
 /// first line's where empty.
 TfAngles add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
                             std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why);
-
-/// A tf transform as an isometry.
-Eigen::Isometry3d isometry_of(const geometry_msgs::Transform& t);
 
 /// The time of `m`'s last value.
 double line_end_s(const sensor_msgs::LaserScan& m);

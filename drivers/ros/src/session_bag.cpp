@@ -224,8 +224,10 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
     std::vector<double> wanted(images.size(), 0.0);
     for (std::size_t i = 0; i < images.size() && r.from_markers; ++i) wanted[i] = c.windows[i].picture_s;
     if (!images.empty()) add_pictures(path, topics, wanted, images, r);
-    if (r.scanner_mount && !r.camera_frame.empty() && c.tf.canTransform(topics.base_frame, r.camera_frame, ros::Time(0))) {
-        r.camera_mount = r.scanner_mount->inverse() * isometry_of(c.tf.lookupTransform(topics.base_frame, r.camera_frame, ros::Time(0)).transform);
+    if (const std::optional<Eigen::Isometry3d> camera = r.scanner_mount && !r.camera_frame.empty()
+                                                           ? transform_at(c.tf, topics.base_frame, r.camera_frame, ros::Time(0))
+                                                           : std::nullopt) {
+        r.camera_mount = r.scanner_mount->inverse() * *camera;
     }
     if (report) *report = r;
     if (images.empty()) {
@@ -262,24 +264,16 @@ std::vector<BagImage> read_bag_sweeps(const std::filesystem::path& path, const B
             if (!c.windows.empty() ? marked == c.windows.end() : !began || !still(c.odometry, *began, t)) {
                 continue;  // not an image the mission marked; or its beginning unknown, or the base moved
             }
-            Eigen::Isometry3d T_base_cloud = Eigen::Isometry3d::Identity();
-            if (m->header.frame_id != topics.base_frame) {
-                if (!c.tf.canTransform(topics.base_frame, m->header.frame_id, m->header.stamp)) continue;
-                T_base_cloud = isometry_of(c.tf.lookupTransform(topics.base_frame, m->header.frame_id, m->header.stamp).transform);
-            }
-            std::vector<Eigen::Vector3f> points;
-            std::vector<float> remission;
-            std::string why;
-            if (!sweep_points(*m, T_robot_scanner.inverse() * T_base_cloud, points, remission, why)) {
-                throw BagError(path.string() + ": " + cloud + ": " + why);
-            }
             BagImage image;
+            std::string why;
+            const SweepProblem problem =
+                sweep_image(*m, c.tf, topics.base_frame, T_robot_scanner.inverse(), geometry, image.image, nullptr, why);
+            if (problem == SweepProblem::NoPoints) throw BagError(path.string() + ": " + cloud + ": " + why);
+            if (problem == SweepProblem::NoTf) continue;
             char name[32];
             std::snprintf(name, sizeof name, "scan%03zu", images.size());
             image.name = marked != c.windows.end() ? marked->name : name;
             wanted.push_back(marked != c.windows.end() ? marked->picture_s : 0.0);
-            image.image = cloud_image(points, remission, geometry);
-            image.image.stamp_s = t;
             image.odometry = odometry_at(c.odometry, t);
             images.push_back(std::move(image));
         }

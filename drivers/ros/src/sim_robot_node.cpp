@@ -35,17 +35,6 @@
 namespace nbv::drivers {
 namespace {
 
-geometry_msgs::TransformStamped transform_message(const Eigen::Isometry3d& T, const std::string& parent, const std::string& child,
-                                                  const ros::Time& t) {
-    geometry_msgs::TransformStamped m;
-    m.header.stamp = t, m.header.frame_id = parent, m.child_frame_id = child;
-    m.transform.translation.x = T.translation().x(), m.transform.translation.y = T.translation().y();
-    m.transform.translation.z = T.translation().z();
-    const Eigen::Quaterniond q(T.linear());
-    m.transform.rotation.x = q.x(), m.transform.rotation.y = q.y(), m.transform.rotation.z = q.z(), m.transform.rotation.w = q.w();
-    return m;
-}
-
 /// The LaserScan's frame in the unit's turning frame (the engine's scanner frame at angle 0): its
 /// x the middle beam, along the axis (z); its -y the first value's direction (x, up at angle 0).
 Eigen::Isometry3d laser_in_turning_frame() {
@@ -210,11 +199,7 @@ void SimRobotNode::publish() {
     const Pose2 odom = odometry_->pose();
     ros_->odom.publish(odometry_message(odom, config_.odom_frame, config_.base_frame, t, ros_->applied_v, ros_->applied_w));
     ros_->truth.publish(odometry_message(sim_.true_pose(), config_.world_frame, config_.base_frame, t, ros_->applied_v, ros_->applied_w));
-    geometry_msgs::TransformStamped tf;
-    tf.header.stamp = t, tf.header.frame_id = config_.odom_frame, tf.child_frame_id = config_.base_frame;
-    tf.transform.translation.x = odom.x_m, tf.transform.translation.y = odom.y_m;
-    tf.transform.rotation = yaw_quaternion(odom.yaw_rad);
-    ros_->tf.sendTransform(tf);
+    ros_->tf.sendTransform(transform_message(odom.to_isometry(), config_.odom_frame, config_.base_frame, t));
     // The goal's status ten times a second, as move_base's action server sends it.
     if (ros_->ticks++ % std::max(1L, std::lround(config_.rate_hz / 10.0)) != 0) return;
     actionlib_msgs::GoalStatusArray statuses;
