@@ -27,9 +27,9 @@ nlohmann::json run_options_json(const RunOptions& o) {
     if (o.on_devices()) {
         out["devices"] = {{"robot_file", std::filesystem::absolute(o.devices_robot_file).string()}};
     } else if (o.ros) {
-        out["ros"] = {{"base", o.ros_goals ? "goals" : "velocity"}, {"rosi_angle", o.ros_angles_from_tf ? "tf" : "joint_states"}};
-        if (!o.ros_cloud_topic.empty()) out["ros"]["cloud"] = o.ros_cloud_topic;
-        if (!o.ros_camera_raw_topic.empty()) out["ros"]["camera_raw"] = o.ros_camera_raw_topic;
+        out["ros"] = {{"base", o.ros_robot.goals ? "goals" : "velocity"}, {"rosi_angle", o.ros_robot.angles_from_tf ? "tf" : "joint_states"}};
+        if (!o.ros_robot.cloud_topic.empty()) out["ros"]["cloud"] = o.ros_robot.cloud_topic;
+        if (!o.ros_robot.camera_raw_topic.empty()) out["ros"]["camera_raw"] = o.ros_robot.camera_raw_topic;
     } else {
         out["world"] = world;
     }
@@ -48,12 +48,12 @@ RunOptions run_options_from(const json& j) {
     if (o.ros) {
         const std::string base = j.at("ros").value("base", "velocity");
         if (base != "velocity" && base != "goals") throw std::invalid_argument("\"base\" must be velocity or goals");
-        o.ros_goals = base == "goals";
+        o.ros_robot.goals = base == "goals";
         const std::string angle = j.at("ros").value("rosi_angle", "joint_states");
         if (angle != "joint_states" && angle != "tf") throw std::invalid_argument("\"rosi_angle\" must be joint_states or tf");
-        o.ros_angles_from_tf = angle == "tf";
-        o.ros_cloud_topic = j.at("ros").value("cloud", "");
-        o.ros_camera_raw_topic = j.at("ros").value("camera_raw", "");
+        o.ros_robot.angles_from_tf = angle == "tf";
+        o.ros_robot.cloud_topic = j.at("ros").value("cloud", "");
+        o.ros_robot.camera_raw_topic = j.at("ros").value("camera_raw", "");
     }
     const json& w = o.on_robot() ? json{{"path", ""}, {"up", "y"}, {"scale", 1.0}, {"add_floor", false}} : j.at("world");
     o.world.path = w.at("path").get<std::string>();

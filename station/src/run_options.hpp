@@ -15,6 +15,22 @@ inline constexpr int kMaxScansLimit = 100000;
 inline constexpr int kMinRingImages = 2;
 inline constexpr int kMaxRingImages = 12;
 
+/// How a ROS 1 robot is read and driven (`explore --ros-*`).
+struct RosRobotOptions {
+    /// The base takes its motions as navigation goals (move_base_simple/goal and move_base/status,
+    /// `--ros-base goals`) instead of cmd_vel.
+    bool goals = false;
+    /// The RoSi's turn from tf (the laser frame in base_link) instead of joint_states, and the
+    /// scanner's and camera's mounts from tf instead of the robot file's (`--ros-rosi-angle tf`).
+    bool angles_from_tf = false;
+    /// Not empty: the images from the sweeps (sensor_msgs/PointCloud2) on this topic instead of the
+    /// RoSi's lines, about the robot file's scanner mount (`--ros-cloud`).
+    std::string cloud_topic;
+    /// Not empty: the camera's raw pictures (image_raw) on this topic, undistorted by its
+    /// CameraInfo, instead of the rectified camera/image_rect_color (`--ros-camera-raw`).
+    std::string camera_raw_topic;
+};
+
 struct RunOptions {
     WorldArguments world;
     Pose2 start{};
@@ -28,16 +44,9 @@ struct RunOptions {
     /// and there is no world.
     std::string devices_robot_file;
     bool on_devices() const { return !devices_robot_file.empty(); }
-    /// The mission ran on a ROS 1 robot (`explore --ros`), and there is no world.
+    /// The mission ran on a ROS 1 robot (`explore --ros`), and there is no world; read and driven so.
     bool ros = false;
-    /// ... whose base took its motions as navigation goals (`--ros-base goals`).
-    bool ros_goals = false;
-    /// ... whose RoSi's turn and mounts came from tf (`--ros-rosi-angle tf`).
-    bool ros_angles_from_tf = false;
-    /// ... whose images came from the sweeps on this topic (`--ros-cloud`; empty: the RoSi's lines).
-    std::string ros_cloud_topic;
-    /// ... whose camera's raw pictures came on this topic (`--ros-camera-raw`; empty: rectified ones).
-    std::string ros_camera_raw_topic;
+    RosRobotOptions ros_robot;
     bool on_robot() const { return on_devices() || ros; }
 };
 

@@ -117,23 +117,23 @@ class RosRig final : public ExploreRig {
 public:
     RosRig(std::shared_ptr<drivers::RosNode> node, const Pose2& start, RobotDescription& robot, const RosRigOptions& options)
         : node_(std::move(node)),
-          camera_(camera_of(node_, robot, options.camera_raw_topic)),
+          camera_(camera_of(node_, robot, options.ros.camera_raw_topic)),
           base_(node_, [&] {
               drivers::RosBaseConfig c;
               c.start = start, c.max_speed_mps = robot.max_speed_mps, c.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
-              c.control = options.goals ? drivers::RosBaseControl::Goals : drivers::RosBaseControl::Velocity;
+              c.control = options.ros.goals ? drivers::RosBaseControl::Goals : drivers::RosBaseControl::Velocity;
               return c;
           }()) {
-        if (!options.cloud_topic.empty()) {
+        if (!options.ros.cloud_topic.empty()) {
             drivers::RosCloudScannerConfig c;
-            c.cloud_topic = options.cloud_topic;
+            c.cloud_topic = options.ros.cloud_topic;
             sweeps_ = std::make_unique<drivers::RosCloudScanner>(node_, c, robot.T_robot_scanner);
             return;
         }
         drivers::RosScannerConfig c;
-        if (options.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
+        if (options.ros.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
         lines_ = std::make_unique<drivers::RosScanner>(node_, c);
-        if (options.angles_from_tf) mounts_from_tf(robot);
+        if (options.ros.angles_from_tf) mounts_from_tf(robot);
     }
     DepthScanner& scanner() override { return sweeps_ ? static_cast<DepthScanner&>(*sweeps_) : *lines_; }
     nbv::Camera& camera() override { return *camera_; }
@@ -155,12 +155,12 @@ public:
         recorder_->image(image.name, lines_ ? lines_->last_window() : drivers::RosImageWindow{sweeps_->last_stamp_s(), sweeps_->last_stamp_s()},
                          picture_s);
     }
-    /// Records the session into `bag` from now on.
-    void record(const std::string& bag, const std::string& cloud_topic, const std::string& camera_raw_topic) {
+    /// Records the session into `bag` from now on, with the topics `ros` reads the robot on.
+    void record(const std::string& bag, const RosRobotOptions& ros) {
         try {
             drivers::BagTopics topics;
-            topics.cloud = cloud_topic;
-            if (!camera_raw_topic.empty()) topics.camera = camera_raw_topic, topics.camera_raw = true;
+            topics.cloud = ros.cloud_topic;
+            if (!ros.camera_raw_topic.empty()) topics.camera = ros.camera_raw_topic, topics.camera_raw = true;
             recorder_ = std::make_unique<drivers::SessionBagRecorder>(node_, bag, topics);
         } catch (const drivers::BagError& e) {
             throw InputError(std::string("--record: ") + e.what());
@@ -338,14 +338,14 @@ std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
                                     const std::optional<Pose2>& checkpoint_odometry, const RosRigOptions& options) {
 #ifdef NBV_HAVE_ROS
     auto rig = std::make_unique<RosRig>(drivers::RosNode::start("nbv_station"), start, robot, options);
-    if (!options.record_bag.empty()) rig->record(options.record_bag, options.cloud_topic, options.camera_raw_topic);
+    if (!options.record_bag.empty()) rig->record(options.record_bag, options.ros);
     spdlog::info("ROS: the {}, the camera on {}, the base {}",
-                 !options.cloud_topic.empty() ? "scanner's sweeps on " + options.cloud_topic
-                 : options.angles_from_tf     ? std::string("RoSi on scan and its turn from tf")
+                 !options.ros.cloud_topic.empty() ? "scanner's sweeps on " + options.ros.cloud_topic
+                 : options.ros.angles_from_tf     ? std::string("RoSi on scan and its turn from tf")
                                               : std::string("RoSi on scan and joint_states"),
-                 options.camera_raw_topic.empty() ? std::string("camera/image_rect_color")
-                                                  : options.camera_raw_topic + " (raw: undistorted by its CameraInfo)",
-                 options.goals ? "by goals on move_base_simple/goal, their ends on move_base/status" : "on cmd_vel and odom");
+                 options.ros.camera_raw_topic.empty() ? std::string("camera/image_rect_color")
+                                                  : options.ros.camera_raw_topic + " (raw: undistorted by its CameraInfo)",
+                 options.ros.goals ? "by goals on move_base_simple/goal, their ends on move_base/status" : "on cmd_vel and odom");
     if (checkpoint_odometry) rig->measure_motion_since(*checkpoint_odometry, 2.0);
     return rig;
 #else

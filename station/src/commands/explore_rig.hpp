@@ -11,6 +11,7 @@
 #include "nbv/drivers/sim/simulated_robot.hpp"
 #include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/robot_description.hpp"
+#include "run_options.hpp"
 #include "web/station_backend.hpp"
 #include "nbv/engine/sensors.hpp"
 
@@ -59,18 +60,7 @@ struct RosRigOptions {
     /// Not empty: the session is recorded there too (session_bag.hpp; InputError where it cannot
     /// be written).
     std::string record_bag;
-    /// The base's motions as goals to the robot's navigation stack (move_base_simple/goal and
-    /// move_base/status) instead of cmd_vel.
-    bool goals = false;
-    /// The RoSi's turn from tf (the laser frame in base_link) instead of joint_states, and the
-    /// scanner's and camera's mounts from tf instead of the robot file's.
-    bool angles_from_tf = false;
-    /// Not empty: the images from the sweeps (sensor_msgs/PointCloud2) on this topic instead of
-    /// the RoSi's lines, about the robot file's scanner mount.
-    std::string cloud_topic;
-    /// Not empty: the camera's raw pictures (image_raw) on this topic, undistorted by its
-    /// CameraInfo, instead of the rectified camera/image_rect_color.
-    std::string camera_raw_topic;
+    RosRobotOptions ros;
 };
 
 /// A ROS 1 robot (docs/ROS.md): its RoSi's LaserScan lines and JointState on `scan` and

@@ -121,8 +121,7 @@ std::unique_ptr<ExploreRig> open_robot(const ExploreArguments& args, const RunOp
                                        const drivers::WorldMesh* world, const std::optional<ResumePoint>& resume) {
     if (options.ros) {
         return ros_rig(resume ? resume->checkpoint.estimate : options.start, robot, resume ? resume->ros_odometry : std::nullopt,
-                       {args.record, options.ros_goals, options.ros_angles_from_tf, options.ros_cloud_topic,
-                        options.ros_camera_raw_topic});
+                       {args.record, options.ros_robot});
     }
     if (options.on_devices()) {
         return device_rig(options.devices_robot_file, resume ? resume->checkpoint.estimate : options.start, robot,
@@ -283,10 +282,7 @@ int run_explore(const ExploreArguments& args) {
     if (args.devices || args.ros) {
         if (args.devices) options.devices_robot_file = std::filesystem::absolute(args.robot).string();
         options.ros = args.ros;
-        options.ros_goals = args.ros_base == "goals";
-        options.ros_angles_from_tf = args.ros_rosi_angle == "tf";
-        options.ros_cloud_topic = args.ros_cloud;
-        options.ros_camera_raw_topic = args.ros_camera_raw;
+        options.ros_robot = {args.ros_base == "goals", args.ros_rosi_angle == "tf", args.ros_cloud, args.ros_camera_raw};
         options.start = given_start.value_or(Pose2{});  // the map frame: where the robot stands
     } else {
         WorldArguments world_args = args.world;

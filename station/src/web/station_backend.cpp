@@ -54,6 +54,10 @@ json doors_json(const std::vector<SessionDoor>& doors) {
     return out;
 }
 
+json robot_json(const Pose2& robot, const AttributedGrid& grid) {
+    return {{"x", robot.x_m}, {"y", robot.y_m}, {"yaw_deg", rad_to_deg(robot.yaw_rad)}, {"radius_m", grid.config().robot_radius_m}};
+}
+
 json grid_geometry_json(const AttributedGrid& grid) {
     return {{"cell_m", grid.config().cell_m},
             {"origin", {grid.origin().x(), grid.origin().y()}},

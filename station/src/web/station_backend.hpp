@@ -87,6 +87,8 @@ nlohmann::json doors_json(const std::vector<SessionDoor>& doors);
 /// The attributed grid's geometry as the page needs it to place a click: cell size, the map
 /// position of the lower-left corner, columns and rows (the pictures are north up).
 nlohmann::json grid_geometry_json(const AttributedGrid& grid);
+/// The robot as the state shows it: x, y, yaw_deg and radius_m, the footprint the grid plans with.
+nlohmann::json robot_json(const Pose2& robot, const AttributedGrid& grid);
 /// The robot's driven paths: each with its waypoints and whether the robot got there.
 nlohmann::json paths_json(const std::vector<DrivenPath>& paths);
 /// The legend of /api/grid.png: each attribute's name and color (#rrggbb).
