@@ -74,17 +74,19 @@ Eigen::Isometry3d perturbed(const Eigen::Isometry3d& base, const Eigen::VectorXd
     return T;
 }
 
-/// The result's sigma from the NCC's curvature at it (camera_calibration.hpp).
-void add_uncertainty(const std::vector<CalibrationView>& views, const PinholeCamera& camera, CameraCalibrationResult& r) {
-    if (r.points_used < 10) return;
+/// The result's NCC on the unblurred images, its points, and its sigma from the NCC's curvature
+/// there (camera_calibration.hpp).
+void measure_result(const std::vector<CalibrationView>& views, const PinholeCamera& camera, CameraCalibrationResult& r) {
     std::vector<GrayImage> images;
     for (const auto& view : views) images.push_back(view.image);
     const std::vector<VisiblePoints> sets = visible_sets(views, images, camera, r.T_scanner_camera);
+    r.ncc_final = ncc_of(sets, camera, r.T_scanner_camera, &r.points_used);
+    if (r.points_used < 10) return;
     const auto f = [&](const Eigen::VectorXd& x) { return ncc_of(sets, camera, perturbed(r.T_scanner_camera, x), nullptr); };
     // Steps of about a pixel's worth at a few metres: 2 mm, 0.05 deg.
     const Eigen::Matrix<double, 6, 1> h = (Eigen::Matrix<double, 6, 1>() << 0.002, 0.002, 0.002, 0.00087, 0.00087, 0.00087).finished();
     Eigen::Matrix<double, 6, 6> H;
-    const double f0 = f(Eigen::VectorXd::Zero(6));
+    const double f0 = r.ncc_final;
     for (int i = 0; i < 6; ++i) {
         for (int j = i; j < 6; ++j) {
             Eigen::VectorXd a = Eigen::VectorXd::Zero(6), b = a;
@@ -173,9 +175,7 @@ CameraCalibrationResult calibrate_camera(const std::vector<CalibrationView>& vie
         result.converged = result.converged && nm.converged;
         step_m *= 0.5, step_rad *= 0.5;  // each level starts closer to the optimum
     }
-    result.ncc_final =
-        remission_intensity_ncc(views, camera, result.T_scanner_camera, &result.points_used);
-    add_uncertainty(views, camera, result);
+    measure_result(views, camera, result);
     return result;
 }
 
