@@ -110,6 +110,20 @@ TEST(StationRosBag, ARecordedSessionReplaysFromItsBagToTheSameImages) {
     EXPECT_EQ(bad.exit_code, 2) << bad.output;
     EXPECT_NE(bad.output.find("garbage.bag: not a readable bag"), std::string::npos) << bad.output;
     EXPECT_FALSE(fs::exists(dir / "bad" / "poses.json"));
+    // A bag without sweeps on the topic named, and two sources of images at once: refused by name.
+    const testing::CliRun no_sweeps =
+        testing::station("replay " + bag.string() + " --format rosbag --cloud-topic nothing --out " + (dir / "bad").string());
+    EXPECT_EQ(no_sweeps.exit_code, 2) << no_sweeps.output;
+    EXPECT_NE(no_sweeps.output.find("no sensor_msgs/PointCloud2 on /nothing"), std::string::npos) << no_sweeps.output;
+    const testing::CliRun both = testing::station("replay " + bag.string() + " --format rosbag --cloud-topic cloud --rosi-angle tf --out " +
+                                                  (dir / "bad").string());
+    EXPECT_EQ(both.exit_code, 2) << both.output;
+    EXPECT_NE(both.output.find("--cloud-topic or --rosi-angle tf, not both"), std::string::npos) << both.output;
+    // Its camera taken as raw (its CameraInfo a plumb_bob of zeros): the pictures undistort, the replay goes on.
+    const testing::CliRun raw = testing::station("replay " + bag.string() + " --format rosbag --camera-raw camera/image_rect_color --out " +
+                                                 (dir / "raw").string());
+    EXPECT_EQ(raw.exit_code, 0) << raw.output;
+    EXPECT_FALSE(fs::exists(dir / "bad" / "poses.json"));
 }
 
 // A mission on an assembler's sweeps, recorded: its bag holds the sweeps and which one each image
