@@ -96,6 +96,7 @@ nbv_test(exploration_tests
   exploration/test_mission_devices.cpp
   exploration/test_mission_look_back.cpp
   exploration/test_mission_graph.cpp
+  exploration/test_mission_agreement.cpp
   exploration/test_odometry_uncertainty.cpp
   exploration/test_localizer.cpp)
 add_test(NAME ExplorationBuiltin COMMAND exploration_tests --gtest_filter=ExplorationBuiltin.*)

@@ -168,3 +168,38 @@ TEST(Localizer, BadParametersAreRefusedByName) {
 
 }  // namespace
 }  // namespace nbv
+
+namespace nbv {
+namespace {
+
+TEST(Localizer, TheBoundSinceTheLastImageCountsOnlyTheOdometrySinceThatImage) {
+    const RobotDescription robot;
+    // Six metres from the anchor, an image that does not register, then two metres more: the
+    // bound from the anchor holds all eight; the one from that image, as if it had registered.
+    Localizer l({}, robot, kFloorZ, {});
+    l.drove(0.0, 6.0);
+    l.rebase(scan_pose(robot, {6.0, 0.0, 0.0}), {6.0, 0.0, 0.0});
+    l.image_taken({6.0, 0.0, 0.0});
+    l.turned(M_PI / 2);
+    l.drove(M_PI / 2, 2.0);
+    const Pose2 now{6.0, 2.0, M_PI / 2};
+    Localizer fresh({}, robot, kFloorZ, {});
+    fresh.anchor(scan_pose(robot, {6.0, 0.0, 0.0}), {6.0, 0.0, 0.0});
+    fresh.turned(M_PI / 2);
+    fresh.drove(M_PI / 2, 2.0);
+    const CorrectionLimit since_image = l.limit_since_image(now), as_anchored = fresh.correction_limit(now);
+    EXPECT_NEAR(since_image.translation_m, as_anchored.translation_m, 1e-12);
+    EXPECT_NEAR(since_image.rotation_rad, as_anchored.rotation_rad, 1e-12);
+    EXPECT_TRUE(since_image.planar_covariance.isApprox(as_anchored.planar_covariance, 1e-12));
+    const CorrectionLimit since_anchor = l.correction_limit(now);
+    EXPECT_GT(since_anchor.translation_m, since_image.translation_m);
+    EXPECT_GT(since_anchor.planar_covariance.trace(), since_image.planar_covariance.trace());
+    // From where an image's own registration converged, the bounds' base parts.
+    const CorrectionLimit hypothesis = l.hypothesis_limit();
+    EXPECT_EQ(hypothesis.translation_m, l.params().correction_base_m);
+    EXPECT_EQ(hypothesis.rotation_rad, l.params().correction_base_rad);
+    EXPECT_EQ(hypothesis.max_planar_sigmas, 0.0);
+}
+
+}  // namespace
+}  // namespace nbv

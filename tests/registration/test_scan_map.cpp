@@ -139,6 +139,23 @@ TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
     EXPECT_NE(map.scan(refused).failure.find("sigma of the odometry's uncertainty"), std::string::npos)
         << map.scan(refused).failure;
     EXPECT_TRUE(map.scan(refused).T_map_scan.isApprox(off)) << "the guess is kept";
+    // Where it converged is kept as a hypothesis; registered again from there it is the image
+    // as it would be, and nothing changes until it is taken.
+    ASSERT_TRUE(map.scan(refused).refused_by_limit.has_value());
+    EXPECT_LT((map.scan(refused).refused_by_limit->translation() - r.truth[1].translation()).norm(), 0.01);
+    EXPECT_FALSE(map.scan(believed).refused_by_limit.has_value());
+    const std::optional<MappedScan> again =
+        map.registered_from(refused, *map.scan(refused).refused_by_limit, CorrectionLimit{0.15, deg_to_rad(3.0)});
+    ASSERT_TRUE(again.has_value());
+    EXPECT_FALSE(map.scan(refused).registered);
+    const std::size_t constraints = map.constraints().size();
+    EXPECT_THROW(map.accept_registration(refused, MappedScan{}), std::invalid_argument);
+    map.accept_registration(refused, *again);
+    EXPECT_TRUE(map.scan(refused).registered);
+    EXPECT_LT((map.scan(refused).T_map_scan.translation() - r.truth[1].translation()).norm(), 0.01);
+    EXPECT_EQ(map.constraints().size(), constraints + 1);
+    // From the guess, within the tight bound, it fails again: nothing to take.
+    EXPECT_FALSE(map.registered_from(refused, off, across_x).has_value());
 }
 
 TEST(ScanMap, SlerpAndPoseGraphCloseTheSameLoop) {

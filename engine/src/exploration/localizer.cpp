@@ -56,26 +56,34 @@ Pose2 Localizer::pose(const Pose2& odometry) const { return anchor_ * (odometry_
 
 void Localizer::turned(double angle_rad) {
     turned_since_anchor_rad_ += std::abs(angle_rad);
+    turned_since_image_rad_ += std::abs(angle_rad);
     uncertainty_.rotate(angle_rad);
     since_image_.rotate(angle_rad);
 }
 
 void Localizer::drove(double heading_rad, double distance_m) {
     driven_since_anchor_m_ += distance_m;
+    driven_since_image_m_ += distance_m;
     uncertainty_.translate(heading_rad, distance_m);
     since_image_.translate(heading_rad, distance_m);
 }
 
 CorrectionLimit Localizer::correction_limit(const Pose2& odometry) const {
+    return limit_for(odometry, uncertainty_, driven_since_anchor_m_, turned_since_anchor_rad_);
+}
+
+CorrectionLimit Localizer::limit_since_image(const Pose2& odometry) const {
+    return limit_for(odometry, since_image_, driven_since_image_m_, turned_since_image_rad_);
+}
+
+CorrectionLimit Localizer::limit_for(const Pose2& odometry, const OdometryUncertainty& uncertainty, double driven_m,
+                                     double turned_rad) const {
     const LocalizerParams& p = params_;
     CorrectionLimit limit;
-    limit.translation_m = p.correction_base_m + p.correction_per_m * driven_since_anchor_m_;
-    limit.rotation_rad = p.correction_base_rad + p.correction_rad_per_m * driven_since_anchor_m_ +
-                         p.correction_rad_per_rad * turned_since_anchor_rad_;
-    limit.translation_m = std::max(limit.translation_m, p.correction_base_m +
-                                   p.correction_sigmas * uncertainty_.position_sigma_m());
-    limit.rotation_rad = std::max(limit.rotation_rad, p.correction_base_rad +
-                                  p.correction_sigmas * uncertainty_.heading_sigma_rad());
+    limit.translation_m = p.correction_base_m + p.correction_per_m * driven_m;
+    limit.rotation_rad = p.correction_base_rad + p.correction_rad_per_m * driven_m + p.correction_rad_per_rad * turned_rad;
+    limit.translation_m = std::max(limit.translation_m, p.correction_base_m + p.correction_sigmas * uncertainty.position_sigma_m());
+    limit.rotation_rad = std::max(limit.rotation_rad, p.correction_base_rad + p.correction_sigmas * uncertainty.heading_sigma_rad());
     limit.tilt_rad = p.max_tilt_rad;
     if (p.correction_max_planar_sigmas > 0) {
         // The robot's (x, y, heading) covariance moved to the scanner ahead of it: a heading
@@ -85,11 +93,15 @@ CorrectionLimit Localizer::correction_limit(const Pose2& odometry) const {
         Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
         J(0, 2) = -lever.y(), J(1, 2) = lever.x();
         const double base_m = p.correction_base_m / 3.0, base_rad = p.correction_base_rad / 3.0;
-        limit.planar_covariance = J * uncertainty_.covariance() * J.transpose() +
+        limit.planar_covariance = J * uncertainty.covariance() * J.transpose() +
                                   Eigen::Vector3d(base_m * base_m, base_m * base_m, base_rad * base_rad).asDiagonal().toDenseMatrix();
         limit.max_planar_sigmas = p.correction_max_planar_sigmas;
     }
     return limit;
+}
+
+CorrectionLimit Localizer::hypothesis_limit() const {
+    return {params_.correction_base_m, params_.correction_base_rad, params_.max_tilt_rad};
 }
 
 CorrectionLimit Localizer::ring_limit() const {
@@ -142,6 +154,8 @@ OdometryMeasurement Localizer::odometry_since_image(int from, const Eigen::Isome
 void Localizer::image_taken(const Pose2& odometry) {
     odometry_at_image_ = odometry;
     since_image_.reset();
+    driven_since_image_m_ = 0.0;
+    turned_since_image_rad_ = 0.0;
 }
 
 void Localizer::anchor(const Eigen::Isometry3d& T_map_scan, const Pose2& odometry) {

@@ -1,6 +1,7 @@
 // The mission's images: each taken, registered against the model within the odometry's
-// correction bound, added to the grid; a look back where a corridor left a direction to the
-// odometry; earlier unregistered images tried again after a correction.
+// correction bound, added to the grid; two refused images that agree taken together; a look
+// back where a corridor left a direction to the odometry; earlier unregistered images tried
+// again after a correction.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -37,10 +38,15 @@ int Mission::take_image(double& unreflected_share, bool may_look_back, const Cor
     CorrectionLimit limit = localizer_.correction_limit(base_.odometry());
     if (limit_override) limit = *limit_override;
     const std::optional<OdometryMeasurement> odometry = odometry_since_image();
+    const CorrectionLimit since_image_limit = localizer_.limit_since_image(base_.odometry());
     const int index = map_.add_scan(image_name(map_.size()), surfels_from_mesh(scan.mesh), guess, limit, odometry);
     localizer_.image_taken(base_.odometry());
     image_path_m_.push_back(path_length_m_);
     const MappedScan& s = map_.scan(index);
+    // Refused by the covariance's bound right after an image that was too: do the two agree?
+    if (!s.registered && !limit_override && odometry && index >= 2) {
+        register_by_agreement(index, odometry->T_from_to, since_image_limit);
+    }
     // A failed registration keeps the guess; the next image's bound still counts from the last
     // registered one.
     if (s.registered || index == 0) {
@@ -137,6 +143,31 @@ void Mission::log_graph() {
         log(MissionEvent::Graph, text.str());
     }
     if (!g.solved && g.edges > 0) log(MissionEvent::Graph, "the pose graph did not converge; poses kept");
+}
+
+bool Mission::register_by_agreement(int index, const Eigen::Isometry3d& T_from_to, const CorrectionLimit& limit) {
+    const int before = index - 1;
+    const MappedScan& a = map_.scan(before);
+    const MappedScan& b = map_.scan(index);
+    if (a.registered || !a.refused_by_limit || !b.refused_by_limit) return false;
+    // The earlier image where its own registration put it, with every check again (the model's
+    // seen-through space among them), then this one from there by the odometry between them.
+    std::optional<MappedScan> first = map_.registered_from(before, *a.refused_by_limit, localizer_.hypothesis_limit());
+    if (!first) return false;
+    std::optional<MappedScan> second = map_.registered_from(index, first->T_map_scan * T_from_to, limit);
+    if (!second) return false;
+    const Eigen::Isometry3d correction = b.T_map_scan_guess.inverse() * second->T_map_scan;
+    map_.accept_registration(before, std::move(*first));
+    map_.accept_registration(index, std::move(*second));
+    std::ostringstream text;
+    text << map_.scan(before).name << " and " << map_.scan(index).name
+         << " agree where the estimate does not: both registered, the estimate corrected by "
+         << fixed(100.0 * correction.translation().norm(), 1) << " cm, "
+         << fixed(Eigen::AngleAxisd(correction.linear()).angle() * 180.0 / M_PI, 2) << " deg";
+    log(MissionEvent::Relocalise, text.str());
+    register_skipped_images(before);
+    if (params_.map.graph.enabled) map_.optimise();
+    return true;
 }
 
 void Mission::register_skipped_images(int index) {

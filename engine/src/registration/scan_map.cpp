@@ -82,7 +82,7 @@ SurfelCloud ScanMap::merged(const std::vector<int>& images) const {
     return voxel_downsample(all, params_.model_voxel_m);
 }
 
-void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit) {
+void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit) const {
     const Eigen::Isometry3d guess = scan.T_map_scan;
     scan.model_images = overlapping(guess, index);
     // Without an overlapping image, the nearest one is the model (the guess may be far off).
@@ -111,8 +111,17 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     std::optional<Attempt> first;
     std::vector<Attempt> accepted;
     bool rejected_by_free_space = false;
+    // The best result only the covariance's bound refused: a hypothesis a later image may
+    // confirm. Not one beyond the norm bounds: metres from the estimate, in a long corridor, two
+    // neighbouring images converge together a repeat of the doors away (suite worlds 17, 27, 29).
+    std::optional<IcpResult> by_limit;
     const auto consider = [&](Attempt a) {
         rejected_by_free_space |= !a.result.accepted() && a.free_space.checked > 0;
+        const Rejection why = a.result.rejection;
+        if (why == Rejection::CorrectionImprobable &&
+            (!by_limit || a.result.rms_m < by_limit->rms_m)) {
+            by_limit = a.result;
+        }
         if (!first) first = a;
         if (a.result.accepted()) accepted.push_back(std::move(a));
     };
@@ -212,6 +221,8 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
     scan.free_space = chosen.free_space;
     scan.registered = scan.registration.accepted();
     scan.failure = scan.registration.failure;
+    scan.refused_by_limit.reset();
+    if (!scan.registered && by_limit) scan.refused_by_limit = by_limit->T_target_source;
     if (scan.registered) scan.T_map_scan = scan.registration.T_target_source;
 }
 
@@ -318,13 +329,29 @@ bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>
         if (!scan.registered) {  // why it failed this time
             scan.failure = attempt.failure;
             scan.registration.rejection = attempt.registration.rejection;
+            scan.refused_by_limit = attempt.refused_by_limit;
         }
         return false;
     }
-    scan = std::move(attempt);
+    accept_registration(index, std::move(attempt));
+    return true;
+}
+
+std::optional<MappedScan> ScanMap::registered_from(int index, const Eigen::Isometry3d& start,
+                                                   const std::optional<CorrectionLimit>& limit) const {
+    MappedScan attempt = scans_.at(index);
+    attempt.T_map_scan = start;
+    register_scan(attempt, index, limit);
+    if (!attempt.registered) return std::nullopt;
+    return attempt;
+}
+
+void ScanMap::accept_registration(int index, MappedScan registered) {
+    if (!registered.registered) throw std::invalid_argument("scan map: accept_registration needs a registered image");
+    MappedScan& scan = scans_.at(index);
+    scan = std::move(registered);
     constraints_.push_back(constraint_to_model(scan, index));
     ++revision_;
-    return true;
 }
 
 int ScanMap::last_registered_before(int index) const {

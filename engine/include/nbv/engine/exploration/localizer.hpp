@@ -79,6 +79,14 @@ public:
 
     /// The bound for the registration of an image taken now at `odometry`.
     CorrectionLimit correction_limit(const Pose2& odometry) const;
+    /// The bound for the registration of an image taken now at `odometry`, about the last
+    /// image's pose moved on by the odometry since: that image's own registration, refused by
+    /// its bound, tested by this one (Mission: two images that agree). After a restore() the
+    /// distance and turn since that image count from the restore (the covariance is kept).
+    CorrectionLimit limit_since_image(const Pose2& odometry) const;
+    /// The bound for an image registered again from where its own registration converged: the
+    /// base parts of the bounds (the registration's own scatter).
+    CorrectionLimit hypothesis_limit() const;
     /// The bound for a ring's images registered again against the whole ring (a full turn).
     CorrectionLimit ring_limit() const;
     /// The bound for a look back taken after an image registered with `first`: that image
@@ -110,6 +118,9 @@ public:
     void restore(const MissionCheckpoint& c, const Pose2& odometry);
 
 private:
+    CorrectionLimit limit_for(const Pose2& odometry, const OdometryUncertainty& uncertainty, double driven_m,
+                              double turned_rad) const;
+
     LocalizerParams params_;
     OdometryNoise noise_;
     Eigen::Isometry3d T_robot_scanner_;
@@ -121,6 +132,8 @@ private:
     OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
     OdometryUncertainty since_image_;  ///< of the odometry since the last image
     Pose2 odometry_at_image_{};        ///< the base's odometry when the last image was taken
+    double driven_since_image_m_ = 0.0;
+    double turned_since_image_rad_ = 0.0;
 };
 
 /// The robot moved by `delta` (in its own frame, as its base's odometry counted it) after the

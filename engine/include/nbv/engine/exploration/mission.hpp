@@ -217,6 +217,13 @@ private:
     /// each from its guess moved by the share of the odometry error `index` measured that the
     /// path driven up to it bears.
     void register_skipped_images(int index);
+    /// Image `index` and the one before it were both refused by the covariance's bound alone
+    /// (MappedScan::refused_by_limit): where the earlier one's registration, taken as its pose,
+    /// makes the odometry since (`T_from_to`) a guess from which `index` registers within the
+    /// bound of that odometry's uncertainty (`limit`), the two images agree where the estimate
+    /// does not, and both are taken. One image that contradicts the estimate is refused; two
+    /// that agree with each other outvote it. True where they were taken.
+    bool register_by_agreement(int index, const Eigen::Isometry3d& T_from_to, const CorrectionLimit& limit);
     /// Counts a straight move of moved_m along `direction` (unit, map frame) from commanded_.
     void record_drive(const Eigen::Vector2d& direction, double moved_m);
     /// A contact the base sensed when it refused a translation.

@@ -139,6 +139,11 @@ struct MappedScan {
     /// ScanMapParams::check_free_space).
     FreeSpaceViolation free_space;
     std::optional<CorrectionLimit> limit;  ///< the bound it was added with
+    /// Where a flagged image's registration converged when the covariance's bound alone refused
+    /// it (Rejection::CorrectionImprobable: within the norm bounds, every check of its own
+    /// passed): a hypothesis that a later image may confirm (registered_from). Empty where it
+    /// registered or failed otherwise.
+    std::optional<Eigen::Isometry3d> refused_by_limit;
     double rms_range_m = 1.0;          ///< RMS distance of its points from the scanner (the graph's floor)
     SphericalRangeImage ranges;        ///< its own ranges, a reference for later images
 };
@@ -180,6 +185,15 @@ public:
     /// a flagged one that fails again keeps its pose and takes the new failure.
     bool retry_registration(int index, const std::optional<CorrectionLimit>& limit = std::nullopt,
                             bool refine = false);
+
+    /// Image `index` registered again from `start` against the model as it is now, judged by
+    /// `limit` about `start`: the image as it would be, or empty where that fails. Changes
+    /// nothing; accept_registration() takes the result.
+    std::optional<MappedScan> registered_from(int index, const Eigen::Isometry3d& start,
+                                              const std::optional<CorrectionLimit>& limit) const;
+    /// Takes a registration from registered_from() for image `index`: its pose, flag and a
+    /// constraint to its model (bumps revision()).
+    void accept_registration(int index, MappedScan registered);
 
     /// The last registered image before `index` (0, the map frame's, when none later is).
     int last_registered_before(int index) const;
@@ -225,7 +239,7 @@ public:
     const SurfelCloud& model() const;
 
 private:
-    void register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit);
+    void register_scan(MappedScan& scan, int index, const std::optional<CorrectionLimit>& limit) const;
     /// Refuses (rejection and failure set) a registration of `cloud` from `guess` (map
     /// frame) that the limit or the references' seen-through space refutes (with
     /// check_free_space); `free_space` receives the check's count.
