@@ -27,6 +27,7 @@ add_library(nbv_engine
   src/registration/scan_map.cpp
   src/registration/scan_map_graph.cpp
   src/registration/scan_map_judge.cpp
+  src/registration/scan_map_register.cpp
   src/registration/free_space.cpp
   src/registration/pose_graph.cpp
   src/registration/map_loop_closing.cpp
