@@ -144,18 +144,20 @@ TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
     ASSERT_TRUE(map.scan(refused).refused_by_limit.has_value());
     EXPECT_LT((map.scan(refused).refused_by_limit->translation() - r.truth[1].translation()).norm(), 0.01);
     EXPECT_FALSE(map.scan(believed).refused_by_limit.has_value());
-    const std::optional<MappedScan> again =
+    const MappedScan again =
         map.registered_from(refused, *map.scan(refused).refused_by_limit, CorrectionLimit{0.15, deg_to_rad(3.0)});
-    ASSERT_TRUE(again.has_value());
+    ASSERT_TRUE(again.registered) << again.failure;
     EXPECT_FALSE(map.scan(refused).registered);
     const std::size_t constraints = map.constraints().size();
     EXPECT_THROW(map.accept_registration(refused, MappedScan{}), std::invalid_argument);
-    map.accept_registration(refused, *again);
+    map.accept_registration(refused, again);
     EXPECT_TRUE(map.scan(refused).registered);
     EXPECT_LT((map.scan(refused).T_map_scan.translation() - r.truth[1].translation()).norm(), 0.01);
     EXPECT_EQ(map.constraints().size(), constraints + 1);
-    // From the guess, within the tight bound, it fails again: nothing to take.
-    EXPECT_FALSE(map.registered_from(refused, off, across_x).has_value());
+    // From the guess, within the tight bound, it fails again, and says why: nothing to take.
+    const MappedScan from_guess = map.registered_from(refused, off, across_x);
+    EXPECT_FALSE(from_guess.registered);
+    EXPECT_EQ(from_guess.registration.rejection, Rejection::CorrectionImprobable);
 }
 
 TEST(ScanMap, SlerpAndPoseGraphCloseTheSameLoop) {

@@ -152,18 +152,18 @@ bool Mission::register_by_agreement(int index, const Eigen::Isometry3d& T_from_t
     if (a.registered || !a.refused_by_limit || !b.refused_by_limit) return false;
     // The earlier image where its own registration put it, with every check again (the model's
     // seen-through space among them), then this one from there by the odometry between them.
-    std::optional<MappedScan> first = map_.registered_from(before, *a.refused_by_limit, localizer_.hypothesis_limit());
-    if (!first) return false;
-    std::optional<MappedScan> second = map_.registered_from(index, first->T_map_scan * T_from_to, limit);
-    if (!second) return false;
-    const Eigen::Isometry3d correction = b.T_map_scan_guess.inverse() * second->T_map_scan;
-    map_.accept_registration(before, std::move(*first));
-    map_.accept_registration(index, std::move(*second));
+    MappedScan first = map_.registered_from(before, *a.refused_by_limit, localizer_.hypothesis_limit());
+    if (!first.registered) return false;
+    MappedScan second = map_.registered_from(index, first.T_map_scan * T_from_to, limit);
+    if (!second.registered) return false;
+    const Eigen::Isometry3d correction = b.T_map_scan_guess.inverse() * second.T_map_scan;
+    map_.accept_registration(before, std::move(first));
+    map_.accept_registration(index, std::move(second));
     std::ostringstream text;
     text << map_.scan(before).name << " and " << map_.scan(index).name
          << " agree where the estimate does not: both registered, the estimate corrected by "
          << fixed(100.0 * correction.translation().norm(), 1) << " cm, "
-         << fixed(Eigen::AngleAxisd(correction.linear()).angle() * 180.0 / M_PI, 2) << " deg";
+         << fixed(rad_to_deg(Eigen::AngleAxisd(correction.linear()).angle()), 2) << " deg";
     log(MissionEvent::Relocalise, text.str());
     register_skipped_images(before);
     if (params_.map.graph.enabled) map_.optimise();

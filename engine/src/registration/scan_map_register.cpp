@@ -174,8 +174,7 @@ void ScanMap::register_scan(MappedScan& scan, int index, const std::optional<Cor
 bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>& limit, bool refine) {
     MappedScan& scan = scans_.at(index);
     if (scan.registered && !refine) return true;
-    MappedScan attempt = scan;
-    register_scan(attempt, index, limit);
+    MappedScan attempt = registered_from(index, scan.T_map_scan, limit);
     if (!attempt.registered) {
         if (!scan.registered) {  // why it failed this time
             scan.failure = attempt.failure;
@@ -188,12 +187,11 @@ bool ScanMap::retry_registration(int index, const std::optional<CorrectionLimit>
     return true;
 }
 
-std::optional<MappedScan> ScanMap::registered_from(int index, const Eigen::Isometry3d& start,
-                                                   const std::optional<CorrectionLimit>& limit) const {
+MappedScan ScanMap::registered_from(int index, const Eigen::Isometry3d& start,
+                                    const std::optional<CorrectionLimit>& limit) const {
     MappedScan attempt = scans_.at(index);
     attempt.T_map_scan = start;
     register_scan(attempt, index, limit);
-    if (!attempt.registered) return std::nullopt;
     return attempt;
 }
 

@@ -187,10 +187,11 @@ public:
                             bool refine = false);
 
     /// Image `index` registered again from `start` against the model as it is now, judged by
-    /// `limit` about `start`: the image as it would be, or empty where that fails. Changes
-    /// nothing; accept_registration() takes the result.
-    std::optional<MappedScan> registered_from(int index, const Eigen::Isometry3d& start,
-                                              const std::optional<CorrectionLimit>& limit) const;
+    /// `limit` about `start`: the image as it would be (`registered` false, with the failure,
+    /// where that fails). Changes nothing; accept_registration() takes a registered result,
+    /// retry_registration() is this from the image's own pose, taken where it registers.
+    MappedScan registered_from(int index, const Eigen::Isometry3d& start,
+                               const std::optional<CorrectionLimit>& limit) const;
     /// Takes a registration from registered_from() for image `index`: its pose, flag and a
     /// constraint to its model (bumps revision()).
     void accept_registration(int index, MappedScan registered);
