@@ -166,12 +166,6 @@ TEST(Localizer, BadParametersAreRefusedByName) {
     refused("correction_max_planar_sigmas", [](LocalizerParams& p) { p.correction_max_planar_sigmas = -1.0; });
 }
 
-}  // namespace
-}  // namespace nbv
-
-namespace nbv {
-namespace {
-
 TEST(Localizer, TheBoundSinceTheLastImageCountsOnlyTheOdometrySinceThatImage) {
     const RobotDescription robot;
     // Six metres from the anchor, an image that does not register, then two metres more: the
