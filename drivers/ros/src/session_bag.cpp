@@ -12,8 +12,11 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <thread>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -293,6 +296,7 @@ struct SessionBagRecorder::Ros {
     std::mutex mutex;
     rosbag::Bag bag;
     std::size_t messages = 0;
+    std::map<std::string, std::size_t> per_topic;  ///< by resolved name
     std::string images_topic;
     std::vector<ros::Subscriber> subscribers;
 
@@ -300,7 +304,7 @@ struct SessionBagRecorder::Ros {
     void write(const std::string& topic, const M& m) {
         const std::lock_guard<std::mutex> lock(mutex);
         bag.write(topic, ros::Time::now(), m);
-        ++messages;
+        ++messages, ++per_topic[topic];
     }
     template <typename M>
     void record(ros::NodeHandle& nh, const std::string& topic) {
@@ -344,6 +348,22 @@ void SessionBagRecorder::image(const std::string& name, const RosImageWindow& wi
     std_msgs::String m;
     m.data = marker.dump();
     ros_->write(ros_->images_topic, m);
+}
+
+std::vector<std::string> SessionBagRecorder::wait_for(const std::vector<std::string>& topics, double wait_s) const {
+    ros::NodeHandle& nh = node_->handle();
+    std::vector<std::string> missing;
+    for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);;
+         std::this_thread::sleep_for(std::chrono::milliseconds(10))) {
+        missing.clear();
+        {
+            const std::lock_guard<std::mutex> lock(ros_->mutex);
+            for (const std::string& t : topics) {
+                if (!ros_->per_topic.count(nh.resolveName(t))) missing.push_back(t);
+            }
+        }
+        if (missing.empty() || std::chrono::steady_clock::now() >= until) return missing;
+    }
 }
 
 std::size_t SessionBagRecorder::messages() const {

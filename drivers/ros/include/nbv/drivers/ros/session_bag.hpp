@@ -100,6 +100,11 @@ public:
     /// Marks image `name` as the lines of `window`, coloured by the picture stamped `picture_s`
     /// (0: none), on topics.images.
     void image(const std::string& name, const RosImageWindow& window, double picture_s = 0.0);
+    /// Waits up to `wait_s` until a message has come on each of `topics` (as the mission names
+    /// them: "scan", "/tf"): a recorder that subscribed after the mission's own subscribers would
+    /// otherwise miss the first image's first lines, and its replay would differ from the
+    /// mission. Returns the topics on which nothing came.
+    std::vector<std::string> wait_for(const std::vector<std::string>& topics, double wait_s) const;
     /// Messages written so far.
     std::size_t messages() const;
 
