@@ -226,10 +226,12 @@ json checkpoint_json(const MissionCheckpoint& c) {
             {"estimate", pose2_json(c.estimate)},
             {"commanded", pose2_json(c.commanded)},
             {"odometry_since_image", pose2_json(c.odometry_since_image)},
-            {"uncertainty", matrix(c.uncertainty)},
-            {"since_image", matrix(c.since_image)},
-            {"driven_since_anchor_m", c.driven_since_anchor_m},
-            {"turned_since_anchor_rad", c.turned_since_anchor_rad},
+            {"uncertainty", matrix(c.since_anchor.covariance)},
+            {"driven_since_anchor_m", c.since_anchor.driven_m},
+            {"turned_since_anchor_rad", c.since_anchor.turned_rad},
+            {"since_image", matrix(c.since_image.covariance)},
+            {"driven_since_image_m", c.since_image.driven_m},
+            {"turned_since_image_rad", c.since_image.turned_rad},
             {"log", list(c.log, log_entry)},
             {"path_length_m", c.path_length_m},
             {"image_path_m", c.image_path_m},
@@ -256,10 +258,13 @@ MissionCheckpoint checkpoint_from_json(const json& j, const std::filesystem::pat
         c.estimate = pose2_from_json(j.at("estimate"));
         c.commanded = pose2_from_json(j.at("commanded"));
         c.odometry_since_image = pose2_from_json(j.at("odometry_since_image"));
-        matrix_from(j.at("uncertainty"), c.uncertainty);
-        matrix_from(j.at("since_image"), c.since_image);
-        c.driven_since_anchor_m = j.at("driven_since_anchor_m").get<double>();
-        c.turned_since_anchor_rad = j.at("turned_since_anchor_rad").get<double>();
+        matrix_from(j.at("uncertainty"), c.since_anchor.covariance);
+        c.since_anchor.driven_m = j.at("driven_since_anchor_m").get<double>();
+        c.since_anchor.turned_rad = j.at("turned_since_anchor_rad").get<double>();
+        matrix_from(j.at("since_image"), c.since_image.covariance);
+        // Checkpoints before these counted the motion since the image from the resume.
+        c.since_image.driven_m = j.value("driven_since_image_m", 0.0);
+        c.since_image.turned_rad = j.value("turned_since_image_rad", 0.0);
         c.log = list_from<LogEntry>(j.at("log"), log_entry_from);
         c.path_length_m = j.at("path_length_m").get<double>();
         c.image_path_m = j.at("image_path_m").get<std::vector<double>>();

@@ -105,6 +105,9 @@ TEST(Localizer, TheOdometryEdgeAndACheckpointRoundTrip) {
     r.restore(c, {-5.0, 1.0, 1.0});
     EXPECT_NEAR(r.pose({-5.0, 1.0, 1.0}).x_m, l.pose({2.0, 0.0, 0.0}).x_m, 1e-12);
     EXPECT_NEAR(r.correction_limit({-5.0, 1.0, 1.0}).translation_m, l.correction_limit({2.0, 0.0, 0.0}).translation_m, 1e-12);
+    // The bound since the last image too: its distance and turn are kept with its covariance.
+    EXPECT_NEAR(r.limit_since_image({-5.0, 1.0, 1.0}).translation_m, l.limit_since_image({2.0, 0.0, 0.0}).translation_m, 1e-12);
+    EXPECT_NEAR(r.limit_since_image({-5.0, 1.0, 1.0}).rotation_rad, l.limit_since_image({2.0, 0.0, 0.0}).rotation_rad, 1e-12);
     const OdometryMeasurement again = r.odometry_since_image(0, T_map_from, {-5.0, 1.0, 1.0});
     EXPECT_NEAR((again.T_from_to.translation() - m.T_from_to.translation()).norm(), 0.0, 1e-9);
 }
@@ -133,6 +136,7 @@ TEST(Localizer, ACheckpointMovedOnByTheBasesCountIsTheEstimateAfterThatMotion) {
     EXPECT_NEAR((resumed.pose(now).translation() - told.pose(now).translation()).norm(), 0.0, 1e-9);
     EXPECT_NEAR(resumed.position_sigma_m(), told.position_sigma_m(), 1e-9);
     EXPECT_NEAR(resumed.correction_limit(now).translation_m, told.correction_limit(now).translation_m, 1e-9);
+    EXPECT_NEAR(resumed.limit_since_image(now).rotation_rad, told.limit_since_image(now).rotation_rad, 1e-9);
     const Eigen::Isometry3d T_map_from = scan_pose(robot, {});
     const OdometryMeasurement a = resumed.odometry_since_image(0, T_map_from, now);
     const OdometryMeasurement b = told.odometry_since_image(0, T_map_from, now);
@@ -141,9 +145,9 @@ TEST(Localizer, ACheckpointMovedOnByTheBasesCountIsTheEstimateAfterThatMotion) {
     // Standing still moves nothing.
     MissionCheckpoint still;
     l.save(still, {2.0, 0.0, 0.0});
-    const Eigen::Matrix3d before = still.uncertainty;
+    const Eigen::Matrix3d before = still.since_anchor.covariance;
     move_checkpoint(still, {}, robot.odometry);
-    EXPECT_TRUE(still.uncertainty.isApprox(before));
+    EXPECT_TRUE(still.since_anchor.covariance.isApprox(before));
     EXPECT_NEAR(still.estimate.x_m, 2.0, 1e-12);
 }
 

@@ -47,7 +47,7 @@ Localizer::Localizer(LocalizerParams params, const RobotDescription& robot, doub
       floor_z_m_(floor_z_m),
       anchor_(odometry),
       odometry_at_anchor_(odometry),
-      uncertainty_(robot.odometry),
+      since_anchor_(robot.odometry),
       since_image_(robot.odometry) {
     params_.validate();
 }
@@ -55,30 +55,23 @@ Localizer::Localizer(LocalizerParams params, const RobotDescription& robot, doub
 Pose2 Localizer::pose(const Pose2& odometry) const { return anchor_ * (odometry_at_anchor_.inverse() * odometry); }
 
 void Localizer::turned(double angle_rad) {
-    turned_since_anchor_rad_ += std::abs(angle_rad);
-    turned_since_image_rad_ += std::abs(angle_rad);
-    uncertainty_.rotate(angle_rad);
+    since_anchor_.rotate(angle_rad);
     since_image_.rotate(angle_rad);
 }
 
 void Localizer::drove(double heading_rad, double distance_m) {
-    driven_since_anchor_m_ += distance_m;
-    driven_since_image_m_ += distance_m;
-    uncertainty_.translate(heading_rad, distance_m);
+    since_anchor_.translate(heading_rad, distance_m);
     since_image_.translate(heading_rad, distance_m);
 }
 
-CorrectionLimit Localizer::correction_limit(const Pose2& odometry) const {
-    return limit_for(odometry, uncertainty_, driven_since_anchor_m_, turned_since_anchor_rad_);
-}
+CorrectionLimit Localizer::correction_limit(const Pose2& odometry) const { return limit_for(odometry, since_anchor_); }
 
-CorrectionLimit Localizer::limit_since_image(const Pose2& odometry) const {
-    return limit_for(odometry, since_image_, driven_since_image_m_, turned_since_image_rad_);
-}
+CorrectionLimit Localizer::limit_since_image(const Pose2& odometry) const { return limit_for(odometry, since_image_); }
 
-CorrectionLimit Localizer::limit_for(const Pose2& odometry, const OdometryUncertainty& uncertainty, double driven_m,
-                                     double turned_rad) const {
+CorrectionLimit Localizer::limit_for(const Pose2& odometry, const OdometryTrack& since) const {
     const LocalizerParams& p = params_;
+    const OdometryUncertainty& uncertainty = since.uncertainty();
+    const double driven_m = since.driven_m(), turned_rad = since.turned_rad();
     CorrectionLimit limit;
     limit.translation_m = p.correction_base_m + p.correction_per_m * driven_m;
     limit.rotation_rad = p.correction_base_rad + p.correction_rad_per_m * driven_m + p.correction_rad_per_rad * turned_rad;
@@ -136,7 +129,7 @@ OdometryMeasurement Localizer::odometry_since_image(int from, const Eigen::Isome
     J(2, 2) = 1.0;
     J(3, 0) = 1.0, J(3, 2) = p.y();
     J(4, 1) = 1.0, J(4, 2) = -p.x();
-    const Eigen::Matrix3d planar = since_image_.covariance() +
+    const Eigen::Matrix3d planar = since_image_.uncertainty().covariance() +
                                    Eigen::Vector3d(1e-6, 1e-6, std::pow(deg_to_rad(0.01), 2)).asDiagonal().toDenseMatrix();
     Matrix6d covariance = J * planar * J.transpose();
     const double tilt = params_.max_tilt_rad / 3.0;
@@ -154,15 +147,11 @@ OdometryMeasurement Localizer::odometry_since_image(int from, const Eigen::Isome
 void Localizer::image_taken(const Pose2& odometry) {
     odometry_at_image_ = odometry;
     since_image_.reset();
-    driven_since_image_m_ = 0.0;
-    turned_since_image_rad_ = 0.0;
 }
 
 void Localizer::anchor(const Eigen::Isometry3d& T_map_scan, const Pose2& odometry) {
     rebase(T_map_scan, odometry);
-    driven_since_anchor_m_ = 0.0;
-    turned_since_anchor_rad_ = 0.0;
-    uncertainty_.reset();
+    since_anchor_.reset();
 }
 
 void Localizer::rebase(const Eigen::Isometry3d& T_map_scan, const Pose2& odometry) {
@@ -173,50 +162,44 @@ void Localizer::rebase(const Eigen::Isometry3d& T_map_scan, const Pose2& odometr
 double Localizer::relocalise_reach_m() const {
     const double bound = params_.relocalise_heading_sigma_rad, per_m = noise_.heading_sigma_rad_per_m;
     if (!(bound > 0) || !(per_m > 0)) return std::numeric_limits<double>::infinity();
-    const double sigma = uncertainty_.heading_sigma_rad();
+    const double sigma = since_anchor_.uncertainty().heading_sigma_rad();
     const double room = bound * bound - sigma * sigma;
     return std::max(params_.relocalise_min_step_m, room > 0 ? std::sqrt(room) / per_m : 0.0);
 }
 
 bool Localizer::needs_door_image() const {
-    return params_.door_position_sigma_m > 0 && uncertainty_.position_sigma_m() > params_.door_position_sigma_m;
+    return params_.door_position_sigma_m > 0 && position_sigma_m() > params_.door_position_sigma_m;
 }
 
 void Localizer::save(MissionCheckpoint& c, const Pose2& odometry) const {
     c.estimate = pose(odometry);
     c.odometry_since_image = odometry_at_image_.inverse() * odometry;
-    c.uncertainty = uncertainty_.covariance();
-    c.since_image = since_image_.covariance();
-    c.driven_since_anchor_m = driven_since_anchor_m_;
-    c.turned_since_anchor_rad = turned_since_anchor_rad_;
+    c.since_anchor = since_anchor_.state();
+    c.since_image = since_image_.state();
 }
 
 void Localizer::restore(const MissionCheckpoint& c, const Pose2& odometry) {
     anchor_ = c.estimate;
     odometry_at_anchor_ = odometry;
     odometry_at_image_ = odometry * c.odometry_since_image.inverse();
-    uncertainty_.restore(c.uncertainty);
+    since_anchor_.restore(c.since_anchor);
     since_image_.restore(c.since_image);
-    driven_since_anchor_m_ = c.driven_since_anchor_m;
-    turned_since_anchor_rad_ = c.turned_since_anchor_rad;
 }
 
 void move_checkpoint(MissionCheckpoint& c, const Pose2& delta, const OdometryNoise& noise) {
     const double distance = delta.translation().norm();
     const double bearing = distance > 1e-9 ? std::atan2(delta.y_m, delta.x_m) : 0.0;
     const double turn_after = wrap_angle(delta.yaw_rad - bearing);
-    for (Eigen::Matrix3d* covariance : {&c.uncertainty, &c.since_image}) {
-        OdometryUncertainty u(noise);
-        u.restore(*covariance);
-        u.rotate(bearing);
-        u.translate(c.estimate.yaw_rad + bearing, distance);
-        u.rotate(turn_after);
-        *covariance = u.covariance();
+    for (OdometryTrackState* since : {&c.since_anchor, &c.since_image}) {
+        OdometryTrack t(noise);
+        t.restore(*since);
+        t.rotate(bearing);
+        t.translate(c.estimate.yaw_rad + bearing, distance);
+        t.rotate(turn_after);
+        *since = t.state();
     }
     c.estimate = c.estimate * delta;
     c.odometry_since_image = c.odometry_since_image * delta;
-    c.driven_since_anchor_m += distance;
-    c.turned_since_anchor_rad += std::abs(bearing) + std::abs(turn_after);
 }
 
 }  // namespace nbv

@@ -43,4 +43,24 @@ double OdometryUncertainty::position_sigma_m() const {
 
 double OdometryUncertainty::heading_sigma_rad() const { return std::sqrt(std::max(0.0, covariance_(2, 2))); }
 
+void OdometryTrack::rotate(double angle_rad) {
+    turned_rad_ += std::abs(angle_rad);
+    uncertainty_.rotate(angle_rad);
+}
+
+void OdometryTrack::translate(double heading_rad, double distance_m) {
+    driven_m_ += distance_m;
+    uncertainty_.translate(heading_rad, distance_m);
+}
+
+void OdometryTrack::reset() {
+    uncertainty_.reset();
+    driven_m_ = 0.0, turned_rad_ = 0.0;
+}
+
+void OdometryTrack::restore(const OdometryTrackState& s) {
+    uncertainty_.restore(s.covariance);
+    driven_m_ = s.driven_m, turned_rad_ = s.turned_rad;
+}
+
 }  // namespace nbv

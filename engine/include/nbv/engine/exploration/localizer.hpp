@@ -81,8 +81,7 @@ public:
     CorrectionLimit correction_limit(const Pose2& odometry) const;
     /// The bound for the registration of an image taken now at `odometry`, about the last
     /// image's pose moved on by the odometry since: that image's own registration, refused by
-    /// its bound, tested by this one (Mission: two images that agree). After a restore() the
-    /// distance and turn since that image count from the restore (the covariance is kept).
+    /// its bound, tested by this one (Mission: two images that agree).
     CorrectionLimit limit_since_image(const Pose2& odometry) const;
     /// The bound for an image registered again from where its own registration converged: the
     /// base parts of the bounds (the registration's own scatter).
@@ -111,15 +110,14 @@ public:
     double relocalise_reach_m() const;
     /// Before a door: the position has grown too uncertain to cross it without an image first.
     bool needs_door_image() const;
-    double position_sigma_m() const { return uncertainty_.position_sigma_m(); }
+    double position_sigma_m() const { return since_anchor_.uncertainty().position_sigma_m(); }
 
     /// Into / from a mission's checkpoint (its estimate and uncertainty fields), at `odometry`.
     void save(MissionCheckpoint& c, const Pose2& odometry) const;
     void restore(const MissionCheckpoint& c, const Pose2& odometry);
 
 private:
-    CorrectionLimit limit_for(const Pose2& odometry, const OdometryUncertainty& uncertainty, double driven_m,
-                              double turned_rad) const;
+    CorrectionLimit limit_for(const Pose2& odometry, const OdometryTrack& since) const;
 
     LocalizerParams params_;
     OdometryNoise noise_;
@@ -127,13 +125,9 @@ private:
     double floor_z_m_;
     Pose2 anchor_{};               ///< the estimate at odometry_at_anchor_
     Pose2 odometry_at_anchor_{};
-    double driven_since_anchor_m_ = 0.0;
-    double turned_since_anchor_rad_ = 0.0;
-    OdometryUncertainty uncertainty_;  ///< of the estimate, since anchor_
-    OdometryUncertainty since_image_;  ///< of the odometry since the last image
-    Pose2 odometry_at_image_{};        ///< the base's odometry when the last image was taken
-    double driven_since_image_m_ = 0.0;
-    double turned_since_image_rad_ = 0.0;
+    OdometryTrack since_anchor_;  ///< the estimate's odometry since anchor_
+    OdometryTrack since_image_;   ///< the odometry since the last image
+    Pose2 odometry_at_image_{};   ///< the base's odometry when the last image was taken
 };
 
 /// The robot moved by `delta` (in its own frame, as its base's odometry counted it) after the

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "nbv/engine/exploration/mission_log.hpp"
+#include "nbv/engine/exploration/odometry_uncertainty.hpp"
 #include "nbv/engine/exploration/planner_checkpoint.hpp"
 #include "nbv/engine/math/pose2.hpp"
 #include "nbv/engine/registration/pose_graph.hpp"
@@ -27,10 +28,8 @@ struct MissionCheckpoint {
     Pose2 commanded{};  ///< where the open-loop commands had put it
     /// The odometry's motion since the last image (Mission::odometry_since_image()'s edge).
     Pose2 odometry_since_image{};
-    Eigen::Matrix3d uncertainty = Eigen::Matrix3d::Zero();  ///< of the estimate since its anchor
-    Eigen::Matrix3d since_image = Eigen::Matrix3d::Zero();  ///< of the odometry since the image
-    double driven_since_anchor_m = 0.0;
-    double turned_since_anchor_rad = 0.0;
+    OdometryTrackState since_anchor;  ///< the estimate's odometry since its anchor
+    OdometryTrackState since_image;   ///< the odometry since the last image
     std::vector<LogEntry> log;
     double path_length_m = 0.0;
     std::vector<double> image_path_m;

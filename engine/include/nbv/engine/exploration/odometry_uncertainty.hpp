@@ -34,4 +34,34 @@ private:
     Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();  ///< of (x [m], y [m], heading [rad])
 };
 
+/// The odometry since a reference, as plain data (a checkpoint's): its propagated covariance and
+/// how far the base drove and turned.
+struct OdometryTrackState {
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< of (x [m], y [m], heading [rad])
+    double driven_m = 0.0;
+    double turned_rad = 0.0;  ///< the turns' magnitudes summed
+};
+
+/// The odometry since a reference (the last registered image, the last image): its propagated
+/// uncertainty and the distance driven and angle turned, which the correction bounds grow with.
+class OdometryTrack {
+public:
+    explicit OdometryTrack(OdometryNoise noise = {}) : uncertainty_(noise) {}
+
+    void rotate(double angle_rad);
+    void translate(double heading_rad, double distance_m);
+    void reset();
+    OdometryTrackState state() const { return {uncertainty_.covariance(), driven_m_, turned_rad_}; }
+    void restore(const OdometryTrackState& s);
+
+    const OdometryUncertainty& uncertainty() const { return uncertainty_; }
+    double driven_m() const { return driven_m_; }
+    double turned_rad() const { return turned_rad_; }
+
+private:
+    OdometryUncertainty uncertainty_;
+    double driven_m_ = 0.0;
+    double turned_rad_ = 0.0;
+};
+
 }  // namespace nbv
