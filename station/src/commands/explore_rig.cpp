@@ -162,11 +162,14 @@ public:
             topics.cloud = ros.cloud_topic;
             if (!ros.camera_raw_topic.empty()) topics.camera = ros.camera_raw_topic, topics.camera_raw = true;
             recorder_ = std::make_unique<drivers::SessionBagRecorder>(node_, bag, topics);
-            // The first image begins only once the bag receives what the mission reads it from.
-            std::vector<std::string> inputs{topics.odom};
-            if (!ros.cloud_topic.empty()) inputs.push_back(ros.cloud_topic);
-            else inputs.insert(inputs.end(), {topics.scan, ros.angles_from_tf ? std::string("/tf") : topics.joint});
-            if (dynamic_cast<const drivers::RosCamera*>(camera_.get())) inputs.push_back(topics.camera);
+            // The first image from lines begins only once the bag receives what the mission
+            // assembles and colours it from (an image of sweeps is one message, recorded whole or
+            // not at all; waiting for one there changed which sweeps the mission took).
+            std::vector<std::string> inputs;
+            if (ros.cloud_topic.empty()) {
+                inputs = {topics.scan, ros.angles_from_tf ? std::string("/tf") : topics.joint};
+                if (dynamic_cast<const drivers::RosCamera*>(camera_.get())) inputs.push_back(topics.camera);
+            }
             for (const std::string& silent : recorder_->wait_for(inputs, 5.0)) {
                 spdlog::warn("ROS: --record: nothing on {} within 5 s: the bag may lack the first image's beginning", silent);
             }
