@@ -14,8 +14,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <utility>
 #include <nlohmann/json.hpp>
@@ -296,7 +296,7 @@ struct SessionBagRecorder::Ros {
     std::mutex mutex;
     rosbag::Bag bag;
     std::size_t messages = 0;
-    std::map<std::string, std::size_t> per_topic;  ///< by resolved name
+    std::set<std::string> heard;  ///< the topics written to (resolved names)
     std::string images_topic;
     std::vector<ros::Subscriber> subscribers;
 
@@ -304,7 +304,8 @@ struct SessionBagRecorder::Ros {
     void write(const std::string& topic, const M& m) {
         const std::lock_guard<std::mutex> lock(mutex);
         bag.write(topic, ros::Time::now(), m);
-        ++messages, ++per_topic[topic];
+        ++messages;
+        heard.insert(topic);
     }
     template <typename M>
     void record(ros::NodeHandle& nh, const std::string& topic) {
@@ -352,14 +353,16 @@ void SessionBagRecorder::image(const std::string& name, const RosImageWindow& wi
 
 std::vector<std::string> SessionBagRecorder::wait_for(const std::vector<std::string>& topics, double wait_s) const {
     ros::NodeHandle& nh = node_->handle();
+    std::vector<std::string> resolved;
+    for (const std::string& t : topics) resolved.push_back(nh.resolveName(t));
     std::vector<std::string> missing;
     for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);;
          std::this_thread::sleep_for(std::chrono::milliseconds(10))) {
         missing.clear();
         {
             const std::lock_guard<std::mutex> lock(ros_->mutex);
-            for (const std::string& t : topics) {
-                if (!ros_->per_topic.count(nh.resolveName(t))) missing.push_back(t);
+            for (std::size_t k = 0; k < topics.size(); ++k) {
+                if (!ros_->heard.count(resolved[k])) missing.push_back(topics[k]);
             }
         }
         if (missing.empty() || std::chrono::steady_clock::now() >= until) return missing;
