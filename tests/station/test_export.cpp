@@ -68,6 +68,11 @@ TEST(Export, EveryMeshFormatReimportsWithItsVerticesAndAxes) {
         if (std::string(name) == "glb") {
             EXPECT_TRUE(colors);
         }
+        if (std::string(name) == "gltf") {
+            // One file: the buffer is in it (a data URI), not in a .bin beside it.
+            EXPECT_TRUE(colors);
+            EXPECT_FALSE(std::filesystem::exists(dir / "model.bin"));
+        }
         if (std::string(name) == "obj") {
             // The MTL names the texture beside it; each triangle's corners sample its color.
             ASSERT_EQ(s->mNumMeshes, 1u);

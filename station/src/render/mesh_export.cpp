@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <vector>
@@ -48,6 +52,42 @@ const char* assimp_format_id(MeshFormat format) {
         case MeshFormat::Stl: return "stlb";
     }
     return "";
+}
+
+std::string base64(const std::string& bytes) {
+    static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((bytes.size() + 2) / 3 * 4);
+    for (std::size_t i = 0; i < bytes.size(); i += 3) {
+        const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+        std::uint32_t v = 0;
+        for (std::size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+        for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[v >> (18 - 6 * k) & 63] : '=';
+    }
+    return out;
+}
+
+std::string file_bytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path.string() + ": cannot read what assimp wrote");
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Moves the buffers assimp wrote beside a .gltf into it as data URIs: the .gltf is then one file,
+// replaced by one rename (with a separate .bin, an earlier .gltf could meet the new .bin between
+// the two renames, and read as nothing: the export test's kills found that instant).
+void embed_gltf_buffers(const std::filesystem::path& gltf) {
+    nlohmann::json doc = nlohmann::json::parse(file_bytes(gltf));
+    for (nlohmann::json& buffer : doc["buffers"]) {
+        const std::string uri = buffer.value("uri", "");
+        if (uri.empty() || uri.rfind("data:", 0) == 0) continue;
+        const std::filesystem::path bin = gltf.parent_path() / uri;
+        buffer["uri"] = "data:application/octet-stream;base64," + base64(file_bytes(bin));
+        std::filesystem::remove(bin);
+    }
+    std::ofstream out(gltf, std::ios::binary | std::ios::trunc);
+    out << doc.dump();
+    if (!out.flush()) throw std::runtime_error(gltf.string() + ": cannot write the embedded buffers");
 }
 
 }  // namespace
@@ -174,6 +214,7 @@ void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesyst
         if (exporter.Export(scene.get(), assimp_format_id(format), to.string()) != aiReturn_SUCCESS) {
             throw std::runtime_error(path.string() + ": assimp could not write it: " + exporter.GetErrorString());
         }
+        if (format == MeshFormat::Gltf) embed_gltf_buffers(to);
     });
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// A session's model as a mesh file: glTF 2 (.glb binary, .gltf with its .bin), COLLADA (.dae)
+// A session's model as a mesh file: glTF 2 (.glb binary, .gltf with its buffer embedded), COLLADA (.dae)
 // and binary STL through assimp, and Wavefront OBJ with its MTL and a texture (our writer, see
 // mesh_export.cpp). Metres; axes as each format expects: glTF is Y up by its specification and
 // OBJ and COLLADA are read Y up by most tools, so our Z-up map frame (x, y, z) is written as
@@ -27,8 +27,8 @@ bool mesh_format_is_y_up(MeshFormat format);
 void export_mesh(const ColoredMesh& mesh, MeshFormat format, const std::filesystem::path& path);
 
 /// Calls `write` with a path in a folder beside `path` (.NAME.partial), then renames what it
-/// wrote there over the targets, the main file last (a glTF's .bin before the .gltf that names
-/// it), and removes the folder. A run killed at any moment leaves the earlier export whole; the
+/// wrote there over the targets, the main file last (an OBJ's .mtl and .png before the .obj that
+/// names them), and removes the folder. A run killed at any moment leaves the earlier export whole; the
 /// folder it leaves is removed by the next run. Throws drivers::FileError when it cannot.
 void export_atomically(const std::filesystem::path& path, const std::function<void(const std::filesystem::path&)>& write);
 
