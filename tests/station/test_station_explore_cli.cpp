@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <thread>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "station_runner.hpp"
@@ -89,6 +90,33 @@ TEST(StationExplore, WritesASessionThatExportAndEvaluateRead) {
     const std::string rows = testing::read_file(csv);
     EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 4) << rows;
     EXPECT_NE(rows.find(session.string() + ",scan003,"), std::string::npos) << rows;
+    // From the mission's own guesses against the mission's own model: its registrations again,
+    // each within a centimetre and a tenth of a degree of the pose the mission ended with.
+    const auto as_mission = station("reregister --from-mission " + session.string() + " --csv " + csv.string());
+    ASSERT_EQ(as_mission.exit_code, 0) << as_mission.output;
+    EXPECT_NE(as_mission.output.find("3 registrations: 3 accepted"), std::string::npos) << as_mission.output;
+    std::istringstream lines(testing::read_file(csv));
+    std::string line;
+    std::getline(lines, line);
+    EXPECT_NE(line.find(",from_mission_m,from_mission_deg"), std::string::npos) << line;
+    int compared = 0;
+    while (std::getline(lines, line)) {
+        std::vector<std::string> cells;
+        std::istringstream row(line);
+        for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+        ASSERT_EQ(cells.size(), 11u) << line;
+        EXPECT_LT(std::stod(cells[9]), 0.01) << line;
+        EXPECT_LT(std::stod(cells[10]), 0.1) << line;
+        ++compared;
+    }
+    EXPECT_EQ(compared, 3);
+    // Those guesses are the mission's, not drawn: another seed gives the same rows (and, without
+    // --from-mission, other ones).
+    const std::string mission_rows = testing::read_file(csv);
+    ASSERT_EQ(station("reregister --from-mission --seed 2 " + session.string() + " --csv " + csv.string()).exit_code, 0);
+    EXPECT_EQ(testing::read_file(csv), mission_rows);
+    ASSERT_EQ(station("reregister --seed 2 " + session.string() + " --csv " + csv.string()).exit_code, 0);
+    EXPECT_NE(testing::read_file(csv), rows);
     fs::rename(session / "resume.json", dir / "resume.json");
     const auto no_checkpoint = station("reregister " + session.string());
     EXPECT_EQ(no_checkpoint.exit_code, 2);

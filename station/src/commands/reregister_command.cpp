@@ -4,7 +4,10 @@
 // against the images before it at their true poses and from a guess drawn from the odometry
 // uncertainty the mission gave it. A registration accepted far from the truth is one a mission
 // would have built on; the counts over many sessions (a suite's runs) judge a change of the
-// registration without the planning's feedback (the same views every time).
+// registration without the planning's feedback (the same views every time). With --from-mission
+// each image starts from the mission's own guess instead, against the model images the mission
+// used at the poses the mission ended with: the mission's registration again, to find what it
+// did wrong and try a change on exactly that.
 #include "commands/reregister_command.hpp"
 
 #include <spdlog/spdlog.h>
@@ -35,6 +38,7 @@ struct Args {
     double wrong_m = 0.10;
     double wrong_deg = 1.0;
     std::string csv;
+    bool from_mission = false;
 };
 
 struct Attempt {
@@ -44,6 +48,7 @@ struct Attempt {
     double error_m = 0.0, error_deg = 0.0;  ///< the result's error (the guess's where refused)
     Rejection rejection = Rejection::None;
     int left_to_guess = 0;  ///< directions the registration left to the guess (degenerate)
+    double from_mission_m = 0.0, from_mission_deg = 0.0;  ///< the result against the mission's pose
 };
 
 /// `T` moved by a planar error drawn from `covariance` (x, y, yaw of the scanner, map frame).
@@ -68,6 +73,7 @@ void planar_error(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double
 struct TrueImages {
     std::vector<MappedScanRecord> records;  ///< registered, at the truth
     std::vector<SurfelCloud> clouds;
+    std::vector<MappedScanRecord> mission;  ///< as the mission ended: its poses, guesses, models
 };
 
 TrueImages true_images(const fs::path& session) {
@@ -94,6 +100,8 @@ TrueImages true_images(const fs::path& session) {
     const double floor_z =
         checkpoint.images.front().T_map_scan.translation().z() - robot.T_robot_scanner.translation().z();
     TrueImages out;
+    out.mission = checkpoint.images;
+    for (MappedScanRecord& r : out.mission) r.registered = true;  // each was a model image when used
     for (const MappedScanRecord& image : checkpoint.images) {
         const auto t = true_pose.find(image.name);
         if (t == true_pose.end()) throw InputError(session.string() + ": no truth for " + image.name);
@@ -120,7 +128,9 @@ std::vector<Attempt> reregister(const fs::path& session, const Args& args) {
         if (!records[i].limit) continue;
         const CorrectionLimit& limit = *records[i].limit;
         const Eigen::Isometry3d T_true = records[i].T_map_scan;
-        const Eigen::Isometry3d guess = perturbed(T_true, limit.planar_covariance, rng);
+        const MappedScanRecord& mission = images.mission[i];
+        const Eigen::Isometry3d guess =
+            args.from_mission ? mission.T_map_scan_guess : perturbed(T_true, limit.planar_covariance, rng);
         // Only the earlier images the model can take (ScanMap::overlapping: within
         // overlap_distance_m of the guess, the nearest max_model_images): restoring all of them
         // for every image costs their range images again and again.
@@ -131,10 +141,16 @@ std::vector<Attempt> reregister(const fs::path& session, const Args& args) {
         }
         std::sort(near.begin(), near.end());
         near.resize(std::min<std::size_t>(near.size(), params.max_model_images));
+        if (args.from_mission) {
+            near.clear();
+            for (int k : mission.model_images) {
+                if (k >= 0 && static_cast<std::size_t>(k) < i) near.push_back({0.0, static_cast<std::size_t>(k)});
+            }
+        }
         std::vector<MappedScanRecord> model_records;
         std::vector<SurfelCloud> model_clouds;
         for (const auto& [d, k] : near) {
-            model_records.push_back(records[k]);
+            model_records.push_back(args.from_mission ? images.mission[k] : records[k]);
             model_clouds.push_back(clouds[k]);
         }
         ScanMap map(params);
@@ -149,6 +165,7 @@ std::vector<Attempt> reregister(const fs::path& session, const Args& args) {
         planar_error(s.T_map_scan, T_true, a.error_m, a.error_deg);
         a.rejection = s.registration.rejection;
         a.left_to_guess = s.registration.degenerate_directions;
+        planar_error(s.T_map_scan, mission.T_map_scan, a.from_mission_m, a.from_mission_deg);
         out.push_back(a);
     }
     return out;
@@ -177,10 +194,12 @@ int run_reregister(const Args& args) {
     if (!args.csv.empty()) {
         std::ofstream csv(args.csv);
         if (!csv) throw InputError("--csv: cannot write '" + args.csv + "'");
-        csv << "session,image,guess_m,guess_deg,registered,error_m,error_deg,rejection,left_to_guess\n";
+        csv << "session,image,guess_m,guess_deg,registered,error_m,error_deg,rejection,left_to_guess,from_mission_m,"
+               "from_mission_deg\n";
         for (const Attempt& a : all) {
             csv << a.session << ',' << a.image << ',' << a.guess_m << ',' << a.guess_deg << ',' << a.registered << ','
-                << a.error_m << ',' << a.error_deg << ',' << to_string(a.rejection) << ',' << a.left_to_guess << '\n';
+                << a.error_m << ',' << a.error_deg << ',' << to_string(a.rejection) << ',' << a.left_to_guess << ','
+                << a.from_mission_m << ',' << a.from_mission_deg << '\n';
         }
     }
     int accepted = 0, wrong = 0, partial = 0, partial_wrong = 0;
@@ -224,7 +243,14 @@ void register_reregister_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--wrong-m", args->wrong_m, "An accepted registration this far from the truth is wrong (default 0.10)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--wrong-deg", args->wrong_deg, "... or turned this far (default 1.0)")->check(CLI::PositiveNumber);
-    cmd->add_option("--csv", args->csv, "Write each registration as a CSV row");
+    cmd->add_option("--csv", args->csv,
+                    "Write each registration as a CSV row (with from_mission_m/deg: the result against the pose the "
+                    "mission ended with for that image)");
+    cmd->add_flag("--from-mission", args->from_mission,
+                  "Start each image from the mission's own guess (its odometry), against the model images the mission "
+                  "used at the poses the mission ended with, instead of from a drawn guess against the truth: the "
+                  "mission's registrations again (their model's poses at the time are not kept; the graph may have "
+                  "moved them since)");
     cmd->callback([&run, args] { run = [args] { return run_reregister(*args); }; });
 }
 
