@@ -131,26 +131,30 @@ std::vector<Attempt> reregister(const fs::path& session, const Args& args) {
         const MappedScanRecord& mission = images.mission[i];
         const Eigen::Isometry3d guess =
             args.from_mission ? mission.T_map_scan_guess : perturbed(T_true, limit.planar_covariance, rng);
-        // Only the earlier images the model can take (ScanMap::overlapping: within
-        // overlap_distance_m of the guess, the nearest max_model_images): restoring all of them
-        // for every image costs their range images again and again.
-        std::vector<std::pair<double, std::size_t>> near;
-        for (std::size_t k = 0; k < i; ++k) {
-            const double d = (records[k].T_map_scan.translation() - guess.translation()).norm();
-            if (d <= params.overlap_distance_m) near.push_back({d, k});
-        }
-        std::sort(near.begin(), near.end());
-        near.resize(std::min<std::size_t>(near.size(), params.max_model_images));
+        // The model: with --from-mission the images the mission used, else only the earlier
+        // images the model can take (ScanMap::overlapping: within overlap_distance_m of the
+        // guess, the nearest max_model_images): restoring all of them for every image costs
+        // their range images again and again.
+        std::vector<std::size_t> model;
         if (args.from_mission) {
-            near.clear();
             for (int k : mission.model_images) {
-                if (k >= 0 && static_cast<std::size_t>(k) < i) near.push_back({0.0, static_cast<std::size_t>(k)});
+                if (k >= 0 && static_cast<std::size_t>(k) < i) model.push_back(static_cast<std::size_t>(k));
             }
+        } else {
+            std::vector<std::pair<double, std::size_t>> near;
+            for (std::size_t k = 0; k < i; ++k) {
+                const double d = (records[k].T_map_scan.translation() - guess.translation()).norm();
+                if (d <= params.overlap_distance_m) near.push_back({d, k});
+            }
+            std::sort(near.begin(), near.end());
+            near.resize(std::min<std::size_t>(near.size(), params.max_model_images));
+            for (const auto& [d, k] : near) model.push_back(k);
         }
+        const std::vector<MappedScanRecord>& poses = args.from_mission ? images.mission : records;
         std::vector<MappedScanRecord> model_records;
         std::vector<SurfelCloud> model_clouds;
-        for (const auto& [d, k] : near) {
-            model_records.push_back(args.from_mission ? images.mission[k] : records[k]);
+        for (std::size_t k : model) {
+            model_records.push_back(poses[k]);
             model_clouds.push_back(clouds[k]);
         }
         ScanMap map(params);
