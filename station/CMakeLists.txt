@@ -66,6 +66,7 @@ add_library(nbv_station_cli STATIC
   src/commands/review_command.cpp
   src/commands/suite_command.cpp
   src/commands/reregister_command.cpp
+  src/commands/gains_command.cpp
   src/suite/child_process.cpp
   src/suite/suite_table.cpp
   src/suite/suite_report.cpp

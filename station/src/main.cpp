@@ -13,6 +13,7 @@
 #include "commands/render_command.hpp"
 #include "commands/replay_command.hpp"
 #include "commands/reregister_command.hpp"
+#include "commands/gains_command.hpp"
 #include "commands/sim_robot_command.hpp"
 #include "commands/review_command.hpp"
 #include "commands/scan_command.hpp"
@@ -42,6 +43,7 @@ int main(int argc, char** argv) {
     register_review_command(app, run);
     register_suite_command(app, run);
     register_reregister_command(app, run);
+    register_gains_command(app, run);
     register_sim_robot_command(app, run);
     try {
         app.parse(argc, argv);
