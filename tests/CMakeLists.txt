@@ -113,7 +113,7 @@ target_include_directories(scan_files_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(scan_files_tests PRIVATE ${PCL_LIBRARIES})
 
 nbv_test(station_tests station/test_station_cli.cpp station/test_station_registration_cli.cpp
-  station/test_station_explore_cli.cpp station/test_station_journal.cpp station/test_station_suite_cli.cpp station/test_suite_acceptance.cpp
+  station/test_station_explore_cli.cpp station/test_station_gains_cli.cpp station/test_station_journal.cpp station/test_station_suite_cli.cpp station/test_suite_acceptance.cpp
   station/test_station_rosi_cli.cpp station/test_station_camera_cli.cpp station/test_station_devices_cli.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(station_tests PRIVATE nlohmann_json::nlohmann_json)

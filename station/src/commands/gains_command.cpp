@@ -94,29 +94,50 @@ std::optional<double> gain_at(const AttributedGrid& grid, const Eigen::Vector2d&
     return ratings.gain[i] + (images == 2 ? ratings.opposite_gain[i] : 0.0f);
 }
 
-std::vector<RatedStop> rate_stops(const fs::path& session) {
+/// What a session must hold besides its images, read and checked before any rating (cheap).
+struct SessionInputs {
+    fs::path session;
     RobotDescription robot;
     std::vector<drivers::TruthPose> truth;
-    std::vector<drivers::SessionImage> images;
+    std::vector<double> completeness;
+};
+
+SessionInputs read_inputs(const fs::path& session) {
+    SessionInputs in{session, {}, {}, {}};
+    std::size_t images = 0;
     try {
-        robot = drivers::read_robot_file(session / "robot.yaml");
-        truth = drivers::read_truth_json(session / "truth.json");
-        images = drivers::read_session_images(session);
+        in.robot = drivers::read_robot_file(session / "robot.yaml");
+        in.truth = drivers::read_truth_json(session / "truth.json");
+        images = drivers::read_poses_json(session / "poses.json").size();
     } catch (const drivers::FileError& e) {
         throw InputError(e.what() + std::string(" (gains needs an explored simulated session)"));
     }
-    const std::vector<double> completeness = completeness_by_image(session);
-    if (images.empty() || truth.size() != images.size() || completeness.size() != images.size()) {
-        throw InputError(session.string() + ": " + std::to_string(images.size()) + " images, " +
-                         std::to_string(truth.size()) + " true poses and " + std::to_string(completeness.size()) +
-                         " completeness figures: they must be as many");
+    in.completeness = completeness_by_image(session);
+    if (images == 0 || in.truth.size() != images || in.completeness.size() != images) {
+        throw InputError(session.string() + ": " + std::to_string(images) + " images, " +
+                         std::to_string(in.truth.size()) + " true poses and " +
+                         std::to_string(in.completeness.size()) + " completeness figures: they must be as many");
     }
+    return in;
+}
+
+std::vector<RatedStop> rate_stops(const SessionInputs& in) {
+    const fs::path& session = in.session;
+    const RobotDescription& robot = in.robot;
+    const std::vector<double>& completeness = in.completeness;
+    std::vector<drivers::SessionImage> images;
+    try {
+        images = drivers::read_session_images(session);
+    } catch (const drivers::FileError& e) {
+        throw InputError(e.what());
+    }
+    if (images.size() != completeness.size()) throw InputError(session.string() + ": poses.json changed while rated");
     const Eigen::Isometry3d T_scan_robot = robot.T_robot_scanner.inverse();
     const double floor_z = images.front().pose.T_map_scan.translation().z() - robot.T_robot_scanner.translation().z();
     AttributedGrid grid(grid_for(robot, floor_z));
     std::vector<RatedStop> out;
     std::size_t in_grid = 0;
-    for (const auto& [first, last] : stops_of(truth)) {
+    for (const auto& [first, last] : stops_of(in.truth)) {
         const auto robot_xy = [&](std::size_t i) -> Eigen::Vector2d {
             return (images[i].pose.T_map_scan * T_scan_robot).translation().head<2>();
         };
@@ -188,10 +209,13 @@ void print_class(const char* name, const std::vector<RatedStop>& stops, double l
 }
 
 int run_gains(const Args& args) {
+    // Every session's inputs checked first: a bad one fails the command before the long part.
+    std::vector<SessionInputs> inputs;
+    for (const std::string& s : args.sessions) inputs.push_back(read_inputs(s));
     std::vector<RatedStop> all;
-    for (const std::string& s : args.sessions) {
-        const std::vector<RatedStop> rated = rate_stops(s);
-        spdlog::info("{}: {} stops rated", s, rated.size());
+    for (const SessionInputs& in : inputs) {
+        const std::vector<RatedStop> rated = rate_stops(in);
+        spdlog::info("{}: {} stops rated", in.session.string(), rated.size());
         all.insert(all.end(), rated.begin(), rated.end());
     }
     if (!args.csv.empty()) {
