@@ -136,29 +136,28 @@ std::vector<RatedStop> rate_stops(const SessionInputs& in) {
     const double floor_z = images.front().pose.T_map_scan.translation().z() - robot.T_robot_scanner.translation().z();
     AttributedGrid grid(grid_for(robot, floor_z));
     std::vector<RatedStop> out;
+    const auto robot_xy = [&](std::size_t i) -> Eigen::Vector2d {
+        return (images[i].pose.T_map_scan * T_scan_robot).translation().head<2>();
+    };
     std::size_t in_grid = 0;
     for (const auto& [first, last] : stops_of(in.truth)) {
-        const auto robot_xy = [&](std::size_t i) -> Eigen::Vector2d {
-            return (images[i].pose.T_map_scan * T_scan_robot).translation().head<2>();
-        };
-        if (first > 0) {
-            RatedStop s;
-            s.session = session.string();
-            s.first_image = images[first].pose.name;
-            s.images = static_cast<int>(last - first + 1);
-            for (; in_grid < first; ++in_grid) {
-                // As in the mission: an image that failed to register is only a guess, not in the grid.
-                if (!images[in_grid].pose.registered && in_grid > 0) continue;
-                grid.add_image(images[in_grid].scan.points, images[in_grid].pose.T_map_scan);
-                grid.mark_driven(robot_xy(in_grid), robot.footprint_radius_m);
-            }
-            grid.update_indirect();
-            const std::optional<double> gain = gain_at(grid, robot_xy(first), s.images);
-            s.candidate = gain.has_value();
-            s.predicted = gain.value_or(0.0);
-            s.added_pct = 100.0 * (completeness[last] - completeness[first - 1]);
-            out.push_back(s);
+        if (first == 0) continue;  // the first stop has no grid before it
+        for (; in_grid < first; ++in_grid) {
+            // As in the mission: an image that failed to register is only a guess, not in the grid.
+            if (!images[in_grid].pose.registered && in_grid > 0) continue;
+            grid.add_image(images[in_grid].scan.points, images[in_grid].pose.T_map_scan);
+            grid.mark_driven(robot_xy(in_grid), robot.footprint_radius_m);
         }
+        grid.update_indirect();
+        RatedStop s;
+        s.session = session.string();
+        s.first_image = images[first].pose.name;
+        s.images = static_cast<int>(last - first + 1);
+        const std::optional<double> gain = gain_at(grid, robot_xy(first), s.images);
+        s.candidate = gain.has_value();
+        s.predicted = gain.value_or(0.0);
+        s.added_pct = 100.0 * (completeness[last] - completeness[first - 1]);
+        out.push_back(s);
     }
     return out;
 }
