@@ -50,7 +50,7 @@ nbv_test(drivers_tests
   drivers/test_simulated_camera.cpp
   drivers/test_simulated_base.cpp drivers/test_segment_odometry.cpp drivers/test_grid_picture.cpp
   drivers/test_simulated_faults.cpp
-  drivers/test_model_evaluation.cpp
+  drivers/test_model_evaluation.cpp drivers/test_pose_errors.cpp
   drivers/test_builtin_building.cpp
   drivers/test_random_buildings.cpp
   drivers/test_robot_files.cpp

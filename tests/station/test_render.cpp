@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "render/gl_renderer.hpp"
 #include "render/session_ratings.hpp"
@@ -214,6 +215,36 @@ TEST(RenderRatings, TheSessionsGridRatesItsViewsAndProposesTheNextOne) {
     EXPECT_TRUE(heat_color(1.0).isApprox(Eigen::Vector3f(0.90f, 0.15f, 0.10f)));
 }
 
+TEST(RenderRatings, TheGridIsTheSessionRobotsAsInItsRobotFile) {
+    // The same images with a robot file of a narrower robot: the grid, its candidate views and
+    // the robot's poses are that robot's, as the mission's were; a corrupt file is named.
+    const auto dir = testing::temp_dir("ratings_robot");
+    const std::filesystem::path copy = dir / "room_a";
+    std::filesystem::copy(kSession, copy, std::filesystem::copy_options::recursive);
+    RobotDescription narrow;
+    narrow.footprint_radius_m = 0.25;
+    narrow.T_robot_scanner.translation().x() += 0.1;
+    drivers::write_file_atomically(copy / "robot.yaml", drivers::robot_file_text(narrow));
+    const SessionContents s = load_session_contents(copy);
+    EXPECT_DOUBLE_EQ(s.robot.footprint_radius_m, 0.25);
+    EXPECT_DOUBLE_EQ(room_a().robot.footprint_radius_m, RobotDescription{}.footprint_radius_m);  // no file: the default
+    const SessionRatings r = rate_session(s), wide = rate_session(room_a());
+    EXPECT_DOUBLE_EQ(r.grid.config().robot_radius_m, 0.25);
+    EXPECT_GT(r.ratings.candidates, wide.ratings.candidates);  // closer to the walls
+    // The scanner sits 0.1 m further forward on this robot: its floor position lies 0.1 m
+    // from the default robot's, whatever the heading.
+    const auto poses = robot_poses(s), default_poses = robot_poses(room_a());
+    ASSERT_EQ(poses.size(), default_poses.size());
+    EXPECT_NEAR((poses[0].head<2>() - default_poses[0].head<2>()).norm(), 0.1, 1e-6);
+    drivers::write_file_atomically(copy / "robot.yaml", "footprint_radius_m: [1, 2\n");
+    try {
+        load_session_contents(copy);
+        ADD_FAILURE() << "a corrupt robot.yaml was read";
+    } catch (const drivers::FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("robot.yaml"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(Snapshot, RatingHeatMapFromAbove) {
     Scene scene = session_scene(room_a(), default_view_options(true));
     add_rating_overlay(scene, rate_session(room_a()), 0.0);
@@ -224,7 +255,7 @@ TEST_F(Snapshot, RatingHeatMapFromAbove) {
 
 TEST_F(Snapshot, GridViewWithTheRatingsAndTheNextView) {
     const SessionRatings r = rate_session(room_a());
-    expect_matches_golden(grid_view(room_a(), {640, 400}, {}, &r), "room_a_grid_ratings");
+    expect_matches_golden(grid_view(room_a(), {640, 400}, &r), "room_a_grid_ratings");
 }
 
 TEST(RenderCli, WritesAPictureAndRefusesBadInput) {

@@ -31,6 +31,18 @@ std::vector<TruthPose> read_truth_json(const std::filesystem::path& path) {
     return out;
 }
 
+std::vector<Stop> stops_of(const std::vector<TruthPose>& truth, double within_m) {
+    std::vector<Stop> out;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        if (i > 0 && (truth[i].pose.translation() - truth[i - 1].pose.translation()).norm() <= within_m) {
+            out.back().last = i;
+        } else {
+            out.push_back({i, i});
+        }
+    }
+    return out;
+}
+
 PoseErrors pose_errors(const std::vector<SessionPose>& estimated, const std::vector<TruthPose>& truth,
                        const Eigen::Isometry3d& T_robot_scanner) {
     std::map<std::string, Pose2> true_of;

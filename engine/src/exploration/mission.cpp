@@ -10,13 +10,19 @@
 #include "fixed_text.hpp"
 
 namespace nbv {
+
+GridConfig grid_config_for(const RobotDescription& robot, GridConfig config) {
+    config.robot_radius_m = robot.footprint_radius_m;
+    config.platform_height_m = robot.height_m;
+    config.low_obstacle_min_m = robot.step_height_m;
+    return config;
+}
+
 namespace {
 
 /// The grid's robot fields are the robot's.
 MissionParams for_robot(MissionParams params, const RobotDescription& robot) {
-    params.grid.robot_radius_m = robot.footprint_radius_m;
-    params.grid.platform_height_m = robot.height_m;
-    params.grid.low_obstacle_min_m = robot.step_height_m;
+    params.grid = grid_config_for(robot, params.grid);
     return params;
 }
 

@@ -25,6 +25,7 @@
 #include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/session_files.hpp"
 #include "nbv/drivers/sim/pose_errors.hpp"
+#include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/exploration/nbv_planner.hpp"
 #include "nbv/engine/planning/doors.hpp"
 
@@ -47,19 +48,6 @@ struct RatedStop {
     double added_pct = 0.0;   ///< the visible surface its images first covered, in %
 };
 
-/// The images' indices grouped by robot position (consecutive images within 5 cm in the truth).
-std::vector<std::pair<std::size_t, std::size_t>> stops_of(const std::vector<drivers::TruthPose>& truth) {
-    std::vector<std::pair<std::size_t, std::size_t>> out;
-    for (std::size_t i = 0; i < truth.size(); ++i) {
-        if (!out.empty() && (truth[i].pose.translation() - truth[out.back().second].pose.translation()).norm() < 0.05) {
-            out.back().second = i;
-        } else {
-            out.emplace_back(i, i);
-        }
-    }
-    return out;
-}
-
 std::vector<double> completeness_by_image(const fs::path& session) {
     for (const fs::path& file : {session / "evaluation.json", session.parent_path() / "evaluation.json"}) {
         std::ifstream in(file);
@@ -71,15 +59,6 @@ std::vector<double> completeness_by_image(const fs::path& session) {
         }
     }
     throw InputError(session.string() + ": no evaluation.json in it or beside it (run `station evaluate` first)");
-}
-
-GridConfig grid_for(const RobotDescription& robot, double floor_z_m) {
-    GridConfig config;
-    config.floor_z_m = floor_z_m;
-    config.robot_radius_m = robot.footprint_radius_m;
-    config.platform_height_m = robot.height_m;
-    config.low_obstacle_min_m = robot.step_height_m;
-    return config;
 }
 
 /// The gain the planner reads at `xy` on `grid` for a stop of `images` images.
@@ -134,13 +113,15 @@ std::vector<RatedStop> rate_stops(const SessionInputs& in) {
     if (images.size() != completeness.size()) throw InputError(session.string() + ": poses.json changed while rated");
     const Eigen::Isometry3d T_scan_robot = robot.T_robot_scanner.inverse();
     const double floor_z = images.front().pose.T_map_scan.translation().z() - robot.T_robot_scanner.translation().z();
-    AttributedGrid grid(grid_for(robot, floor_z));
+    GridConfig config;
+    config.floor_z_m = floor_z;
+    AttributedGrid grid(grid_config_for(robot, config));
     std::vector<RatedStop> out;
     const auto robot_xy = [&](std::size_t i) -> Eigen::Vector2d {
         return (images[i].pose.T_map_scan * T_scan_robot).translation().head<2>();
     };
     std::size_t in_grid = 0;
-    for (const auto& [first, last] : stops_of(in.truth)) {
+    for (const auto& [first, last] : drivers::stops_of(in.truth)) {
         if (first == 0) continue;  // the first stop has no grid before it
         for (; in_grid < first; ++in_grid) {
             // As in the mission: an image that failed to register is only a guess, not in the grid.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nbv/engine/exploration/mission.hpp"
 #include "nbv/engine/exploration/nbv_planner.hpp"
 #include "nbv/engine/planning/grid_path.hpp"
 
@@ -12,8 +13,9 @@ SessionRatings rate_session(const SessionContents& session, const SessionSceneOp
     SessionRatings r;
     GridConfig config;
     config.floor_z_m = options.floor_z_m;
+    config = grid_config_for(session.robot, config);  // the grid the mission built, for its robot
     r.grid = AttributedGrid(config);
-    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
+    const std::vector<Eigen::Vector3d> poses = robot_poses(session);
     for (std::size_t i = 0; i < session.images.size(); ++i) {
         const drivers::SessionImage& image = session.images[i];
         // As in the mission: an image that failed to register is only a guess, not in the grid.

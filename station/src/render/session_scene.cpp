@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "nbv/drivers/io/grid_files.hpp"
+#include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
 #include "render/session_ratings.hpp"
 
@@ -94,21 +95,22 @@ SessionContents load_session_contents(const std::filesystem::path& session) {
     s.images = drivers::read_session_images(session);
     read_summary(session / "summary.json", s);
     s.grid = read_grid(session);
+    if (std::filesystem::exists(session / "robot.yaml")) s.robot = drivers::read_robot_file(session / "robot.yaml");
     return s;
 }
 
-std::vector<DrivenPath> robot_path(const SessionContents& session, const SessionSceneOptions& options) {
+std::vector<DrivenPath> robot_path(const SessionContents& session) {
     if (!session.paths.empty()) return session.paths;
     DrivenPath through_poses;
     through_poses.completed = true;
-    for (const Eigen::Vector3d& p : robot_poses(session, options)) through_poses.waypoints.push_back(p.head<2>());
+    for (const Eigen::Vector3d& p : robot_poses(session)) through_poses.waypoints.push_back(p.head<2>());
     if (through_poses.waypoints.size() < 2) return {};
     return {through_poses};
 }
 
-std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options) {
+std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session) {
     std::vector<Eigen::Vector3d> out;
-    const Eigen::Isometry3d T_scanner_robot = options.T_robot_scanner.inverse();
+    const Eigen::Isometry3d T_scanner_robot = session.robot.T_robot_scanner.inverse();
     for (const auto& image : session.images) {
         const Eigen::Isometry3d T = image.pose.T_map_scan * T_scanner_robot;
         const Eigen::Vector3d forward = T.linear().col(0);
@@ -169,13 +171,13 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
     LineSet robot;
     const Eigen::Vector3f path_color(1.0f, 0.85f, 0.1f), pose_color(1.0f, 0.3f, 0.9f);
     const Eigen::Vector3f failed_color(0.95f, 0.2f, 0.2f);
-    for (const DrivenPath& path : robot_path(session, options)) {
+    for (const DrivenPath& path : robot_path(session)) {
         for (std::size_t k = 1; k < path.waypoints.size(); ++k) {
             const Eigen::Vector2f a = path.waypoints[k - 1].cast<float>(), b = path.waypoints[k].cast<float>();
             robot.add({a.x(), a.y(), z}, {b.x(), b.y(), z}, path.completed ? path_color : failed_color);
         }
     }
-    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
+    const std::vector<Eigen::Vector3d> poses = robot_poses(session);
     for (std::size_t k = 0; k < poses.size(); ++k) {
         const Eigen::Vector3f p(static_cast<float>(poses[k].x()), static_cast<float>(poses[k].y()), z);
         const Eigen::Vector3f f(std::cos(static_cast<float>(poses[k].z())), std::sin(static_cast<float>(poses[k].z())), 0.0f);
@@ -223,8 +225,7 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
     return scene;
 }
 
-cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options,
-                  const SessionRatings* ratings) {
+cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionRatings* ratings) {
     cv::Mat out(size, CV_8UC3, cv::Scalar(38, 33, 31));
     const int legend_w = std::min(200, size.width / 4);
     const cv::Rect map_area(8, 8, size.width - legend_w - 24, size.height - 16);
@@ -258,13 +259,13 @@ cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSc
         return cv::Point(offset.x + static_cast<int>(std::lround(col * scale)), offset.y + static_cast<int>(std::lround(row * scale)));
     };
     if (ratings) draw_ratings_2d(out, *ratings, px);
-    for (const DrivenPath& path : robot_path(session, options)) {
+    for (const DrivenPath& path : robot_path(session)) {
         for (std::size_t k = 1; k < path.waypoints.size(); ++k) {
             cv::line(out, px(path.waypoints[k - 1].x(), path.waypoints[k - 1].y()), px(path.waypoints[k].x(), path.waypoints[k].y()),
                      path.completed ? cv::Scalar(26, 217, 255) : cv::Scalar(51, 51, 242), 2, cv::LINE_AA);
         }
     }
-    const std::vector<Eigen::Vector3d> poses = robot_poses(session, options);
+    const std::vector<Eigen::Vector3d> poses = robot_poses(session);
     for (const Eigen::Vector3d& p : poses) {
         const cv::Point a = px(p.x(), p.y()), b = px(p.x() + 0.4 * std::cos(p.z()), p.y() + 0.4 * std::sin(p.z()));
         cv::circle(out, a, 3, {230, 77, 255}, cv::FILLED, cv::LINE_AA);

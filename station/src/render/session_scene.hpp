@@ -2,7 +2,8 @@
 // A session as something to look at: its images as one colored mesh in the map frame, the
 // robot's poses and path, the doors with their used flag, and optionally the attributed grid
 // as an overlay on the floor; and the grid as a 2D view with a legend. Reads the session's
-// files (poses.json, images/, summary.json, grid.yaml, grid_attributes.png); draws nothing.
+// files (poses.json, images/, summary.json, grid.yaml, grid_attributes.png, robot.yaml); draws
+// nothing.
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -28,6 +29,7 @@ struct SessionContents {
     std::vector<SessionDoor> doors;  ///< from summary.json; empty without one
     std::vector<DrivenPath> paths;   ///< from summary.json's log (sessions since session 4)
     GridPicture grid;                ///< empty without grid.yaml / grid_attributes.png
+    RobotDescription robot;          ///< robot.yaml's; the default robot without one (old sessions)
 };
 
 /// Throws drivers::FileError naming the file for anything missing or malformed (a partial
@@ -44,8 +46,6 @@ struct SessionSceneOptions {
     /// Merges the images' triangles by vertex clustering in cubes of this side (0: every
     /// triangle of every image).
     double cluster_cell_m = 0.0;
-    /// Where the scanner sits on the robot (the robot's pose = the scanner's times its inverse).
-    Eigen::Isometry3d T_robot_scanner = RobotDescription::default_scanner_mount();
 };
 
 /// What `station render` draws by default: triangles merged in 4 cm cubes, and for views from
@@ -56,17 +56,17 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
 
 /// The robot's path: the driven waypoints where the session's log has them, else straight lines
 /// through the image poses. Each piece with whether the robot completed it.
-std::vector<DrivenPath> robot_path(const SessionContents& session, const SessionSceneOptions& options = {});
+std::vector<DrivenPath> robot_path(const SessionContents& session);
 
-/// The robot's floor position and heading (x, y, yaw) at each image (from the scanner poses).
-std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session, const SessionSceneOptions& options = {});
+/// The robot's floor position and heading (x, y, yaw) at each image (from the scanner poses and
+/// the session's robot's scanner mount).
+std::vector<Eigen::Vector3d> robot_poses(const SessionContents& session);
 
 struct SessionRatings;  // session_ratings.hpp
 
 /// The grid as a 2D picture of `size` with a legend, the doors, the robot's path and poses;
 /// with `ratings`, the rating heat map over the candidate cells, the best orientations every
 /// 0.5 m and the next view.
-cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionSceneOptions& options = {},
-                  const SessionRatings* ratings = nullptr);
+cv::Mat grid_view(const SessionContents& session, cv::Size size, const SessionRatings* ratings = nullptr);
 
 }  // namespace nbv::station

@@ -51,7 +51,7 @@ RenderedView render_session_view(const SessionContents& session, const ViewReque
         out.next_view = text.str();
     }
     if (request.view == "grid") {
-        out.picture = grid_view(session, request.size, options, ratings ? &*ratings : nullptr);
+        out.picture = grid_view(session, request.size, ratings ? &*ratings : nullptr);
         out.description = "2D grid view";
         return out;
     }

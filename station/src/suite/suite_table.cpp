@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "nbv/drivers/sim/pose_errors.hpp"
+
 namespace nbv::station {
 namespace {
 
@@ -36,15 +38,11 @@ std::string world_cases(const json& c) {
 }
 
 /// Per image, in the order they were taken (truth.json), the distinct robot positions so far.
-std::vector<int> stops_by_image(const json& truth) {
-    std::vector<int> out;
-    int stops = 0;
-    double x = 1e9, y = 1e9;
-    for (const auto& i : truth.at("images")) {
-        const double nx = i.at("x").get<double>(), ny = i.at("y").get<double>();
-        if (std::hypot(nx - x, ny - y) > 0.05) ++stops;
-        x = nx, y = ny;
-        out.push_back(stops);
+std::vector<int> stops_by_image(const std::vector<drivers::TruthPose>& truth) {
+    std::vector<int> out(truth.size(), 0);
+    const std::vector<drivers::Stop> stops = drivers::stops_of(truth);
+    for (std::size_t k = 0; k < stops.size(); ++k) {
+        for (std::size_t i = stops[k].first; i <= stops[k].last; ++i) out[i] = static_cast<int>(k + 1);
     }
     return out;
 }
@@ -119,7 +117,9 @@ SuiteRow read_suite_row(int world, std::uint64_t seed, int explore_exit, const S
     try {
         read_summary(*summary, *w, row);
         std::vector<int> stops;
-        if (const auto truth = read_json(files.session / "truth.json")) stops = stops_by_image(*truth);
+        if (std::filesystem::exists(files.session / "truth.json")) {
+            stops = stops_by_image(drivers::read_truth_json(files.session / "truth.json"));
+        }
         row.stops = stops.empty() ? 0 : stops.back();
         const auto e = read_json(files.evaluation_json);
         if (!e) {
@@ -135,6 +135,8 @@ SuiteRow read_suite_row(int world, std::uint64_t seed, int explore_exit, const S
         }
     } catch (const json::exception& ex) {
         row.error = std::string("malformed run files: ") + ex.what();
+    } catch (const drivers::FileError& ex) {
+        row.error = ex.what();
     }
     return row;
 }

@@ -24,6 +24,14 @@ struct TruthPose {
 /// Throws FileError naming the file for anything malformed.
 std::vector<TruthPose> read_truth_json(const std::filesystem::path& path);
 
+/// The images taken where the robot stood still (a stop): consecutive images whose true
+/// positions lie within `within_m` of the one before, as the first and last image's index in
+/// `truth`. The suite's stop count and `station gains`' stops are these.
+struct Stop {
+    std::size_t first = 0, last = 0;
+};
+std::vector<Stop> stops_of(const std::vector<TruthPose>& truth, double within_m = 0.05);
+
 struct ImagePoseError {
     std::string name;
     double position_m = 0.0;

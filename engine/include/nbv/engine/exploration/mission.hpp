@@ -108,6 +108,11 @@ struct MissionParams {
     int device_retries = 2;
 };
 
+/// `config` with its robot fields set from `robot`: the footprint radius, the platform height and
+/// the step height (the lowest obstacle). What the mission's grid uses, and whoever rebuilds
+/// a session's grid (review, gains) must use the same.
+GridConfig grid_config_for(const RobotDescription& robot, GridConfig config = {});
+
 /// How a mission ended; Running while it goes on.
 enum class MissionEnd { Running, Finished, ImageLimit, TimeLimit, ProposalLimit, Stopped, DeviceFault };
 /// "running", "finished", "image_limit", "time_limit", "proposal_limit", "stopped",
