@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <vector>
@@ -68,9 +68,9 @@ std::string base64(const std::string& bytes) {
 }
 
 std::string file_bytes(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path.string() + ": cannot read what assimp wrote");
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::optional<std::string> bytes = drivers::read_optional_file(path);  // FileError where unreadable
+    if (!bytes) throw std::runtime_error(path.string() + ": assimp wrote nothing there");
+    return std::move(*bytes);
 }
 
 // Moves the buffers assimp wrote beside a .gltf into it as data URIs: the .gltf is then one file,
