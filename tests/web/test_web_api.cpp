@@ -3,6 +3,8 @@
 // (valid and refused), door decisions, pause and resume, stop, and malformed requests.
 #include <gtest/gtest.h>
 
+#include "nbv/drivers/io/robot_files.hpp"
+#include "nbv/drivers/io/scan_files.hpp"
 #include "nbv/engine/robot_description.hpp"
 #include "live_station.hpp"
 #include "web/review_backend.hpp"
@@ -275,6 +277,22 @@ TEST(WebApi, AReviewServesTheSessionButTakesNoCommands) {
     EXPECT_EQ(api.get("/api/grid.png").status, 200);
     server.stop();
     views.stop();
+}
+
+TEST(WebApi, AReviewsRobotIsTheSessionsRobotFile) {
+    // The same images with a robot file whose scanner sits 0.1 m further forward: the review's
+    // robot pose and the robot its 3D view places the pose markers with are that robot's.
+    const auto dir = testing::temp_dir("review_robot");
+    const std::filesystem::path copy = dir / "room_a";
+    std::filesystem::copy(NBV_TEST_SESSION_DIR, copy, std::filesystem::copy_options::recursive);
+    RobotDescription moved;
+    moved.T_robot_scanner.translation().x() += 0.1;
+    drivers::write_file_atomically(copy / "robot.yaml", drivers::robot_file_text(moved));
+    const station::ReviewBackend plain(NBV_TEST_SESSION_DIR), with_file(copy);
+    const auto a = plain.snapshot(), b = with_file.snapshot();
+    EXPECT_TRUE(b->robot_description.T_robot_scanner.isApprox(moved.T_robot_scanner));
+    EXPECT_TRUE(a->robot_description.T_robot_scanner.isApprox(RobotDescription::default_scanner_mount()));
+    EXPECT_NEAR((a->robot.translation() - b->robot.translation()).norm(), 0.1, 1e-6);
 }
 
 // Found by the sanitized suite: a viewer waiting longer than forget_after had its view erased

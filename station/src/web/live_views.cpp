@@ -150,6 +150,7 @@ void LiveViews::render_loop() {
                 contents.images.push_back({{image.name, image.T_map_scan, image.registered, {}}, found->second.second});
             }
             contents.doors = snap->doors;
+            contents.robot = snap->robot_description;
             contents.paths = snap->paths;
             SessionSceneOptions scene_options;
             scene_options.floor_z_m = snap->grid.config().floor_z_m;

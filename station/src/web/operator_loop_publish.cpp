@@ -75,6 +75,7 @@ void OperatorLoop::publish() {
     }
     s->grid = mission_.grid();
     s->robot = mission_.pose();
+    s->robot_description = mission_.robot();
     const ExplorationPlanner& planner = mission_.planner();
     for (const Door& door : planner.doors().doors()) {
         s->doors.push_back({door.center, door.crossing_yaw_rad, door.width_m, door.used, door.refused});

@@ -18,6 +18,7 @@ ReviewBackend::ReviewBackend(const std::filesystem::path& session) {
     s->model_version = 1;
     s->grid = rate_session(contents).grid;
     s->doors = contents.doors;
+    s->robot_description = contents.robot;
     s->paths = robot_path(contents);
     const std::vector<Eigen::Vector3d> poses = robot_poses(contents);
     if (!poses.empty()) s->robot = {poses.back().x(), poses.back().y(), poses.back().z()};

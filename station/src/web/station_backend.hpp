@@ -13,6 +13,7 @@
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "nbv/engine/exploration/proposal.hpp"
 #include "nbv/engine/planning/attributed_grid.hpp"
+#include "nbv/engine/robot_description.hpp"
 #include "nbv/engine/planning/view_rating.hpp"
 #include "render/session_scene.hpp"
 
@@ -47,6 +48,9 @@ struct StationSnapshot {
     std::vector<SessionDoor> doors;
     std::vector<DrivenPath> paths;
     Pose2 robot{};                  ///< the robot's estimated pose
+    /// The mission's robot (its scanner mount places the images' pose markers; the default
+    /// robot where a reviewed session has no robot.yaml).
+    RobotDescription robot_description;
 };
 
 class StationBackend {
