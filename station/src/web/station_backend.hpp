@@ -13,8 +13,8 @@
 #include "nbv/drivers/io/recorded_scans.hpp"
 #include "nbv/engine/exploration/proposal.hpp"
 #include "nbv/engine/planning/attributed_grid.hpp"
-#include "nbv/engine/robot_description.hpp"
 #include "nbv/engine/planning/view_rating.hpp"
+#include "nbv/engine/robot_description.hpp"
 #include "render/session_scene.hpp"
 
 namespace nbv::station {
