@@ -29,9 +29,9 @@ RobotDescription load_robot(const std::string& path) {
 }
 
 RobotDescription session_robot(const std::string& path, const std::filesystem::path& session) {
-    if (!path.empty() || !std::filesystem::exists(session / "robot.yaml")) return load_robot(path);
+    if (!path.empty()) return load_robot(path);
     try {
-        return drivers::read_robot_file(session / "robot.yaml");
+        return drivers::read_session_robot(session);
     } catch (const drivers::FileError& e) {
         throw InputError(e.what());
     }

@@ -29,6 +29,27 @@ TEST(SessionFiles, PosesRoundTripRowMajor) {
     EXPECT_NE(text.find("1.5,\n"), std::string::npos);
 }
 
+TEST(SessionFiles, TheModelHoldsTheRegisteredImagesOnly) {
+    // An image whose registration failed lies at its odometry guess: kept in the session, out
+    // of the model (export and evaluate), as it is out of the planner's grid.
+    const auto image = [](const std::string& name, double x, bool registered) {
+        SessionImage i;
+        i.pose.name = name;
+        i.pose.T_map_scan.translation() = Eigen::Vector3d(x, 0, 0);
+        i.pose.registered = registered;
+        i.scan.points = {Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0)};
+        i.scan.remission = {0.2f, 0.4f};
+        return i;
+    };
+    const ScanMesh model =
+        session_model_points({image("scan000", 0, true), image("scan001", 5, false), image("scan002", 2, true)});
+    ASSERT_EQ(model.vertices.size(), 4u);
+    EXPECT_TRUE(model.vertices[0].isApprox(Eigen::Vector3f(1, 0, 0)));
+    EXPECT_TRUE(model.vertices[2].isApprox(Eigen::Vector3f(3, 0, 0)));  // scan002's, moved by 2 m
+    EXPECT_EQ(model.remission.size(), 4u);
+    EXPECT_EQ(model.normals.size(), 4u);
+}
+
 TEST(SessionFiles, MalformedPosesAreRefusedWithTheReason) {
     const auto dir = testing::temp_dir("session_bad");
     const std::vector<std::pair<std::string, std::string>> cases = {

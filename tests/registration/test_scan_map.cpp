@@ -139,6 +139,8 @@ TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
     EXPECT_NE(map.scan(refused).failure.find("sigma of the odometry's uncertainty"), std::string::npos)
         << map.scan(refused).failure;
     EXPECT_TRUE(map.scan(refused).T_map_scan.isApprox(off)) << "the guess is kept";
+    // ... out of the model, which holds the registered images only.
+    EXPECT_EQ(map.model().size(), map.merged({0, believed}).size());
     // Where it converged is kept as a hypothesis; registered again from there it is the image
     // as it would be, and nothing changes until it is taken.
     ASSERT_TRUE(map.scan(refused).refused_by_limit.has_value());
@@ -154,6 +156,7 @@ TEST(ScanMap, ACorrectionTheOdometryKnowsToBeTooLargeInItsDirectionIsRefused) {
     EXPECT_TRUE(map.scan(refused).registered);
     EXPECT_LT((map.scan(refused).T_map_scan.translation() - r.truth[1].translation()).norm(), 0.01);
     EXPECT_EQ(map.constraints().size(), constraints + 1);
+    EXPECT_EQ(map.model().size(), map.merged({0, believed, refused}).size());
     // From the guess, within the tight bound, it fails again, and says why: nothing to take.
     const MappedScan from_guess = map.registered_from(refused, off, across_x);
     EXPECT_FALSE(from_guess.registered);

@@ -66,11 +66,11 @@ TEST(Review, APartialSessionWithoutSummaryOrGridStillShowsItsImages) {
     EXPECT_NE(corrupt.output.find("scan001.ply"), std::string::npos) << corrupt.output;
 }
 
-// A summary.json or grid.yaml whose keys have the wrong type or shape: review names the file and
-// the key with exit code 2 (before: an "end_reason" that is a number ended review with exit 1 and
+// A summary.json, grid.yaml or robot.yaml whose keys have the wrong type or shape: review (and
+// render, for the robot file) names the file and the key with exit code 2 (before: an "end_reason" that is a number ended review with exit 1 and
 // "error: [json.exception.type_error.302] ...", no file named). Missing keys are fine (older
 // sessions).
-TEST(Review, AMalformedSummaryOrGridIsNamedWithExitCode2) {
+TEST(Review, AMalformedSummaryGridOrRobotFileIsNamedWithExitCode2) {
     const auto dir = testing::temp_dir("review_malformed");
     const auto session = dir / "session";
     std::filesystem::copy(kSession, session, std::filesystem::copy_options::recursive);
@@ -102,6 +102,21 @@ TEST(Review, AMalformedSummaryOrGridIsNamedWithExitCode2) {
         EXPECT_NE(run.output.find(c.expected), std::string::npos) << run.output;
         std::ofstream(session / c.file, std::ios::trunc) << before;
     }
+    // The session's robot rebuilds its grid: a corrupt robot.yaml is named, not replaced by the
+    // default robot.
+    std::ofstream(session / "robot.yaml") << "footprint_radius_m: -1\n";
+    const std::vector<std::string> commands = {
+        "review " + session.string() + " --views grid --size 160x100 --force --out " + (dir / "views").string(),
+        "render " + session.string() + " --view grid --size 160x100 --out " + (dir / "g.png").string()};
+    for (const std::string& command : commands) {
+        SCOPED_TRACE(command);
+        const auto run = testing::station(command);
+        EXPECT_EQ(run.exit_code, 2) << run.output;
+        EXPECT_NE(run.output.find("robot.yaml"), std::string::npos) << run.output;
+        EXPECT_NE(run.output.find("footprint_radius_m"), std::string::npos) << run.output;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "g.png"));
+    std::filesystem::remove(session / "robot.yaml");
     std::ofstream(session / "summary.json", std::ios::trunc) << "{}";  // every key missing: fine
     const auto run = testing::station("review " + session.string() + " --views top --size 160x100 --force --out " +
                                       (dir / "views").string());

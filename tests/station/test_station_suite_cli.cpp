@@ -53,7 +53,8 @@ TEST(StationSuite, ExploresEvaluatesAndTabulatesAGeneratedWorld) {
     ASSERT_EQ(growth.size(), 3u) << growth.dump();
     for (std::size_t k = 1; k < growth.size(); ++k) EXPECT_GE(growth[k].get<double>(), growth[k - 1].get<double>());
     EXPECT_NEAR(growth.back().get<double>(), evaluation.at("completeness").get<double>(), 1e-12);
-    EXPECT_EQ(csv[0].substr(csv[0].rfind(',') + 1), "stops_to_95");
+    EXPECT_EQ(csv[0].substr(csv[0].rfind(",stops_to_95,")), ",stops_to_95,unregistered,model_max_pose_m");
+    EXPECT_EQ(cells.back(), cells[17]);  // model_max_pose_m: every image registered, as max_pose_m
     const std::string md = testing::read_file(dir / "suite.md");
     EXPECT_NE(md.find("| acceptance (issue 22) |"), std::string::npos) << md;
     EXPECT_NE(md.find("runs Finished >= 95% | 0.0% | no"), std::string::npos) << md;
@@ -67,6 +68,15 @@ TEST(StationSuite, ExploresEvaluatesAndTabulatesAGeneratedWorld) {
     const auto again = station(command);
     ASSERT_EQ(again.exit_code, 0) << again.output;
     EXPECT_EQ(fs::last_write_time(dir / "runs/w024-s1/run.json"), written);
+
+    // A malformed run file becomes its row's error, naming the file; the table is still written.
+    const fs::path truth = dir / "runs/w024-s1/session/truth.json";
+    std::ofstream(truth, std::ios::trunc) << R"({"format": "nbv-simulator-truth", "images": [{"name": 1}]})";
+    const auto malformed = station(command);
+    EXPECT_EQ(malformed.exit_code, 0) << malformed.output;
+    const auto rows = lines_of(dir / "suite.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_NE(rows[1].find("truth.json"), std::string::npos) << rows[1];
 }
 
 TEST(StationSuite, BadOptionsAreNamedWithExitCode2) {

@@ -129,6 +129,13 @@ RobotDescription read_robot_file(const std::filesystem::path& path) {
     return parse_robot_file(parse::read_all(path), path);
 }
 
+RobotDescription read_session_robot(const std::filesystem::path& session) {
+    const std::filesystem::path file = session / "robot.yaml";
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) return RobotDescription{};
+    return read_robot_file(file);
+}
+
 }  // namespace nbv::drivers
 
 namespace nbv::drivers {

@@ -56,9 +56,10 @@ PoseErrors pose_errors(const std::vector<SessionPose>& estimated, const std::vec
         const Eigen::Vector3d x = T_map_robot.linear().col(0);
         const double yaw = std::atan2(x.y(), x.x());
         ImagePoseError e{s.name, (T_map_robot.translation().head<2>() - it->second.translation()).norm(),
-                         std::abs(wrap_angle(yaw - it->second.yaw_rad))};
+                         std::abs(wrap_angle(yaw - it->second.yaw_rad)), s.registered};
         if (e.position_m > out.max_position_m || out.worst.empty()) out.max_position_m = e.position_m, out.worst = e.name;
         out.max_heading_rad = std::max(out.max_heading_rad, e.heading_rad);
+        if (e.registered) out.model_max_position_m = std::max(out.model_max_position_m, e.position_m);
         out.images.push_back(e);
     }
     if (!out.images.empty()) {

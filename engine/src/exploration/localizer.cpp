@@ -40,6 +40,10 @@ Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescr
     return robot_pose(T_map_scan, robot.T_robot_scanner);
 }
 
+double floor_z_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot) {
+    return (T_map_scan * robot.T_robot_scanner.inverse()).translation().z();
+}
+
 Localizer::Localizer(LocalizerParams params, const RobotDescription& robot, double floor_z_m, const Pose2& odometry)
     : params_(params),
       noise_(robot.odometry),

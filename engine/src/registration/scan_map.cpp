@@ -192,9 +192,11 @@ void ScanMap::add_constraint(const PoseConstraint& c) {
 
 const SurfelCloud& ScanMap::model() const {
     if (model_revision_ != revision_) {
-        std::vector<int> all(scans_.size());
-        for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-        model_ = merged(all);
+        std::vector<int> registered;
+        for (std::size_t i = 0; i < scans_.size(); ++i) {
+            if (scans_[i].registered) registered.push_back(static_cast<int>(i));
+        }
+        model_ = merged(registered);
         model_revision_ = revision_;
     }
     return model_;

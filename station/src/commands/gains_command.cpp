@@ -111,14 +111,12 @@ std::vector<RatedStop> rate_stops(const SessionInputs& in) {
         throw InputError(e.what());
     }
     if (images.size() != completeness.size()) throw InputError(session.string() + ": poses.json changed while rated");
-    const Eigen::Isometry3d T_scan_robot = robot.T_robot_scanner.inverse();
-    const double floor_z = images.front().pose.T_map_scan.translation().z() - robot.T_robot_scanner.translation().z();
     GridConfig config;
-    config.floor_z_m = floor_z;
+    config.floor_z_m = floor_z_from_scan(images.front().pose.T_map_scan, robot);
     AttributedGrid grid(grid_config_for(robot, config));
     std::vector<RatedStop> out;
     const auto robot_xy = [&](std::size_t i) -> Eigen::Vector2d {
-        return (images[i].pose.T_map_scan * T_scan_robot).translation().head<2>();
+        return robot_pose_from_scan(images[i].pose.T_map_scan, robot).translation();
     };
     std::size_t in_grid = 0;
     for (const auto& [first, last] : drivers::stops_of(in.truth)) {

@@ -97,8 +97,7 @@ TrueImages true_images(const fs::path& session) {
     if (checkpoint.images.empty()) throw InputError(file.string() + ": no images");
     std::map<std::string, Pose2> true_pose;
     for (const drivers::TruthPose& t : truth) true_pose[t.name] = t.pose;
-    const double floor_z =
-        checkpoint.images.front().T_map_scan.translation().z() - robot.T_robot_scanner.translation().z();
+    const double floor_z = floor_z_from_scan(checkpoint.images.front().T_map_scan, robot);
     TrueImages out;
     out.mission = checkpoint.images;
     for (MappedScanRecord& r : out.mission) r.registered = true;  // each was a model image when used

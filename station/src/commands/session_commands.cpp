@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -65,9 +66,12 @@ nlohmann::json pose_error_json(const std::filesystem::path& dir, const std::vect
     const drivers::PoseErrors e = drivers::pose_errors(poses, truth, robot.T_robot_scanner);
     nlohmann::json each = nlohmann::json::array();
     for (const auto& i : e.images) {
-        each.push_back({{"name", i.name}, {"position_m", i.position_m}, {"heading_deg", rad_to_deg(i.heading_rad)}});
+        each.push_back({{"name", i.name},
+                        {"position_m", i.position_m},
+                        {"heading_deg", rad_to_deg(i.heading_rad)},
+                        {"registered", i.registered}});
     }
-    return {{"max_m", e.max_position_m}, {"median_m", e.median_position_m},
+    return {{"max_m", e.max_position_m}, {"median_m", e.median_position_m}, {"model_max_m", e.model_max_position_m},
             {"max_heading_deg", rad_to_deg(e.max_heading_rad)}, {"worst", e.worst}, {"images", each}};
 }
 
@@ -105,7 +109,7 @@ int run_evaluate(const EvaluateArguments& args) {
     drivers::ModelEvaluation e;
     try {
         std::vector<std::size_t> image_points;
-        for (const auto& image : images) image_points.push_back(image.scan.points.size());
+        for (const auto& image : images) image_points.push_back(image.pose.registered ? image.scan.points.size() : 0);
         e = drivers::evaluate_model(world, model.vertices, start, params, image_points);
     } catch (const std::invalid_argument& error) {
         throw InputError(std::string("session start: ") + error.what() + " (is --world the session's world?)");
@@ -113,6 +117,7 @@ int run_evaluate(const EvaluateArguments& args) {
     const nlohmann::json j = {
         {"session", args.session},
         {"images", images.size()},
+        {"unregistered_images", std::count_if(images.begin(), images.end(), [](const auto& i) { return !i.pose.registered; })},
         {"completeness", e.completeness},
         {"visible_samples", e.visible_samples},
         {"covered_samples", e.covered_samples},
@@ -133,9 +138,10 @@ int run_evaluate(const EvaluateArguments& args) {
 void register_evaluate_command(CLI::App& app, std::function<int()>& run) {
     auto args = std::make_shared<EvaluateArguments>();
     CLI::App* cmd = app.add_subcommand(
-        "evaluate", "Compare an exploration session's model with the world's mesh (the truth): completeness "
-                    "(share of the surfaces visible from the free space with a model point within 5 cm) "
-                    "and accuracy (model points' distances to the surface), as JSON");
+        "evaluate", "Compare an exploration session's model (its registered images) with the world's mesh (the "
+                    "truth): completeness (share of the surfaces visible from the free space with a model point "
+                    "within 5 cm), accuracy (model points' distances to the surface) and each image's pose error "
+                    "against truth.json, as JSON");
     cmd->add_option("session", args->session, "The session folder")->required();
     add_world_options(*cmd, args->world);
     cmd->add_option("--robot", args->robot,

@@ -95,7 +95,7 @@ SessionContents load_session_contents(const std::filesystem::path& session) {
     s.images = drivers::read_session_images(session);
     read_summary(session / "summary.json", s);
     s.grid = read_grid(session);
-    if (std::filesystem::exists(session / "robot.yaml")) s.robot = drivers::read_robot_file(session / "robot.yaml");
+    s.robot = drivers::read_session_robot(session);
     return s;
 }
 

@@ -33,6 +33,11 @@ std::optional<double> ratio_to_95(const SuiteRow& r) {
 }
 std::string opt_int(const std::optional<int>& v, const char* none = "") { return v ? std::to_string(*v) : none; }
 
+/// " (N)": the images left unregistered, where the run has any.
+std::string unregistered_of(const SuiteRow& r) {
+    return r.unregistered && *r.unregistered > 0 ? " (" + std::to_string(*r.unregistered) + ")" : "";
+}
+
 std::vector<double> values(const std::vector<SuiteRow>& rows, const std::function<std::optional<double>(const SuiteRow&)>& f) {
     std::vector<double> v;
     for (const SuiteRow& r : rows) {
@@ -104,7 +109,7 @@ std::string suite_csv(const std::vector<SuiteRow>& rows) {
     std::ostringstream os;
     os << "world,seed,shape,area_m2,cases,explore_exit,finished,end_reason,images,stops,greedy95,stops_over_greedy,"
           "path_m,mission_min,wall_s,completeness,outliers,max_pose_m,median_pose_m,doors_true,doors_found,"
-          "doors_used,doors_false,rooms,error,stops_to_95\n";
+          "doors_used,doors_false,rooms,error,stops_to_95,unregistered,model_max_pose_m\n";
     for (const SuiteRow& r : rows) {
         os << r.world << ',' << r.seed << ',' << r.shape << ',' << fixed(r.area_m2, 1) << ',' << csv_text(r.cases) << ','
            << r.explore_exit << ',' << (r.finished ? 1 : 0) << ',' << csv_text(r.end_reason) << ',' << r.images << ','
@@ -113,26 +118,26 @@ std::string suite_csv(const std::vector<SuiteRow>& rows) {
            << opt(r.completeness, 4) << ',' << opt(r.outliers, 5) << ',' << opt(r.max_pose_m, 3) << ','
            << opt(r.median_pose_m, 3) << ',' << r.doors_true << ',' << r.doors_found << ',' << r.doors_used << ','
            << r.doors_false << ',' << csv_text(r.rooms) << ',' << csv_text(r.error) << ',' << opt_int(r.stops_to_95)
-           << '\n';
+           << ',' << opt_int(r.unregistered) << ',' << opt(r.model_max_pose_m, 3) << '\n';
     }
     return os.str();
 }
 
 std::string suite_markdown(const std::vector<SuiteRow>& rows) {
     std::ostringstream os;
-    os << "| world | seed | shape | m² | cases | Finished | images | stops (to 95%) / greedy | path m | mission min | wall s "
-          "| complete % | > 10 cm % | pose max / median cm | doors true / found / used / false | spaces | end |\n"
+    os << "| world | seed | shape | m² | cases | Finished | images (not registered) | stops (to 95%) / greedy | path m | mission min | wall s "
+          "| complete % | > 10 cm % | pose max / median (registered max) cm | doors true / found / used / false | spaces | end |\n"
           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const SuiteRow& r : rows) {
         std::string end = r.error.empty() ? r.end_reason : r.error;
         if (end.size() > 70) end = end.substr(0, 67) + "...";
         std::replace(end.begin(), end.end(), '|', '/');
         os << "| " << r.world << " | " << r.seed << " | " << r.shape << " | " << fixed(r.area_m2, 0) << " | " << r.cases
-           << " | " << (r.finished ? "yes" : "no") << " | " << r.images << " | " << r.stops << " ("
+           << " | " << (r.finished ? "yes" : "no") << " | " << r.images << unregistered_of(r) << " | " << r.stops << " ("
            << opt_int(r.stops_to_95, "-") << ") / " << opt_int(r.greedy_stops, "-") << " | " << fixed(r.path_m, 0) << " | "
            << fixed(r.mission_min, 1) << " | " << fixed(r.wall_s, 0) << " | " << opt(r.completeness, 1, 100) << " | "
            << opt(r.outliers, 2, 100) << " | " << opt(r.max_pose_m, 1, 100) << " / " << opt(r.median_pose_m, 1, 100)
-           << " | " << r.doors_true << " / " << r.doors_found << " / " << r.doors_used << " / " << r.doors_false << " | "
+           << " (" << opt(r.model_max_pose_m, 1, 100) << ") | " << r.doors_true << " / " << r.doors_found << " / " << r.doors_used << " / " << r.doors_false << " | "
            << r.rooms << " | " << end << " |\n";
     }
     os << "\n| acceptance (issue 22) | today | met |\n| --- | --- | --- |\n";

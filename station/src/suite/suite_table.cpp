@@ -128,10 +128,12 @@ SuiteRow read_suite_row(int world, std::uint64_t seed, int explore_exit, const S
         }
         row.completeness = e->at("completeness").get<double>();
         row.outliers = e->at("accuracy").at("share_beyond").get<double>();
+        if (e->contains("unregistered_images")) row.unregistered = e->at("unregistered_images").get<int>();
         if (e->contains("completeness_by_image")) row.stops_to_95 = stops_to(e->at("completeness_by_image"), stops, 0.95);
         if (e->contains("pose_error") && !e->at("pose_error").is_null()) {
             row.max_pose_m = e->at("pose_error").at("max_m").get<double>();
             row.median_pose_m = e->at("pose_error").at("median_m").get<double>();
+            if (e->at("pose_error").contains("model_max_m")) row.model_max_pose_m = e->at("pose_error").at("model_max_m").get<double>();
         }
     } catch (const json::exception& ex) {
         row.error = std::string("malformed run files: ") + ex.what();

@@ -24,6 +24,8 @@ struct SuiteRow {
     std::optional<int> stops_to_95;
     double path_m = 0.0, mission_min = 0.0, wall_s = 0.0;
     std::optional<double> completeness, outliers, max_pose_m, median_pose_m;
+    std::optional<double> model_max_pose_m;  ///< among the registered images (the model's)
+    std::optional<int> unregistered;         ///< images left at their odometry guess, out of the model
     int doors_true = 0, doors_found = 0, doors_used = 0, doors_false = 0;
     std::string rooms;  ///< "3 rooms, 1 floor"
     std::string error;  ///< why a run has no figures

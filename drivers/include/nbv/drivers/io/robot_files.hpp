@@ -14,6 +14,10 @@ namespace nbv::drivers {
 RobotDescription read_robot_file(const std::filesystem::path& path);
 RobotDescription parse_robot_file(const std::string& text, const std::filesystem::path& path);
 
+/// A session's robot: the folder's robot.yaml, or the default robot where it has none (sessions
+/// older than robot files). Throws FileError for a malformed robot.yaml.
+RobotDescription read_session_robot(const std::filesystem::path& session);
+
 /// The robot as a file that read_robot_file reads back to the same values (a session's
 /// robot.yaml).
 std::string robot_file_text(const RobotDescription& robot);

@@ -40,7 +40,10 @@ struct SessionImage {
 };
 std::vector<SessionImage> read_session_images(const std::filesystem::path& session);
 
-/// All images' points moved into the map frame (with colors and remission where present).
+/// The model: the registered images' points moved into the map frame (with colors and
+/// remission where present). An image whose registration failed holds only its odometry guess,
+/// and its points there would draw walls where there are none: it stays in the session, out of
+/// the model, as it stays out of the planner's grid.
 ScanMesh session_model_points(const std::vector<SessionImage>& images);
 
 /// Writes surfels as a PLY point cloud (positions, normals, colors, remission as intensity).

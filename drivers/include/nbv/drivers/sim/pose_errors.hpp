@@ -36,12 +36,15 @@ struct ImagePoseError {
     std::string name;
     double position_m = 0.0;
     double heading_rad = 0.0;  ///< absolute
+    bool registered = true;    ///< false: the image holds its odometry guess, out of the model
 };
 
 struct PoseErrors {
     std::vector<ImagePoseError> images;  ///< in the session's order; images without truth left out
     double max_position_m = 0.0, median_position_m = 0.0, max_heading_rad = 0.0;
     std::string worst;  ///< the image with the largest position error
+    /// The largest position error among the registered images (the model's).
+    double model_max_position_m = 0.0;
 };
 
 PoseErrors pose_errors(const std::vector<SessionPose>& estimated, const std::vector<TruthPose>& truth,

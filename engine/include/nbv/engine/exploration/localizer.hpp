@@ -139,4 +139,8 @@ void move_checkpoint(MissionCheckpoint& c, const Pose2& delta, const OdometryNoi
 /// The robot's planar pose from an image's pose (the scanner's mount removed, projected).
 Pose2 robot_pose_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot);
 
+/// The height of the floor the robot stood on when it took the image at `T_map_scan` (the
+/// scanner's mount below it): a session's floor from its first image.
+double floor_z_from_scan(const Eigen::Isometry3d& T_map_scan, const RobotDescription& robot);
+
 }  // namespace nbv

@@ -236,7 +236,8 @@ public:
     std::vector<int> overlapping(const Eigen::Isometry3d& T_map_scan, int exclude = -1) const;
     /// The given images merged in the map frame at model_voxel_m.
     SurfelCloud merged(const std::vector<int>& images) const;
-    /// All images merged at the current poses; rebuilt when revision() changed since last time.
+    /// The registered images merged at the current poses (an image whose registration failed
+    /// holds only its guess); rebuilt when revision() changed since last time.
     const SurfelCloud& model() const;
 
 private:
