@@ -96,7 +96,7 @@ std::vector<SessionImage> read_session_images(const std::filesystem::path& sessi
 ScanMesh session_model_points(const std::vector<SessionImage>& images) {
     ScanMesh mesh;
     for (const SessionImage& image : images) {
-        if (!image.pose.registered) continue;
+        if (!in_model(image)) continue;
         const Eigen::Isometry3f T = image.pose.T_map_scan.cast<float>();
         const RecordedScan& s = image.scan;
         for (std::size_t i = 0; i < s.points.size(); ++i) {

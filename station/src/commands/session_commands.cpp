@@ -109,7 +109,7 @@ int run_evaluate(const EvaluateArguments& args) {
     drivers::ModelEvaluation e;
     try {
         std::vector<std::size_t> image_points;
-        for (const auto& image : images) image_points.push_back(image.pose.registered ? image.scan.points.size() : 0);
+        for (const auto& image : images) image_points.push_back(drivers::in_model(image) ? image.scan.points.size() : 0);
         e = drivers::evaluate_model(world, model.vertices, start, params, image_points);
     } catch (const std::invalid_argument& error) {
         throw InputError(std::string("session start: ") + error.what() + " (is --world the session's world?)");
@@ -117,7 +117,7 @@ int run_evaluate(const EvaluateArguments& args) {
     const nlohmann::json j = {
         {"session", args.session},
         {"images", images.size()},
-        {"unregistered_images", std::count_if(images.begin(), images.end(), [](const auto& i) { return !i.pose.registered; })},
+        {"unregistered_images", std::count_if(images.begin(), images.end(), [](const auto& i) { return !drivers::in_model(i); })},
         {"completeness", e.completeness},
         {"visible_samples", e.visible_samples},
         {"covered_samples", e.covered_samples},

@@ -45,6 +45,8 @@ std::vector<SessionImage> read_session_images(const std::filesystem::path& sessi
 /// and its points there would draw walls where there are none: it stays in the session, out of
 /// the model, as it stays out of the planner's grid.
 ScanMesh session_model_points(const std::vector<SessionImage>& images);
+/// Whether session_model_points takes the image's points (evaluate counts them per image by it).
+inline bool in_model(const SessionImage& image) { return image.pose.registered; }
 
 /// Writes surfels as a PLY point cloud (positions, normals, colors, remission as intensity).
 void write_surfels(const std::filesystem::path& path, const SurfelCloud& cloud);
