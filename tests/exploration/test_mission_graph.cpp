@@ -95,5 +95,38 @@ TEST(MissionGraph, AWrongRegistrationIsOutvotedAndTheMapRestored) {
     EXPECT_LT(run.worst_error_m, 0.05);
 }
 
+TEST(MissionGraph, AnImageRefusedOnTheWayIsRegisteredAtTheMissionsEnd) {
+    // Image 5's first registrations are refused (as if they had not converged): it keeps its
+    // odometry guess, out of the model, until the mission ends; then the final map registers it.
+    const drivers::WorldMesh world = drivers::load_world(testing::builtin_world());
+    const RobotDescription robot;
+    drivers::SimulatedRobot sim(world, {4.6, 4.0, 0.0}, robot);
+    MissionParams params;
+    params.max_scans = 9;
+    params.grid.floor_z_m = world.floor_z();
+    bool ended = false;
+    params.map.inject_fault = [&ended](int index, IcpResult& r) {
+        if (index == kFaulty && !ended) r.rejection = Rejection::NotConverged;
+    };
+    NbvPlanner planner;
+    Mission mission(sim.scanner(), sim.camera(), sim.base(), robot, planner, params);
+    std::vector<Eigen::Isometry3d> truth;
+    mission.on_image([&](const TakenImage& image) {
+        truth.push_back(sim.true_pose().to_isometry(world.floor_z()) * robot.T_robot_scanner);
+        // From the last image on, registrations are no longer refused: the end's try succeeds.
+        ended = image.index + 1 == params.max_scans;
+    });
+    mission.run();
+    ASSERT_EQ(mission.map().size(), 9u);
+    ASSERT_TRUE(ended);
+    const MappedScan& s = mission.map().scan(kFaulty);
+    EXPECT_TRUE(s.registered) << s.failure;
+    EXPECT_LT((truth[kFaulty].translation() - s.T_map_scan.translation()).norm(), 0.03);
+    const auto said = std::find_if(mission.log().begin(), mission.log().end(), [&](const LogEntry& e) {
+        return e.text.rfind(s.name + ": registered at the mission's end", 0) == 0;
+    });
+    EXPECT_NE(said, mission.log().end());
+}
+
 }  // namespace
 }  // namespace nbv

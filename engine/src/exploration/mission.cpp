@@ -87,6 +87,9 @@ const char* to_string(MissionEnd end) {
 void Mission::end_with(MissionEnd end, std::string reason) {
     end_ = end;
     end_reason_ = std::move(reason);
+    // A mission that will not go on (Stopped and DeviceFault may be resumed): what the robot
+    // knows at the end places the images it could not register on the way.
+    if (end == MissionEnd::Finished || is_limit(end)) register_left_images();
 }
 
 void Mission::stop(const std::string& reason) {

@@ -170,6 +170,31 @@ bool Mission::register_by_agreement(int index, const Eigen::Isometry3d& T_from_t
     return true;
 }
 
+void Mission::register_left_images() {
+    int registered = 0;
+    for (int i = 1; i < static_cast<int>(map_.size()); ++i) {
+        if (map_.scan(i).registered) continue;
+        const Eigen::Vector3d before = map_.scan(i).T_map_scan.translation();
+        const bool ok = map_.retry_registration(i, map_.scan(i).limit);
+        std::ostringstream text;
+        text << map_.scan(i).name << ": ";
+        if (ok) {
+            ++registered;
+            text << "registered at the mission's end, against the final map, moved "
+                 << fixed(100.0 * (map_.scan(i).T_map_scan.translation() - before).norm(), 1) << " cm";
+        } else {
+            text << "not registered at the mission's end either (" << map_.scan(i).failure << ")";
+        }
+        log(MissionEvent::Image, text.str());
+    }
+    if (registered == 0) return;
+    if (params_.map.graph.enabled) {
+        map_.optimise();
+        log_graph();
+    }
+    grid_.update(map_);
+}
+
 void Mission::register_skipped_images(int index) {
     const int last = map_.last_registered_before(index);
     const double span = image_path_m_[index] - image_path_m_[last];

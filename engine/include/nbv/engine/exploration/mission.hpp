@@ -204,6 +204,9 @@ private:
     bool images_left() const;
     /// Ends the mission as `end` for `reason` (nothing logged).
     void end_with(MissionEnd end, std::string reason);
+    /// Each image still unregistered, registered again against the final map within its own
+    /// correction bound, then the graph solved and the grid updated (at the mission's end).
+    void register_left_images();
     /// Drives along the waypoints; with `precise_last`, the last leg (through a door) starts
     /// from a registered image where the position has grown too uncertain.
     bool drive(const std::vector<Eigen::Vector2d>& waypoints, double final_yaw, Outcome& outcome,
