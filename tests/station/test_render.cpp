@@ -128,6 +128,24 @@ TEST(RenderScene, TheSessionSceneHoldsEveryImagesTrianglesInTheMapFrame) {
     EXPECT_GT(with_grid.meshes[1].triangles(), 10000u);
 }
 
+TEST(RenderScene, AnUnregisteredImageIsLeftOutOfTheModelAndItsArrowIsRed) {
+    const auto red_ends = [](const Scene& scene) {
+        std::size_t red = 0;
+        for (const LineSet& lines : scene.lines) {
+            for (const Eigen::Vector3f& c : lines.colors) red += (c - Eigen::Vector3f(0.95f, 0.2f, 0.2f)).norm() < 1e-6f;
+        }
+        return red;
+    };
+    SessionContents s = room_a();
+    const std::size_t red_before = red_ends(session_scene(s));
+    s.images[1].pose.registered = false;
+    const Scene scene = session_scene(s);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].positions.size(), s.images[0].scan.points.size() + s.images[2].scan.points.size());
+    EXPECT_EQ(scene.triangles(), s.images[0].scan.triangles.size() + s.images[2].scan.triangles.size());
+    EXPECT_EQ(red_ends(scene), red_before + 6);  // the second image's arrow: three lines of two ends
+}
+
 // Compares with tests/golden/NAME.png (or writes it, with NBV_UPDATE_GOLDENS=1).
 void expect_matches_golden(const cv::Mat& actual, const std::string& name) {
     const std::filesystem::path golden = std::filesystem::path(NBV_GOLDEN_DIR) / (name + ".png");

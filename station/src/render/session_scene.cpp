@@ -133,6 +133,9 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
     points.size_px = 2.0f;
     const float cut = options.cut_height_m > 0 ? static_cast<float>(options.floor_z_m + options.cut_height_m) : 0.0f;
     for (const auto& image : session.images) {
+        // An image whose registration failed is not in the model (its pose is a guess): the
+        // robot's arrow marks where it was taken.
+        if (!drivers::in_model(image)) continue;
         const Eigen::Isometry3f T = image.pose.T_map_scan.cast<float>();
         const std::uint32_t base = static_cast<std::uint32_t>(model.positions.size());
         const drivers::RecordedScan& scan = image.scan;
@@ -183,9 +186,10 @@ Scene session_scene(const SessionContents& session, const SessionSceneOptions& o
         const Eigen::Vector3f f(std::cos(static_cast<float>(poses[k].z())), std::sin(static_cast<float>(poses[k].z())), 0.0f);
         const Eigen::Vector3f l(-f.y(), f.x(), 0.0f);
         const Eigen::Vector3f tip = p + 0.4f * f;
-        robot.add(p, tip, pose_color);
-        robot.add(tip, tip - 0.15f * f + 0.1f * l, pose_color);
-        robot.add(tip, tip - 0.15f * f - 0.1f * l, pose_color);
+        const Eigen::Vector3f& color = drivers::in_model(session.images[k]) ? pose_color : failed_color;
+        robot.add(p, tip, color);
+        robot.add(tip, tip - 0.15f * f + 0.1f * l, color);
+        robot.add(tip, tip - 0.15f * f - 0.1f * l, color);
     }
     // Doors: a bar across the opening at the floor and a post at each side, green when used.
     for (const SessionDoor& d : session.doors) {

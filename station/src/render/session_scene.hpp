@@ -1,6 +1,7 @@
 #pragma once
-// A session as something to look at: its images as one colored mesh in the map frame, the
-// robot's poses and path, the doors with their used flag, and optionally the attributed grid
+// A session as something to look at: its registered images as one colored mesh in the map frame
+// (the model: an unregistered image's points are left out, session_files.hpp's in_model), the
+// robot's poses (an arrow at each image, red where it was not registered) and path, the doors with their used flag, and optionally the attributed grid
 // as an overlay on the floor; and the grid as a 2D view with a legend. Reads the session's
 // files (poses.json, images/, summary.json, grid.yaml, grid_attributes.png, robot.yaml); draws
 // nothing.
