@@ -52,14 +52,14 @@ target_link_libraries(nbv_drivers
   PUBLIC nbv::engine ${OpenCV_LIBS}
   PRIVATE embree assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 
-# The ROS 1 bridge, where roscpp, tf2_ros and rosbag_storage are installed (scripts/setup.sh
+# The ROS 1 bridge, where roscpp, tf2_ros, urdfdom and rosbag_storage are installed (scripts/setup.sh
 # installs them). Debian's rosbag_storage.pc requires a pluginlib.pc that Debian's (ROS 2)
 # pluginlib does not ship, so rosbag_storage is found by its library and headers: rosbag/bag.h
 # includes pluginlib, which includes class_loader, rcpputils, rcutils and ament_index_cpp, each
 # in ROS 2's /usr/include/NAME/NAME layout.
 if(NBV_WITH_ROS)
   find_package(PkgConfig REQUIRED)
-  pkg_check_modules(NBV_ROS QUIET IMPORTED_TARGET GLOBAL roscpp tf2_ros roslz4)
+  pkg_check_modules(NBV_ROS QUIET IMPORTED_TARGET GLOBAL roscpp tf2_ros roslz4 urdfdom)
   find_library(NBV_ROSBAG_STORAGE_LIBRARY rosbag_storage)
   find_path(NBV_ROSBAG_INCLUDE_DIR rosbag/bag.h)
   set(NBV_ROSBAG_INCLUDE_DIRS)
@@ -77,6 +77,6 @@ if(NBV_WITH_ROS)
     message(STATUS "ROS 1: roscpp ${NBV_ROS_roscpp_VERSION}, rosbag_storage: building drivers/ros")
     add_subdirectory(ros)
   else()
-    message(STATUS "ROS 1: roscpp, tf2_ros or rosbag_storage not found: drivers/ros is not built (scripts/setup.sh installs them)")
+    message(STATUS "ROS 1: roscpp, tf2_ros, urdfdom or rosbag_storage not found: drivers/ros is not built (scripts/setup.sh installs them)")
   endif()
 endif()

@@ -20,10 +20,11 @@ packages=(
   libcpp-httplib-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev
   # ROS 1 (Debian's): the bridge in drivers/ros, station sim-robot --ros, roscore for its tests,
-  # and rosbag_storage for sessions as bags
+  # rosbag_storage for sessions as bags, urdfdom for a robot_description's body
   ros-core libroscpp-dev libtf2-ros-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libstd-msgs-dev libvisualization-msgs-dev libtf2-msgs-dev libactionlib-msgs-dev librosbag-storage-dev libroslz4-dev
   libconsole-bridge-dev pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
+  liburdfdom-dev
 )
 # Installs those of the given Debian packages that are not installed yet.
 install_missing() {

@@ -165,7 +165,7 @@ endif()
 # The ROS 1 bridge (where drivers/ros is built): a roscore of the test's own on loopback, the
 # simulated robot as another process. C++17, as drivers/ros (ROS 1's message headers).
 if(TARGET nbv_ros)
-  nbv_test(ros_tests ros/test_goal_follower.cpp ros/test_rosi_frames.cpp ros/test_camera_undistortion.cpp ros/test_ros_base.cpp ros/test_ros_scanner.cpp ros/test_ros_explore.cpp ros/test_ros_bag.cpp ros/test_ros_mission.cpp ros/test_ros_two_hosts.cpp)
+  nbv_test(ros_tests ros/test_goal_follower.cpp ros/test_rosi_frames.cpp ros/test_camera_undistortion.cpp ros/test_ros_base.cpp ros/test_ros_scanner.cpp ros/test_ros_explore.cpp ros/test_ros_bag.cpp ros/test_ros_mission.cpp ros/test_ros_two_hosts.cpp ros/test_urdf_robot.cpp ros/test_tilt_lines.cpp)
   target_link_libraries(ros_tests PRIVATE nbv::ros PkgConfig::NBV_ROS nbv_web)
   target_include_directories(ros_tests PRIVATE ${PROJECT_SOURCE_DIR}/drivers/ros/src)
   target_compile_definitions(ros_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:station>")

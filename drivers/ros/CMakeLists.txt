@@ -15,6 +15,9 @@ add_library(nbv_ros
   src/cloud_conversions.cpp
   src/camera_undistortion.cpp
   src/session_bag.cpp
+  src/session_bag_recorder.cpp
+  src/urdf_robot.cpp
+  src/tilt_lines.cpp
 )
 add_library(nbv::ros ALIAS nbv_ros)
 target_include_directories(nbv_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -152,5 +152,52 @@ TEST(StationRosBag, ASessionOnSweepsReplaysFromItsBag) {
     EXPECT_LT(d.pose_deg, 0.2);
 }
 
+// A mission on a nodding unit's lines (the turn in tf), recorded: the replay from the bag's tf
+// tells the tilting unit again and makes the same images of the marked lines; without the
+// markers, a stroke at each stop.
+TEST(StationRosBag, ANoddingUnitsSessionReplaysFromItsBag) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-bag-nodding"), session = dir / "session", bag = dir / "session.bag";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0",
+                                   "--unit", "nodding"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    // One image: the replay registers a sequence pairwise, and two of these images 120 deg apart
+    // share too little (+-50 deg of the 180 deg line's plane) for it, where the mission's map holds them.
+    const testing::CliRun run = testing::station("explore --ros --ros-rosi-angle tf --start 2,2,0 --max-scans 1 --out " +
+                                                 session.string() + " --record " + bag.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");
+    const fs::path replayed = dir / "replayed";
+    const testing::CliRun replay =
+        testing::station("replay " + bag.string() + " --format rosbag --rosi-angle tf --out " + replayed.string());
+    ASSERT_EQ(replay.exit_code, 0) << replay.output;
+    EXPECT_NE(replay.output.find("the angles from tf (a tilting unit)"), std::string::npos) << replay.output;
+    const std::vector<drivers::SessionImage> live = drivers::read_session_images(session);
+    ASSERT_EQ(live.size(), 1u);
+    const ReplayDifference d = difference(live, drivers::read_session_images(replayed));
+    std::printf("a nodding unit's session replayed from the bag (%.1f MB): points within %.3f mm, colours within %d, poses within "
+                "%.2f cm / %.3f deg\n",
+                static_cast<double>(fs::file_size(bag)) / 1e6, 1000 * d.point_m, d.color, 100 * d.pose_m, d.pose_deg);
+    EXPECT_LT(d.point_m, 1e-3);
+    EXPECT_LE(d.color, 1);
+    EXPECT_LT(d.pose_m, 0.01);
+    EXPECT_LT(d.pose_deg, 0.2);
+
+    const fs::path split = dir / "split";
+    const testing::CliRun strokes = testing::station("replay " + bag.string() + " --format rosbag --rosi-angle tf --images-topic none --out " +
+                                                     split.string());
+    EXPECT_NE(strokes.output.find("a stroke at each stop"), std::string::npos) << strokes.output;
+    const std::vector<drivers::SessionImage> stops = drivers::read_session_images(split);
+    std::printf("split by strokes: %zu images\n", stops.size());
+    EXPECT_GE(stops.size(), 1u);
+    for (const drivers::SessionImage& image : live) {  // each of the mission's images has one of its stop's
+        double nearest_m = 1e9;
+        for (const drivers::SessionImage& s : stops) {
+            nearest_m = std::min(nearest_m, (image.pose.T_map_scan.translation() - s.pose.T_map_scan.translation()).norm());
+        }
+        EXPECT_LT(nearest_m, 0.02) << image.pose.name;
+    }
+}
+
 }  // namespace
 }  // namespace nbv

@@ -10,6 +10,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <std_msgs/Empty.h>
 #include <std_msgs/String.h>
@@ -20,6 +21,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/ros/ros_node.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "nbv/engine/exploration/localizer.hpp"
@@ -117,6 +119,20 @@ TEST(StationRos, ExploresTheSimulatedRosRobotByNavigationGoals) {
         const std::lock_guard<std::mutex> lock(mutex);
         ground_cells = static_cast<int>(std::count(m->data.begin(), m->data.end(), 100));
     });
+    // And the cells' heights (the walls 2.6 m high, the floor at 0).
+    std::size_t height_cells = 0;
+    float lowest_m = 1e9f, highest_m = -1e9f, floor_spread_m = 0.0f;  // z - max_height_m: the floor's z, one value
+    ros::Subscriber heights_sub = node->handle().subscribe<sensor_msgs::PointCloud2>("grid/heights", 1, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        height_cells = static_cast<std::size_t>(m->width) * m->height;
+        lowest_m = 1e9f, highest_m = -1e9f, floor_spread_m = 0.0f;
+        sensor_msgs::PointCloud2ConstIterator<float> z(*m, "z"), lo(*m, "min_height_m"), hi(*m, "max_height_m");
+        const float floor_z_m = height_cells > 0 ? *z - *hi : 0.0f;
+        for (std::size_t i = 0; i < height_cells; ++i, ++z, ++lo, ++hi) {
+            lowest_m = std::min(lowest_m, *lo), highest_m = std::max(highest_m, *hi);
+            floor_spread_m = std::max(floor_spread_m, std::abs(*z - *hi - floor_z_m));
+        }
+    });
     ros::Subscriber marker_sub = node->handle().subscribe<visualization_msgs::MarkerArray>(
         "mission_markers", 1, [&](const visualization_msgs::MarkerArray::ConstPtr& m) {
             const std::lock_guard<std::mutex> lock(mutex);
@@ -159,6 +175,11 @@ TEST(StationRos, ExploresTheSimulatedRosRobotByNavigationGoals) {
     std::printf("and per attribute: %d wall cells, %d ground cells\n", wall_cells, ground_cells);
     EXPECT_GT(wall_cells, 100);
     EXPECT_GT(ground_cells, 1000);
+    std::printf("and the heights of %zu cells: %.2f to %.2f m above the floor\n", height_cells, lowest_m, highest_m);
+    EXPECT_GT(height_cells, static_cast<std::size_t>(ground_cells));
+    EXPECT_NEAR(lowest_m, 0.0, 0.05);
+    EXPECT_NEAR(highest_m, 2.6, 0.1);
+    EXPECT_LT(floor_spread_m, 1e-4);
     EXPECT_GE(markers, 3u);  // the clearing, the proposal's goal and path, the doors, the robot's path
     ASSERT_FALSE(events.empty());
     EXPECT_TRUE(std::any_of(events.begin(), events.end(), [](const std::string& e) {
@@ -188,6 +209,52 @@ TEST(StationRos, ExploresOnAnAssemblersSweeps) {
                 worst_deg);
     EXPECT_LT(worst_m, 0.05);
     EXPECT_LT(worst_deg, 1.0);
+}
+
+// The mission on a tilting unit's lines (a level plane nodding about the scanner's right axis,
+// its turn in tf): told from a RoSi by tf, each image one stroke; a ring of three images, each
+// registered where the robot truly stood.
+TEST(StationRos, ExploresOnANoddingUnitsLines) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-explore-nodding"), session = dir / "session";
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0",
+                                   "--unit", "nodding"},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const std::shared_ptr<drivers::RosNode> node = drivers::RosNode::start("nbv_tests");
+    TruthListener truth(node->handle());
+    const testing::CliRun run =
+        testing::station("explore --ros --ros-rosi-angle tf --start 2,2,0 --max-scans 3 --out " + session.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
+    EXPECT_NE(run.output.find("a tilting unit"), std::string::npos) << run.output;
+    const auto [worst_m, worst_deg] = truth.worst_image_error(session, 3);
+    std::printf("explored over ROS on a nodding unit: 3 images, the worst %.1f cm / %.2f deg from the robot's true pose\n",
+                100 * worst_m, worst_deg);
+    EXPECT_LT(worst_m, 0.05);
+    EXPECT_LT(worst_deg, 1.0);
+}
+
+// Without a robot file, the robot's body comes from its URDF on the master (robot_description):
+// the simulated robot is the paper's 0.8 m platform, and the session's robot is that platform.
+TEST(StationRos, WithoutARobotFileTheBodyComesFromRobotDescription) {
+    testing::ros_master();
+    const fs::path dir = testing::temp_dir("ros-explore-urdf"), session = dir / "session";
+    const std::string rosete = (fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "robots" / "rosete-0.8m.yaml").string();
+    testing::StationProcess robot({"sim-robot", "--ros", "--world", testing::two_rooms_world_file().string(), "--start", "2,2,0",
+                                   "--robot", rosete},
+                                  dir / "sim-robot.log");
+    ASSERT_TRUE(robot.started());
+    const testing::CliRun run =
+        testing::station("explore --ros --ros-rosi-angle tf --start 2,2,0 --max-scans 1 --out " + session.string());
+    ASSERT_EQ(run.exit_code, 3) << run.output << testing::read_file(dir / "sim-robot.log");  // the image limit
+    EXPECT_NE(run.output.find("the robot 'rosete-0.8m' from robot_description: footprint radius 0.400 m"), std::string::npos)
+        << run.output;
+    const RobotDescription taken = drivers::read_robot_file(session / "robot.yaml");
+    const RobotDescription expected = testing::rosete_robot();
+    EXPECT_EQ(taken.name, "rosete-0.8m");
+    EXPECT_NEAR(taken.footprint_radius_m, expected.footprint_radius_m, 1e-4);
+    EXPECT_NEAR(taken.height_m, expected.height_m, 1e-4);
+    EXPECT_EQ(taken.body_robot.size(), expected.body_robot.size());
 }
 
 TEST(StationRos, WithoutAMasterTheExplorationSaysSoAndLeavesNothing) {
@@ -289,7 +356,8 @@ TEST(StationRos, TheOperatorsCommandsComeFromTopicsToo) {
 
 TEST(StationRos, TheRvizConfigShowsWhatTheMissionPublishes) {
     const std::string rviz = testing::read_file(fs::path(NBV_ASSETS_DIR_FOR_TESTS) / "rviz" / "nbv_station.rviz");
-    for (const char* shown : {"Topic: /model", "Topic: /grid", "Marker Topic: /mission_markers", "Fixed Frame: map"}) {
+    for (const char* shown :
+         {"Topic: /model", "Topic: /grid", "Topic: /grid/heights", "Marker Topic: /mission_markers", "Fixed Frame: map"}) {
         EXPECT_NE(rviz.find(shown), std::string::npos) << shown;
     }
 }

@@ -38,7 +38,7 @@ visualization_msgs::Marker marker(const std::string& ns, int id, int type, doubl
 }  // namespace
 
 struct MissionPublisher::Ros {
-    ros::Publisher model, grid, markers, events;
+    ros::Publisher model, grid, heights, markers, events;
     std::map<std::string, ros::Publisher> layers;  ///< grid/NAME
     tf2_ros::TransformBroadcaster tf;
     ros::WallTimer timer;
@@ -51,6 +51,7 @@ MissionPublisher::MissionPublisher(std::shared_ptr<RosNode> node) : node_(std::m
     ros::NodeHandle& nh = node_->handle();
     ros_->model = nh.advertise<sensor_msgs::PointCloud2>("model", 1, /*latch=*/true);
     ros_->grid = nh.advertise<nav_msgs::OccupancyGrid>("grid", 1, /*latch=*/true);
+    ros_->heights = nh.advertise<sensor_msgs::PointCloud2>("grid/heights", 1, /*latch=*/true);
     ros_->markers = nh.advertise<visualization_msgs::MarkerArray>("mission_markers", 1, /*latch=*/true);
     ros_->events = nh.advertise<std_msgs::String>("mission_events", 100);
     ros_->timer = nh.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
@@ -97,6 +98,25 @@ nav_msgs::OccupancyGrid occupancy_grid(const OccupancyLayer& layer) {
 }  // namespace
 
 void MissionPublisher::grid(const OccupancyLayer& layer) { ros_->grid.publish(occupancy_grid(layer)); }
+
+void MissionPublisher::heights(const HeightLayer& layer) {
+    sensor_msgs::PointCloud2 cloud;
+    cloud.header.frame_id = "map", cloud.header.stamp = ros::Time::now();
+    sensor_msgs::PointCloud2Modifier modifier(cloud);
+    modifier.setPointCloud2Fields(5, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32, "z", 1,
+                                  sensor_msgs::PointField::FLOAT32, "min_height_m", 1, sensor_msgs::PointField::FLOAT32,
+                                  "max_height_m", 1, sensor_msgs::PointField::FLOAT32);
+    modifier.resize(layer.cells.size());
+    sensor_msgs::PointCloud2Iterator<float> x(cloud, "x"), y(cloud, "y"), z(cloud, "z"), lo(cloud, "min_height_m"),
+        hi(cloud, "max_height_m");
+    for (const HeightCell& c : layer.cells) {
+        *x = static_cast<float>(c.center.x()), *y = static_cast<float>(c.center.y());
+        *z = static_cast<float>(layer.floor_z_m) + c.max_height_m;
+        *lo = c.min_height_m, *hi = c.max_height_m;
+        ++x, ++y, ++z, ++lo, ++hi;
+    }
+    ros_->heights.publish(cloud);
+}
 
 void MissionPublisher::grid_layer(const std::string& name, const OccupancyLayer& layer) {
     auto it = ros_->layers.find(name);

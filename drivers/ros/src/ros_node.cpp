@@ -60,4 +60,10 @@ RosNode::~RosNode() {
 
 bool RosNode::ok() const { return ros::ok(); }
 
+std::optional<std::string> RosNode::string_param(const std::string& name) const {
+    std::string value;
+    if (!handle_->getParam(name, value)) return std::nullopt;
+    return value;
+}
+
 }  // namespace nbv::drivers

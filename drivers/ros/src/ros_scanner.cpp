@@ -17,6 +17,7 @@
 #include "ros_conversions.hpp"
 #include "rosi_frames.hpp"
 #include "rosi_lines.hpp"
+#include "tilt_lines.hpp"
 
 namespace nbv::drivers {
 
@@ -46,6 +47,10 @@ struct RosScanner::Ros {
     std::optional<Eigen::Isometry3d> scanner;  ///< the mount the images are assembled in
     std::string laser_frame;                   ///< the first line's
     std::string tf_error;                      ///< why the last line refused for tf was
+    /// A tilting unit's (mount_from_tf found the plane turned about another axis than its beam).
+    std::optional<Eigen::Vector3d> tilt_axis;
+    Eigen::Isometry3d tilt_ref = Eigen::Isometry3d::Identity();  ///< the laser at the unit's angle 0
+    std::vector<double> mount_stamps;  ///< the lines' while mount_from_tf waits
 };
 
 RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
@@ -71,25 +76,51 @@ RosScanner::RosScanner(std::shared_ptr<RosNode> node, RosScannerConfig config)
 Eigen::Isometry3d RosScanner::mount_from_tf(double wait_s) {
     if (config_.angle_source != RosiAngleSource::Tf) throw std::logic_error("ROS scanner: mount_from_tf without RosiAngleSource::Tf");
     ros::NodeHandle& nh = node_->handle();
-    // The laser's frame is the lines' own.
-    ros::Subscriber first = nh.subscribe<sensor_msgs::LaserScan>(config_.scan_topic, 1, [this](const sensor_msgs::LaserScan::ConstPtr& m) {
+    // The laser's frame is the lines' own; two lines a quarter second apart tell how it turns.
+    std::vector<double>& stamps = ros_->mount_stamps;
+    ros::Subscriber first = nh.subscribe<sensor_msgs::LaserScan>(config_.scan_topic, 50, [this](const sensor_msgs::LaserScan::ConstPtr& m) {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         if (ros_->laser_frame.empty()) ros_->laser_frame = m->header.frame_id;
+        ros_->mount_stamps.push_back(m->header.stamp.toSec());
     });
     std::string why = "no line on " + config_.scan_topic;
     for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
          std::chrono::steady_clock::now() < until; std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
         const std::lock_guard<std::mutex> lock(ros_->mutex);
         if (ros_->laser_frame.empty()) continue;
-        const std::optional<Eigen::Isometry3d> T = transform_at(*ros_->tf, config_.base_frame, ros_->laser_frame, ros::Time(0), &why);
-        if (!T) continue;
-        ros_->scanner = rosi_scanner_frame(*T);
-        if (!ros_->scanner) throw std::runtime_error("ROS scanner: the laser's middle beam (x of " + ros_->laser_frame +
-                                                     ") stands within 25 deg of vertical: not a RoSi on a robot");
+        // The newest line tf reaches, and the newest a quarter second or more before it.
+        const auto pose_at = [&](double t) { return transform_at(*ros_->tf, config_.base_frame, ros_->laser_frame, ros::Time(t), &why); };
+        std::optional<Eigen::Isometry3d> Ta, Tb;
+        double tb = 0.0;
+        for (auto b = stamps.rbegin(); b != stamps.rend() && !Tb; ++b) Tb = pose_at(tb = *b);
+        for (auto a = stamps.rbegin(); Tb && a != stamps.rend() && !Ta; ++a) {
+            if (*a <= tb - 0.25) Ta = pose_at(*a);
+        }
+        if (!Ta || !Tb) continue;
+        const std::optional<UnitMotion> motion = unit_motion(*Ta, *Tb);
+        if (!motion) {
+            why = "the laser did not turn in a quarter second";
+            stamps.clear();
+            continue;
+        }
+        if (motion->about_beam) {
+            ros_->scanner = rosi_scanner_frame(*Tb);
+            if (!ros_->scanner) throw std::runtime_error("ROS scanner: the laser's middle beam (x of " + ros_->laser_frame +
+                                                         ") stands within 25 deg of vertical: not a RoSi on a robot");
+            return *ros_->scanner;
+        }
+        ros_->scanner = tilt_scanner_frame(*motion, *Tb);
+        if (!ros_->scanner) throw std::runtime_error("ROS scanner: the unit turns about the vertical with its middle beam within 25 deg of it");
+        ros_->tilt_axis = motion->axis, ros_->tilt_ref = *Tb;
         return *ros_->scanner;
     }
-    throw std::runtime_error("ROS scanner: no tf from " + config_.base_frame + " to the laser within " + std::to_string(wait_s) +
-                             " s (" + why + ")");
+    throw std::runtime_error("ROS scanner: no tf from " + config_.base_frame + " to the laser that shows how it turns within " +
+                             std::to_string(wait_s) + " s (" + why + ")");
+}
+
+bool RosScanner::tilting() const {
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    return ros_->tilt_axis.has_value();
 }
 
 std::optional<Eigen::Isometry3d> RosScanner::in_scanner_frame(const std::string& frame, double wait_s) {
@@ -147,6 +178,29 @@ void RosScanner::take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines)
     }
 }
 
+bool RosScanner::take_tilt_lines(TiltSweep& sweep) {
+    const std::lock_guard<std::mutex> lock(ros_->mutex);
+    while (!ros_->lines.empty()) {
+        const sensor_msgs::LaserScan& m = *ros_->lines.front();
+        const std::optional<Eigen::Isometry3d> end =
+            transform_at(*ros_->tf, config_.base_frame, m.header.frame_id, ros::Time(line_end_s(m)), &ros_->tf_error);
+        // tf for the line's end may still come within a second.
+        if (!end && ros::Time::now().toSec() - line_end_s(m) < 1.0) return false;
+        const std::optional<Eigen::Isometry3d> begin =
+            end ? transform_at(*ros_->tf, config_.base_frame, m.header.frame_id, m.header.stamp, &ros_->tf_error) : std::nullopt;
+        if (!begin) {
+            ++ros_->refused;
+            ros_->lines.pop_front();
+            continue;
+        }
+        if (sweep.add(m, *begin, *end)) return true;
+        if (sweep.lines() == 1) ros_->window.first_line_s = m.header.stamp.toSec();
+        ros_->window.last_line_s = m.header.stamp.toSec();
+        ros_->lines.pop_front();
+    }
+    return false;
+}
+
 Acquisition RosScanner::acquire() {
     Acquisition out;
     const auto fail = [&](DeviceStatus s, const std::string& why) {
@@ -164,6 +218,11 @@ Acquisition RosScanner::acquire() {
         ros_->collecting = true, ros_->since_s = began;
         ros_->window = {};
     }
+    std::optional<TiltSweep> tilt;
+    {
+        const std::lock_guard<std::mutex> lock(ros_->mutex);
+        if (ros_->tilt_axis) tilt.emplace(*ros_->scanner, *ros_->tilt_axis, ros_->tilt_ref, 0.5 * config_.geometry.alpha_step_rad);
+    }
     const LmsSweep sweep = LmsSweep::for_geometry(config_.geometry);
     const double turn = kPi + config_.geometry.beta_step_rad;
     std::vector<RosiLine> lines;
@@ -174,7 +233,8 @@ Acquisition RosScanner::acquire() {
         if (now - began > config_.image_timeout_s) {
             std::ostringstream w;
             const std::lock_guard<std::mutex> lock(ros_->mutex);
-            w << "no half turn within " << config_.image_timeout_s << " s (" << lines.size() << " lines with angles on "
+            w << (tilt ? "no whole stroke within " : "no half turn within ") << config_.image_timeout_s << " s ("
+              << (tilt ? tilt->lines() : static_cast<int>(lines.size())) << " lines with angles on "
               << config_.scan_topic << ", ";
             if (ros_->tf) {
                 w << "the angles from tf " << config_.base_frame << " -> the laser"
@@ -187,9 +247,13 @@ Acquisition RosScanner::acquire() {
             out.status = DeviceStatus::Timeout, out.detail = w.str();
             return out;
         }
-        take_lines(sweep, lines);
-        if (!lines.empty()) first_mid = lines.front().mid_axis_rad();
-        if (!lines.empty() && std::abs(lines.back().mid_axis_rad() - first_mid) >= turn) break;
+        if (tilt) {
+            if (take_tilt_lines(*tilt)) break;
+        } else {
+            take_lines(sweep, lines);
+            if (!lines.empty()) first_mid = lines.front().mid_axis_rad();
+            if (!lines.empty() && std::abs(lines.back().mid_axis_rad() - first_mid) >= turn) break;
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     {
@@ -197,7 +261,7 @@ Acquisition RosScanner::acquire() {
         ros_->collecting = false;
         ros_->lines.clear();
     }
-    out.image = assemble_rosi_image(lines, config_.geometry, config_.mount);
+    out.image = tilt ? tilt->image(config_.geometry) : assemble_rosi_image(lines, config_.geometry, config_.mount);
     out.image.stamp_s = ros::Time::now().toSec();
     return out;
 }

@@ -22,4 +22,23 @@ std::optional<Eigen::Isometry3d> rosi_scanner_frame(const Eigen::Isometry3d& T_b
 std::optional<double> rosi_axis_angle(const Eigen::Isometry3d& T_base_scanner, const Eigen::Isometry3d& T_base_laser,
                                       double max_axis_error_rad = 0.035);
 
+/// How a unit turns its scan plane, from the laser frame at two times: about `axis` (unit, in the
+/// robot's frame) by `angle_rad` (> 0) between them. A RoSi's axis is the middle beam.
+struct UnitMotion {
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d axis_point = Eigen::Vector3d::Zero();  ///< the point on the axis nearest the laser's origin
+    double angle_rad = 0.0;
+    bool about_beam = false;  ///< the axis within 25 deg of the laser's x: a RoSi
+};
+
+/// nullopt where the laser turned less than 1 deg from `T_a` to `T_b` (no axis to tell).
+std::optional<UnitMotion> unit_motion(const Eigen::Isometry3d& T_base_laser_a, const Eigen::Isometry3d& T_base_laser_b);
+
+/// A tilting unit's scanner frame (its scan plane turned about `m.axis`, not the middle beam): its
+/// origin the point on the axis nearest the laser's (the same whenever it is measured), z level
+/// and forward (across a level axis on the beam's side, as a nodding unit looks; along the beam
+/// at `T_base_laser` made level where the axis stands upright, as a spinning one), x up. nullopt
+/// where the beam stands within 25 deg of vertical about an upright axis.
+std::optional<Eigen::Isometry3d> tilt_scanner_frame(const UnitMotion& m, const Eigen::Isometry3d& T_base_laser);
+
 }  // namespace nbv::drivers

@@ -1,6 +1,5 @@
 #include "nbv/drivers/ros/session_bag.hpp"
 
-#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -12,11 +11,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <mutex>
-#include <set>
-#include <thread>
 #include <utility>
 #include <nlohmann/json.hpp>
 
@@ -26,7 +21,9 @@
 #include "cloud_conversions.hpp"
 #include "nbv/engine/acquisition/cloud_image.hpp"
 #include "ros_conversions.hpp"
+#include "rosi_frames.hpp"
 #include "rosi_lines.hpp"
+#include "tilt_lines.hpp"
 
 namespace nbv::drivers {
 namespace {
@@ -162,14 +159,27 @@ void add_pictures(const std::filesystem::path& path, const BagTopics& topics, co
 
 }  // namespace
 
-std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const BagTopics& topics, const RosiGeometry& geometry,
-                                      const RosiMount& mount, BagReport* report) {
-    if (!std::filesystem::is_regular_file(path)) throw BagError(path.string() + ": no such file");
-    BagContents c;
-    read_contents(path, topics, c);
-    BagReport r;
-    r.lines = static_cast<int>(c.lines.size()), r.odometry = static_cast<int>(c.odometry.size());
-    if (c.lines.empty()) throw BagError(path.string() + ": no sensor_msgs/LaserScan on " + global(topics.scan));
+namespace {
+
+/// The image of `lines` (stamped stamp_s), with the odometry then.
+BagImage bag_image(std::string name, DepthImage image, double stamp_s, const BagContents& c) {
+    BagImage b;
+    b.name = std::move(name);
+    b.image = std::move(image);
+    b.image.stamp_s = stamp_s;
+    b.odometry = odometry_at(c.odometry, stamp_s);
+    return b;
+}
+
+std::string stop_name(std::size_t i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "scan%03zu", i);
+    return name;
+}
+
+/// The RoSi's images: its lines with the unit's angles (from tf or the joint's states).
+std::vector<BagImage> rosi_images(const std::filesystem::path& path, const BagTopics& topics, BagContents& c,
+                                  const RosiGeometry& geometry, const RosiMount& mount, BagReport& r) {
     JointTrack track;
     if (topics.angles_from_tf) {
         angles_from_tf(path, topics, c, track, r);
@@ -182,12 +192,10 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
     const LmsSweep sweep = LmsSweep::for_geometry(geometry);
     std::vector<BagImage> images;
     const auto assemble = [&](std::string name, const std::vector<RosiLine>& lines, double stamp_s) {
-        BagImage image;
-        image.name = std::move(name);
-        image.image = assemble_rosi_image(lines, geometry, mount, &image.assembly);
-        image.image.stamp_s = stamp_s;
-        image.odometry = odometry_at(c.odometry, stamp_s);
-        images.push_back(std::move(image));
+        RosiAssemblyReport assembly;
+        DepthImage image = assemble_rosi_image(lines, geometry, mount, &assembly);
+        images.push_back(bag_image(std::move(name), std::move(image), stamp_s, c));
+        images.back().assembly = assembly;
     };
     const auto usable = [&](const sensor_msgs::LaserScan& m) {
         const bool ok = line_fits(m, sweep) && track.surrounds(m);
@@ -205,25 +213,113 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
             if (lines.empty()) throw BagError(path.string() + ": image " + w.name + " has no lines on " + global(topics.scan));
             assemble(w.name, lines, w.last_s);
         }
-    } else {
-        // A half turn and a row at a time, from lines measured while the base stood still.
-        const double turn = kPi + geometry.beta_step_rad;
-        std::vector<RosiLine> lines;
-        double first_s = 0.0;
-        for (const auto& m : c.lines) {
-            if (!usable(*m)) continue;
-            const double t = m->header.stamp.toSec();
-            if (!lines.empty() && !still(c.odometry, first_s, line_end_s(*m))) lines.clear();
-            if (lines.empty()) first_s = t;
-            lines.push_back(track.with_angles(*m));
-            if (std::abs(lines.back().mid_axis_rad() - lines.front().mid_axis_rad()) >= turn) {
-                char name[32];
-                std::snprintf(name, sizeof name, "scan%03zu", images.size());
-                assemble(name, lines, line_end_s(*m));
-                lines.clear();
-            }
+        return images;
+    }
+    // A half turn and a row at a time, from lines measured while the base stood still.
+    const double turn = kPi + geometry.beta_step_rad;
+    std::vector<RosiLine> lines;
+    double first_s = 0.0;
+    for (const auto& m : c.lines) {
+        if (!usable(*m)) continue;
+        const double t = m->header.stamp.toSec();
+        if (!lines.empty() && !still(c.odometry, first_s, line_end_s(*m))) lines.clear();
+        if (lines.empty()) first_s = t;
+        lines.push_back(track.with_angles(*m));
+        if (std::abs(lines.back().mid_axis_rad() - lines.front().mid_axis_rad()) >= turn) {
+            assemble(stop_name(images.size()), lines, line_end_s(*m));
+            lines.clear();
         }
     }
+    return images;
+}
+
+/// The laser's pose at `m`'s first and last value from the bag's tf.
+std::optional<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> line_poses(const BagContents& c, const std::string& base,
+                                                                           const sensor_msgs::LaserScan& m) {
+    const auto begin = transform_at(c.tf, base, m.header.frame_id, m.header.stamp);
+    const auto end = begin ? transform_at(c.tf, base, m.header.frame_id, ros::Time(line_end_s(m))) : std::nullopt;
+    if (!end) return std::nullopt;
+    return std::pair{*begin, *end};
+}
+
+/// How the bag's unit turns (from two of its lines a quarter second apart), where tf has them.
+std::optional<std::pair<UnitMotion, Eigen::Isometry3d>> bag_unit_motion(const BagContents& c, const std::string& base) {
+    std::optional<Eigen::Isometry3d> first;
+    double first_s = 0.0;
+    for (const auto& m : c.lines) {
+        const auto T = transform_at(c.tf, base, m->header.frame_id, m->header.stamp);
+        if (!T) continue;
+        if (!first) {
+            first = T, first_s = m->header.stamp.toSec();
+        } else if (m->header.stamp.toSec() >= first_s + 0.25) {
+            if (const std::optional<UnitMotion> motion = unit_motion(*first, *T)) return std::pair{*motion, *T};
+            first = T, first_s = m->header.stamp.toSec();
+        }
+    }
+    return std::nullopt;
+}
+
+/// A tilting unit's images (tilt_lines.hpp): the lines each marker names, else one stroke at each
+/// stop.
+std::vector<BagImage> tilt_images(const std::filesystem::path& path, const BagTopics& topics, const BagContents& c,
+                                  const RosiGeometry& geometry, const UnitMotion& motion, const Eigen::Isometry3d& T_ref, BagReport& r) {
+    const std::optional<Eigen::Isometry3d> scanner = tilt_scanner_frame(motion, T_ref);
+    if (!scanner) throw BagError(path.string() + ": the unit turns about the vertical with its middle beam within 25 deg of it");
+    r.scanner_mount = *scanner;
+    const auto sweep = [&] { return TiltSweep(*scanner, motion.axis, T_ref, 0.5 * geometry.alpha_step_rad); };
+    std::vector<BagImage> images;
+    if (!c.windows.empty()) {
+        r.from_markers = true;
+        for (const Window& w : c.windows) {
+            TiltSweep s = sweep();
+            for (const auto& m : c.lines) {
+                const double t = m->header.stamp.toSec();
+                if (t < w.first_s || t > w.last_s) continue;
+                const auto poses = line_poses(c, topics.base_frame, *m);
+                if (poses) s.add_all(*m, poses->first, poses->second);
+                r.lines_refused += !poses;
+            }
+            if (s.lines() == 0) throw BagError(path.string() + ": image " + w.name + " has no lines on " + global(topics.scan));
+            images.push_back(bag_image(w.name, s.image(geometry), w.last_s, c));
+        }
+        return images;
+    }
+    // A stroke at a time, from lines measured while the base stood still.
+    std::optional<TiltSweep> s;
+    double first_s = 0.0, last_end_s = 0.0;  // the sweep's first line, the last line taken
+    for (const auto& m : c.lines) {
+        const auto poses = line_poses(c, topics.base_frame, *m);
+        r.lines_refused += !poses;
+        if (!poses) continue;
+        if (s && !still(c.odometry, first_s, line_end_s(*m))) s.reset();
+        if (s && s->add(*m, poses->first, poses->second)) {  // whole without this line: it begins the next
+            images.push_back(bag_image(stop_name(images.size()), s->image(geometry), last_end_s, c));
+            s.reset();
+        }
+        if (!s) {
+            s = sweep(), first_s = m->header.stamp.toSec();
+            s->add(*m, poses->first, poses->second);
+        }
+        last_end_s = line_end_s(*m);
+    }
+    return images;
+}
+
+}  // namespace
+
+std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const BagTopics& topics, const RosiGeometry& geometry,
+                                      const RosiMount& mount, BagReport* report) {
+    if (!std::filesystem::is_regular_file(path)) throw BagError(path.string() + ": no such file");
+    BagContents c;
+    read_contents(path, topics, c);
+    BagReport r;
+    r.lines = static_cast<int>(c.lines.size()), r.odometry = static_cast<int>(c.odometry.size());
+    if (c.lines.empty()) throw BagError(path.string() + ": no sensor_msgs/LaserScan on " + global(topics.scan));
+    // With tf, the unit may be a tilting one: its plane turned about another axis than its beam.
+    const auto motion = topics.angles_from_tf ? bag_unit_motion(c, topics.base_frame) : std::nullopt;
+    r.tilting = motion && !motion->first.about_beam;
+    std::vector<BagImage> images = r.tilting ? tilt_images(path, topics, c, geometry, motion->first, motion->second, r)
+                                             : rosi_images(path, topics, c, geometry, mount, r);
     std::vector<double> wanted(images.size(), 0.0);
     for (std::size_t i = 0; i < images.size() && r.from_markers; ++i) wanted[i] = c.windows[i].picture_s;
     if (!images.empty()) add_pictures(path, topics, wanted, images, r);
@@ -234,7 +330,8 @@ std::vector<BagImage> read_bag_images(const std::filesystem::path& path, const B
     }
     if (report) *report = r;
     if (images.empty()) {
-        throw BagError(path.string() + ": no half turn of the unit while the base stood still (" + std::to_string(r.lines) +
+        throw BagError(path.string() + (r.tilting ? ": no whole stroke" : ": no half turn") + " of the unit while the base stood still (" +
+                       std::to_string(r.lines) +
                        " lines, " + std::to_string(r.lines_refused) + " refused)");
     }
     return images;
@@ -290,88 +387,6 @@ std::vector<BagImage> read_bag_sweeps(const std::filesystem::path& path, const B
     add_pictures(path, topics, wanted, images, r);
     if (report) *report = r;
     return images;
-}
-
-struct SessionBagRecorder::Ros {
-    std::mutex mutex;
-    rosbag::Bag bag;
-    std::size_t messages = 0;
-    std::set<std::string> heard;  ///< the topics written to (resolved names)
-    std::string images_topic;
-    std::vector<ros::Subscriber> subscribers;
-
-    template <typename M>
-    void write(const std::string& topic, const M& m) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        bag.write(topic, ros::Time::now(), m);
-        ++messages;
-        heard.insert(topic);
-    }
-    template <typename M>
-    void record(ros::NodeHandle& nh, const std::string& topic) {
-        const std::string resolved = nh.resolveName(topic);
-        subscribers.push_back(nh.subscribe<M>(topic, 400, [this, resolved](const typename M::ConstPtr& m) { write(resolved, *m); }));
-    }
-};
-
-SessionBagRecorder::SessionBagRecorder(std::shared_ptr<RosNode> node, const std::filesystem::path& path, BagTopics topics)
-    : node_(std::move(node)), ros_(std::make_unique<Ros>()) {
-    try {
-        ros_->bag.open(path.string(), rosbag::bagmode::Write);
-    } catch (const rosbag::BagException& e) {
-        throw BagError(path.string() + ": cannot write the bag (" + e.what() + ")");
-    }
-    ros::NodeHandle& nh = node_->handle();
-    ros_->images_topic = nh.resolveName(topics.images);
-    // The raw inputs, as the robot published them ...
-    ros_->record<sensor_msgs::LaserScan>(nh, topics.scan);
-    ros_->record<sensor_msgs::JointState>(nh, topics.joint);
-    ros_->record<nav_msgs::Odometry>(nh, topics.odom);
-    ros_->record<tf2_msgs::TFMessage>(nh, "/tf");
-    ros_->record<tf2_msgs::TFMessage>(nh, "/tf_static");  // latched: the mounts, once
-    ros_->record<sensor_msgs::Image>(nh, topics.camera);
-    ros_->record<sensor_msgs::CameraInfo>(nh, topics.camera_info);
-    if (!topics.cloud.empty()) ros_->record<sensor_msgs::PointCloud2>(nh, topics.cloud);
-    // ... and what the mission made of them.
-    ros_->record<nav_msgs::OccupancyGrid>(nh, "grid");
-    ros_->record<std_msgs::String>(nh, "mission_events");
-}
-
-SessionBagRecorder::~SessionBagRecorder() {
-    ros_->subscribers.clear();  // no callback writes after this
-    const std::lock_guard<std::mutex> lock(ros_->mutex);
-    ros_->bag.close();
-}
-
-void SessionBagRecorder::image(const std::string& name, const RosImageWindow& window, double picture_s) {
-    nlohmann::json marker{{"name", name}, {"first_line_s", window.first_line_s}, {"last_line_s", window.last_line_s}};
-    if (picture_s > 0) marker["picture_s"] = picture_s;
-    std_msgs::String m;
-    m.data = marker.dump();
-    ros_->write(ros_->images_topic, m);
-}
-
-std::vector<std::string> SessionBagRecorder::wait_for(const std::vector<std::string>& topics, double wait_s) const {
-    ros::NodeHandle& nh = node_->handle();
-    std::vector<std::string> resolved;
-    for (const std::string& t : topics) resolved.push_back(nh.resolveName(t));
-    std::vector<std::string> missing;
-    for (const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);;
-         std::this_thread::sleep_for(std::chrono::milliseconds(10))) {
-        missing.clear();
-        {
-            const std::lock_guard<std::mutex> lock(ros_->mutex);
-            for (std::size_t k = 0; k < topics.size(); ++k) {
-                if (!ros_->heard.count(resolved[k])) missing.push_back(topics[k]);
-            }
-        }
-        if (missing.empty() || std::chrono::steady_clock::now() >= until) return missing;
-    }
-}
-
-std::size_t SessionBagRecorder::messages() const {
-    const std::lock_guard<std::mutex> lock(ros_->mutex);
-    return ros_->messages;
 }
 
 }  // namespace nbv::drivers

@@ -29,17 +29,24 @@
 #include "nbv/drivers/sim/segment_odometry.hpp"
 #include "nbv/engine/acquisition/rosi_assembly.hpp"
 #include "goal_follower.hpp"
+#include "nbv/drivers/ros/urdf_robot.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "ros_conversions.hpp"
 
 namespace nbv::drivers {
 namespace {
 
-/// The LaserScan's frame in the unit's turning frame (the engine's scanner frame at angle 0): its
-/// x the middle beam, along the axis (z); its -y the first value's direction (x, up at angle 0).
-Eigen::Isometry3d laser_in_turning_frame() {
+/// The LaserScan's frame in the unit's turning frame (the engine's scanner frame at angle 0). A
+/// RoSi's: its x the middle beam, along the axis (z); its -y the first value's direction (x, up at
+/// angle 0). A nodding unit's: the plane level, x forward (z), z up (x), y left (-y).
+Eigen::Isometry3d laser_in_turning_frame(SimUnit unit) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear().col(0) = Eigen::Vector3d::UnitZ();
+    if (unit == SimUnit::Nodding) {
+        T.linear().col(1) = -Eigen::Vector3d::UnitY();
+        T.linear().col(2) = Eigen::Vector3d::UnitX();
+        return T;
+    }
     T.linear().col(1) = -Eigen::Vector3d::UnitX();
     T.linear().col(2) = -Eigen::Vector3d::UnitY();
     return T;
@@ -152,8 +159,15 @@ SimRobotNode::SimRobotNode(std::shared_ptr<RosNode> node, SimulatedRobot& sim, c
     const ros::Time now = ros::Time::now();
     ros_->static_tf.sendTransform(std::vector<geometry_msgs::TransformStamped>{
         transform_message(T_robot_scanner_, config_.base_frame, config_.rosi_base_frame, now),
-        transform_message(laser_in_turning_frame(), config_.rosi_link_frame, config_.laser_frame, now),
+        transform_message(laser_in_turning_frame(config_.unit), config_.rosi_link_frame, config_.laser_frame, now),
         transform_message(robot.T_scanner_camera, config_.rosi_base_frame, config_.camera_frame, now)});
+    // And the URDF itself, as a robot's launch file sets it for robot_state_publisher.
+    const RobotUrdfFrames frames{config_.base_frame, config_.rosi_base_frame, config_.rosi_link_frame,
+                                 config_.joint_name, config_.laser_frame,     config_.camera_frame};
+    const bool nodding = config_.unit == SimUnit::Nodding;
+    nh.setParam("robot_description", robot_urdf(robot, frames, laser_in_turning_frame(config_.unit),
+                                                nodding ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ(),
+                                                nodding ? config_.nod_amplitude_rad : 0.0));
 }
 
 SimRobotNode::~SimRobotNode() = default;
@@ -220,6 +234,26 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
     const double value_s = line_s / 360.0;  // the mirror turns a degree in 1/360 of its turn
     const double t0 = ros::Time::now().toSec();
     const auto beta_at = [&](double t) { return 2.0 * kPi * (t - t0) / config_.turn_period_s; };
+    const bool nodding = config_.unit == SimUnit::Nodding;
+    const double P = config_.nod_period_s;
+    const auto nod_at = [&](double t) { return config_.nod_amplitude_rad * std::sin(2.0 * kPi * (t - t0) / P); };
+    const Eigen::Matrix3d L = laser_in_turning_frame(config_.unit).linear();
+    // Value j of a line at time t: its ray (origin, direction) in the scanner frame.
+    const auto ray = [&](int j, double t) -> std::pair<Eigen::Vector3d, Eigen::Vector3d> {
+        const double a = j * deg_to_rad(1.0);  // the LMS's angle: 0 .. 180 deg
+        if (nodding) {
+            const double b = a - 0.5 * kPi;    // the LaserScan's: -90 .. +90 deg
+            return {Eigen::Vector3d::Zero(), Eigen::AngleAxisd(nod_at(t), Eigen::Vector3d::UnitY()) * L *
+                                                 Eigen::Vector3d(std::cos(b), std::sin(b), 0.0)};
+        }
+        const double beta = beta_at(t);
+        const Eigen::Vector3d o = mounted_point(RosiMount{}, a, beta, 0.0);
+        return {o, (mounted_point(RosiMount{}, a, beta, 1.0) - o).normalized()};
+    };
+    // Which sweep a time is in: a half turn, or a stroke between the nod's ends (at P/4 + k P/2).
+    const auto sweep_of = [&](double t) {
+        return std::lround(nodding ? std::floor((t - t0 - 0.25 * P) / (0.5 * P)) : std::floor(beta_at(t) / kPi));
+    };
     sensor_msgs::LaserScan line;
     line.header.frame_id = config_.laser_frame;
     line.angle_min = static_cast<float>(-0.5 * kPi), line.angle_max = static_cast<float>(0.5 * kPi);
@@ -232,7 +266,7 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
     joint.position = {0.0};
     // Each half turn's points in base_link, as an assembler sends its sweep, stamped at its end.
     std::vector<std::pair<Eigen::Vector3f, float>> sweep;
-    long half_turn = 0;
+    long half_turn = sweep_of(t0);
     // Every line of the mirror's turns, each at its own time: a late thread sends the ones it owes
     // (the LMS never skips a line), none is lost to a busy machine.
     for (double start = t0; !stop.load() && node_->ok(); start += line_s) {
@@ -244,26 +278,25 @@ void SimRobotNode::scan_lines(const std::atomic<bool>& stop) {
             T = ros_->true_pose.to_isometry(world_.floor_z()) * T_robot_scanner_;
         }
         for (int j = 0; j < kValues; ++j) {
-            const double a = j * deg_to_rad(1.0), beta = beta_at(start + j * value_s);  // the LMS's angle: 0 .. 180 deg
-            const Eigen::Vector3d o = mounted_point(RosiMount{}, a, beta, 0.0);
-            const Eigen::Vector3d d = (mounted_point(RosiMount{}, a, beta, 1.0) - o).normalized();
+            const auto [o, d] = ray(j, start + j * value_s);
             const auto hit = caster.cast((T * o).cast<float>(), (T.linear() * d).cast<float>(), static_cast<float>(config_.max_range_m));
             line.ranges[j] = hit ? static_cast<float>(std::round((hit->distance_m + noise(rng)) * 1000.0) / 1000.0)
                                  : std::numeric_limits<float>::infinity();
             line.intensities[j] = hit ? std::clamp(caster.remission(*hit), 0.0f, 1.0f) : 0.0f;
-            if (hit) sweep.push_back({(T_robot_scanner_ * mounted_point(RosiMount{}, a, beta, line.ranges[j])).cast<float>(), line.intensities[j]});
+            if (hit) sweep.push_back({(T_robot_scanner_ * (o + line.ranges[j] * d)).cast<float>(), line.intensities[j]});
         }
-        if (const long turn = std::lround(std::floor(beta_at(start + line_s) / kPi)); turn != half_turn) {
+        if (const long turn = sweep_of(start + line_s); turn != half_turn) {
             half_turn = turn;
             if (ros_->cloud.getNumSubscribers() > 0) publish_sweep(sweep, start + kValues * value_s);
             sweep.clear();
         }
         line.header.stamp = joint.header.stamp = ros::Time(start);
-        joint.position[0] = std::fmod(beta_at(start), 2.0 * kPi);  // a revolute joint's angle, wrapping
+        joint.position[0] = nodding ? nod_at(start) : std::fmod(beta_at(start), 2.0 * kPi);  // a revolute joint's angle, wrapping
         ros_->joint.publish(joint);
         // ... and the turn in tf, as robot_state_publisher sends a revolute joint's.
-        ros_->tf.sendTransform(transform_message(Eigen::Isometry3d(Eigen::AngleAxisd(joint.position[0], Eigen::Vector3d::UnitZ())),
-                                                 config_.rosi_base_frame, config_.rosi_link_frame, line.header.stamp));
+        const Eigen::Vector3d axis = nodding ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+        ros_->tf.sendTransform(transform_message(Eigen::Isometry3d(Eigen::AngleAxisd(joint.position[0], axis)), config_.rosi_base_frame,
+                                                 config_.rosi_link_frame, line.header.stamp));
         ros_->scan.publish(line);
         ++line.header.seq;
     }

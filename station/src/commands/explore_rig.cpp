@@ -23,6 +23,7 @@
 #include "nbv/drivers/ros/operator_topics.hpp"
 #include "nbv/drivers/ros/ros_camera.hpp"
 #include "nbv/drivers/ros/ros_scanner.hpp"
+#include "nbv/drivers/ros/urdf_robot.hpp"
 #include "nbv/drivers/ros/ros_cloud_scanner.hpp"
 #endif
 
@@ -128,12 +129,14 @@ public:
             drivers::RosCloudScannerConfig c;
             c.cloud_topic = options.ros.cloud_topic;
             sweeps_ = std::make_unique<drivers::RosCloudScanner>(node_, c, robot.T_robot_scanner);
+            if (options.body_from_description) body_from_description(robot);
             return;
         }
         drivers::RosScannerConfig c;
         if (options.ros.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
         lines_ = std::make_unique<drivers::RosScanner>(node_, c);
         if (options.ros.angles_from_tf) mounts_from_tf(robot);
+        if (options.body_from_description) body_from_description(robot);
     }
     DepthScanner& scanner() override { return sweeps_ ? static_cast<DepthScanner&>(*sweeps_) : *lines_; }
     nbv::Camera& camera() override { return *camera_; }
@@ -205,7 +208,9 @@ private:
     void mounts_from_tf(RobotDescription& robot) {
         robot.T_robot_scanner = lines_->mount_from_tf(5.0);
         const Eigen::Vector3d at = robot.T_robot_scanner.translation();
-        spdlog::info("ROS: the scanner's mount from tf: at ({:.3f}, {:.3f}, {:.3f}) m in base_link", at.x(), at.y(), at.z());
+        spdlog::info("ROS: the scanner's mount from tf: at ({:.3f}, {:.3f}, {:.3f}) m in base_link, {}", at.x(), at.y(), at.z(),
+                     lines_->tilting() ? "a tilting unit (its plane turned about another axis than the middle beam)"
+                                       : "a RoSi (its plane turned about the middle beam)");
         const auto* camera = dynamic_cast<const drivers::RosCamera*>(camera_.get());
         if (!camera) return;
         const std::string frame = camera->frame();
@@ -215,6 +220,23 @@ private:
         } else {
             spdlog::warn("ROS: no tf to the camera's frame '{}': the robot file's camera mount", frame);
         }
+    }
+    /// The robot's body, footprint and height from its URDF on the master (robot_description),
+    /// where it has one; the scanner's mount is known by now.
+    void body_from_description(RobotDescription& robot) {
+        const std::optional<std::string> urdf = node_->string_param("robot_description");
+        if (!urdf) return spdlog::info("ROS: no robot_description on the master: the default robot's body and footprint");
+        try {
+            const drivers::UrdfBody body = drivers::read_urdf_body(*urdf, drivers::RosScannerConfig{}.base_frame);
+            drivers::apply_urdf_body(body, robot);
+            for (const std::string& link : body.mesh_links) {
+                spdlog::warn("ROS: robot_description: link '{}' has mesh collisions, not counted in the body", link);
+            }
+        } catch (const std::invalid_argument& e) {
+            throw InputError(std::string("robot_description: ") + e.what());
+        }
+        spdlog::info("ROS: the robot '{}' from robot_description: footprint radius {:.3f} m ({} corners), height {:.2f} m, {} body boxes",
+                     robot.name, robot.footprint_radius_m, robot.footprint_polygon_m.size(), robot.height_m, robot.body_robot.size());
     }
     /// The robot's camera where its CameraInfo comes (`robot` takes its intrinsics), else none.
     static std::unique_ptr<nbv::Camera> camera_of(const std::shared_ptr<drivers::RosNode>& node, RobotDescription& robot,
@@ -280,11 +302,25 @@ void publish_attributes(drivers::MissionPublisher& publisher, const AttributedGr
     }
 }
 
+/// The explored cells' min/max heights (the grid's, above the floor).
+drivers::HeightLayer heights_of(const AttributedGrid& grid) {
+    drivers::HeightLayer layer;
+    layer.floor_z_m = grid.config().floor_z_m;
+    for (int r = 0; r < grid.rows(); ++r) {
+        for (int c = 0; c < grid.cols(); ++c) {
+            const GridCell& cell = grid.at(c, r);
+            if (cell.is_explored()) layer.cells.push_back({grid.cell_center(c, r), cell.min_height_m, cell.max_height_m});
+        }
+    }
+    return layer;
+}
+
 void RosRig::show(const Mission& mission) {
     const SurfelCloud& model = mission.map().model();
     publisher_.model(model.points, model.color);
     publisher_.grid(occupancy_of(mission.grid()));
     publish_attributes(publisher_, mission.grid());
+    publisher_.heights(heights_of(mission.grid()));
     drivers::MissionMarkers markers;
     const std::vector<LogEntry>& log = mission.log();
     for (auto e = log.rbegin(); e != log.rend(); ++e) {

@@ -61,6 +61,10 @@ struct RosRigOptions {
     /// be written).
     std::string record_bag;
     RosRobotOptions ros;
+    /// No robot file was given (nor is a session resumed): where the master has a
+    /// `robot_description` (the robot's URDF), `robot` takes its body, footprint and height from
+    /// it (urdf_robot.hpp; InputError where it cannot be read).
+    bool body_from_description = false;
 };
 
 /// A ROS 1 robot (docs/ROS.md): its RoSi's LaserScan lines and JointState on `scan` and

@@ -121,7 +121,7 @@ std::unique_ptr<ExploreRig> open_robot(const ExploreArguments& args, const RunOp
                                        const drivers::WorldMesh* world, const std::optional<ResumePoint>& resume) {
     if (options.ros) {
         return ros_rig(resume ? resume->checkpoint.estimate : options.start, robot, resume ? resume->ros_odometry : std::nullopt,
-                       {args.record, options.ros_robot});
+                       {args.record, options.ros_robot, !resume && args.robot.empty()});
     }
     if (options.on_devices()) {
         return device_rig(options.devices_robot_file, resume ? resume->checkpoint.estimate : options.start, robot,

@@ -63,8 +63,13 @@ ReplayInput load_bag(const std::string& bag, const BagReplayOptions& options, co
     } else {
         spdlog::info("{}: {} images ({} coloured by the camera) from {} lines ({} refused), {}, {} odometry reports{}", bag,
                      images.size(), pictures, report.lines, report.lines_refused,
-                     topics.angles_from_tf ? "the angles from tf" : std::to_string(report.joint_states) + " joint states",
-                     report.odometry, report.from_markers ? "; the images' lines as nbv/images marked them" : "; a half turn at each stop");
+                     !topics.angles_from_tf ? std::to_string(report.joint_states) + " joint states"
+                     : report.tilting      ? std::string("the angles from tf (a tilting unit)")
+                                           : std::string("the angles from tf"),
+                     report.odometry,
+                     report.from_markers ? "; the images' lines as nbv/images marked them"
+                     : report.tilting    ? "; a stroke at each stop"
+                                         : "; a half turn at each stop");
     }
     if (report.camera) robot.camera = *report.camera;  // its pictures colour the images as in the mission
     if (report.scanner_mount) robot.T_robot_scanner = *report.scanner_mount;

@@ -26,6 +26,7 @@ struct SimRobotArguments {
     std::string node_name = "nbv_sim_robot";
     double rate_hz = 50.0;
     std::vector<std::string> remappings;  ///< --remap FROM:=TO
+    std::string unit = "rosi";            ///< --unit
 };
 
 int run_sim_robot(const SimRobotArguments& args) {
@@ -67,12 +68,14 @@ int run_sim_robot(const SimRobotArguments& args) {
     config.max_turn_rate_rad_s = robot.max_turn_rate_rad_s;
     config.seed = args.seed;
     config.odometry = robot.odometry;
+    config.unit = args.unit == "nodding" ? drivers::SimUnit::Nodding : drivers::SimUnit::Rosi;
     drivers::SimRobotNode robot_node(node, *sim, world, robot, config);
     std::atomic<bool> stop{false};
     signals.on_signal([&] { stop.store(true); });
     spdlog::info("the simulated robot '{}' is ROS node '{}' at ({:.2f}, {:.2f}, {:.0f} deg): cmd_vel in; odom, tf, the "
-                 "RoSi's scan and joint_states, and truth out",
-                 robot.name, args.node_name, start.x_m, start.y_m, rad_to_deg(start.yaw_rad));
+                 "{}'s scan and joint_states, and truth out",
+                 robot.name, args.node_name, start.x_m, start.y_m, rad_to_deg(start.yaw_rad),
+                 args.unit == "nodding" ? "nodding unit" : "RoSi");
     robot_node.run(stop);
     spdlog::info("stopped: {} ticks stopped by a contact", robot_node.contacts());
     return kExitOk;
@@ -99,6 +102,11 @@ void register_sim_robot_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--rate", args->rate_hz, "Control and odometry rate in Hz (default 50)")->check(CLI::Range(1.0, 1000.0));
     cmd->add_option("--remap", args->remappings, "A ROS remapping FROM:=TO of a topic or frame name (repeatable), e.g. "
                                                  "--remap cmd_vel:=/robot/cmd_vel");
+    cmd->add_option("--unit", args->unit,
+                    "The scanner's unit: rosi (the LMS's plane turned about its middle beam, the paper's) or nodding "
+                    "(the plane level at rest, tilted +-50 deg about the scanner's right axis every 4 s, as a tilting "
+                    "Hokuyo; default rosi)")
+        ->check(CLI::IsMember({"rosi", "nodding"}));
     cmd->callback([&run, args] { run = [args] { return run_sim_robot(*args); }; });
 }
 

@@ -5,6 +5,7 @@
 // node's namespace (ROS_NAMESPACE, __ns:=) and can be remapped (`from:=to` in `remappings`).
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace ros {
@@ -25,6 +26,9 @@ public:
     RosNode& operator=(const RosNode&) = delete;
 
     ros::NodeHandle& handle() { return *handle_; }
+    /// The string parameter `name` on the master (resolved as a topic name is), nullopt where it
+    /// is not set or not a string.
+    std::optional<std::string> string_param(const std::string& name) const;
     /// Whether ROS is still up (no shutdown asked, the master not lost for good).
     bool ok() const;
 

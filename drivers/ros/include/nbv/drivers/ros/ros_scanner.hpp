@@ -12,8 +12,11 @@
 // With RosiAngleSource::Tf the angles come from tf instead, as on a robot whose URDF holds the
 // unit (robot_state_publisher turning its joint): the laser frame's pose in `base_frame` at each
 // line's first and last value, whatever frames lie between, gives the unit's angle
-// (rosi_frames.hpp), and mount_from_tf() the scanner's mount; a line whose middle beam is not the
-// unit's axis is refused.
+// (rosi_frames.hpp), and mount_from_tf() the scanner's mount. With tf the unit may also be a
+// tilting one (a scan plane turned about another axis than its middle beam: a nodding unit, or a
+// plane spun about the vertical): mount_from_tf() tells it from two lines' laser frames, and an
+// image is then one stroke of its lines, each value where the laser stood at its time, put into
+// the engine's cells as a sweep is (tilt_lines.hpp, cloud_image.hpp).
 #include <Eigen/Geometry>
 #include <atomic>
 #include <memory>
@@ -25,6 +28,8 @@
 #include "nbv/engine/sensors.hpp"
 
 namespace nbv::drivers {
+
+class TiltSweep;
 
 enum class RosiAngleSource {
     JointState,  ///< sensor_msgs/JointState of joint_name on joint_topic
@@ -71,9 +76,12 @@ public:
     /// The lines the last image took.
     RosImageWindow last_window() const;
     /// With RosiAngleSource::Tf: the scanner's mount in `base_frame` (the engine's scanner frame,
-    /// rosi_frames.hpp) from the first line's frame, waited for up to `wait_s`; std::runtime_error
+    /// rosi_frames.hpp) from the first lines' frames (and whether the unit is a RoSi or a tilting
+    /// one), waited for up to `wait_s`; std::runtime_error
     /// saying what did not come. The images are assembled in this frame from then on.
     Eigen::Isometry3d mount_from_tf(double wait_s);
+    /// After mount_from_tf: the unit turns its plane about another axis than the middle beam.
+    bool tilting() const;
     /// With Tf, after mount_from_tf: `frame`'s pose in the scanner frame (a camera's mount), waited
     /// for up to `wait_s`; nullopt where tf does not connect them.
     std::optional<Eigen::Isometry3d> in_scanner_frame(const std::string& frame, double wait_s);
@@ -82,6 +90,8 @@ private:
     struct Ros;
     /// The waiting lines the joint's states (or tf) now surround, with their angles, onto `lines`.
     void take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines);
+    /// A tilting unit's waiting lines that tf now covers into `sweep`; true once it is whole.
+    bool take_tilt_lines(TiltSweep& sweep);
     std::shared_ptr<RosNode> node_;
     RosScannerConfig config_;
     std::unique_ptr<Ros> ros_;

@@ -8,7 +8,9 @@
 // - read_bag_images assembles the depth images of a bag: where it holds such markers, from
 //   exactly the lines each image took (the same image, bit for bit); else, as from any robot's
 //   bag, a half turn of the unit at a time while the odometry stood still. The unit's angles come
-//   from its joint states, or from the bag's /tf and /tf_static as RosScanner reads them live.
+//   from its joint states, or from the bag's /tf and /tf_static as RosScanner reads them live;
+//   with tf, a tilting unit's lines (tilt_lines.hpp) make an image of each marker's lines, else
+//   of each stroke while the odometry stood still.
 //   Each image comes with the odometry at its end, the guess a replay registers it from, and the
 //   camera's picture: the marked one, else the first stamped at or after the image's last line
 //   (as a mission takes it).
@@ -74,6 +76,7 @@ struct BagReport {
     std::optional<Eigen::Isometry3d> scanner_mount, camera_mount;
     std::string camera_frame;  ///< the first CameraInfo's
     int sweeps = 0;            ///< read_bag_sweeps: on the topic
+    bool tilting = false;      ///< with angles from tf: a tilting unit's lines (each image one stroke)
 };
 
 /// The images of `bag` for `geometry` and `mount`. Throws BagError where the file is not a bag,

@@ -19,7 +19,9 @@
 // and the unit's angle as sensor_msgs/JointState on `joint_states` (joint `rosi_joint`, one
 // state at each line's first value, and as tf rosi_base -> rosi_link, the turn about z), cast
 // into the world from where the robot truly stands. Static tf holds the mounts: base_link ->
-// rosi_base (the robot's scanner mount), rosi_link -> laser, rosi_base -> camera. Each half
+// rosi_base (the robot's scanner mount), rosi_link -> laser, rosi_base -> camera; the
+// `robot_description` parameter the robot's URDF (urdf_robot.hpp: its body, its outline and these
+// frames), as a robot's launch file sets it. Each half
 // turn's points go on `cloud` too (sensor_msgs/PointCloud2, x y z intensity in base_link, stamped
 // at the sweep's end), as an assembler (laser_assembler) sends them, while anyone listens.
 // Its camera publishes sensor_msgs/Image (rgb8, an ideal pinhole: as rectified) on
@@ -35,6 +37,8 @@
 #include "nbv/drivers/world/world_mesh.hpp"
 
 namespace nbv::drivers {
+
+enum class SimUnit { Rosi, Nodding };
 
 struct SimRobotNodeConfig {
     std::string cmd_vel_topic = "cmd_vel";
@@ -61,6 +65,13 @@ struct SimRobotNodeConfig {
     std::string rosi_link_frame = "rosi_link";  ///< the unit's turning frame: rosi_base turned about z
     double line_hz = 75.0;              ///< the LMS200's lines at 1 deg
     double turn_period_s = 9.6;         ///< a full turn of the unit: at 75 lines a second, a line per 0.5 deg
+    /// The unit: a RoSi (its plane turned about the middle beam) or a nodding one: the LMS's plane
+    /// level at angle 0 (its lines from right to left across the forward direction), tilted about
+    /// the scanner's y (right) as angle amplitude * sin(2 pi t / nod_period_s), `rosi_joint` a
+    /// revolute joint about y, a sweep on `cloud` per stroke.
+    SimUnit unit = SimUnit::Rosi;
+    double nod_amplitude_rad = 0.8726646;  ///< 50 deg: the plane from 50 deg down to 50 deg up
+    double nod_period_s = 4.0;             ///< up and down: a stroke in 2 s, 150 lines, one per 0.67 deg
     double range_noise_m = 0.01;        ///< sigma, then the LMS's 1 mm steps
     double max_range_m = 8.0;
     // The camera:
