@@ -82,6 +82,7 @@ target_link_libraries(nbv_station_cli PUBLIC nbv::drivers nbv_render nbv_web CLI
   nlohmann_json::nlohmann_json nbv_building_plan)
 
 if(TARGET nbv_ros)
+  target_sources(nbv_station_cli PRIVATE src/commands/ros_mission_views.cpp)
   target_link_libraries(nbv_station_cli PUBLIC nbv::ros)
   target_compile_definitions(nbv_station_cli PUBLIC NBV_HAVE_ROS)
 endif()

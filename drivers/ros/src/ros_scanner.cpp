@@ -152,10 +152,10 @@ void RosScanner::take_lines(const LmsSweep& sweep, std::vector<RosiLine>& lines)
     while (!ros_->lines.empty()) {
         const sensor_msgs::LaserScan& m = *ros_->lines.front();
         if (ros_->tf) {
-            const TfAngles taken = add_angles_from_tf(*ros_->tf, config_.base_frame, m, ros_->scanner, ros_->joint_states, ros_->tf_error);
+            const TfLine taken = add_angles_from_tf(*ros_->tf, config_.base_frame, m, ros_->scanner, ros_->joint_states, ros_->tf_error);
             // tf for the line's end may still come within a second.
-            if (taken == TfAngles::NotYet && ros::Time::now().toSec() - line_end_s(m) < 1.0) break;
-            if (taken != TfAngles::Taken) {
+            if (taken == TfLine::NotYet && ros::Time::now().toSec() - line_end_s(m) < 1.0) break;
+            if (taken != TfLine::Taken) {
                 ++ros_->refused;
                 ros_->lines.pop_front();
                 continue;
@@ -182,18 +182,15 @@ bool RosScanner::take_tilt_lines(TiltSweep& sweep) {
     const std::lock_guard<std::mutex> lock(ros_->mutex);
     while (!ros_->lines.empty()) {
         const sensor_msgs::LaserScan& m = *ros_->lines.front();
-        const std::optional<Eigen::Isometry3d> end =
-            transform_at(*ros_->tf, config_.base_frame, m.header.frame_id, ros::Time(line_end_s(m)), &ros_->tf_error);
+        const LinePoses poses = line_poses_from_tf(*ros_->tf, config_.base_frame, m, &ros_->tf_error);
         // tf for the line's end may still come within a second.
-        if (!end && ros::Time::now().toSec() - line_end_s(m) < 1.0) return false;
-        const std::optional<Eigen::Isometry3d> begin =
-            end ? transform_at(*ros_->tf, config_.base_frame, m.header.frame_id, m.header.stamp, &ros_->tf_error) : std::nullopt;
-        if (!begin) {
+        if (poses.outcome == TfLine::NotYet && ros::Time::now().toSec() - line_end_s(m) < 1.0) return false;
+        if (poses.outcome != TfLine::Taken) {
             ++ros_->refused;
             ros_->lines.pop_front();
             continue;
         }
-        if (sweep.add(m, *begin, *end)) return true;
+        if (sweep.add(m, poses.begin, poses.end)) return true;
         if (sweep.lines() == 1) ros_->window.first_line_s = m.header.stamp.toSec();
         ros_->window.last_line_s = m.header.stamp.toSec();
         ros_->lines.pop_front();

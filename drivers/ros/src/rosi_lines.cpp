@@ -65,30 +65,42 @@ bool line_fits(const sensor_msgs::LaserScan& m, const LmsSweep& sweep) {
            std::abs(m.angle_min + 0.5 * kPi - sweep.first_angle_rad) < 1e-3;
 }
 
-TfAngles add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
-                            std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why) {
-    const ros::Time t0 = m.header.stamp, t1(line_end_s(m));
+LinePoses line_poses_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
+                             std::string* why) {
+    LinePoses out;
+    const std::optional<Eigen::Isometry3d> end = transform_at(tf, base, m.header.frame_id, ros::Time(line_end_s(m)), why);
+    if (!end) {
+        out.outcome = TfLine::NotYet;
+        return out;
+    }
+    const std::optional<Eigen::Isometry3d> begin = transform_at(tf, base, m.header.frame_id, m.header.stamp, why);
+    if (!begin) return out;  // Refused: older than the buffer
+    out = {TfLine::Taken, *begin, *end};
+    return out;
+}
+
+TfLine add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
+                          std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why) {
+    const LinePoses poses = line_poses_from_tf(tf, base, m, &why);
+    if (poses.outcome != TfLine::Taken) return poses.outcome;
     const std::string& laser = m.header.frame_id;
-    const std::optional<Eigen::Isometry3d> end = transform_at(tf, base, laser, t1, &why);
-    if (!end) return TfAngles::NotYet;
-    const std::optional<Eigen::Isometry3d> begin = transform_at(tf, base, laser, t0, &why);
-    if (!begin) return TfAngles::Refused;  // older than the buffer
-    const Eigen::Isometry3d &T0 = *begin, &T1 = *end;
+    const ros::Time t0 = m.header.stamp, t1(line_end_s(m));
+    const Eigen::Isometry3d &T0 = poses.begin, &T1 = poses.end;
     if (!scanner) scanner = rosi_scanner_frame(T0);
     if (!scanner) {
         why = "the laser's middle beam (x of " + laser + ") stands within 25 deg of vertical";
-        return TfAngles::Refused;
+        return TfLine::Refused;
     }
     const std::optional<double> b0 = rosi_axis_angle(*scanner, T0), b1 = rosi_axis_angle(*scanner, T1);
     if (!b0 || !b1) {
-        why = "the laser's middle beam is not the unit's axis (not a RoSi: a tilting unit is not handled yet)";
-        return TfAngles::Refused;
+        why = "the laser's middle beam is not the unit's axis (the unit was taken for a RoSi)";
+        return TfLine::Refused;
     }
     if (!track.add(t0.toSec(), *b0) || !track.add(t1.toSec(), *b1)) {
         why = "the line came out of order";
-        return TfAngles::Refused;
+        return TfLine::Refused;
     }
-    return TfAngles::Taken;
+    return TfLine::Taken;
 }
 
 }  // namespace nbv::drivers

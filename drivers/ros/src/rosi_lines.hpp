@@ -46,18 +46,30 @@ private:
     std::deque<Sample> states_;
 };
 
-/// What add_angles_from_tf made of a line.
-enum class TfAngles {
-    Taken,    ///< its angles are in the track
+/// What tf made of a line.
+enum class TfLine {
+    Taken,    ///< tf has it (its poses, or its angles in the track)
     NotYet,   ///< tf does not reach its last value (yet: a live buffer may still get there)
-    Refused,  ///< no angle fits it (`why` says why)
+    Refused,  ///< it cannot be used (`why` says why)
 };
+
+/// The laser frame's poses in `base` at a line's first and last value.
+struct LinePoses {
+    TfLine outcome = TfLine::Refused;
+    Eigen::Isometry3d begin = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d end = Eigen::Isometry3d::Identity();
+};
+
+/// `m`'s laser poses from tf: NotYet where tf does not reach its last value, Refused where it
+/// reaches the last and not the first (older than the buffer). `why` takes tf's reason.
+LinePoses line_poses_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
+                             std::string* why = nullptr);
 
 /// `m`'s angles at its first and last value from tf (the laser frame's pose in `base`,
 /// rosi_frames.hpp) into `track`; `scanner` (the mount the angles are about) is taken from the
 /// first line's where empty.
-TfAngles add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
-                            std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why);
+TfLine add_angles_from_tf(const tf2::BufferCore& tf, const std::string& base, const sensor_msgs::LaserScan& m,
+                          std::optional<Eigen::Isometry3d>& scanner, JointTrack& track, std::string& why);
 
 /// The time of `m`'s last value.
 double line_end_s(const sensor_msgs::LaserScan& m);

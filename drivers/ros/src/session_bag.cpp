@@ -91,7 +91,7 @@ void angles_from_tf(const std::filesystem::path& path, const BagTopics& topics, 
     std::string why = "no /tf in the bag";
     std::vector<sensor_msgs::LaserScan::ConstPtr> taken;
     for (const auto& m : c.lines) {
-        if (add_angles_from_tf(c.tf, topics.base_frame, *m, r.scanner_mount, track, why) == TfAngles::Taken) {
+        if (add_angles_from_tf(c.tf, topics.base_frame, *m, r.scanner_mount, track, why) == TfLine::Taken) {
             taken.push_back(m);
         } else {
             ++r.lines_refused;
@@ -233,15 +233,6 @@ std::vector<BagImage> rosi_images(const std::filesystem::path& path, const BagTo
     return images;
 }
 
-/// The laser's pose at `m`'s first and last value from the bag's tf.
-std::optional<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> line_poses(const BagContents& c, const std::string& base,
-                                                                           const sensor_msgs::LaserScan& m) {
-    const auto begin = transform_at(c.tf, base, m.header.frame_id, m.header.stamp);
-    const auto end = begin ? transform_at(c.tf, base, m.header.frame_id, ros::Time(line_end_s(m))) : std::nullopt;
-    if (!end) return std::nullopt;
-    return std::pair{*begin, *end};
-}
-
 /// How the bag's unit turns (from two of its lines a quarter second apart), where tf has them.
 std::optional<std::pair<UnitMotion, Eigen::Isometry3d>> bag_unit_motion(const BagContents& c, const std::string& base) {
     std::optional<Eigen::Isometry3d> first;
@@ -275,9 +266,10 @@ std::vector<BagImage> tilt_images(const std::filesystem::path& path, const BagTo
             for (const auto& m : c.lines) {
                 const double t = m->header.stamp.toSec();
                 if (t < w.first_s || t > w.last_s) continue;
-                const auto poses = line_poses(c, topics.base_frame, *m);
-                if (poses) s.add_all(*m, poses->first, poses->second);
-                r.lines_refused += !poses;
+                const LinePoses poses = line_poses_from_tf(c.tf, topics.base_frame, *m);
+                const bool taken = poses.outcome == TfLine::Taken;
+                if (taken) s.add_all(*m, poses.begin, poses.end);
+                r.lines_refused += !taken;
             }
             if (s.lines() == 0) throw BagError(path.string() + ": image " + w.name + " has no lines on " + global(topics.scan));
             images.push_back(bag_image(w.name, s.image(geometry), w.last_s, c));
@@ -288,17 +280,18 @@ std::vector<BagImage> tilt_images(const std::filesystem::path& path, const BagTo
     std::optional<TiltSweep> s;
     double first_s = 0.0, last_end_s = 0.0;  // the sweep's first line, the last line taken
     for (const auto& m : c.lines) {
-        const auto poses = line_poses(c, topics.base_frame, *m);
-        r.lines_refused += !poses;
-        if (!poses) continue;
+        const LinePoses poses = line_poses_from_tf(c.tf, topics.base_frame, *m);
+        const bool taken = poses.outcome == TfLine::Taken;
+        r.lines_refused += !taken;
+        if (!taken) continue;
         if (s && !still(c.odometry, first_s, line_end_s(*m))) s.reset();
-        if (s && s->add(*m, poses->first, poses->second)) {  // whole without this line: it begins the next
+        if (s && s->add(*m, poses.begin, poses.end)) {  // whole without this line: it begins the next
             images.push_back(bag_image(stop_name(images.size()), s->image(geometry), last_end_s, c));
             s.reset();
         }
         if (!s) {
             s = sweep(), first_s = m->header.stamp.toSec();
-            s->add(*m, poses->first, poses->second);
+            s->add(*m, poses.begin, poses.end);
         }
         last_end_s = line_end_s(*m);
     }

@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <functional>
 #include <thread>
 
 #include "checkpoint_json.hpp"
@@ -17,6 +16,7 @@
 #include "nbv/drivers/lms/rosi_scanner.hpp"
 #include "nbv/engine/math/angles.hpp"
 #ifdef NBV_HAVE_ROS
+#include "commands/ros_mission_views.hpp"
 #include "nbv/drivers/ros/ros_base.hpp"
 #include "nbv/drivers/ros/mission_publisher.hpp"
 #include "nbv/drivers/ros/session_bag.hpp"
@@ -129,13 +129,12 @@ public:
             drivers::RosCloudScannerConfig c;
             c.cloud_topic = options.ros.cloud_topic;
             sweeps_ = std::make_unique<drivers::RosCloudScanner>(node_, c, robot.T_robot_scanner);
-            if (options.body_from_description) body_from_description(robot);
-            return;
+        } else {
+            drivers::RosScannerConfig c;
+            if (options.ros.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
+            lines_ = std::make_unique<drivers::RosScanner>(node_, c);
+            if (options.ros.angles_from_tf) mounts_from_tf(robot);
         }
-        drivers::RosScannerConfig c;
-        if (options.ros.angles_from_tf) c.angle_source = drivers::RosiAngleSource::Tf;
-        lines_ = std::make_unique<drivers::RosScanner>(node_, c);
-        if (options.ros.angles_from_tf) mounts_from_tf(robot);
         if (options.body_from_description) body_from_description(robot);
     }
     DepthScanner& scanner() override { return sweeps_ ? static_cast<DepthScanner&>(*sweeps_) : *lines_; }
@@ -262,77 +261,12 @@ private:
     std::unique_ptr<drivers::SessionBagRecorder> recorder_;  ///< last member: it stops writing first
 };
 
-/// The grid's cells as an occupancy grid, each cell's value `value(col, row)`.
-template <typename Value>
-drivers::OccupancyLayer layer_of(const AttributedGrid& grid, Value&& value) {
-    drivers::OccupancyLayer layer;
-    layer.cols = grid.cols(), layer.rows = grid.rows(), layer.cell_m = grid.config().cell_m, layer.origin = grid.origin();
-    layer.cells.resize(static_cast<std::size_t>(layer.cols) * layer.rows);
-    for (int r = 0; r < layer.rows; ++r) {
-        for (int c = 0; c < layer.cols; ++c) layer.cells[static_cast<std::size_t>(r) * layer.cols + c] = value(c, r);
-    }
-    return layer;
-}
-
-/// The grid as one occupancy grid: an obstacle 100, ground 0, unexplored -1, else 50.
-drivers::OccupancyLayer occupancy_of(const AttributedGrid& grid) {
-    return layer_of(grid, [&](int c, int r) -> std::int8_t {
-        const GridCell& cell = grid.at(c, r);
-        return !cell.is_explored() ? -1 : grid.has_low_obstacle(c, r) || grid.has_high_obstacle(c, r) ? 100 : cell.is_ground ? 0 : 50;
-    });
-}
-
-/// Each of the grid's attributes (paper, section III) as a layer of its own: 100 where it holds, 0
-/// where the cell is explored and it does not, -1 unexplored (explored itself: 100 or 0).
-void publish_attributes(drivers::MissionPublisher& publisher, const AttributedGrid& grid) {
-    const std::pair<const char*, std::function<bool(int, int)>> attributes[] = {
-        {"explored", [&](int c, int r) { return grid.at(c, r).is_explored(); }},
-        {"ground", [&](int c, int r) { return grid.at(c, r).is_ground; }},
-        {"wall", [&](int c, int r) { return grid.at(c, r).is_wall; }},
-        {"low_obstacle", [&](int c, int r) { return grid.has_low_obstacle(c, r); }},
-        {"high_obstacle", [&](int c, int r) { return grid.has_high_obstacle(c, r); }},
-        {"near_obstacle", [&](int c, int r) { return grid.at(c, r).is_near_obstacle; }},
-    };
-    for (const auto& [name, holds] : attributes) {
-        const bool explored_layer = std::string(name) == "explored";
-        publisher.grid_layer(name, layer_of(grid, [&](int c, int r) -> std::int8_t {
-            if (holds(c, r)) return 100;
-            return explored_layer || grid.at(c, r).is_explored() ? 0 : -1;
-        }));
-    }
-}
-
-/// The explored cells' min/max heights (the grid's, above the floor).
-drivers::HeightLayer heights_of(const AttributedGrid& grid) {
-    drivers::HeightLayer layer;
-    layer.floor_z_m = grid.config().floor_z_m;
-    for (int r = 0; r < grid.rows(); ++r) {
-        for (int c = 0; c < grid.cols(); ++c) {
-            const GridCell& cell = grid.at(c, r);
-            if (cell.is_explored()) layer.cells.push_back({grid.cell_center(c, r), cell.min_height_m, cell.max_height_m});
-        }
-    }
-    return layer;
-}
-
 void RosRig::show(const Mission& mission) {
     const SurfelCloud& model = mission.map().model();
     publisher_.model(model.points, model.color);
-    publisher_.grid(occupancy_of(mission.grid()));
-    publish_attributes(publisher_, mission.grid());
-    publisher_.heights(heights_of(mission.grid()));
-    drivers::MissionMarkers markers;
+    publish_grid(publisher_, mission.grid());
+    publisher_.markers(mission_markers(mission));
     const std::vector<LogEntry>& log = mission.log();
-    for (auto e = log.rbegin(); e != log.rend(); ++e) {
-        if (e->event != MissionEvent::Proposal) continue;
-        markers.has_proposal = true, markers.goal = e->goal, markers.path = e->waypoints;
-        break;
-    }
-    for (const Door& d : mission.planner().doors().doors()) markers.doors.push_back({d.center, d.crossing_yaw_rad, d.width_m, d.used});
-    for (std::size_t i = 0; i < mission.map().size(); ++i) {
-        markers.robot_path.push_back(mission.map().scan(static_cast<int>(i)).T_map_scan.translation().head<2>());
-    }
-    publisher_.markers(markers);
     for (; events_shown_ < log.size(); ++events_shown_) publisher_.event(to_json(log[events_shown_]).dump());
     if (const std::optional<Pose2> odom = base_.reported()) publisher_.map_to_odom(mission.pose(), *odom);
 }
@@ -388,7 +322,7 @@ std::unique_ptr<ExploreRig> ros_rig(const Pose2& start, RobotDescription& robot,
     if (!options.record_bag.empty()) rig->record(options.record_bag, options.ros);
     spdlog::info("ROS: the {}, the camera on {}, the base {}",
                  !options.ros.cloud_topic.empty() ? "scanner's sweeps on " + options.ros.cloud_topic
-                 : options.ros.angles_from_tf     ? std::string("RoSi on scan and its turn from tf")
+                 : options.ros.angles_from_tf     ? std::string("LMS lines on scan and the unit's motion from tf")
                                               : std::string("RoSi on scan and joint_states"),
                  options.ros.camera_raw_topic.empty() ? std::string("camera/image_rect_color")
                                                   : options.ros.camera_raw_topic + " (raw: undistorted by its CameraInfo)",
