@@ -12,6 +12,7 @@ add_library(nbv_engine
   src/acquisition/mean_filter.cpp
   src/acquisition/triangulation.cpp
   src/acquisition/colorize.cpp
+  src/acquisition/camera_texture.cpp
   src/acquisition/camera_calibration.cpp
   src/acquisition/pipeline.cpp
   src/acquisition/rosi_assembly.cpp

@@ -10,6 +10,7 @@ find_package(assimp REQUIRED)
 add_library(nbv_render STATIC
   src/render/scene.cpp
   src/render/session_scene.cpp
+  src/render/session_model.cpp
   src/session_summary.cpp
   src/render/gl_renderer.cpp
   src/render/mesh_export.cpp

@@ -122,7 +122,7 @@ target_compile_definitions(station_tests PRIVATE NBV_STATION_EXE="$<TARGET_FILE:
 add_dependencies(station_tests station)
 
 # The renderer: scenes, snapshots of a small fixed session against goldens, `station render`.
-nbv_test(render_tests station/test_render.cpp station/test_export.cpp station/test_review.cpp)
+nbv_test(render_tests station/test_render.cpp station/test_textures.cpp station/test_export.cpp station/test_review.cpp)
 target_link_libraries(render_tests PRIVATE nbv_render assimp::assimp)
 target_compile_definitions(render_tests PRIVATE
   NBV_STATION_EXE="$<TARGET_FILE:station>"

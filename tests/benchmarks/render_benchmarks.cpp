@@ -21,34 +21,24 @@ const SessionContents& bench_session() {
     return s;
 }
 
-SessionSceneOptions iso_options() { return default_view_options(true); }  // station render's
+// station render's iso view: the walls cut at 1.9 m, the untextured triangles merged in 4 cm cubes,
+// with or without the camera pictures as textures.
+SessionSceneOptions iso_options(bool textures, double cluster_cell_m = default_view_options(true).cluster_cell_m) {
+    SessionSceneOptions o = default_view_options(true);
+    o.textures = textures, o.cluster_cell_m = cluster_cell_m;
+    return o;
+}
 
-void BM_BuildSessionScene(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(session_scene(bench_session(), iso_options()));
+void BM_BuildSessionScene(benchmark::State& state, bool textures) {
+    for (auto _ : state) benchmark::DoNotOptimize(session_scene(bench_session(), iso_options(textures)));
     state.counters["images"] = static_cast<double>(bench_session().images.size());
 }
-BENCHMARK(BM_BuildSessionScene)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildSessionScene, VertexColors, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BuildSessionScene, Textured, true)->Unit(benchmark::kMillisecond);
 
-void BM_RenderIsoFrameUnmerged1280x720(benchmark::State& state) {
+void BM_RenderIsoFrame1280x720(benchmark::State& state, SessionSceneOptions options) {
     ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
-    SessionSceneOptions o = iso_options();
-    o.cluster_cell_m = 0.0;
-    const Scene scene = session_scene(bench_session(), o);
-    OffscreenRenderer renderer(1280, 720);
-    renderer.set_scene(scene);
-    Camera camera = iso_camera(scene.bounds());
-    for (auto _ : state) {
-        camera.orbit(0.01, 0.0);
-        benchmark::DoNotOptimize(renderer.render(camera));
-    }
-    state.counters["triangles"] = static_cast<double>(scene.triangles());
-    state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_RenderIsoFrameUnmerged1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-void BM_RenderIsoFrame1280x720(benchmark::State& state) {
-    ::setenv("LIBGL_ALWAYS_SOFTWARE", "1", 0);
-    const Scene scene = session_scene(bench_session(), iso_options());
+    const Scene scene = session_scene(bench_session(), options);
     OffscreenRenderer renderer(1280, 720);
     renderer.set_scene(scene);
     Camera camera = iso_camera(scene.bounds());
@@ -56,11 +46,18 @@ void BM_RenderIsoFrame1280x720(benchmark::State& state) {
         camera.orbit(0.01, 0.0);  // a moving view, as when an operator drags
         benchmark::DoNotOptimize(renderer.render(camera));
     }
+    std::size_t textured = 0;
+    for (const TexturedMesh& m : scene.textured) textured += m.triangles();
     state.counters["triangles"] = static_cast<double>(scene.triangles());
+    state.counters["textured"] = static_cast<double>(textured);
     state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
     state.SetLabel(renderer.description());
 }
-BENCHMARK(BM_RenderIsoFrame1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderIsoFrame1280x720, Textured, iso_options(true))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderIsoFrame1280x720, VertexColors, iso_options(false))->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderIsoFrame1280x720, UnmergedVertexColors, iso_options(false, 0.0))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace nbv::station

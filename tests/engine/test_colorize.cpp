@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "nbv/engine/acquisition/camera_texture.hpp"
 #include "nbv/engine/acquisition/colorize.hpp"
 #include "nbv/engine/acquisition/triangulation.hpp"
 #include "nbv/engine/robot_description.hpp"
@@ -79,6 +80,61 @@ TEST(Colorize, PointsHiddenFromTheCameraBehindNearerSurfacesAreNotColored) {
         ASSERT_FALSE(visible[v]) << "wall point " << p.transpose() << " is behind the panel, q " << q.transpose() << " px " << (T_scanner_camera.inverse() * p).transpose();
     }
     EXPECT_GT(hidden_checked, 50);
+}
+
+TEST(CameraTexture, EachSeenCornerTakesItsPixelAndEachWholeTriangleItsTexelDensity) {
+    const ScanMesh mesh = wall_with_panel();
+    const PinholeCamera camera;
+    const Eigen::Isometry3d T_scanner_camera = camera_at({0.1, 0, 0});
+    const CameraTexture texture = camera_texture(mesh, camera, T_scanner_camera);
+    ASSERT_EQ(texture.uv.size(), mesh.size());
+    ASSERT_EQ(texture.density_px_per_m.size(), mesh.triangles.size());
+    const auto visible = camera_visibility(mesh, camera, T_scanner_camera);
+    int panel = 0, wall = 0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& corners = mesh.triangles[t];
+        const bool seen = visible[corners[0]] && visible[corners[1]] && visible[corners[2]];
+        ASSERT_EQ(texture.textured(t), seen) << "triangle " << t;
+        if (!seen) continue;
+        for (const std::uint32_t v : corners) {
+            const auto px = camera.project(T_scanner_camera.inverse() * mesh.vertices[v].cast<double>());
+            ASSERT_TRUE(px);
+            ASSERT_NEAR(texture.uv[v].x() * camera.width_px - 0.5, px->x(), 1e-3);
+            ASSERT_NEAR(texture.uv[v].y() * camera.height_px - 0.5, px->y(), 1e-3);
+        }
+        // The panel (1 m) and the wall (3 m) face the camera's axis: at the centroid p (camera
+        // frame) the picture has fx * cos / |p| = fx * z / |p|^2 pixels per metre.
+        const Eigen::Vector3f za(mesh.vertices[corners[0]].z(), mesh.vertices[corners[1]].z(), mesh.vertices[corners[2]].z());
+        if (za.maxCoeff() - za.minCoeff() > 0.01f) continue;  // across the panel's edge
+        const Eigen::Vector3d p = T_scanner_camera.inverse() * ((mesh.vertices[corners[0]] + mesh.vertices[corners[1]] + mesh.vertices[corners[2]]) / 3.0f).cast<double>();
+        const double expected = camera.fx_px * p.z() / p.squaredNorm();
+        ASSERT_NEAR(texture.density_px_per_m[t], expected, 0.02 * expected) << "triangle " << t;
+        ++(za.x() < 1.5f ? panel : wall);
+    }
+    EXPECT_GT(panel, 500);
+    EXPECT_GT(wall, 1000);
+    EXPECT_GE(texture.textured_count(), static_cast<std::size_t>(panel + wall));
+    EXPECT_LT(texture.textured_count(), mesh.triangles.size());  // the wide scan sees more than the camera
+}
+
+TEST(CameraTexture, ATriangleSeenFromBehindOrWithACornerHiddenIsNotTextured) {
+    ScanMesh mesh = wall_with_panel();
+    // Every triangle turned around: the camera beside the scanner sees their backs.
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+    EXPECT_EQ(camera_texture(mesh, PinholeCamera{}, camera_at({0.1, 0, 0})).textured_count(), 0u);
+    // From 0.6 m to the side the panel hides part of the wall: those triangles stay untextured.
+    const ScanMesh front = wall_with_panel();
+    const Eigen::Isometry3d side = camera_at({0.0, 0.6, 0.0});
+    const auto visible = camera_visibility(front, PinholeCamera{}, side);
+    const CameraTexture texture = camera_texture(front, PinholeCamera{}, side);
+    int hidden = 0;
+    for (std::size_t t = 0; t < front.triangles.size(); ++t) {
+        const auto& c = front.triangles[t];
+        if (visible[c[0]] && visible[c[1]] && visible[c[2]]) continue;
+        ++hidden;
+        ASSERT_FALSE(texture.textured(t));
+    }
+    EXPECT_GT(hidden, 100);
 }
 
 }  // namespace

@@ -43,6 +43,7 @@ int run_export(const ExportArguments& args) {
     } else {
         SessionSceneOptions options;
         options.cluster_cell_m = args.merge_m;
+        options.textures = false;  // the formats take vertex colours (textured export: not yet)
         const Scene scene = session_scene(session, options);
         if (scene.meshes.empty()) throw InputError(args.session + ": the session's images have no triangles to export");
         const ColoredMesh& model = scene.meshes.front();

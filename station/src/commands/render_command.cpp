@@ -16,7 +16,7 @@ namespace {
 struct RenderArguments {
     std::string session, out, view = "iso", size = "1280x720", camera, orbit, pan;
     double zoom = 1.0;
-    bool overlay = false, points = false, ratings = false;
+    bool overlay = false, points = false, ratings = false, vertex_colors = false;
     double cut_height_m = default_view_options(true).cut_height_m;
     double cluster_cell_m = default_view_options(true).cluster_cell_m;
 };
@@ -42,6 +42,7 @@ int run_render(const RenderArguments& args) {
     const auto [width, height] = parse_picture_size(args.size, "--size");
     request.size = {width, height};
     request.overlay = args.overlay, request.points = args.points, request.ratings = args.ratings;
+    request.textures = !args.vertex_colors;
     request.cut_height_m = args.cut_height_m, request.cluster_cell_m = args.cluster_cell_m;
     try {
         scan_view_index(args.view);
@@ -99,6 +100,10 @@ void register_render_command(CLI::App& app, std::function<int()>& run) {
     cmd->add_option("--pan", args->pan, "Then pan the camera and its target: RIGHT,UP in metres, in the view");
     cmd->add_flag("--overlay", args->overlay, "Draw the attributed grid on the floor of the 3D views");
     cmd->add_flag("--points", args->points, "Draw the images as points instead of triangles");
+    cmd->add_flag("--vertex-colors", args->vertex_colors,
+                  "Colour every triangle by its corners' colours (one per depth-image point) instead of texturing "
+                  "the triangles an image's camera picture shows whole with the picture (the default where the "
+                  "session has pictures: images/NAME.jpg)");
     cmd->add_flag("--ratings", args->ratings,
                   "3D views: the next-view rating G of every candidate cell as a heat map (blue low, red high) "
                   "with arrows for the best orientations every 0.5 m, and the view the planner would take next "

@@ -9,6 +9,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -18,12 +19,15 @@ namespace {
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 color;
+layout(location = 2) in vec2 uv;
 uniform mat4 view_projection;
 uniform float point_size;
 out vec3 v_color;
 out vec3 v_world;
+out vec2 v_uv;
 void main() {
     v_color = color;
+    v_uv = uv;
     v_world = position;
     gl_Position = view_projection * vec4(position, 1.0);
     gl_PointSize = point_size;
@@ -31,15 +35,19 @@ void main() {
 )";
 
 // Meshes are lit by the camera (a headlight) from their screen-space normal; lines and points
-// keep their color.
+// keep their color. A textured mesh takes its color from its picture, unlit: the picture has the
+// light it was taken in.
 const char* kFragmentShader = R"(#version 330 core
 in vec3 v_color;
 in vec3 v_world;
+in vec2 v_uv;
 uniform int lit;
+uniform int textured;
+uniform sampler2D picture;
 uniform vec3 eye;
 out vec4 frag;
 void main() {
-    vec3 c = v_color;
+    vec3 c = textured == 1 ? texture(picture, v_uv).rgb : v_color;
     if (lit == 1) {
         vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
         vec3 to_eye = normalize(eye - v_world);
@@ -56,6 +64,7 @@ struct Batch {
     GLenum mode = GL_TRIANGLES;
     bool indexed = false;
     float point_size = 1.0f;
+    GLuint texture = 0;  ///< a textured mesh's picture (owned by Impl::textures)
 };
 
 GLuint compile(GLenum type, const char* source) {
@@ -85,6 +94,7 @@ struct OffscreenRenderer::Impl {
     int width = 0, height = 0;
     GLuint fbo = 0, color_rb = 0, depth_rb = 0, program = 0;
     std::vector<Batch> batches;
+    std::map<const RgbImage*, GLuint> textures;  ///< each picture uploaded once
     Eigen::Vector3f background{0, 0, 0};
 
     EGLDisplay open_display() {
@@ -179,6 +189,66 @@ struct OffscreenRenderer::Impl {
             glDeleteVertexArrays(1, &b.vao);
         }
         batches.clear();
+        for (const auto& [picture, texture] : textures) glDeleteTextures(1, &texture);
+        textures.clear();
+    }
+
+    GLuint upload(const RgbImage& picture) {
+        if (const auto known = textures.find(&picture); known != textures.end()) return known->second;
+        GLuint texture = 0;
+        glGenTextures(1, &texture);
+        glBindTexture(GL_TEXTURE_2D, texture);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, picture.width, picture.height, 0, GL_RGB, GL_UNSIGNED_BYTE, picture.rgb.data());
+        glGenerateMipmap(GL_TEXTURE_2D);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glBindTexture(GL_TEXTURE_2D, 0);
+        textures.emplace(&picture, texture);
+        return texture;
+    }
+
+    // A batch of `vertices` vertices interleaved as position (attribute 0, 3 floats) and then
+    // `second` (2: its colour, 3 floats; or 2: its picture coordinates, 2 floats), drawn by
+    // `indices` where given, else in order.
+    void add_interleaved(Batch b, const std::vector<float>& interleaved, std::size_t vertices, GLuint second, GLint second_size,
+                         const std::vector<std::uint32_t>* indices) {
+        const GLsizei stride = static_cast<GLsizei>((3 + second_size) * sizeof(float));
+        glGenVertexArrays(1, &b.vao);
+        glBindVertexArray(b.vao);
+        glGenBuffers(1, &b.vbo);
+        glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(second, second_size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+        glEnableVertexAttribArray(second);
+        if (indices) {
+            glGenBuffers(1, &b.ebo);
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ebo);
+            glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices->size() * sizeof(std::uint32_t)),
+                         indices->data(), GL_STATIC_DRAW);
+            b.indexed = true;
+            b.count = static_cast<GLsizei>(indices->size());
+        } else {
+            b.count = static_cast<GLsizei>(vertices);
+        }
+        glBindVertexArray(0);
+        batches.push_back(b);
+    }
+
+    void add_textured(const TexturedMesh& m) {
+        if (m.positions.empty() || m.uvs.size() != m.positions.size() || !m.texture || m.texture->empty()) return;
+        Batch b;
+        b.texture = upload(*m.texture);
+        std::vector<float> interleaved;
+        interleaved.reserve(m.positions.size() * 5);
+        for (std::size_t i = 0; i < m.positions.size(); ++i) {
+            interleaved.insert(interleaved.end(), {m.positions[i].x(), m.positions[i].y(), m.positions[i].z(), m.uvs[i].x(), m.uvs[i].y()});
+        }
+        add_interleaved(b, interleaved, m.positions.size(), 2, 2, &m.indices);
     }
 
     void add_batch(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& colors,
@@ -192,27 +262,7 @@ struct OffscreenRenderer::Impl {
             interleaved.insert(interleaved.end(), {positions[i].x(), positions[i].y(), positions[i].z(),
                                                    colors[i].x(), colors[i].y(), colors[i].z()});
         }
-        glGenVertexArrays(1, &b.vao);
-        glBindVertexArray(b.vao);
-        glGenBuffers(1, &b.vbo);
-        glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
-        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-        glEnableVertexAttribArray(0);
-        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-        glEnableVertexAttribArray(1);
-        if (indices) {
-            glGenBuffers(1, &b.ebo);
-            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ebo);
-            glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices->size() * sizeof(std::uint32_t)),
-                         indices->data(), GL_STATIC_DRAW);
-            b.indexed = true;
-            b.count = static_cast<GLsizei>(indices->size());
-        } else {
-            b.count = static_cast<GLsizei>(positions.size());
-        }
-        glBindVertexArray(0);
-        batches.push_back(b);
+        add_interleaved(b, interleaved, positions.size(), 1, 3, indices);
     }
 
     ~Impl() {
@@ -250,6 +300,7 @@ void OffscreenRenderer::set_scene(const Scene& scene) {
     impl_->clear_batches();
     impl_->background = scene.background;
     for (const ColoredMesh& m : scene.meshes) impl_->add_batch(m.positions, m.colors, &m.indices, GL_TRIANGLES, 1.0f);
+    for (const TexturedMesh& m : scene.textured) impl_->add_textured(m);
     for (const PointSet& p : scene.points) impl_->add_batch(p.positions, p.colors, nullptr, GL_POINTS, p.size_px);
     for (const LineSet& l : scene.lines) impl_->add_batch(l.positions, l.colors, nullptr, GL_LINES, 1.0f);
 }
@@ -268,9 +319,14 @@ cv::Mat OffscreenRenderer::render(const Camera& camera) {
     const Eigen::Vector3f eye = camera.eye.cast<float>();
     glUniform3f(glGetUniformLocation(s.program, "eye"), eye.x(), eye.y(), eye.z());
     const GLint lit = glGetUniformLocation(s.program, "lit"), point_size = glGetUniformLocation(s.program, "point_size");
+    const GLint textured = glGetUniformLocation(s.program, "textured");
+    glUniform1i(glGetUniformLocation(s.program, "picture"), 0);
+    glActiveTexture(GL_TEXTURE0);
     for (const Batch& b : s.batches) {
-        glUniform1i(lit, b.mode == GL_TRIANGLES ? 1 : 0);
+        glUniform1i(lit, b.mode == GL_TRIANGLES && !b.texture ? 1 : 0);  // a picture has its own light
+        glUniform1i(textured, b.texture ? 1 : 0);
         glUniform1f(point_size, b.point_size);
+        glBindTexture(GL_TEXTURE_2D, b.texture);
         glBindVertexArray(b.vao);
         if (b.indexed) {
             glDrawElements(b.mode, b.count, GL_UNSIGNED_INT, nullptr);
@@ -279,6 +335,7 @@ cv::Mat OffscreenRenderer::render(const Camera& camera) {
         }
     }
     glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
     cv::Mat rgba(s.height, s.width, CV_8UC4);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, s.width, s.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);

@@ -16,6 +16,7 @@ void LineSet::add(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eige
 Eigen::AlignedBox3f Scene::bounds() const {
     Eigen::AlignedBox3f box;
     for (const auto& m : meshes) for (const auto& p : m.positions) box.extend(p);
+    for (const auto& m : textured) for (const auto& p : m.positions) box.extend(p);
     for (const auto& l : lines) for (const auto& p : l.positions) box.extend(p);
     for (const auto& s : points) for (const auto& p : s.positions) box.extend(p);
     return box;
@@ -24,38 +25,44 @@ Eigen::AlignedBox3f Scene::bounds() const {
 std::size_t Scene::triangles() const {
     std::size_t n = 0;
     for (const auto& m : meshes) n += m.triangles();
+    for (const auto& m : textured) n += m.triangles();
     return n;
 }
 
-ColoredMesh cluster_vertices(const ColoredMesh& mesh, double cell_m) {
-    if (!(cell_m > 0)) return mesh;
-    struct Cluster {
-        Eigen::Vector3d position = Eigen::Vector3d::Zero();
-        Eigen::Vector3d color = Eigen::Vector3d::Zero();
-        int count = 0;
+std::uint64_t cube_key(const Eigen::Vector3f& p, double inv_cell_m) {
+    const auto key_of = [&](float v) {
+        return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv_cell_m)) + (1 << 20)) & 0x1FFFFF;
     };
-    std::unordered_map<std::uint64_t, std::uint32_t> index_of;
-    std::vector<Cluster> clusters;
-    std::vector<std::uint32_t> cluster_of(mesh.positions.size());
-    const double inv = 1.0 / cell_m;
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-        const Eigen::Vector3f& p = mesh.positions[i];
-        // 21 bits per axis: +-52 km at 5 cm, more than any building.
-        const auto key_of = [&](float v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v * inv)) + (1 << 20)) & 0x1FFFFF; };
-        const std::uint64_t key = key_of(p.x()) | key_of(p.y()) << 21 | key_of(p.z()) << 42;
-        const auto [it, added] = index_of.try_emplace(key, static_cast<std::uint32_t>(clusters.size()));
-        if (added) clusters.emplace_back();
-        Cluster& c = clusters[it->second];
-        c.position += p.cast<double>(), c.color += mesh.colors[i].cast<double>(), ++c.count;
-        cluster_of[i] = it->second;
+    return key_of(p.x()) | key_of(p.y()) << 21 | key_of(p.z()) << 42;
+}
+
+VertexClusters vertex_clusters(const std::vector<Eigen::Vector3f>& positions, const std::vector<Eigen::Vector3f>& colors, double cell_m) {
+    VertexClusters out;
+    out.inv_cell_m = 1.0 / cell_m;
+    std::vector<Eigen::Vector3d> position_sum, color_sum;
+    std::vector<int> count;
+    out.cluster_of.resize(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const auto [it, added] = out.index_of.try_emplace(cube_key(positions[i], out.inv_cell_m), static_cast<std::uint32_t>(count.size()));
+        if (added) position_sum.emplace_back(Eigen::Vector3d::Zero()), color_sum.emplace_back(Eigen::Vector3d::Zero()), count.push_back(0);
+        const std::uint32_t c = it->second;
+        position_sum[c] += positions[i].cast<double>(), color_sum[c] += colors[i].cast<double>(), ++count[c];
+        out.cluster_of[i] = c;
     }
-    ColoredMesh out;
-    out.positions.reserve(clusters.size());
-    out.colors.reserve(clusters.size());
-    for (const Cluster& c : clusters) {
-        out.positions.push_back((c.position / c.count).cast<float>());
-        out.colors.push_back((c.color / c.count).cast<float>());
+    for (std::size_t c = 0; c < count.size(); ++c) {
+        out.positions.push_back((position_sum[c] / count[c]).cast<float>());
+        out.colors.push_back((color_sum[c] / count[c]).cast<float>());
     }
+    return out;
+}
+
+namespace {
+
+// The triangles in cluster numbers (`cluster(i)` of vertex i), those that collapse (two corners
+// in one cluster) or repeat (the same three clusters) dropped; then renumbered to the clusters
+// they use, in order of first use (`used` takes those clusters).
+template <typename ClusterOf>
+std::vector<std::uint32_t> merged_triangles(const std::vector<std::uint32_t>& indices, ClusterOf&& cluster, std::vector<std::uint32_t>& used) {
     struct TriangleHash {
         std::size_t operator()(const std::array<std::uint32_t, 3>& t) const {
             std::uint64_t h = t[0];
@@ -65,28 +72,46 @@ ColoredMesh cluster_vertices(const ColoredMesh& mesh, double cell_m) {
         }
     };
     std::unordered_set<std::array<std::uint32_t, 3>, TriangleHash> seen;  // sorted clusters: one each
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        std::array<std::uint32_t, 3> v = {cluster_of[mesh.indices[t]], cluster_of[mesh.indices[t + 1]],
-                                          cluster_of[mesh.indices[t + 2]]};
+    std::unordered_map<std::uint32_t, std::uint32_t> renumber;
+    std::vector<std::uint32_t> out;
+    for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+        const std::array<std::uint32_t, 3> v = {cluster(indices[t]), cluster(indices[t + 1]), cluster(indices[t + 2])};
         if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) continue;
         std::array<std::uint32_t, 3> sorted = v;
         std::sort(sorted.begin(), sorted.end());
         if (!seen.insert(sorted).second) continue;
-        out.indices.insert(out.indices.end(), v.begin(), v.end());
-    }
-    // Clusters left without a triangle go: every vertex is used.
-    std::vector<std::uint32_t> renumber(out.positions.size(), UINT32_MAX);
-    ColoredMesh used;
-    for (std::uint32_t& i : out.indices) {
-        if (renumber[i] == UINT32_MAX) {
-            renumber[i] = static_cast<std::uint32_t>(used.positions.size());
-            used.positions.push_back(out.positions[i]);
-            used.colors.push_back(out.colors[i]);
+        for (const std::uint32_t c : v) {
+            const auto [it, added] = renumber.try_emplace(c, static_cast<std::uint32_t>(used.size()));
+            if (added) used.push_back(c);
+            out.push_back(it->second);
         }
-        i = renumber[i];
     }
-    used.indices = std::move(out.indices);
-    return used;
+    return out;
+}
+
+}  // namespace
+
+ColoredMesh clustered(const ColoredMesh& mesh, const VertexClusters& clusters) {
+    ColoredMesh out;
+    std::vector<std::uint32_t> used;
+    out.indices = merged_triangles(mesh.indices, [&](std::uint32_t i) { return clusters.cluster_of[i]; }, used);
+    for (const std::uint32_t c : used) out.positions.push_back(clusters.positions[c]), out.colors.push_back(clusters.colors[c]);
+    return out;
+}
+
+TexturedMesh clustered(const TexturedMesh& mesh, const VertexClusters& clusters,
+                       const std::function<Eigen::Vector2f(const Eigen::Vector3f&)>& uv_of) {
+    TexturedMesh out;
+    out.texture = mesh.texture, out.name = mesh.name;
+    std::vector<std::uint32_t> used;
+    out.indices = merged_triangles(mesh.indices, [&](std::uint32_t i) { return clusters.of(mesh.positions[i]); }, used);
+    for (const std::uint32_t c : used) out.positions.push_back(clusters.positions[c]), out.uvs.push_back(uv_of(clusters.positions[c]));
+    return out;
+}
+
+ColoredMesh cluster_vertices(const ColoredMesh& mesh, double cell_m) {
+    if (!(cell_m > 0)) return mesh;
+    return clustered(mesh, vertex_clusters(mesh.positions, mesh.colors, cell_m));
 }
 
 Eigen::Matrix4f Camera::view() const {

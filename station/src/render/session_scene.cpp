@@ -11,6 +11,7 @@
 #include "nbv/drivers/io/grid_files.hpp"
 #include "nbv/drivers/io/robot_files.hpp"
 #include "nbv/drivers/io/scan_files.hpp"
+#include "render/session_model.hpp"
 #include "render/session_ratings.hpp"
 
 namespace nbv::station {
@@ -43,7 +44,26 @@ GridPicture read_grid(const std::filesystem::path& dir) {
     return g;
 }
 
-Eigen::Vector3f rgb(const Rgb8& c) { return Eigen::Vector3f(c[0], c[1], c[2]) / 255.0f; }
+// images/NAME.jpg of each image, where there is one.
+std::vector<std::shared_ptr<const RgbImage>> read_pictures(const std::filesystem::path& dir, const std::vector<drivers::SessionImage>& images) {
+    std::vector<std::shared_ptr<const RgbImage>> pictures;
+    for (const drivers::SessionImage& image : images) {
+        const std::filesystem::path file = dir / (image.scan.name + ".jpg");
+        if (!std::filesystem::exists(file)) {
+            pictures.push_back(nullptr);
+            continue;
+        }
+        const cv::Mat bgr = cv::imread(file.string(), cv::IMREAD_COLOR);
+        if (bgr.empty()) throw drivers::FileError(file.string() + ": not a readable JPEG");
+        auto picture = std::make_shared<RgbImage>();
+        picture->width = bgr.cols, picture->height = bgr.rows;
+        picture->rgb.resize(static_cast<std::size_t>(bgr.cols) * bgr.rows * 3);
+        cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, picture->rgb.data());
+        cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+        pictures.push_back(std::move(picture));
+    }
+    return pictures;
+}
 
 // The heat map blended over the grid picture, arrows every 0.5 m, the next view in cyan.
 template <class ToPixel>
@@ -96,6 +116,7 @@ SessionContents load_session_contents(const std::filesystem::path& session) {
     read_summary(session / "summary.json", s);
     s.grid = read_grid(session);
     s.robot = drivers::read_session_robot(session);
+    s.pictures = read_pictures(session / "images", s.images);
     return s;
 }
 
@@ -128,46 +149,14 @@ SessionSceneOptions default_view_options(bool from_outside) {
 
 Scene session_scene(const SessionContents& session, const SessionSceneOptions& options) {
     Scene scene;
-    ColoredMesh model;
-    PointSet points;
-    points.size_px = 2.0f;
-    const float cut = options.cut_height_m > 0 ? static_cast<float>(options.floor_z_m + options.cut_height_m) : 0.0f;
-    for (const auto& image : session.images) {
-        // An image whose registration failed is not in the model (its pose is a guess): the
-        // robot's arrow marks where it was taken.
-        if (!drivers::in_model(image)) continue;
-        const Eigen::Isometry3f T = image.pose.T_map_scan.cast<float>();
-        const std::uint32_t base = static_cast<std::uint32_t>(model.positions.size());
-        const drivers::RecordedScan& scan = image.scan;
-        const bool has_colors = scan.colors.size() == scan.points.size();
-        const bool has_remission = scan.remission.size() == scan.points.size();
-        for (std::size_t i = 0; i < scan.points.size(); ++i) {
-            const Eigen::Vector3f p = T * scan.points[i];
-            const Eigen::Vector3f c = has_colors ? rgb(scan.colors[i])
-                                      : has_remission ? Eigen::Vector3f::Constant(scan.remission[i])
-                                                      : Eigen::Vector3f::Constant(0.7f);
-            if (options.points || scan.triangles.empty()) {
-                if (cut > 0 && p.z() > cut) continue;
-                points.positions.push_back(p), points.colors.push_back(c);
-            } else {
-                model.positions.push_back(p), model.colors.push_back(c);
-            }
-        }
-        if (!options.points) {
-            for (const Eigen::Vector3i& t : scan.triangles) {
-                if (cut > 0 && (model.positions[base + t.x()].z() > cut || model.positions[base + t.y()].z() > cut ||
-                                model.positions[base + t.z()].z() > cut)) {
-                    continue;
-                }
-                model.indices.insert(model.indices.end(), {base + static_cast<std::uint32_t>(t.x()),
-                                                           base + static_cast<std::uint32_t>(t.y()),
-                                                           base + static_cast<std::uint32_t>(t.z())});
-            }
-        }
-    }
-    if (options.cluster_cell_m > 0) model = cluster_vertices(model, options.cluster_cell_m);
-    if (!model.indices.empty()) scene.meshes.push_back(std::move(model));
-    if (!points.positions.empty()) scene.points.push_back(std::move(points));
+    SessionModelOptions model_options;
+    model_options.points = options.points, model_options.textures = options.textures;
+    model_options.cut_z_m = options.cut_height_m > 0 ? options.floor_z_m + options.cut_height_m : 0.0;
+    model_options.cluster_cell_m = options.cluster_cell_m;
+    SessionModel model = session_model(session.images, session.pictures, session.robot, model_options);
+    if (!model.colored.indices.empty()) scene.meshes.push_back(std::move(model.colored));
+    scene.textured = std::move(model.textured);
+    if (!model.points.positions.empty()) scene.points.push_back(std::move(model.points));
 
     // The robot: its path through the image poses, an arrow at each.
     const float z = static_cast<float>(options.floor_z_m) + 0.03f;

@@ -1,11 +1,12 @@
 #pragma once
-// A session as something to look at: its registered images as one colored mesh in the map frame
-// (the model: an unregistered image's points are left out, session_files.hpp's in_model), the
+// A session as something to look at: its registered images in the map frame, textured from
+// their camera pictures (session_model.hpp; the model: an unregistered image's points are left out, session_files.hpp's in_model), the
 // robot's poses (an arrow at each image, red where it was not registered) and path, the doors with their used flag, and optionally the attributed grid
 // as an overlay on the floor; and the grid as a 2D view with a legend. Reads the session's
 // files (poses.json, images/, summary.json, grid.yaml, grid_attributes.png, robot.yaml); draws
 // nothing.
 #include <filesystem>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct SessionContents {
     std::vector<DrivenPath> paths;   ///< from summary.json's log (sessions since session 4)
     GridPicture grid;                ///< empty without grid.yaml / grid_attributes.png
     RobotDescription robot;          ///< robot.yaml's; the default robot without one (old sessions)
+    /// Each image's camera picture (images/NAME.jpg, RGB); null where it has none.
+    std::vector<std::shared_ptr<const RgbImage>> pictures;
 };
 
 /// Throws drivers::FileError naming the file for anything missing or malformed (a partial
@@ -40,6 +43,7 @@ SessionContents load_session_contents(const std::filesystem::path& session);
 struct SessionSceneOptions {
     bool grid_overlay = false;       ///< the grid's cells as colored quads just above the floor
     bool points = false;             ///< the images as points instead of triangles
+    bool textures = true;            ///< the camera pictures on the triangles they show (session_model.hpp); false: vertex colours
     double floor_z_m = 0.0;
     /// Leaves out triangles and points higher than this above the floor (a cutaway, so that
     /// views from above see into the rooms); 0: everything.

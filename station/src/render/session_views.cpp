@@ -30,6 +30,7 @@ RenderedView render_session_view(const SessionContents& session, const ViewReque
     SessionSceneOptions options;
     options.grid_overlay = request.overlay;
     options.points = request.points;
+    options.textures = request.textures;
     options.cluster_cell_m = request.cluster_cell_m;
     // Views from outside look into the rooms over the cut walls; a scanner's view sees all.
     if (request.view == "top" || request.view == "iso") options.cut_height_m = request.cut_height_m;
@@ -74,7 +75,10 @@ RenderedView render_session_view(const SessionContents& session, const ViewReque
     }
     renderer->set_scene(scene);
     out.picture = renderer->render(camera);
-    out.description = std::to_string(scene.triangles()) + " triangles, " + renderer->description();
+    std::size_t textured = 0;
+    for (const TexturedMesh& m : scene.textured) textured += m.triangles();
+    out.description = std::to_string(scene.triangles()) + " triangles (" + std::to_string(textured) + " textured from " +
+                      std::to_string(scene.textured.size()) + " pictures), " + renderer->description();
     return out;
 }
 

@@ -20,6 +20,7 @@ struct ViewRequest {
     double orbit_yaw_rad = 0.0, orbit_pitch_rad = 0.0, zoom = 1.0, pan_right_m = 0.0, pan_up_m = 0.0;
     bool overlay = false;           ///< the grid on the floor
     bool points = false;            ///< points instead of triangles
+    bool textures = true;           ///< the camera pictures on the triangles they show (false: vertex colours)
     bool ratings = false;           ///< the rating heat map and the next view
     double cut_height_m = default_view_options(true).cut_height_m;  ///< top and iso only
     double cluster_cell_m = default_view_options(true).cluster_cell_m;
