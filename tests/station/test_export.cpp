@@ -111,15 +111,9 @@ TEST(Export, GlbAndGltfPassTheKhronosValidator) {
         const auto path = dir / (std::string("model.") + name);
         const auto run = testing::station("export " + kSession.string() + " --format " + name + " --out " + path.string());
         ASSERT_EQ(run.exit_code, 0) << run.output;
-        const std::string command = "node " + std::string(NBV_JS_TOOLS_DIR) + "/validate_gltf.js " + path.string() + " 2>&1";
-        std::string report;
-        FILE* pipe = ::popen(command.c_str(), "r");
-        ASSERT_NE(pipe, nullptr);
-        char buffer[4096];
-        while (std::fgets(buffer, sizeof buffer, pipe)) report += buffer;
-        const int status = ::pclose(pipe);
-        EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-            << report << "(needs node and tests/js/node_modules: scripts/setup.sh test installs them)";
+        const auto validated = testing::run_shell("node " + std::string(NBV_JS_TOOLS_DIR) + "/validate_gltf.js " + path.string() + " 2>&1");
+        const std::string& report = validated.output;
+        EXPECT_EQ(validated.exit_code, 0) << report << "(needs node and tests/js/node_modules: scripts/setup.sh test installs them)";
         EXPECT_NE(report.find("\"errors\":0"), std::string::npos) << report;
         std::printf("%s: %s", name, report.c_str());
     }

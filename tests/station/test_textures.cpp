@@ -8,6 +8,9 @@
 // compares like with like.)
 #include <gtest/gtest.h>
 
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -20,6 +23,7 @@
 #include "nbv/drivers/world/world_loader.hpp"
 #include "nbv/engine/math/angles.hpp"
 #include "render/gl_renderer.hpp"
+#include "render/mesh_export.hpp"
 #include "render/session_model.hpp"
 #include "render/session_scene.hpp"
 #include "station_runner.hpp"
@@ -236,6 +240,70 @@ TEST_F(Textures, FromNearerTheTexturedModelLooksAsTheWorldDoes) {
     EXPECT_LT(error, 0.6 * vertex_error);
     EXPECT_GT(textured_sharp, 0.5 * sharp);
     EXPECT_GT(textured_sharp, 1.5 * coloured_sharp);
+}
+
+// The picture's colour (RGB) at picture coordinates (0, 0) top-left.
+cv::Vec3b picture_at(const cv::Mat& bgr, float u, float v) {
+    const int x = std::clamp(static_cast<int>(u * bgr.cols), 0, bgr.cols - 1), y = std::clamp(static_cast<int>(v * bgr.rows), 0, bgr.rows - 1);
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+    return {c[2], c[1], c[0]};
+}
+
+TEST_F(Textures, ExportsCarryThePicturesAndReimportWithThem) {
+    SessionSceneOptions options;
+    options.cluster_cell_m = 0.04;  // station export's default
+    const Scene scene = session_scene(session(), options);
+    ASSERT_EQ(scene.textured.size(), 1u);
+    const TexturedMesh& textured = scene.textured[0];
+    const cv::Mat picture = picture_bgr(session());
+    const auto dir = testing::temp_dir("export_textured");
+    for (const char* name : {"glb", "gltf", "obj"}) {
+        SCOPED_TRACE(name);
+        const auto path = dir / (std::string("model.") + name);
+        const auto run = testing::station("export " + kPosterSession.string() + " --format " + name + " --out " + path.string());
+        ASSERT_EQ(run.exit_code, 0) << run.output;
+        EXPECT_NE(run.output.find("textured from 1 pictures"), std::string::npos) << run.output;
+        Assimp::Importer importer;
+        const aiScene* s = importer.ReadFile(path.string(), 0);
+        ASSERT_NE(s, nullptr) << importer.GetErrorString();
+        // The textured mesh: its triangles, its picture coordinates and its material's picture.
+        const aiMesh* m = nullptr;
+        for (unsigned int k = 0; k < s->mNumMeshes; ++k) {
+            if (s->mMeshes[k]->mTextureCoords[0] && s->mMeshes[k]->mNumFaces == textured.triangles()) m = s->mMeshes[k];
+        }
+        ASSERT_NE(m, nullptr) << "no mesh with picture coordinates and the textured triangles";
+        aiString file;
+        ASSERT_EQ(s->mMaterials[m->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &file), aiReturn_SUCCESS);
+        cv::Mat exported;
+        if (const aiTexture* embedded = s->GetEmbeddedTexture(file.C_Str())) {  // glb, gltf: in the file
+            ASSERT_EQ(embedded->mHeight, 0u);  // compressed
+            const cv::Mat bytes(1, static_cast<int>(embedded->mWidth), CV_8UC1, embedded->pcData);
+            exported = cv::imdecode(bytes, cv::IMREAD_COLOR);
+        } else {
+            EXPECT_EQ(std::string(name), "obj");
+            EXPECT_STREQ(file.C_Str(), "model_scan000.jpg");
+            exported = cv::imread((dir / file.C_Str()).string(), cv::IMREAD_COLOR);
+        }
+        ASSERT_EQ(exported.cols, picture.cols);
+        ASSERT_EQ(exported.rows, picture.rows);
+        // Each 97th triangle's corners have the model's picture coordinates (assimp's v runs up),
+        // and the exported picture is the image's there within JPEG's error.
+        int checked = 0;
+        for (unsigned int f = 0; f < m->mNumFaces; f += 97, ++checked) {
+            for (int k = 0; k < 3; ++k) {
+                const aiVector3D uv = m->mTextureCoords[0][m->mFaces[f].mIndices[k]];
+                const Eigen::Vector2f& want_uv = textured.uvs[textured.indices[3 * f + k]];
+                ASSERT_NEAR(uv.x, want_uv.x(), 1e-5) << "triangle " << f;
+                ASSERT_NEAR(1.0f - uv.y, want_uv.y(), 1e-5) << "triangle " << f;
+                const cv::Vec3b got = picture_at(exported, uv.x, 1.0f - uv.y), want = picture_at(picture, uv.x, 1.0f - uv.y);
+                for (int c = 0; c < 3; ++c) ASSERT_NEAR(got[c], want[c], 24) << "triangle " << f;
+            }
+        }
+        EXPECT_GT(checked, 20);
+    }
+    const auto validated = testing::run_shell("node " + std::string(NBV_JS_TOOLS_DIR) + "/validate_gltf.js " + (dir / "model.glb").string() + " 2>&1");
+    EXPECT_EQ(validated.exit_code, 0) << validated.output;
+    EXPECT_NE(validated.output.find("\"errors\":0,\"warnings\":0"), std::string::npos) << validated.output;
 }
 
 }  // namespace

@@ -21,10 +21,8 @@ struct CliRun {
     std::string output;  ///< stdout and stderr
 };
 
-/// Runs `station ARGS`; `environment` (e.g. "NAME=value") is set for that run only.
-inline CliRun station(const std::string& args, bool with_stderr = true, const std::string& environment = "") {
-    const std::string command = (environment.empty() ? "" : "env " + environment + " ") + std::string(NBV_STATION_EXE) +
-                                " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+/// Runs a shell command line, capturing its stdout (and what it sends there).
+inline CliRun run_shell(const std::string& command) {
     CliRun run;
     FILE* pipe = ::popen(command.c_str(), "r");
     std::array<char, 4096> buffer{};
@@ -32,6 +30,12 @@ inline CliRun station(const std::string& args, bool with_stderr = true, const st
     const int status = ::pclose(pipe);
     run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return run;
+}
+
+/// Runs `station ARGS`; `environment` (e.g. "NAME=value") is set for that run only.
+inline CliRun station(const std::string& args, bool with_stderr = true, const std::string& environment = "") {
+    return run_shell((environment.empty() ? "" : "env " + environment + " ") + std::string(NBV_STATION_EXE) + " " + args +
+                     (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 /// Starts `station ARGS...` in the background, its output thrown away; returns its pid (-1 where

@@ -19,6 +19,7 @@ namespace {
 struct ExportArguments {
     std::string session, format = "ply", out;
     double merge_m = 0.04;
+    bool vertex_colors = false;
 };
 
 int run_export(const ExportArguments& args) {
@@ -43,17 +44,20 @@ int run_export(const ExportArguments& args) {
     } else {
         SessionSceneOptions options;
         options.cluster_cell_m = args.merge_m;
-        options.textures = false;  // the formats take vertex colours (textured export: not yet)
+        options.textures = !args.vertex_colors;
         const Scene scene = session_scene(session, options);
-        if (scene.meshes.empty()) throw InputError(args.session + ": the session's images have no triangles to export");
-        const ColoredMesh& model = scene.meshes.front();
+        if (scene.meshes.empty() && scene.textured.empty()) throw InputError(args.session + ": the session's images have no triangles to export");
+        const ColoredMesh model = scene.meshes.empty() ? ColoredMesh{} : scene.meshes.front();
         try {
-            export_mesh(model, mesh_format_from_name(args.format), out);
+            export_mesh(model, scene.textured, mesh_format_from_name(args.format), out);
         } catch (const std::runtime_error& e) {
             throw InputError(e.what());
         }
-        what = std::to_string(model.triangles()) + " triangles, " + std::to_string(model.positions.size()) +
-               " vertices with colors" + (args.merge_m > 0 ? " (merged in " + std::to_string(args.merge_m) + " m cubes)" : "");
+        std::size_t textured = 0;
+        for (const TexturedMesh& t : scene.textured) textured += t.triangles();
+        what = std::to_string(model.triangles() + textured) + " triangles (" + std::to_string(textured) + " textured from " +
+               std::to_string(scene.textured.size()) + " pictures)" +
+               (args.merge_m > 0 ? ", merged in " + std::to_string(args.merge_m) + " m cubes" : "");
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     std::printf("wrote %s: %s of %zu images, metres, %s, %.2f s\n", out.string().c_str(), what.c_str(),
@@ -77,6 +81,10 @@ void register_export_command(CLI::App& app, std::function<int()>& run) {
                     "(default ply)")
         ->check(CLI::IsMember({"glb", "gltf", "obj", "dae", "stl", "ply", "pcd"}));
     cmd->add_option("--out", args->out, "Output file, with the format's extension")->required();
+    cmd->add_flag("--vertex-colors", args->vertex_colors,
+                  "Meshes: colour every triangle by its corners' colours instead of texturing the triangles an image's "
+                  "camera picture shows with the picture (glb and gltf embed the pictures, obj writes them beside "
+                  "it, dae takes their colours at the corners)");
     cmd->add_option("--merge", args->merge_m,
                     "Meshes: merge the images' triangles by vertex clustering in cubes of this side, metres "
                     "(default 0.04; 0 keeps every triangle of every image)")
