@@ -1,11 +1,14 @@
 // Two images that agree outvote the estimate. In the built-in building's mission the wheels slip
 // on the first drive of a metre or more: the base counts 0.5 m less than it drove, far beyond the
-// odometry's covariance. The next image registers where the robot is and is refused (a correction
-// the odometry makes improbable), and so is the one after it; the two agree with each other
-// through the odometry between them, so both are taken and the estimate follows them. A lone
-// refused image would leave the estimate where it was, and every later image would meet the same
-// bound: without the agreement, images 3-6 of this mission are flagged, 0.43-0.50 m off (suite
-// world 26, seed 1: 16 images unregistered, 16.6% of the model beyond 10 cm).
+// odometry's covariance. The next images register where the robot is and are refused (a
+// correction the odometry makes improbable). The first two of them are a ring's, taken at one
+// stop: one view twice, whose ambiguities (a structure that repeats) would mislead both alike, so
+// they do not count as two witnesses. The next stop's image agrees with the ring's last through
+// the odometry between them, so both are taken, the ring's images are registered again from the
+// correction, and the estimate follows them. A lone refused image would leave the estimate where
+// it was, and every later image would meet the same bound: without the agreement, images 3-6 of
+// this mission are flagged, 0.43-0.50 m off (suite world 26, seed 1: 16 images unregistered, 16.6%
+// of the model beyond 10 cm).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,8 +66,10 @@ TEST(MissionAgreement, TwoImagesThatAgreeOutvoteAnEstimateTheOdometryLeftFarOff)
     NbvPlanner planner;
     Mission mission(sim.scanner(), sim.camera(), base, robot, planner, params);
     std::vector<Eigen::Isometry3d> truth;
+    std::vector<Eigen::Vector2d> stood;
     mission.on_image([&](const TakenImage&) {
         truth.push_back(sim.true_pose().to_isometry(world.floor_z()) * robot.T_robot_scanner);
+        stood.push_back(sim.true_pose().translation());
     });
     mission.run();
     ASSERT_TRUE(base.slipped());
@@ -74,7 +79,11 @@ TEST(MissionAgreement, TwoImagesThatAgreeOutvoteAnEstimateTheOdometryLeftFarOff)
         if (e.event == MissionEvent::Relocalise && e.text.find(" agree ") != std::string::npos) agreement = e.text;
     }
     std::printf("%s\n", agreement.c_str());
-    EXPECT_FALSE(agreement.empty()) << "no two images outvoted the estimate";
+    ASSERT_FALSE(agreement.empty()) << "no two images outvoted the estimate";
+    // Two witnesses, not one view twice: the two stood at different stops (the images right
+    // after the slip are a ring's, at one stop; they are refused and wait for the next stop's).
+    const int a = std::stoi(agreement.substr(4, 3)), b = std::stoi(agreement.substr(agreement.find(" and scan") + 9, 3));
+    EXPECT_GT((stood.at(a) - stood.at(b)).norm(), 0.1) << agreement;
     double worst_m = 0.0;
     int unregistered = 0;
     for (std::size_t i = 0; i < mission.map().size(); ++i) {

@@ -150,6 +150,9 @@ bool Mission::register_by_agreement(int index, const Eigen::Isometry3d& T_from_t
     const MappedScan& a = map_.scan(before);
     const MappedScan& b = map_.scan(index);
     if (a.registered || !a.refused_by_limit || !b.refused_by_limit) return false;
+    // Taken at one stop the two see the same view: a structure that repeats misleads both alike
+    // (suite w2 s2: a ring's two images agreed 2.8 m off), so they are not two witnesses.
+    if (image_path_m_[index] <= image_path_m_[before]) return false;
     // The earlier image where its own registration put it, with every check again (the model's
     // seen-through space among them), then this one from there by the odometry between them.
     MappedScan first = map_.registered_from(before, *a.refused_by_limit, localizer_.hypothesis_limit());

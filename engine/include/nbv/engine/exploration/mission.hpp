@@ -230,7 +230,8 @@ private:
     /// makes the odometry since (`T_from_to`) a guess from which `index` registers within the
     /// bound of that odometry's uncertainty (`limit`), the two images agree where the estimate
     /// does not, and both are taken. One image that contradicts the estimate is refused; two
-    /// that agree with each other outvote it. True where they were taken.
+    /// that agree with each other outvote it, where the robot drove between them (two images
+    /// of one stop share their view's ambiguities). True where they were taken.
     bool register_by_agreement(int index, const Eigen::Isometry3d& T_from_to, const CorrectionLimit& limit);
     /// Counts a straight move of moved_m along `direction` (unit, map frame) from commanded_.
     void record_drive(const Eigen::Vector2d& direction, double moved_m);
