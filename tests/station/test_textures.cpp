@@ -32,15 +32,19 @@
 namespace nbv::station {
 namespace {
 
-const std::filesystem::path kPosterSession = std::filesystem::path(NBV_TEST_OUTPUT_DIR) / "poster_session";
+// Where the session is made, once a run (a fresh folder of the test's own).
+const std::filesystem::path& poster_session_dir() {
+    static const std::filesystem::path dir = testing::temp_dir("poster") / "session";
+    return dir;
+}
 
 // Made once, by the command a user runs: the robot in the built-in building's first room, its
 // camera on the poster, one image.
 const SessionContents& session() {
     static const SessionContents s = [] {
-        const auto run = testing::station("explore --start 1.6,4.1,180 --max-scans 1 --force --out " + kPosterSession.string());
+        const auto run = testing::station("explore --start 1.6,4.1,180 --max-scans 1 --force --out " + poster_session_dir().string());
         if (run.exit_code != 3) throw std::runtime_error("explore (exit 3 expected: the image limit): " + run.output);
-        return load_session_contents(kPosterSession);
+        return load_session_contents(poster_session_dir());
     }();
     return s;
 }
@@ -260,7 +264,7 @@ TEST_F(Textures, ExportsCarryThePicturesAndReimportWithThem) {
     for (const char* name : {"glb", "gltf", "obj"}) {
         SCOPED_TRACE(name);
         const auto path = dir / (std::string("model.") + name);
-        const auto run = testing::station("export " + kPosterSession.string() + " --format " + name + " --out " + path.string());
+        const auto run = testing::station("export " + poster_session_dir().string() + " --format " + name + " --out " + path.string());
         ASSERT_EQ(run.exit_code, 0) << run.output;
         EXPECT_NE(run.output.find("textured from 1 pictures"), std::string::npos) << run.output;
         Assimp::Importer importer;
