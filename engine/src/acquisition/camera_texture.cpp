@@ -21,8 +21,7 @@ CameraTexture camera_texture(const ScanMesh& mesh, const PinholeCamera& camera, 
         if (!visible[v]) continue;
         const Eigen::Vector3f p = T_camera_scanner * mesh.vertices[v];
         in_camera[v] = p;
-        const double u = camera.fx_px * p.x() / p.z() + camera.cx_px, w = camera.fy_px * p.y() / p.z() + camera.cy_px;
-        out.uv[v] = {static_cast<float>((u + 0.5) / camera.width_px), static_cast<float>((w + 0.5) / camera.height_px)};
+        out.uv[v] = picture_uv(camera, p);
     }
     const float focal = static_cast<float>(std::min(camera.fx_px, camera.fy_px));
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {

@@ -63,10 +63,9 @@ private:
         for (std::size_t k = 0; k < model.textured.size(); ++k) {
             const Eigen::Isometry3f& T = images_[static_cast<std::size_t>(textured_image_[k])].T_camera_map;
             model.textured[k] = clustered(model.textured[k], clusters, [&](const Eigen::Vector3f& p) {
-                const Eigen::Vector3f c = T * p;
-                const double z = std::max(c.z(), 1e-6f);
-                return Eigen::Vector2f(static_cast<float>((camera_.fx_px * c.x() / z + camera_.cx_px + 0.5) / camera_.width_px),
-                                       static_cast<float>((camera_.fy_px * c.y() / z + camera_.cy_px + 0.5) / camera_.height_px));
+                Eigen::Vector3f c = T * p;
+                c.z() = std::max(c.z(), 1e-6f);
+                return picture_uv(camera_, c);
             });
         }
     }

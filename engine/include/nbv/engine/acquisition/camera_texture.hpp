@@ -25,6 +25,13 @@ struct CameraTexture {
     std::size_t textured_count() const;
 };
 
+/// The picture coordinates (CameraTexture::uv's convention) of a point in the camera's frame in
+/// front of it; outside [0, 1] where it lies outside the picture.
+inline Eigen::Vector2f picture_uv(const PinholeCamera& camera, const Eigen::Vector3f& p_camera) {
+    const double u = camera.fx_px * p_camera.x() / p_camera.z() + camera.cx_px, v = camera.fy_px * p_camera.y() / p_camera.z() + camera.cy_px;
+    return {static_cast<float>((u + 0.5) / camera.width_px), static_cast<float>((v + 0.5) / camera.height_px)};
+}
+
 /// The picture's coordinates of `mesh` (scanner frame) as seen by `camera` at T_scanner_camera,
 /// with colorize()'s occlusion test.
 CameraTexture camera_texture(const ScanMesh& mesh, const PinholeCamera& camera, const Eigen::Isometry3d& T_scanner_camera,
