@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -244,6 +245,25 @@ TEST_F(Textures, FromNearerTheTexturedModelLooksAsTheWorldDoes) {
     EXPECT_LT(error, 0.6 * vertex_error);
     EXPECT_GT(textured_sharp, 0.5 * sharp);
     EXPECT_GT(textured_sharp, 1.5 * coloured_sharp);
+}
+
+// A session whose camera picture is no JPEG: render and export exit 2 naming the file, and the
+// session is left as it was.
+TEST(TexturesCli, AnUnreadablePictureIsNamedWithExitCode2) {
+    (void)session();  // made where this test runs alone
+    const auto dir = testing::temp_dir("textures_bad_picture");
+    const auto session = dir / "session";
+    std::filesystem::copy(poster_session_dir(), session, std::filesystem::copy_options::recursive);
+    const auto picture = session / "images" / "scan000.jpg";
+    { std::ofstream(picture, std::ios::trunc) << "not a jpeg"; }
+    for (const std::string& command : {"render " + session.string() + " --out " + (dir / "x.png").string(),
+                                       "export " + session.string() + " --format glb --out " + (dir / "x.glb").string()}) {
+        SCOPED_TRACE(command);
+        const auto run = testing::station(command);
+        EXPECT_EQ(run.exit_code, 2) << run.output;
+        EXPECT_NE(run.output.find("scan000.jpg: not a readable JPEG"), std::string::npos) << run.output;
+    }
+    EXPECT_TRUE(std::filesystem::exists(session / "images" / "scan000.ply"));
 }
 
 // The picture's colour (RGB) at picture coordinates (0, 0) top-left.
